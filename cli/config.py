@@ -1,0 +1,98 @@
+"""Vehicle parameter files (TOML): loading and validation.
+
+Schema (docs/conventions.md#parameter-file): one table ``[vehicle]`` with every field of
+derive.symbols.PARAM_FIELDS, in SI units, except ``alpha_deg`` in degrees.  Every error names the
+file and the field.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from tririse.derive.symbols import PARAM_FIELDS
+
+
+class ConfigError(ValueError):
+    """A parameter file that cannot be used; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Vehicle parameters in the order of derive.symbols.PARAMS (alpha in radians)."""
+
+    m: float
+    g: float
+    J: tuple[float, float, float]
+    l: float
+    l3: float
+    alpha: float
+    k: float
+
+    def vector(self) -> list[float]:
+        """The flat run-time parameter vector (J expanded)."""
+        return [self.m, self.g, *self.J, self.l, self.l3, self.alpha, self.k]
+
+    def fields(self) -> dict[str, float | tuple[float, ...]]:
+        return {f.name: getattr(self, f.name) for f in PARAM_FIELDS}
+
+
+# TOML key of each struct field: alpha is given in degrees, the rest as the struct stores them.
+_TOML_KEY = {f.name: ("alpha_deg" if f.name == "alpha" else f.name) for f in PARAM_FIELDS}
+
+
+def _number(where: str, key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {value!r}")
+    if not math.isfinite(value):
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {value!r}")
+    return float(value)
+
+
+def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
+    """Validate one ``[vehicle]`` table; ``where`` prefixes every error message."""
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: must be a table")
+    unknown = sorted(set(table) - set(_TOML_KEY.values()))
+    if unknown:
+        raise ConfigError(f"{where}: unknown field '{unknown[0]}' (expected {', '.join(_TOML_KEY.values())})")
+    values = {}
+    for f in PARAM_FIELDS:
+        key = _TOML_KEY[f.name]
+        if key not in table:
+            raise ConfigError(f"{where}: missing field '{key}' ({f.doc} [{'deg' if key == 'alpha_deg' else f.unit}])")
+        raw = table[key]
+        if f.size == 1:
+            values[f.name] = _number(where, key, raw)
+        else:
+            if not isinstance(raw, list) or len(raw) != f.size:
+                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {raw!r}")
+            values[f.name] = tuple(_number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
+    for key in ("m", "g", "l", "l3", "k"):
+        if values[key] <= 0:
+            raise ConfigError(f"{where}: field '{key}' must be positive, got {values[key]}")
+    for i, axis in enumerate(("Jxx", "Jyy", "Jzz")):
+        if values["J"][i] <= 0:
+            raise ConfigError(f"{where}: field 'J[{i}]' ({axis}) must be positive, got {values['J'][i]}")
+    Jx, Jy, Jz = values["J"]
+    if Jx > Jy + Jz or Jy > Jx + Jz or Jz > Jx + Jy:
+        raise ConfigError(f"{where}: field 'J' = {values['J']} violates the triangle inequality of a rigid body")
+    if not 0.0 < values["alpha"] < 90.0:
+        raise ConfigError(f"{where}: field 'alpha_deg' must lie in (0, 90) degrees, got {values['alpha']}")
+    values["alpha"] = math.radians(values["alpha"])
+    return Vehicle(**values)
+
+
+def load_vehicle(path: Path | str) -> Vehicle:
+    """Read and validate the ``[vehicle]`` table of a TOML file."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    if "vehicle" not in data:
+        raise ConfigError(f"{path}: missing table [vehicle]")
+    return vehicle_from_table(data["vehicle"], where=f"{path} [vehicle]")

@@ -1,0 +1,7 @@
+"""Where the checkout's folders are.  tririse runs from its source checkout (pip install -e .)."""
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]  # cli/ is the package tririse
+GENERATED = REPO / "generated"
+DEFAULT_PARAMS = REPO / "params" / "paper.toml"
+TEMPLATES = REPO / "codegen" / "templates"

@@ -1,0 +1,93 @@
+"""Print a CasADi SX function's algorithm as the body of a C function.
+
+CasADi does the work that matters: the SX graph, common-subexpression elimination
+(``casadi.cse``) and the register allocation of its algorithm.  CasADi 3.8's own
+``CodeGenerator`` output cannot be used as it is: it fails ``-Wextra -Werror`` (unused ``iw``,
+``w`` and ``mem`` parameters), calls double ``sin``/``sqrt`` and writes double literals even when
+``casadi_real`` is float, and adds a dozen exported helper functions per function.  This printer
+walks the same instruction list and writes each operation through a macro (``TRI_SIN``,
+``TRI_C(1.5)``), so one text builds in double and in single precision.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import casadi as ca
+
+# C expression of each CasADi operation; {0}, {1} are the operands.
+_OPS = {
+    ca.OP_ASSIGN: "{0}", ca.OP_ADD: "{0}+{1}", ca.OP_SUB: "{0}-{1}", ca.OP_MUL: "{0}*{1}",
+    ca.OP_DIV: "{0}/{1}", ca.OP_NEG: "-{0}", ca.OP_TWICE: "{0}+{0}", ca.OP_SQ: "{0}*{0}",
+    ca.OP_INV: "TRI_C(1.0)/{0}",
+    ca.OP_SQRT: "TRI_SQRT({0})", ca.OP_SIN: "TRI_SIN({0})", ca.OP_COS: "TRI_COS({0})",
+    ca.OP_TAN: "TRI_TAN({0})", ca.OP_ASIN: "TRI_ASIN({0})", ca.OP_ACOS: "TRI_ACOS({0})",
+    ca.OP_ATAN: "TRI_ATAN({0})", ca.OP_ATAN2: "TRI_ATAN2({0},{1})", ca.OP_EXP: "TRI_EXP({0})",
+    ca.OP_LOG: "TRI_LOG({0})", ca.OP_POW: "TRI_POW({0},{1})", ca.OP_CONSTPOW: "TRI_POW({0},{1})",
+    ca.OP_FABS: "TRI_FABS({0})", ca.OP_FMIN: "TRI_FMIN({0},{1})", ca.OP_FMAX: "TRI_FMAX({0},{1})",
+    ca.OP_FLOOR: "TRI_FLOOR({0})", ca.OP_CEIL: "TRI_CEIL({0})", ca.OP_TANH: "TRI_TANH({0})",
+    ca.OP_SIGN: "({0}>TRI_C(0.0)?TRI_C(1.0):({0}<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)))",
+    ca.OP_LT: "(tri_real)({0}<{1})", ca.OP_LE: "(tri_real)({0}<={1})",
+    ca.OP_EQ: "(tri_real)({0}=={1})", ca.OP_NE: "(tri_real)({0}!={1})",
+    ca.OP_NOT: "(tri_real)(!({0}!=TRI_C(0.0)))",
+    ca.OP_AND: "(tri_real)(({0}!=TRI_C(0.0))&&({1}!=TRI_C(0.0)))",
+    ca.OP_OR: "(tri_real)(({0}!=TRI_C(0.0))||({1}!=TRI_C(0.0)))",
+    ca.OP_IF_ELSE_ZERO: "({0}!=TRI_C(0.0)?{1}:TRI_C(0.0))",
+}
+_OP_NAMES = {getattr(ca, n): n for n in dir(ca) if n.startswith("OP_")}
+
+
+class UnsupportedOperation(ValueError):
+    """The algorithm uses a CasADi operation this printer has no C form for."""
+
+
+def c_literal(value: float) -> str:
+    """A floating literal that round-trips the double exactly, precision-neutral via TRI_C."""
+    if value != value or value in (float("inf"), float("-inf")):
+        raise ValueError(f"non-finite constant {value} in a generated expression")
+    text = repr(abs(float(value)))
+    return f"(-TRI_C({text}))" if value < 0 else f"TRI_C({text})"
+
+
+@dataclass(frozen=True)
+class Port:
+    """How the C body reads input ``i`` / writes output ``i``: a function of the element index."""
+
+    access: Sequence[str]  # C lvalue or rvalue for each nonzero
+
+
+@dataclass(frozen=True)
+class PrintedBody:
+    lines: tuple[str, ...]
+    n_instructions: int  # CasADi's n_instructions(), inputs and outputs included
+    n_operations: int  # arithmetic instructions only
+
+
+def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
+               indent: str = "  ") -> PrintedBody:
+    """The statements of ``fn``'s algorithm, reading and writing through the given ports."""
+    if fn.n_in() != len(inputs) or fn.n_out() != len(outputs):
+        raise ValueError(f"{fn.name()}: ports do not match the function's inputs and outputs")
+    statements, used, n_ops = [], set(), 0
+    for k in range(fn.n_instructions()):
+        op = fn.instruction_id(k)
+        args, res = fn.instruction_input(k), fn.instruction_output(k)
+        if op == ca.OP_INPUT:
+            statements.append(f"a{res[0]} = {inputs[args[0]].access[args[1]]};")
+            used.add(res[0])
+        elif op == ca.OP_OUTPUT:
+            statements.append(f"{outputs[res[0]].access[res[1]]} = a{args[0]};")
+        elif op == ca.OP_CONST:
+            statements.append(f"a{res[0]} = {c_literal(fn.instruction_constant(k))};")
+            used.add(res[0])
+        else:
+            template = _OPS.get(op)
+            if template is None:
+                raise UnsupportedOperation(
+                    f"{fn.name()}: no C form for CasADi operation {_OP_NAMES.get(op, op)}")
+            statements.append(f"a{res[0]} = {template.format(*(f'a{a}' for a in args))};")
+            used.add(res[0])
+            n_ops += 1
+    decl = [f"tri_real {', '.join(f'a{i}' for i in sorted(used))};"] if used else []
+    return PrintedBody(tuple(indent + line for line in decl + statements),
+                       fn.n_instructions(), n_ops)

@@ -1,0 +1,159 @@
+"""Render every file of generated/ as text, in memory.  ``codegen.writer`` writes them.
+
+derive/ (sympy) -> codegen.sympy_casadi (SX graph, casadi.cse) -> codegen.c_printer (C body)
+-> jinja2 templates (codegen/templates/<output>.in.<ext>) with StrictUndefined.
+Output is a pure function of the derivation, the parameter defaults, the templates and the
+pinned casadi/sympy versions: no timestamps, no paths, no hash-seed dependence.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import jinja2
+import sympy as sp
+
+import tririse
+from tririse.config import Vehicle
+from tririse.derive import errata, report
+from tririse.derive.model import FunctionSpec, model_functions
+from tririse.derive.symbols import PARAM_FIELDS, PARAMS, STATE_FIELDS
+
+from .c_printer import Port, c_literal, print_body
+from .sympy_casadi import to_casadi
+
+TEMPLATE_DIR = Path(__file__).parent / "templates"
+#: Output file -> template.
+OUTPUTS = {
+    "tricopter.h": "tricopter.in.h",
+    "tricopter.c": "tricopter.in.c",
+    "CMakeLists.txt": "CMakeLists.in.txt",
+    "derivation.md": "derivation.in.md",
+}
+_COMMENT = {".h": ("/*", " *", " */"), ".c": ("/*", " *", " */"), ".txt": ("#", "#", "#"),
+            ".md": ("<!--", "", "-->")}
+
+
+def banner(filename: str, input_hash: str) -> str:
+    """The one banner of every generated file: what made it, from what, and not to edit it."""
+    first, mid, last = _COMMENT[Path(filename).suffix]
+    lines = [
+        f"{filename}: generated — do not edit.",
+        f"Generator: tririse {tririse.__version__} (codegen/generate.py); "
+        f"casadi {ca.__version__}, sympy {sp.__version__}, jinja2 {jinja2.__version__}.",
+        f"Input hash: sha256:{input_hash}",
+        "Regenerate with `tririse generate`; `tririse check` fails when this file is stale.",
+    ]
+    if first == "#":
+        return "\n".join(f"# {line}" for line in lines)
+    return "\n".join([first, *(f"{mid} {line}".rstrip() for line in lines), last])
+
+
+@dataclass(frozen=True)
+class FunctionStats:
+    name: str
+    n_instructions: int
+    n_operations: int
+
+
+@dataclass(frozen=True)
+class Generated:
+    files: dict[str, str]
+    stats: tuple[FunctionStats, ...]
+    input_hash: str
+
+
+def _param_access() -> list[str]:
+    """C expression of each entry of the parameter vector, read from ``const tri_params *p``."""
+    out = []
+    for f in PARAM_FIELDS:
+        out += [f"p->{f.name}"] if f.size == 1 else [f"p->{f.name}[{i}]" for i in range(f.size)]
+    return out
+
+
+def _ports(args, output: bool) -> list[Port]:
+    ports = []
+    for a in args:
+        if a.scalar:
+            ports.append(Port([f"*{a.name}" if output else a.name]))
+        else:
+            ports.append(Port([f"{a.name}[{i}]" for i in range(a.size)]))
+    return ports
+
+
+def _c_params(spec: FunctionSpec) -> str:
+    parts = ["const tri_params *p"]
+    parts += [f"tri_real {a.name}" if a.scalar else f"const tri_real {a.name}[{a.size}]" for a in spec.inputs]
+    parts += [f"tri_real *{a.name}" if a.scalar else f"tri_real {a.name}[{a.size}]" for a in spec.outputs]
+    return ", ".join(parts)
+
+
+def casadi_function(spec: FunctionSpec) -> ca.Function:
+    """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse."""
+    sx_p = ca.SX.sym("p", len(PARAMS))
+    sx_in = [ca.SX.sym(a.name, a.size) for a in spec.inputs]
+    outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in))
+    outs = [ca.cse(o) for o in outs]
+    return ca.Function(f"tri_{spec.name}", [sx_p, *sx_in], outs,
+                       ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
+
+
+def input_hash(specs, vehicle: Vehicle) -> str:
+    """sha256 over what the output is a function of: the derived expressions, the parameter
+    defaults, the templates and the generator's own version."""
+    h = hashlib.sha256()
+    payload = {
+        "generator": tririse.__version__,
+        "functions": [[s.name, [a.name for a in s.inputs], [a.name for a in s.outputs],
+                       [sp.srepr(e) for e in s.output_exprs]] for s in specs],
+        "vehicle": vehicle.vector(),
+        "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
+                      for name in sorted(OUTPUTS.values())},
+    }
+    h.update(json.dumps(payload, sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATE_DIR),
+                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                              trim_blocks=True, lstrip_blocks=True)
+
+
+def generate(vehicle: Vehicle) -> Generated:
+    """Every file of generated/, as {relative path: text}."""
+    specs = model_functions()
+    digest = input_hash(specs, vehicle)
+    params = _param_access()
+    functions, stats = [], []
+    for spec in specs:
+        fn = casadi_function(spec)
+        body = print_body(fn, [Port(params), *_ports(spec.inputs, False)],
+                          _ports(spec.outputs, True))
+        pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
+        functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,
+                          "c_params": _c_params(spec), "inputs": spec.inputs, "outputs": spec.outputs,
+                          "null_check": " || ".join(f"!{n}" for n in pointers), "body": body.lines,
+                          "n_instructions": body.n_instructions, "n_operations": body.n_operations})
+        stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
+    defaults = []
+    for f in PARAM_FIELDS:
+        value = getattr(vehicle, f.name)
+        if f.size == 1:
+            defaults.append((f"p->{f.name}", c_literal(value)))
+        else:
+            defaults += [(f"p->{f.name}[{i}]", c_literal(x)) for i, x in enumerate(value)]
+    state, offset = [], 0
+    for f in STATE_FIELDS:
+        state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
+        offset += f.size
+    context = {"functions": functions, "param_fields": PARAM_FIELDS, "param_defaults": defaults,
+               "state_fields": state, "n_state": offset, "vehicle": vehicle,
+               "report": report.sections(), "errata": errata.table()}
+    env = _environment()
+    files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
+             for out, tpl in OUTPUTS.items()}
+    return Generated(files, tuple(stats), digest)

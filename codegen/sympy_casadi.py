@@ -1,0 +1,127 @@
+"""Translate sympy expressions into CasADi SX graphs.
+
+The translation walks each expression tree once, memoised on the sympy node, so subtrees that
+sympy shares stay shared in the SX graph; ``casadi.cse`` then merges what is equal but was built
+apart.  Integer powers become products (x**3 -> x*x*x in two multiplies, x**-1 -> 1/x) and half
+powers square roots: CasADi would otherwise emit ``pow``, which is slower and less exact.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import casadi as ca
+import sympy as sp
+
+_UNARY = {
+    sp.sin: ca.sin, sp.cos: ca.cos, sp.tan: ca.tan, sp.asin: ca.asin, sp.acos: ca.acos,
+    sp.atan: ca.atan, sp.exp: ca.exp, sp.log: ca.log, sp.Abs: ca.fabs, sp.sign: ca.sign,
+    sp.sinh: ca.sinh, sp.cosh: ca.cosh, sp.tanh: ca.tanh,
+}
+
+
+class UnsupportedExpression(TypeError):
+    """A sympy construct the bridge has no CasADi counterpart for."""
+
+
+def _int_power(base: ca.SX, n: int) -> ca.SX:
+    """base**n for integer n >= 1 by repeated squaring."""
+    result, square = None, base
+    while n:
+        if n & 1:
+            result = square if result is None else result * square
+        n >>= 1
+        if n:
+            square = square * square
+    return result
+
+
+class Bridge:
+    """Converts sympy expressions over the given symbols into SX, sharing one memo."""
+
+    def __init__(self, symbol_map: Mapping[sp.Symbol, ca.SX]):
+        self._memo: dict[sp.Basic, ca.SX] = dict(symbol_map)
+
+    def __call__(self, expr: sp.Basic) -> ca.SX:
+        hit = self._memo.get(expr)
+        if hit is None:
+            hit = self._convert(expr)
+            self._memo[expr] = hit
+        return hit
+
+    def _convert(self, e: sp.Basic) -> ca.SX:
+        if e.is_Number:
+            if e.is_Rational:
+                return ca.SX(float(e.p) / float(e.q)) if e.q != 1 else ca.SX(float(e.p))
+            return ca.SX(float(e))
+        if e is sp.pi:
+            return ca.SX(float(sp.pi))
+        if isinstance(e, sp.Symbol):
+            raise UnsupportedExpression(f"free symbol {e} is not an input of the function")
+        if e.is_Add:
+            terms = [self(a) for a in e.args]
+            out = terms[0]
+            for t in terms[1:]:
+                out = out + t
+            return out
+        if e.is_Mul:
+            return self._mul(e)
+        if e.is_Pow:
+            return self._pow(e)
+        if isinstance(e, sp.atan2):
+            return ca.atan2(self(e.args[0]), self(e.args[1]))
+        for fn, cafn in _UNARY.items():
+            if isinstance(e, fn):
+                return cafn(self(e.args[0]))
+        if isinstance(e, sp.sec):
+            return 1 / ca.cos(self(e.args[0]))
+        if isinstance(e, (sp.Min, sp.Max)):
+            op = ca.fmin if isinstance(e, sp.Min) else ca.fmax
+            args = [self(a) for a in e.args]
+            out = args[0]
+            for a in args[1:]:
+                out = op(out, a)
+            return out
+        raise UnsupportedExpression(f"no CasADi translation for {type(e).__name__}: {e}")
+
+    def _mul(self, e: sp.Mul) -> ca.SX:
+        # Split into numerator and denominator factors so a*b/c is one division, not a*b*(1/c).
+        num, den = [], []
+        for a in e.args:
+            if a.is_Pow and a.exp.is_Rational and a.exp < 0:
+                den.append(self(sp.Pow(a.base, -a.exp)))
+            elif a.is_Rational and a.p == 1 and a.q != 1:
+                den.append(ca.SX(float(a.q)))
+            else:
+                num.append(self(a))
+        out = num[0] if num else ca.SX(1.0)
+        for n in num[1:]:
+            out = out * n
+        if den:
+            d = den[0]
+            for x in den[1:]:
+                d = d * x
+            out = out / d
+        return out
+
+    def _pow(self, e: sp.Pow) -> ca.SX:
+        base, exp = e.args
+        if exp.is_Integer:
+            n = int(exp)
+            if n == 0:
+                return ca.SX(1.0)
+            mag = _int_power(self(base), abs(n))
+            return mag if n > 0 else 1 / mag
+        if exp.is_Rational and exp.q == 2:
+            root = ca.sqrt(self(base))
+            n = int(exp.p)
+            mag = root if abs(n) == 1 else root * _int_power(self(base), (abs(n) - 1) // 2)
+            return mag if n > 0 else 1 / mag
+        return ca.power(self(base), self(exp))
+
+
+def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
+              sx_inputs: Sequence[ca.SX]) -> list[ca.SX]:
+    """Each sympy column ``exprs[i]`` as a dense SX column over the SX inputs."""
+    symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs) for i, sym in enumerate(mat)}
+    bridge = Bridge(symbol_map)
+    return [ca.densify(ca.vertcat(*[bridge(e) for e in mat])) for mat in exprs]

@@ -1,0 +1,115 @@
+"""Rotor and servo allocation: Eqs. (3)-(7) of Hao et al. (../shared/paper), from the rotor
+geometry, and the exact closed-form inverse that the paper does not give.
+
+Geometry (docs/conventions.md).  Front motors 1 (left) and 2 (right) sit at distance l from the
+centre of mass; the angle between the line motor1-motor2 (parallel to y_B) and the line
+motor1-origin is alpha, so r_1,2 = (l sin(alpha), +-l cos(alpha), 0).  The tail motor 3 sits at
+r_3 = (-l3, 0, 0) on a servo that tilts its thrust axis about x_B by delta:
+n_3 = Rx(delta) e_3 = (0, -sin(delta), cos(delta)).  Every rotor's reaction torque on the body is
+mu_i = k f_i along -sigma_i n_i, where sigma_i = +1 when the propeller spins about +n_i
+(anticlockwise seen from above).  Eq. (3) holds for sigma = (+1, +1, -1).
+"""
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from . import symbols as s
+from .rotations import elementary_rotation
+
+#: Spin direction of each propeller along its thrust axis (+1: anticlockwise seen from above).
+SPIN = (1, 1, -1)
+
+#: Horizontal (a) and lateral (b) components of the tail rotor's thrust: f_3 cos(delta), f_3 sin(delta).
+tail_a, tail_b = sp.symbols("a_3 b_3", real=True)
+
+
+def rotor_positions() -> list[sp.Matrix]:
+    """Positions r_i [m] of the three rotors in {B}."""
+    return [sp.Matrix([s.l * sp.sin(s.alpha), s.l * sp.cos(s.alpha), 0]),
+            sp.Matrix([s.l * sp.sin(s.alpha), -s.l * sp.cos(s.alpha), 0]),
+            sp.Matrix([-s.l3, 0, 0])]
+
+
+def rotor_axes(delta: sp.Expr) -> list[sp.Matrix]:
+    """Unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle ``delta`` [rad]."""
+    e3 = sp.Matrix([0, 0, 1])
+    return [e3, e3, elementary_rotation(0, delta) * e3]
+
+
+def _wrench_from_rotor_forces(forces: list[sp.Matrix]) -> tuple[sp.Matrix, sp.Matrix]:
+    """Total force [N] and torque [N m] in {B} of rotor force vectors ``forces`` (one per rotor).
+
+    The reaction torque of rotor i is k |f_i| along -sigma_i n_i, i.e. -sigma_i k times its
+    force vector, which keeps the result linear in the force vectors.
+    """
+    force = sp.zeros(3, 1)
+    torque = sp.zeros(3, 1)
+    for r, F, sigma in zip(rotor_positions(), forces, SPIN):
+        force += F
+        torque += r.cross(F) - sigma * s.k * F
+    return force, torque
+
+
+@cache
+def force_torque_body() -> tuple[sp.Matrix, sp.Matrix]:
+    """Total rotor force F_B [N] and torque tau [N m] in {B} for thrusts f_i [N] and servo
+    angle delta [rad].  F_B = (0, -f_3 sin(delta), T), including the tail's side force."""
+    forces = [fi * n for fi, n in zip(s.f_rotor, rotor_axes(s.delta))]
+    force, torque = _wrench_from_rotor_forces(forces)
+    return force.applyfunc(sp.expand), torque.applyfunc(sp.expand)
+
+
+@cache
+def wrench() -> sp.Matrix:
+    """Eq. (3) with Assumptions 1-2: w = [T, tau_phi, tau_theta, tau_psi] of (f_1, f_2, f_3, delta).
+
+    T [N] is the thrust along +z_B (the paper's F = -T); tau [N m] is the body torque.
+    """
+    force, torque = force_torque_body()
+    return sp.Matrix([force[2], *torque])
+
+
+@cache
+def wrench_simplified() -> sp.Matrix:
+    """Eq. (7): the paper's simplified wrench, Eq. (3) with sin(delta) = 0 (Assumption 3).
+
+    It depends on f_3 and delta only through f_3 cos(delta), so it has rank 3 and no inverse:
+    the yaw torque f_3 sin(delta) l_3 of the tilted tail is what it loses.
+    """
+    return wrench().subs(sp.sin(s.delta), 0)
+
+
+@cache
+def _tail_linear_wrench() -> sp.Matrix:
+    """The wrench as a linear function of (f_1, f_2, a_3, b_3), the tail thrust split into its
+    z_B component a_3 = f_3 cos(delta) and its -y_B component b_3 = f_3 sin(delta)."""
+    n1, n2, _ = rotor_axes(s.delta)
+    forces = [s.f_rotor[0] * n1, s.f_rotor[1] * n2, sp.Matrix([0, -tail_b, tail_a])]
+    force, torque = _wrench_from_rotor_forces(forces)
+    return sp.Matrix([force[2], *torque]).applyfunc(sp.expand)
+
+
+@cache
+def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
+    """Exact inverse of Eq. (3): (T, tau) -> (f_1, f_2, f_3, delta), without Assumption 3.
+
+    The wrench is linear in (f_1, f_2, a_3, b_3); solving that 4x4 system and taking
+    f_3 = sqrt(a_3^2 + b_3^2), delta = atan2(b_3, a_3) inverts it exactly.  The system's
+    determinant is -2 l cos(alpha) (l3 (l sin(alpha) + l3) + 2 k^2), never zero for
+    alpha in (0, pi/2): it is always solvable.  a_3 and b_3 share the positive denominator
+    D = 2 k^2 + l l3 sin(alpha) + l3^2, which cancels in atan2 and leaves the square root.
+    """
+    w = sp.Matrix([s.T, *s.tau])
+    f1, f2, a3, b3 = allocation_matrix().LUsolve(w).applyfunc(sp.factor)
+    (num_a, den_a), (num_b, den_b) = sp.fraction(a3), sp.fraction(b3)
+    if sp.expand(den_a - den_b) != 0:
+        raise RuntimeError("derivation: the tail thrust components no longer share a denominator")
+    f3 = sp.sqrt(sp.expand(num_a) ** 2 + sp.expand(num_b) ** 2) / den_a
+    return sp.Matrix([f1, f2, f3]), sp.atan2(sp.expand(num_b), sp.expand(num_a))
+
+
+def allocation_matrix() -> sp.Matrix:
+    """The 4x4 matrix A of w = A (f_1, f_2, a_3, b_3)."""
+    return _tail_linear_wrench().jacobian([s.f_rotor[0], s.f_rotor[1], tail_a, tail_b])

@@ -1,0 +1,71 @@
+"""The model layer's exported functions: what ``codegen`` turns into C.
+
+Each spec names the C function (without the ``tri_`` prefix), the equation it implements, its
+inputs after the parameter struct and its outputs.  Matrices are flattened row-major.
+Every generated function takes the run-time parameter vector (derive.symbols.PARAMS) first.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from . import allocation, dynamics, rotations
+from . import symbols as s
+
+
+@dataclass(frozen=True)
+class Arg:
+    name: str
+    size: int
+    unit: str
+    doc: str
+    scalar: bool = False  # passed by value (input) or through a pointer (output) in C
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    name: str
+    eq: str
+    doc: str
+    inputs: tuple[Arg, ...]
+    outputs: tuple[Arg, ...]
+    input_symbols: tuple[sp.Matrix, ...]
+    output_exprs: tuple[sp.Matrix, ...]
+
+
+def flat(mat: sp.Matrix) -> sp.Matrix:
+    """Row-major flattening to a column (C arrays of matrices are row-major)."""
+    return sp.Matrix(list(mat))
+
+
+def model_functions() -> tuple[FunctionSpec, ...]:
+    eta = Arg("eta", 3, "rad", "Euler angles (phi, theta, psi)")
+    f = Arg("f", 3, "N", "rotor thrusts f1, f2, f3")
+    delta = Arg("delta", 1, "rad", "tail servo angle", scalar=True)
+    inverse_f, inverse_delta = allocation.wrench_inverse()
+    return (
+        FunctionSpec("rotation", "Eq. (1)", "R_inertial_body(eta): maps body vectors to {I}",
+                     (eta,), (Arg("R", 9, "-", "rotation matrix {B} -> {I}, row-major"),),
+                     (s.eta,), (flat(rotations.R_inertial_body()),)),
+        FunctionSpec("mass_matrix", "Eq. (12)", "M(eta) = Psi^T J Psi",
+                     (eta,), (Arg("M", 9, "kg m^2", "row-major"),),
+                     (s.eta,), (flat(dynamics.mass_matrix()),)),
+        FunctionSpec("coriolis", "Eq. (13)", "C(eta, eta_dot) = Psi^T J Psi_dot + Psi^T S(Psi eta_dot) J Psi",
+                     (eta, Arg("eta_dot", 3, "rad/s", "Euler angle rates")),
+                     (Arg("C", 9, "kg m^2/s", "row-major"),),
+                     (s.eta, s.eta_dot), (flat(dynamics.coriolis_matrix()),)),
+        FunctionSpec("wrench", "Eq. (3)", "rotor thrusts and servo angle -> w = [T, tau_phi, tau_theta, tau_psi]",
+                     (f, delta), (Arg("w", 4, "N, N m", "thrust along +z_B and body torque"),),
+                     (s.f_rotor, sp.Matrix([s.delta])), (allocation.wrench(),)),
+        FunctionSpec("wrench_inverse", "Eq. (3), inverted exactly",
+                     "w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle",
+                     (Arg("w", 4, "N, N m", "thrust along +z_B and body torque"),),
+                     (f, Arg("delta", 1, "rad", "tail servo angle", scalar=True)),
+                     (sp.Matrix([s.T, *s.tau]),), (inverse_f, sp.Matrix([inverse_delta]))),
+        FunctionSpec("dynamics", "Eqs. (1), (3), (8)", "6-DOF plant x_dot = f(x, f, delta, tau_d)",
+                     (Arg("x", s.N_STATE, "SI", "state [xi, xi_dot, eta, omega_body]"), f, delta,
+                      Arg("tau_d", 3, "N m", "disturbance torque in {B}")),
+                     (Arg("xdot", s.N_STATE, "SI", "state derivative"),),
+                     (s.x_state, s.f_rotor, sp.Matrix([s.delta]), s.tau_d), (dynamics.plant(),)),
+    )

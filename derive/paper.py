@@ -1,0 +1,104 @@
+"""The paper's equations exactly as printed, transcribed for comparison only.
+
+Nothing in the toolchain is derived from this module: ``derive.errata`` compares each printed
+form with the derivation and reports where they differ.  Symbols follow the paper: F is its
+"total thrust", which Eq. (3) defines as F = -f1 - f2 - f3 cos(delta) = -T.
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import symbols as s
+from .rotations import R_inertial_body, skew
+
+E3 = sp.Matrix([0, 0, 1])
+c, sn = sp.cos, sp.sin
+phi, theta, psi = s.eta
+f1, f2, f3 = s.f_rotor
+k3 = sp.Symbol("k_3", positive=True)  # Eq. (7) prints k_3 although Assumption 2 sets k_i = k
+
+
+def eq3() -> sp.Matrix:
+    """Eq. (3) as printed, with Assumptions 1-2 (l1 = l2 = l) and Eq. (6) (mu_i = k f_i):
+    [F, tau_phi, tau_theta, tau_psi]."""
+    mu1, mu2, mu3 = (s.k * f for f in s.f_rotor)
+    return sp.Matrix([
+        -f1 - f2 - f3 * c(s.delta),
+        f1 * s.l * c(s.alpha) - f2 * s.l * c(s.alpha),
+        -(f1 * s.l + f2 * s.l) * sn(s.alpha) + f3 * c(s.delta) * s.l3 - mu3 * sn(s.delta),
+        -mu1 - mu2 + mu3 * c(s.delta) + f3 * sn(s.delta) * s.l3,
+    ])
+
+
+def eq7() -> sp.Matrix:
+    """Eq. (7) as printed, k_3 included."""
+    return sp.Matrix([
+        -f1 - f2 - f3 * c(s.delta),
+        (f1 - f2) * s.l * c(s.alpha),
+        -(f1 + f2) * s.l * sn(s.alpha) + f3 * c(s.delta) * s.l3,
+        -s.k * (f1 + f2) + k3 * f3 * c(s.delta),
+    ])
+
+
+def eq1_translational_acceleration() -> sp.Matrix:
+    """Eq. (1), second line, solved for xi_ddot: (-F R e3 + m g e3) / m, with F from Eq. (3)."""
+    F = eq3()[0]
+    return (-F * R_inertial_body() * E3 + s.m * s.g * E3) / s.m
+
+
+def eq2(a: sp.Matrix) -> sp.Matrix:
+    """Eq. (2) as printed."""
+    return sp.Matrix([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
+
+def eq9() -> sp.Matrix:
+    """Eq. (9), Phi(eta), as printed."""
+    return sp.Matrix([[1, sn(phi) * sp.tan(theta), c(phi) * sp.tan(theta)],
+                      [0, c(phi), -sn(phi)],
+                      [0, sn(phi) * sp.sec(theta), c(phi) * sp.sec(theta)]])
+
+
+def eq10() -> sp.Matrix:
+    """Eq. (10), Psi(eta), as printed (row 3 lacks a separator in print: -sin(phi), cos(theta)cos(phi))."""
+    return sp.Matrix([[1, 0, -sn(theta)],
+                      [0, c(phi), c(theta) * sn(phi)],
+                      [0, -sn(phi), c(theta) * c(phi)]])
+
+
+def eq12(P: sp.Matrix) -> sp.Matrix:
+    """Eq. (12) as printed: M = Psi^T J Psi."""
+    return P.T * s.J * P
+
+
+def eq13(P: sp.Matrix, P_dot: sp.Matrix) -> sp.Matrix:
+    """Eq. (13) as printed: C = Psi J Psi_dot + Psi S(Psi eta_dot) J Psi (no transposes)."""
+    return P * s.J * P_dot + P * skew(P * s.eta_dot) * s.J * P
+
+
+def eq15_torque(P: sp.Matrix, Phi: sp.Matrix, C: sp.Matrix, u: sp.Matrix) -> sp.Matrix:
+    """Eq. (15), first line, as printed: tau = J Psi u + Phi^T C eta_dot."""
+    return s.J * P * u + Phi.T * C * s.eta_dot
+
+
+def eq22(F: sp.Expr) -> sp.Matrix:
+    """Eq. (22) as printed: v = -(1/m) F R(eta_d) e3 + g e3."""
+    R_d = R_inertial_body().subs(dict(zip(s.eta, s.eta_d)), simultaneous=True)
+    return -F / s.m * R_d * E3 + s.g * E3
+
+
+def eq23(F: sp.Expr) -> sp.Matrix:
+    """Eq. (23) as printed, componentwise."""
+    pd, td, yd = s.eta_d
+    return sp.Matrix([
+        -F / s.m * (c(pd) * sn(td) * c(yd) + sn(pd) * sn(yd)),
+        -F / s.m * (c(pd) * sn(td) * sn(yd) - sn(pd) * c(yd)),
+        -F / s.m * c(td) * c(pd) + s.g,
+    ])
+
+
+def eq24() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Eq. (24) as printed (v1, v2, v3 read as v_x, v_y, v_z): F, phi_d, theta_d."""
+    vx, vy, vz = s.v_ctrl
+    F = s.m * sp.sqrt(vx**2 + vy**2 + (s.g + vz) ** 2)
+    return (F, sp.asin(s.m / F * (vx * sn(s.psi_d) - vy * c(s.psi_d))),
+            sp.atan(1 / (vz + s.g) * (vx * c(s.psi_d) + vy * sn(s.psi_d))))

@@ -1,0 +1,53 @@
+"""The readable record of the derivation: every derived expression as LaTeX, numbered like
+the paper.  ``codegen`` renders it into generated/derivation.md together with the errata table."""
+from __future__ import annotations
+
+import sympy as sp
+
+from . import allocation, dynamics, position_loop, rotations
+from . import symbols as s
+
+
+def _tex(expr) -> str:
+    return sp.latex(expr, mat_delim="[", mat_str="matrix")
+
+
+def sections() -> list[dict]:
+    """[{eq, title, latex, note}] in the paper's order."""
+    f, delta = allocation.wrench_inverse()
+    T, phi_d, theta_d = position_loop.thrust_and_attitude()
+    force, _ = allocation.force_torque_body()
+    C = dynamics.coriolis_matrix()
+    return [
+        {"eq": "(1)", "title": "Rotation matrix, body to inertial",
+         "latex": r"R(\eta) = R_z(\psi)R_y(\theta)R_x(\phi) = " + _tex(rotations.R_inertial_body()),
+         "note": "Composed from elementary rotations."},
+        {"eq": "(1)", "title": "Translational dynamics with the rotor force vector",
+         "latex": r"\ddot\xi = \frac{1}{m} R(\eta) F_B - g e_3,\quad F_B = " + _tex(force),
+         "note": "F_B includes the tail rotor's side force; gravity acts along −z_I."},
+        {"eq": "(3)", "title": "Rotor wrench from the geometry",
+         "latex": r"\begin{bmatrix}T\\ \tau\end{bmatrix} = " + _tex(allocation.wrench()),
+         "note": "μᵢ = k fᵢ, spins (+1, +1, −1) about the thrust axes."},
+        {"eq": "(3)⁻¹", "title": "Exact inverse allocation",
+         "latex": r"f_1 = " + _tex(f[0]) + r",\quad f_2 = " + _tex(f[1]) + r",\quad f_3 = "
+                  + _tex(f[2]) + r",\quad \delta = " + _tex(delta),
+         "note": "Without Assumption 3: the wrench is linear in (f₁, f₂, f₃ cos δ, f₃ sin δ)."},
+        {"eq": "(7)", "title": "Simplified wrench (Assumption 3: sin δ = 0)",
+         "latex": _tex(allocation.wrench_simplified()),
+         "note": "Kept as a named variant; it has rank 3 and cannot be inverted."},
+        {"eq": "(10)", "title": r"Ψ(η), with Ω = Ψ η̇",
+         "latex": r"\Psi = " + _tex(rotations.Psi()), "note": "From Rᵀ Ṙ = S(Ω)."},
+        {"eq": "(9)", "title": "Φ(η) = Ψ⁻¹", "latex": r"\Phi = " + _tex(rotations.Phi()),
+         "note": "Singular at θ = ±π/2."},
+        {"eq": "(12)", "title": "M(η) = ΨᵀJΨ", "latex": r"M = " + _tex(dynamics.mass_matrix()),
+         "note": "Coefficient of η̈ after substituting (8) into (1)."},
+        {"eq": "(13)", "title": "C(η, η̇), derived",
+         "latex": r"C = \Psi^T J \dot\Psi + \Psi^T S(\Psi\dot\eta) J \Psi,\quad C\dot\eta = "
+                  + _tex((C * s.eta_dot).applyfunc(sp.factor_terms)),
+         "note": "Equal to the Euler–Lagrange Coriolis vector; η̇ᵀ(Ṁ − 2C)η̇ = 0."},
+        {"eq": "(22)", "title": "Virtual control",
+         "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
+        {"eq": "(24)", "title": "Thrust and reference attitude",
+         "latex": r"T = " + _tex(T) + r",\quad \phi_d = " + _tex(phi_d) + r",\quad \theta_d = " + _tex(theta_d),
+         "note": ""},
+    ]

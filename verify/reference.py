@@ -1,0 +1,122 @@
+"""Python reference of the model layer in plain numpy, independent of the sympy/CasADi path.
+
+The formulas are written again by hand and, where possible, computed another way than derive/
+does: Psi from composing the three elementary angular velocities (derive/ uses R^T dR/dt),
+Psi_dot column by column from dRx/dphi = Rx S(e1), the inverse allocation by solving the 4x4
+linear system numerically (derive/ has a closed form), Phi by a linear solve.
+Parameters are the flat vector of derive.symbols.PARAM_FIELDS: m, g, Jxx, Jyy, Jzz, l, l3, alpha, k.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tririse.derive.symbols import STATE
+
+E1, E2, E3 = np.eye(3)
+SPIN = np.array([1.0, 1.0, -1.0])  # propeller spin along each thrust axis (+1: anticlockwise from above)
+
+
+def unpack(p):
+    m, g, jx, jy, jz, l, l3, alpha, k = p
+    return m, g, np.diag([jx, jy, jz]), l, l3, alpha, k
+
+
+def skew(a):
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def rot_x(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rotation(eta):
+    phi, theta, psi = eta
+    return rot_z(psi) @ rot_y(theta) @ rot_x(phi)
+
+
+def psi_matrix(eta):
+    """Omega = phi_dot e1 + theta_dot Rx^T e2 + psi_dot Rx^T Ry^T e3."""
+    phi, theta, _ = eta
+    Rxt, Ryt = rot_x(phi).T, rot_y(theta).T
+    return np.column_stack([E1, Rxt @ E2, Rxt @ Ryt @ E3])
+
+
+def psi_dot_matrix(eta, eta_dot):
+    phi, theta, _ = eta
+    phi_dot, theta_dot, _ = eta_dot
+    Rxt, Ryt = rot_x(phi).T, rot_y(theta).T
+    dRxt = -skew(E1) @ Rxt  # d(Rx^T)/dphi, since dRx/dphi = Rx S(e1)
+    dRyt = -skew(E2) @ Ryt
+    col2 = phi_dot * dRxt @ E2
+    col3 = phi_dot * dRxt @ Ryt @ E3 + theta_dot * Rxt @ dRyt @ E3
+    return np.column_stack([np.zeros(3), col2, col3])
+
+
+def mass_matrix(p, eta):
+    _, _, J, *_ = unpack(p)
+    P = psi_matrix(eta)
+    return P.T @ J @ P
+
+
+def coriolis(p, eta, eta_dot):
+    _, _, J, *_ = unpack(p)
+    P, Pd = psi_matrix(eta), psi_dot_matrix(eta, eta_dot)
+    return P.T @ J @ Pd + P.T @ skew(P @ eta_dot) @ J @ P
+
+
+def rotor_geometry(p, delta):
+    """Positions and thrust axes of the three rotors in {B}."""
+    _, _, _, l, l3, alpha, _ = unpack(p)
+    r = np.array([[l * np.sin(alpha), l * np.cos(alpha), 0.0],
+                  [l * np.sin(alpha), -l * np.cos(alpha), 0.0],
+                  [-l3, 0.0, 0.0]])
+    n = np.array([E3, E3, rot_x(delta) @ E3])
+    return r, n
+
+
+def force_torque(p, f, delta):
+    k = p[8]
+    r, n = rotor_geometry(p, delta)
+    forces = f[:, None] * n
+    torque = np.cross(r, forces).sum(axis=0) - k * (SPIN[:, None] * forces).sum(axis=0)
+    return forces.sum(axis=0), torque
+
+
+def wrench(p, f, delta):
+    force, torque = force_torque(p, np.asarray(f, float), delta)
+    return np.array([force[2], *torque])
+
+
+def wrench_inverse(p, w):
+    """Solve w = A (f1, f2, f3 cos delta, f3 sin delta) numerically; A from the geometry."""
+    k = p[8]
+    r, _ = rotor_geometry(p, 0.0)
+    # Columns: unit thrust of rotor 1 and 2 along e3, tail force (0, 0, 1) and (0, -1, 0).
+    cols = []
+    for idx, vec, spin in ((0, E3, SPIN[0]), (1, E3, SPIN[1]), (2, E3, SPIN[2]), (2, -E2, SPIN[2])):
+        torque = np.cross(r[idx], vec) - k * spin * vec
+        cols.append([vec[2], *torque])
+    f1, f2, a, b = np.linalg.solve(np.array(cols).T, np.asarray(w, float))
+    return np.array([f1, f2, np.hypot(a, b)]), np.arctan2(b, a)
+
+
+def dynamics(p, x, f, delta, tau_d):
+    m, g, J, *_ = unpack(p)
+    x = np.asarray(x, float)
+    xi_dot, eta, omega = x[STATE["xi_dot"]], x[STATE["eta"]], x[STATE["omega_body"]]
+    force, torque = force_torque(p, np.asarray(f, float), delta)
+    xi_ddot = rotation(eta) @ force / m - g * E3
+    eta_dot = np.linalg.solve(psi_matrix(eta), omega)
+    omega_dot = np.linalg.solve(J, -np.cross(omega, J @ omega) + torque + np.asarray(tau_d, float))
+    return np.concatenate([xi_dot, xi_ddot, eta_dot, omega_dot])
