@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import tempfile
 import time
@@ -55,6 +56,9 @@ def _verify(args) -> int:
     vehicle = load_vehicle(args.params)
     with tempfile.TemporaryDirectory() as tmp:
         for cc in ("gcc", "clang"):
+            if cc == "clang" and shutil.which(cc) is None:
+                _say("clang is not installed: not compiled with clang here (the tests require it)")
+                continue
             for label, extra in (("double", ()), ("float", ("-DTRI_SINGLE_PRECISION",))):
                 compile_object(args.generated, Path(tmp) / f"{cc}-{label}.o", cc, extra)
                 _say(f"compiled with {cc} -std=c99 -Wall -Wextra -Werror -pedantic ({label}): ok")

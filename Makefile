@@ -1,0 +1,24 @@
+# make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
+# make test  : set up .venv, install the Debian tools the tests need, run the test suite
+PYTHON ?= python3
+VENV   := .venv
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test system-deps clean
+run: $(STAMP)
+	$(VENV)/bin/tririse all
+
+test: $(STAMP) system-deps
+	$(VENV)/bin/pytest
+
+system-deps:
+	@sh .ci/system-deps
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --upgrade pip
+	$(VENV)/bin/pip install --quiet -e '.[test]'
+	@touch $@
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,62 @@
+import os
+import re
+import subprocess
+import sys
+
+from tririse.codegen.generate import OUTPUTS
+
+
+def test_every_file_carries_the_banner(generated):
+    assert set(generated.files) == set(OUTPUTS)
+    for name, text in generated.files.items():
+        head = text[:600]
+        assert "generated — do not edit" in head, name
+        assert "casadi 3.8.2" in head and "sympy 1.14.0" in head, name
+        assert f"sha256:{generated.input_hash}" in head, name
+
+
+def test_no_timestamps_or_machine_paths(generated):
+    for name, text in generated.files.items():
+        assert not re.search(r"\b20\d\d-\d\d-\d\d\b|\d\d:\d\d:\d\d", text), name
+        assert "/work/" not in text and "/tmp/" not in text and "/home/" not in text, name
+
+
+def test_output_is_identical_under_different_hash_seeds(tmp_path):
+    script = ("import hashlib,sys;from tririse.config import load_vehicle;from tririse.paths import DEFAULT_PARAMS;"
+              "from tririse.codegen.generate import generate;g=generate(load_vehicle(DEFAULT_PARAMS));"
+              "print(hashlib.sha256(repr(sorted(g.files.items())).encode()).hexdigest())")
+    digests = set()
+    for seed in ("1", "12345"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                             check=True, cwd=tmp_path)
+        digests.add(out.stdout.strip())
+    assert len(digests) == 1
+
+
+def test_public_header_declares_the_contract(generated):
+    h = generated.files["tricopter.h"]
+    for decl in (
+        "void tri_params_default(tri_params *p);",
+        "int tri_mass_matrix(const tri_params *p, const tri_real eta[3], tri_real M[9]);",
+        "int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_dot[3], tri_real C[9]);",
+        "int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]);",
+        "int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta);",
+        "int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, "
+        "const tri_real tau_d[3], tri_real xdot[12]);",
+    ):
+        assert decl in h, decl
+    for field in ("tri_real m;", "tri_real g;", "tri_real J[3];", "tri_real l;", "tri_real l3;",
+                  "tri_real alpha;", "tri_real k;"):
+        assert field in h
+
+
+def test_input_hash_follows_the_parameter_defaults(generated, paper_vehicle):
+    from dataclasses import replace
+
+    from tririse.codegen.generate import input_hash
+    from tririse.derive.model import model_functions
+
+    specs = model_functions()
+    assert input_hash(specs, paper_vehicle) == generated.input_hash
+    assert input_hash(specs, replace(paper_vehicle, m=0.6)) != generated.input_hash

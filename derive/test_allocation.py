@@ -1,0 +1,48 @@
+import numpy as np
+import sympy as sp
+
+from tririse.config import load_vehicle
+from tririse.derive import allocation as a
+from tririse.derive import symbols as s
+from tririse.paths import DEFAULT_PARAMS
+
+PAPER = dict(zip(s.PARAMS, load_vehicle(DEFAULT_PARAMS).vector()))
+
+
+def test_wrench_of_exact_inverse_is_identity_symbolically():
+    f, delta = a.wrench_inverse()
+    back = a.wrench().subs({**dict(zip(s.f_rotor, f)), s.delta: delta}, simultaneous=True)
+    # cos(atan2(b, a)) sqrt(a^2 + b^2) = a and sin(...) sqrt(...) = b hold for all (a, b).
+    back = back.applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
+    assert (back - sp.Matrix([s.T, *s.tau])).applyfunc(sp.simplify) == sp.zeros(4, 1)
+
+
+def test_exact_inverse_recovers_thrusts_and_servo_angle():
+    f_sym, d_sym = a.wrench_inverse()
+    fwd = sp.lambdify([*s.f_rotor, s.delta], a.wrench().subs(PAPER))
+    inv = sp.lambdify([s.T, *s.tau], [*f_sym.subs(PAPER), d_sym.subs(PAPER)])
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        f, delta = rng.uniform(0.1, 5, 3), rng.uniform(-np.pi / 4, np.pi / 4)
+        out = np.array(inv(*np.ravel(fwd(*f, delta))), float)
+        assert np.allclose(out, [*f, delta], rtol=1e-12, atol=1e-12)
+
+
+def test_allocation_system_is_never_singular():
+    det = sp.factor(a.allocation_matrix().det())
+    assert det == -2 * s.l * sp.cos(s.alpha) * (2 * s.k**2 + s.l * s.l3 * sp.sin(s.alpha) + s.l3**2)
+
+
+def test_simplified_wrench_has_rank_three_where_exact_has_four():
+    args = [*s.f_rotor, s.delta]
+    at = {**PAPER, s.f_rotor[0]: 2, s.f_rotor[1]: 2, s.f_rotor[2]: 1.5, s.delta: 0.1}
+    assert a.wrench().jacobian(args).subs(at).rank() == 4
+    assert a.wrench_simplified().jacobian(args).rank() == 3
+
+
+def test_simplified_wrench_misses_the_yaw_torque_of_the_tilted_tail():
+    # At delta = 20 deg (the paper's reported servo range), what Eq. (7) drops is f3 l3 sin(delta).
+    at = {**PAPER, s.f_rotor[0]: 2, s.f_rotor[1]: 2, s.f_rotor[2]: 1.5, s.delta: sp.rad(20)}
+    lost = (a.wrench() - a.wrench_simplified()).subs(at)
+    assert abs(float(lost[3]) - 1.5 * float(PAPER[s.l3]) * np.sin(np.radians(20))) < 1e-12
+    assert abs(float(lost[2]) + float(PAPER[s.k]) * 1.5 * np.sin(np.radians(20))) < 1e-12

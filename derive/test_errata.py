@@ -1,0 +1,110 @@
+"""One test per finding of the errata table (derive/errata.py); each row names its test here."""
+import sys
+
+import sympy as sp
+
+from tririse.derive import allocation, dynamics, errata, paper, position_loop, rotations
+from tririse.derive import symbols as s
+from tririse.derive.trig import matrix_is_identically_zero
+
+
+def test_table_covers_equations_1_to_24_and_names_existing_tests():
+    rows = errata.rows()
+    assert [r.eq for r in rows] == [str(i) for i in range(1, 25)]
+    here = sys.modules[__name__]
+    for r in rows:
+        assert callable(getattr(here, r.test, None)), f"Eq. ({r.eq}) names missing test {r.test}"
+
+
+def test_eq1_printed_translation_has_gravity_upwards_and_no_side_force():
+    assert errata.check_eq1_rotational()
+    assert not errata.check_eq1()
+    # At rest with no thrust the printed equation accelerates the vehicle upwards at g.
+    idle = {**dict(zip(s.f_rotor, [0, 0, 0])), **dict(zip(s.eta, [0, 0, 0]))}
+    assert paper.eq1_translational_acceleration().subs(idle) == sp.Matrix([0, 0, s.g])
+    # Apart from gravity, the difference is exactly the tail's side force R (0, -f3 sin(delta), 0)/m.
+    side = rotations.R_inertial_body() * sp.Matrix([0, -s.f_rotor[2] * sp.sin(s.delta), 0]) / s.m
+    derived = dynamics.plant()[s.STATE["xi_dot"], :]
+    diff = paper.eq1_translational_acceleration() - derived - 2 * s.g * dynamics.E3 + side
+    assert matrix_is_identically_zero(diff, errata.ANGLES)
+
+
+def test_eq2_is_the_cross_product_matrix():
+    assert errata.check_eq2()
+
+
+def test_eq3_geometry_reproduces_printed_wrench():
+    assert errata.check_eq3()
+    # With the spins the text states read from above, the yaw reaction torques flip sign.
+    flipped = [-x for x in allocation.SPIN]
+    forces = [fi * n for fi, n in zip(s.f_rotor, allocation.rotor_axes(s.delta))]
+    torque = sp.zeros(3, 1)
+    for r, F, sigma in zip(allocation.rotor_positions(), forces, flipped):
+        torque += r.cross(F) - sigma * s.k * F
+    assert sp.expand(torque[2] - allocation.wrench()[3]) != 0
+
+
+def test_eq6_follows_from_eq4_and_eq5():
+    assert errata.check_eq6()
+
+
+def test_eq7_loses_yaw_authority():
+    assert errata.check_eq7()
+    assert not matrix_is_identically_zero(paper.eq7() - paper.eq7().subs(paper.k3, s.k), ())
+    assert allocation.wrench_simplified().jacobian([*s.f_rotor, s.delta]).rank() == 3
+
+
+def test_eq8_phi_inverts_psi():
+    assert errata.check_eq8()
+
+
+def test_eq9_and_eq10_match_derived_kinematics():
+    assert errata.check_eq9() and errata.check_eq10()
+
+
+def test_eq11_newton_euler_equals_euler_lagrange():
+    assert errata.check_eq11()
+
+
+def test_eq12_mass_matrix():
+    assert errata.check_eq12()
+
+
+def test_eq13_printed_without_transposes_is_not_the_coriolis_matrix():
+    assert not errata.check_eq13()
+    printed = paper.eq13(rotations.Psi(), rotations.Psi_dot())
+    _, c_el = dynamics.euler_lagrange_terms()
+    assert not matrix_is_identically_zero(printed * s.eta_dot - c_el, s.eta)
+    # At a concrete attitude the two differ numerically, e.g. phi = 0.3, theta = 0.2.
+    at = {s.phi: 0.3, s.theta: 0.2, s.psi: 0, **dict(zip(s.eta_dot, [1, 0.5, 0.2])),
+          s.Jxx: 2e-3, s.Jyy: 8.3e-3, s.Jzz: 8.2e-3}
+    gap = (printed - dynamics.coriolis_matrix()).subs(at)
+    assert max(abs(float(x)) for x in gap) > 1e-4
+
+
+def test_eq15_linearises_attitude_dynamics():
+    assert errata.check_eq15()
+
+
+def test_eq21_error_dynamics():
+    assert errata.check_eq21()
+
+
+def test_eq22_and_eq23_printed_gravity_sign():
+    assert not errata.check_eq22() and not errata.check_eq23()
+    gap = paper.eq22(-s.T) - position_loop.virtual_control()
+    assert gap.applyfunc(sp.simplify) == sp.Matrix([0, 0, 2 * s.g])
+    assert (paper.eq23(-s.T) - paper.eq22(-s.T)).applyfunc(sp.simplify) == sp.zeros(3, 1)
+
+
+def test_eq24_inverts_derived_virtual_control():
+    assert errata.check_eq24()
+
+
+def test_table_statuses_are_the_checks():
+    table = {r["eq"]: r["status"] for r in errata.table()}
+    differs = {"1", "13", "14", "16", "22", "23"}
+    definitions = {"4", "5", "17", "18", "19", "20"}
+    for eq, status in table.items():
+        expected = "differs" if eq in differs else "definition" if eq in definitions else "reproduced"
+        assert status == expected, f"Eq. ({eq}): {status}"
