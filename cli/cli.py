@@ -23,7 +23,7 @@ def _generate(args) -> int:
     vehicle = load_vehicle(args.params)
     _say(f"deriving and generating from {args.params} ...")
     t0 = time.perf_counter()
-    out = generate(vehicle)
+    out = generate(vehicle, progress=lambda msg: _say(f"  {msg} ..."))
     write_tree(out.files, args.out)
     elapsed = time.perf_counter() - t0
     _say(f"wrote {len(out.files)} files to {args.out} in {elapsed:.1f} s (input hash {out.input_hash[:12]})")

@@ -15,6 +15,11 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+#: C99 <math.h> functions the printed code may call, as TRI_<NAME>: the double name, or the
+#: name with suffix f in single precision (the template defines the macros from this list).
+MATH_FUNCTIONS = ("sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow",
+                  "fabs", "fmin", "fmax", "floor", "ceil", "tanh")
+
 # C expression of each CasADi operation; {0}, {1} are the operands.
 _OPS = {
     ca.OP_ASSIGN: "{0}", ca.OP_ADD: "{0}+{1}", ca.OP_SUB: "{0}-{1}", ca.OP_MUL: "{0}*{1}",

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,7 +23,7 @@ from tririse.derive import errata, report
 from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import PARAM_FIELDS, PARAMS, STATE_FIELDS
 
-from .c_printer import Port, c_literal, print_body
+from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .sympy_casadi import to_casadi
 
 TEMPLATE_DIR = Path(__file__).parent / "templates"
@@ -123,13 +124,15 @@ def _environment() -> jinja2.Environment:
                               trim_blocks=True, lstrip_blocks=True)
 
 
-def generate(vehicle: Vehicle) -> Generated:
-    """Every file of generated/, as {relative path: text}."""
+def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None) -> Generated:
+    """Every file of generated/, as {relative path: text}; ``progress`` hears each stage."""
+    progress("deriving the model (sympy)")
     specs = model_functions()
     digest = input_hash(specs, vehicle)
     params = _param_access()
     functions, stats = [], []
     for spec in specs:
+        progress(f"CasADi CSE and C for tri_{spec.name}")
         fn = casadi_function(spec)
         body = print_body(fn, [Port(params), *_ports(spec.inputs, False)],
                           _ports(spec.outputs, True))
@@ -150,7 +153,8 @@ def generate(vehicle: Vehicle) -> Generated:
     for f in STATE_FIELDS:
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
         offset += f.size
-    context = {"functions": functions, "param_fields": PARAM_FIELDS, "param_defaults": defaults,
+    progress("checking the paper's equations (errata)")
+    context = {"functions": functions, "math_functions": MATH_FUNCTIONS, "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
                "report": report.sections(), "errata": errata.table()}
     env = _environment()

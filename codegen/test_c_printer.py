@@ -30,3 +30,12 @@ def test_unsupported_operation_names_itself():
     f = ca.Function("f", [x], [ca.erf(x)])
     with pytest.raises(UnsupportedOperation, match="OP_ERF"):
         print_body(f, [Port(["in"])], [Port(["out"])])
+
+
+def test_every_math_macro_the_printer_uses_is_defined_by_the_template():
+    import re
+
+    from tririse.codegen.c_printer import _OPS, MATH_FUNCTIONS
+
+    used = {m.lower() for t in _OPS.values() for m in re.findall(r"TRI_([A-Z0-9]+)\(", t)} - {"c"}
+    assert used <= set(MATH_FUNCTIONS), used - set(MATH_FUNCTIONS)

@@ -92,9 +92,14 @@ def check_eq13() -> bool:
 
 
 def check_eq15() -> bool:
-    """tau of Eq. (15) and tau_d = J Psi T_d turn Eq. (11) into eta_ddot = u + T_d."""
+    """tau of Eq. (15) and tau_d = J Psi T_d turn Eq. (11) into eta_ddot = u + T_d.
+
+    The identity is linear in C, so it is checked for a generic 3x3 matrix in place of C, which
+    proves it for the derived C too (and is far cheaper than expanding the derived C).
+    """
     u, Td = sp.Matrix(sp.symbols("u_1:4")), sp.Matrix(sp.symbols("T_d1:4"))
-    P, M, C = rotations.Psi(), dynamics.mass_matrix(), dynamics.coriolis_matrix()
+    P, M = rotations.Psi(), dynamics.mass_matrix()
+    C = sp.Matrix(3, 3, sp.symbols("c_1:10"))
     tau = paper.eq15_torque(P, rotations.Phi(), C, u)
     residual = M * (u + Td) + C * s.eta_dot - P.T * (tau + s.J * P * Td)
     return _zero(residual)

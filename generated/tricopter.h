@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:5effa3162e5b8541a86c759fed90a5d869510861f4aae1ba4cf67847e887b24c
+ * Input hash: sha256:793a84f0acdba9bf949aa704b17fadbd9bf961514806a5f59dd088e841b4c08e
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
