@@ -75,6 +75,7 @@ def _verify(args) -> int:
 
 
 def _all(args) -> int:
+    args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
     for step, fn in (("generate", _generate), ("check", _check), ("verify", _verify)):
         _say(f"\n== {step} ==")
@@ -105,8 +106,6 @@ def parser() -> argparse.ArgumentParser:
         p.add_argument("--generated", type=Path, default=paths.GENERATED)
         p.add_argument("-n", type=int, default=10_000, help="random samples per function (default 10000)")
         p.add_argument("--seed", type=int, default=0)
-        if name == "all":
-            p.set_defaults(out=paths.GENERATED)
     return ap
 
 

@@ -31,3 +31,10 @@ def test_other_parameters_change_only_the_defaults(tmp_path):
     lines_a, lines_b = (a / "tricopter.c").read_text().splitlines(), (b / "tricopter.c").read_text().splitlines()
     changed = [(x, y) for x, y in zip(lines_a, lines_b) if x != y]
     assert [y for _, y in changed if "Input hash" not in y] == ["  p->m = TRI_C(0.75);"]
+
+
+def test_main_job_generates_into_the_folder_it_verifies(tmp_path, capsys):
+    out = tmp_path / "generated"
+    assert main(["all", "--generated", str(out), "-n", "20"]) == 0
+    assert (out / "tricopter.c").exists()
+    assert "summary: derive -> generate -> verify passed" in capsys.readouterr().out
