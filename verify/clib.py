@@ -25,14 +25,19 @@ def find_compiler(name: str) -> str:
     return path
 
 
-def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=()) -> Path:
-    """Compile tricopter.c with the strict flags; raise with the compiler's output on failure."""
-    cmd = [find_compiler(compiler), *STRICT_FLAGS, *extra, "-c", str(Path(source_dir) / "tricopter.c"),
-           "-o", str(out)]
+def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=()) -> Path:
+    """Compile generated tricopter.c with the strict flags; raise with the compiler's output."""
+    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, str(Path(source_dir) / "tricopter.c"),
+           "-o", str(out), *libs]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
     return out
+
+
+def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=()) -> Path:
+    """An object file of tricopter.c, with ``extra`` flags after the strict ones."""
+    return _compile(compiler, source_dir, out, (*extra, "-c"))
 
 
 class TriParams(ctypes.Structure):
@@ -64,12 +69,8 @@ class Library:
 
     def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2"):
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
-        so = Path(self._tmp.name) / "libtricopter.so"
-        cmd = [find_compiler(compiler), *STRICT_FLAGS, opt, "-fPIC", "-shared",
-               str(Path(source_dir) / "tricopter.c"), "-o", str(so), "-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode:
-            raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+        so = _compile(compiler, source_dir, Path(self._tmp.name) / "libtricopter.so",
+                      (opt, "-fPIC", "-shared"), libs=("-lm",))
         self.lib = ctypes.CDLL(str(so))
         P = ctypes.POINTER(TriParams)
         sig = {
