@@ -4,4 +4,3 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]  # cli/ is the package tririse
 GENERATED = REPO / "generated"
 DEFAULT_PARAMS = REPO / "params" / "paper.toml"
-TEMPLATES = REPO / "codegen" / "templates"

@@ -56,9 +56,9 @@ def c_literal(value: float) -> str:
 
 @dataclass(frozen=True)
 class Port:
-    """How the C body reads input ``i`` / writes output ``i``: a function of the element index."""
+    """How the C body reads one input or writes one output: the C expression of each element."""
 
-    access: Sequence[str]  # C lvalue or rvalue for each nonzero
+    access: Sequence[str]  # rvalue (input) or lvalue (output) of element i, e.g. "eta[1]", "*delta"
 
 
 @dataclass(frozen=True)

@@ -154,7 +154,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
         offset += f.size
     progress("checking the paper's equations (errata)")
-    context = {"functions": functions, "math_functions": MATH_FUNCTIONS, "param_fields": PARAM_FIELDS, "param_defaults": defaults,
+    context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
+               "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
                "report": report.sections(), "errata": errata.table()}
     env = _environment()

@@ -2,12 +2,10 @@
 from __future__ import annotations
 
 import difflib
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 from tririse.codegen.generate import generate
-from tririse.codegen.writer import write_tree
 from tririse.config import Vehicle
 
 
@@ -26,10 +24,8 @@ class Drift:
 def check(committed: Path, vehicle: Vehicle) -> Drift:
     """Compare a fresh generation for ``vehicle`` with the folder ``committed``."""
     committed = Path(committed)
-    with tempfile.TemporaryDirectory(prefix="tririse-drift-") as tmp:
-        fresh_dir = Path(tmp) / "generated"
-        write_tree(generate(vehicle).files, fresh_dir)
-        fresh = {p.relative_to(fresh_dir).as_posix(): p.read_bytes() for p in fresh_dir.rglob("*") if p.is_file()}
+    # codegen.writer writes each text as UTF-8 with "\n" line ends, so these are the bytes it would write.
+    fresh = {name: text.encode("utf-8") for name, text in generate(vehicle).files.items()}
     have = ({p.relative_to(committed).as_posix(): p.read_bytes() for p in committed.rglob("*") if p.is_file()}
             if committed.is_dir() else {})
     stale = tuple(sorted(n for n in fresh if n in have and have[n] != fresh[n]))

@@ -15,12 +15,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from tririse.config import Vehicle
+from tririse.derive.symbols import PARAMS, alpha
 
 from . import reference as ref
 from .clib import Library, params_struct
 
 TOLERANCE = 1e-12
 DEG = np.pi / 180.0
+_ALPHA = PARAMS.index(alpha)
 
 
 @dataclass(frozen=True)
@@ -47,7 +49,7 @@ class Sampler:
 
     def params(self):
         p = self.center * self.rng.uniform(0.5, 1.5, self.center.size)
-        p[7] = min(p[7], 89 * DEG)
+        p[_ALPHA] = min(p[_ALPHA], 89 * DEG)
         return p
 
     def eta(self):
