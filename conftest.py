@@ -25,3 +25,22 @@ def generated_dir(generated, tmp_path_factory):
     out = tmp_path_factory.mktemp("gen") / "generated"
     write_tree(generated.files, out)
     return out
+
+
+@pytest.fixture
+def mutated_generated(generated_dir, tmp_path):
+    """mutate(function, pattern, text): a copy of generated/ whose C has the first match of the
+    regex ``pattern`` inside ``function`` (its group 1) replaced by ``text``; returns the folder."""
+    import re
+
+    def mutate(function: str, pattern: str, text: str):
+        broken = tmp_path / "broken"
+        broken.mkdir()
+        for f in generated_dir.iterdir():
+            (broken / f.name).write_bytes(f.read_bytes())
+        src = (broken / "tricopter.c").read_text()
+        hit = re.compile(pattern).search(src, src.index(f"int {function}("))
+        (broken / "tricopter.c").write_text(src[:hit.start(1)] + text + src[hit.end(1):])
+        return broken
+
+    return mutate

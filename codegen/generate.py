@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,8 +21,10 @@ import sympy as sp
 import tririse
 from tririse.config import Vehicle
 from tririse.derive import errata, report
+from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
-from tririse.derive.symbols import PARAM_FIELDS, PARAMS, STATE_FIELDS
+from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, PARAMS, REFERENCE_FIELDS,
+                                    STATE_FIELDS)
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .sympy_casadi import to_casadi
@@ -78,7 +81,13 @@ def _param_access() -> list[str]:
 def _ports(args, output: bool) -> list[Port]:
     ports = []
     for a in args:
-        if a.scalar:
+        if a.struct:
+            access = []
+            for f in a.fields:
+                member = f"{a.name}->{f.name}"
+                access += [member] if f.size == 1 else [f"{member}[{i}]" for i in range(f.size)]
+            ports.append(Port(access))
+        elif a.scalar:
             ports.append(Port([f"*{a.name}" if output else a.name]))
         else:
             ports.append(Port([f"{a.name}[{i}]" for i in range(a.size)]))
@@ -87,16 +96,37 @@ def _ports(args, output: bool) -> list[Port]:
 
 def _c_params(spec: FunctionSpec) -> str:
     parts = ["const tri_params *p"]
-    parts += [f"tri_real {a.name}" if a.scalar else f"const tri_real {a.name}[{a.size}]" for a in spec.inputs]
+    parts += [f"const {a.struct} *{a.name}" if a.struct else
+              f"tri_real {a.name}" if a.scalar else f"const tri_real {a.name}[{a.size}]" for a in spec.inputs]
     parts += [f"tri_real *{a.name}" if a.scalar else f"tri_real {a.name}[{a.size}]" for a in spec.outputs]
     return ", ".join(parts)
+
+
+#: Valid range of each run-time input tri_controller_init checks: C condition on member {x}.
+_PARAM_VALID = {"alpha": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2)}
+_GAIN_VALID = {"K_xi": "isfinite({x})", "h": "{x} >= TRI_C(0.0)"}
+_POSITIVE = "{x} > TRI_C(0.0)"
+
+
+def _validity_checks(ptr: str, fields, rules) -> list[str]:
+    """One C statement per field that returns TRI_ERR_ARG when ``ptr->field`` is out of range."""
+    out = []
+    for f in fields:
+        cond = rules.get(f.name, _POSITIVE)
+        if f.size == 1:
+            out.append(f"if (!({cond.format(x=f'{ptr}->{f.name}')})) return TRI_ERR_ARG;")
+        else:
+            out.append(f"for (i = 0; i < {f.size}; ++i) if (!({cond.format(x=f'{ptr}->{f.name}[i]')})) "
+                       "return TRI_ERR_ARG;")
+    return out
 
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
     """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse."""
     sx_p = ca.SX.sym("p", len(PARAMS))
     sx_in = [ca.SX.sym(a.name, a.size) for a in spec.inputs]
-    outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in))
+    outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in),
+                     spec.bindings)
     outs = [ca.cse(o) for o in outs]
     return ca.Function(f"tri_{spec.name}", [sx_p, *sx_in], outs,
                        ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
@@ -109,7 +139,8 @@ def input_hash(specs, vehicle: Vehicle) -> str:
     payload = {
         "generator": tririse.__version__,
         "functions": [[s.name, [a.name for a in s.inputs], [a.name for a in s.outputs],
-                       [sp.srepr(e) for e in s.output_exprs]] for s in specs],
+                       [sp.srepr(e) for e in s.output_exprs],
+                       [[sp.srepr(k), sp.srepr(v)] for k, v in s.bindings]] for s in specs],
         "vehicle": vehicle.vector(),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
                       for name in sorted(OUTPUTS.values())},
@@ -124,10 +155,15 @@ def _environment() -> jinja2.Environment:
                               trim_blocks=True, lstrip_blocks=True)
 
 
+def all_functions() -> tuple[FunctionSpec, ...]:
+    """Every exported function, in the order of the header: the model layer, then the controller."""
+    return model_functions() + controller_functions()
+
+
 def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None) -> Generated:
     """Every file of generated/, as {relative path: text}; ``progress`` hears each stage."""
     progress("deriving the model (sympy)")
-    specs = model_functions()
+    specs = all_functions()
     digest = input_hash(specs, vehicle)
     params = _param_access()
     functions, stats = [], []
@@ -157,6 +193,10 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
                "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
+               "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
+               "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID),
+               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID),
                "report": report.sections(), "errata": errata.table()}
     env = _environment()
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)

@@ -119,9 +119,24 @@ class Bridge:
         return ca.power(self(base), self(exp))
 
 
+    def bind(self, symbol: sp.Symbol, value: ca.SX) -> None:
+        """Let ``symbol`` stand for ``value`` in everything converted from now on."""
+        if symbol in self._memo:
+            raise ValueError(f"{symbol} is already an input or bound")
+        self._memo[symbol] = value
+
+
 def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
-              sx_inputs: Sequence[ca.SX]) -> list[ca.SX]:
-    """Each sympy column ``exprs[i]`` as a dense SX column over the SX inputs."""
+              sx_inputs: Sequence[ca.SX],
+              bindings: Sequence[tuple[sp.Matrix, sp.Matrix]] = ()) -> list[ca.SX]:
+    """Each sympy column ``exprs[i]`` as a dense SX column over the SX inputs.
+
+    ``bindings`` are (symbols, expressions) pairs converted in order; each symbol then stands for
+    its converted expression, so a stage used by several outputs is built once."""
     symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs) for i, sym in enumerate(mat)}
     bridge = Bridge(symbol_map)
+    for symbols, values in bindings:
+        converted = [bridge(v) for v in values]
+        for sym, value in zip(symbols, converted):
+            bridge.bind(sym, value)
     return [ca.densify(ca.vertcat(*[bridge(e) for e in mat])) for mat in exprs]

@@ -49,14 +49,21 @@ def test_public_header_declares_the_contract(generated):
     for field in ("tri_real m;", "tri_real g;", "tri_real J[3];", "tri_real l;", "tri_real l3;",
                   "tri_real alpha;", "tri_real k;"):
         assert field in h
+    for decl in (
+        "int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);",
+        "int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,\n"
+        "                        tri_real dt, tri_command *cmd);",
+        "tri_real K_xi[18];", "tri_real psi_d_dot;", "tri_real omega_body[3];", "int status;",
+        "TRI_LAW_RISE = 0", "TRI_LAW_PD = 1", "TRI_ERR_ARG = 2",
+    ):
+        assert decl in h, decl
 
 
 def test_input_hash_follows_the_parameter_defaults(generated, paper_vehicle):
     from dataclasses import replace
 
-    from tririse.codegen.generate import input_hash
-    from tririse.derive.model import model_functions
+    from tririse.codegen.generate import all_functions, input_hash
 
-    specs = model_functions()
+    specs = all_functions()
     assert input_hash(specs, paper_vehicle) == generated.input_hash
     assert input_hash(specs, replace(paper_vehicle, m=0.6)) != generated.input_hash

@@ -12,8 +12,8 @@ import tempfile
 from pathlib import Path
 
 
-def write_tree(files: dict[str, str], out_dir: Path) -> None:
-    """Make ``out_dir`` hold exactly ``files`` ({relative path: text}), atomically."""
+def write_tree(files: dict[str, str | bytes], out_dir: Path) -> None:
+    """Make ``out_dir`` hold exactly ``files`` ({relative path: text or bytes}), atomically."""
     out_dir = Path(out_dir).resolve()
     parent = out_dir.parent
     parent.mkdir(parents=True, exist_ok=True)
@@ -24,7 +24,8 @@ def write_tree(files: dict[str, str], out_dir: Path) -> None:
         for rel, text in sorted(files.items()):
             path = staging / rel
             path.parent.mkdir(parents=True, exist_ok=True)
-            with open(path, "w", encoding="utf-8", newline="\n") as fh:
+            binary = isinstance(text, bytes)
+            with (open(path, "wb") if binary else open(path, "w", encoding="utf-8", newline="\n")) as fh:
                 fh.write(text)
                 fh.flush()
                 os.fsync(fh.fileno())

@@ -92,6 +92,13 @@ def _tail_linear_wrench() -> sp.Matrix:
 
 
 @cache
+def linear_inverse() -> sp.Matrix:
+    """(f_1, f_2, a_3, b_3) [N] of the wrench (T, tau): the solution of w = A (f_1, f_2, a_3, b_3),
+    a_3 = f_3 cos(delta), b_3 = f_3 sin(delta) (the tail's side force along -y_B)."""
+    return allocation_matrix().LUsolve(sp.Matrix([s.T, *s.tau])).applyfunc(sp.factor)
+
+
+@cache
 def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
     """Exact inverse of Eq. (3): (T, tau) -> (f_1, f_2, f_3, delta), without Assumption 3.
 
@@ -101,8 +108,7 @@ def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
     alpha in (0, pi/2): it is always solvable.  a_3 and b_3 share the positive denominator
     D = 2 k^2 + l l3 sin(alpha) + l3^2, which cancels in atan2 and leaves the square root.
     """
-    w = sp.Matrix([s.T, *s.tau])
-    f1, f2, a3, b3 = allocation_matrix().LUsolve(w).applyfunc(sp.factor)
+    f1, f2, a3, b3 = linear_inverse()
     (num_a, den_a), (num_b, den_b) = sp.fraction(a3), sp.fraction(b3)
     if sp.expand(den_a - den_b) != 0:
         raise RuntimeError("derivation: the tail thrust components no longer share a denominator")

@@ -21,6 +21,13 @@ class Arg:
     unit: str
     doc: str
     scalar: bool = False  # passed by value (input) or through a pointer (output) in C
+    struct: str = ""  # C struct type of a pointer input whose members are the fields below
+    fields: tuple[s.Field, ...] = ()
+
+
+def struct_arg(name: str, ctype: str, fields: tuple[s.Field, ...], doc: str) -> Arg:
+    """An input passed as ``const <ctype> *name``, read member by member in layout order."""
+    return Arg(name, s.layout_size(fields), "SI", doc, struct=ctype, fields=fields)
 
 
 @dataclass(frozen=True)
@@ -32,6 +39,9 @@ class FunctionSpec:
     outputs: tuple[Arg, ...]
     input_symbols: tuple[sp.Matrix, ...]
     output_exprs: tuple[sp.Matrix, ...]
+    #: (symbols, expressions) bound in order before the outputs are built: the outputs and later
+    #: bindings may use the symbols, so shared stages stay shared in the SX graph.
+    bindings: tuple[tuple[sp.Matrix, sp.Matrix], ...] = ()
 
 
 def flat(mat: sp.Matrix) -> sp.Matrix:

@@ -102,3 +102,20 @@ def eq24() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     F = s.m * sp.sqrt(vx**2 + vy**2 + (s.g + vz) ** 2)
     return (F, sp.asin(s.m / F * (vx * sn(s.psi_d) - vy * c(s.psi_d))),
             sp.atan(1 / (vz + s.g) * (vx * c(s.psi_d) + vy * sn(s.psi_d))))
+
+
+def eq26(F: sp.Expr) -> sp.Matrix:
+    """Eq. (26) as printed: delta(eta_d, e_eta) = -(1/m) F R e3 + g e3 - v."""
+    return -F / s.m * R_inertial_body() * E3 + s.g * E3 - s.v_ctrl
+
+
+def roll_channel_terms(t, e, s_, phi_d, u, T_d, a, b) -> dict[str, sp.Expr]:
+    """Eqs. (34)-(38) as printed for the roll channel, for signals of time t: e = e_phi,
+    s_ = s_phi, phi_d, u = u_phi, T_d = T_dphi; a = alpha_phi, b = beta_phi."""
+    N = -phi_d.diff(t, 2) + T_d.diff(t) + a * e.diff(t, 2) + b * s_.diff(t) + s_  # (35)
+    N_d = -phi_d.diff(t, 2) + T_d.diff(t)  # (36)
+    return {
+        "34": u.diff(t) + T_d.diff(t) - phi_d.diff(t, 3) + a * e.diff(t, 2) + b * s_.diff(t),
+        "35": N, "36": N_d,
+        "37": a * e.diff(t, 2) + b * s_.diff(t) + s_,
+    }

@@ -1,7 +1,19 @@
-"""Position loop: Eqs. (22)-(24) of Hao et al. (../shared/paper).
+"""Position loop: Eqs. (22)-(24) and (29) of Hao et al. (../shared/paper), and the reference
+attitude rates the inner loop needs.
 
 The virtual control v is the translational acceleration that thrust T along +z_B produces at the
-reference attitude eta_d, Eq. (22); Eq. (24) inverts it for (T, phi_d, theta_d) given psi_d.
+reference attitude eta_d, Eq. (22); Eq. (24) inverts it for (T, phi_d, theta_d) given psi_d; the
+outer loop (29) chooses v = -K_xi E_xi + xi_ddot_d.
+
+The paper leaves eta_d_dot unspecified.  Here it is the exact chain rule of (24):
+eta_d_dot = d(24)/dv v_dot + d(24)/dpsi_d psi_d_dot, with v_dot = -K_xi E_xi_dot + xi_dddot_d
+from differentiating (29).  E_xi_dot contains the acceleration, which is not measured; it is
+replaced by the model's acceleration (T/m) R(eta) e3 - g e3 at the measured attitude and the
+thrust this step commands and the tail's side force of the previous command.  Without that side
+force the estimate is biased by f_3 sin(delta) / m (0.35 m/s^2 at hover for the paper's vehicle),
+which biases phi_d_dot and, since the inner loop drives s = e_dot + alpha e to zero, leaves a
+steady roll error of bias / alpha (1.5 deg in scenarios/paper.toml); test_position_loop shows it.
+The outer loop itself, (22)-(24) and (29), does not model the side force, as in the paper.
 """
 from __future__ import annotations
 
@@ -29,33 +41,81 @@ def virtual_control() -> sp.Matrix:
     return R_at(s.eta_d) * E3 * s.T / s.m - s.g * E3
 
 
+def _attitude_components() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """(a, b, c) = (v_x sin psi_d - v_y cos psi_d, v_x cos psi_d + v_y sin psi_d, v_z + g): v + g e3
+    in the frame yawed by psi_d, with a^2 + b^2 + c^2 = (T/m)^2."""
+    vx, vy, vz = s.v_ctrl
+    return (vx * sp.sin(s.psi_d) - vy * sp.cos(s.psi_d),
+            vx * sp.cos(s.psi_d) + vy * sp.sin(s.psi_d), vz + s.g)
+
+
 @cache
 def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """Eq. (24): T [N], phi_d, theta_d [rad] from v [m/s^2] and psi_d [rad].
 
-    T = m |v + g e3|;  phi_d = asin(m/T (v_x sin psi_d - v_y cos psi_d));
-    theta_d = atan2(v_x cos psi_d + v_y sin psi_d, v_z + g), which is the printed arctan
-    whenever v_z + g > 0 and stays defined when it is not.
+    T = m |v + g e3|;  phi_d = atan2(a, sqrt(b^2 + c^2));  theta_d = atan2(b, c), with (a, b, c)
+    from ``_attitude_components``.  phi_d equals the printed asin(m a / T) (same sine, cosine
+    >= 0) but cannot leave asin's domain by rounding; theta_d equals the printed arctan(b / c)
+    whenever c = v_z + g > 0 and stays defined when it is not.
     """
     vx, vy, vz = s.v_ctrl
+    a, b, c = _attitude_components()
     T = s.m * sp.sqrt(vx**2 + vy**2 + (vz + s.g) ** 2)
-    phi_d = sp.asin(s.m / T * (vx * sp.sin(s.psi_d) - vy * sp.cos(s.psi_d)))
-    theta_d = sp.atan2(vx * sp.cos(s.psi_d) + vy * sp.sin(s.psi_d), vz + s.g)
-    return T, phi_d, theta_d
+    return T, sp.atan2(a, sp.sqrt(b**2 + c**2)), sp.atan2(b, c)
+
+
+@cache
+def outer_loop() -> sp.Matrix:
+    """Eq. (29): v = -K_xi E_xi + xi_ddot_d [m/s^2], E_xi = [xi - xi_d, xi_dot - xi_d_dot] (19)."""
+    E_xi = sp.Matrix.vstack(s.xi - s.xi_d, s.xi_dot - s.xi_d_dot)
+    return -s.K_xi * E_xi + s.xi_d_ddot
+
+
+@cache
+def acceleration_estimate() -> sp.Matrix:
+    """Model acceleration (1/m) R(eta) (0, -b_3, T) - g e3 [m/s^2] at the measured attitude eta, for
+    the thrust T [N] of this step and the side force b_3 [N] of the previous one: Eq. (1) without
+    disturbances."""
+    return R_inertial_body() * sp.Matrix([0, -s.side_force, s.T]) / s.m - s.g * E3
+
+
+@cache
+def virtual_control_rate() -> sp.Matrix:
+    """d/dt of Eq. (29): v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot [m/s^3], with the
+    unmeasured xi_ddot replaced by ``acceleration_estimate``."""
+    E_xi_dot = sp.Matrix.vstack(s.xi_dot - s.xi_d_dot, acceleration_estimate() - s.xi_d_ddot)
+    return -s.K_xi * E_xi_dot + s.xi_d_dddot
+
+
+@cache
+def reference_attitude_rates() -> sp.Matrix:
+    """eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d), d/dt (phi_d, theta_d) =
+    d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself."""
+    _, phi_d, theta_d = thrust_and_attitude()
+    rates = []
+    for angle in (phi_d, theta_d):
+        rate = sum((sp.diff(angle, vi) * vdi for vi, vdi in zip(s.v_ctrl, s.v_ctrl_dot)), sp.Integer(0))
+        rates.append(rate + sp.diff(angle, s.psi_d) * s.psi_d_dot)
+    return sp.Matrix([*rates, s.psi_d_dot])
 
 
 def check_thrust_and_attitude_invert_virtual_control() -> bool:
-    """Eq. (24) inverts Eq. (22): with v from (22), the arguments of sqrt, asin and atan2 reduce
-    to (T/m)^2, sin(phi_d) and (cos(phi_d) sin(theta_d), cos(phi_d) cos(theta_d)) T/m, so on the
-    principal branches (T > 0, |phi_d| < pi/2, |theta_d| < pi/2) (24) returns (T, phi_d, theta_d).
+    """Eq. (24) inverts Eq. (22): with v from (22), (a, b, c) of ``_attitude_components`` reduce to
+    (sin(phi_d), cos(phi_d) sin(theta_d), cos(phi_d) cos(theta_d)) T/m, so on the principal
+    branches (T > 0, |phi_d| < pi/2, |theta_d| < pi/2) (24) returns (T, phi_d, theta_d).
     """
-    vx, vy, vz = virtual_control()
+    at_eta_d = dict(zip(s.v_ctrl, virtual_control()))
+    a, b, c = (x.subs(at_eta_d) for x in _attitude_components())
     angles = (s.phi_d, s.theta_d, s.psi_d)
     T_m = s.T / s.m
-    checks = [
-        vx**2 + vy**2 + (vz + s.g) ** 2 - T_m**2,
-        (vx * sp.sin(s.psi_d) - vy * sp.cos(s.psi_d)) / T_m - sp.sin(s.phi_d),
-        (vx * sp.cos(s.psi_d) + vy * sp.sin(s.psi_d)) / T_m - sp.cos(s.phi_d) * sp.sin(s.theta_d),
-        (vz + s.g) / T_m - sp.cos(s.phi_d) * sp.cos(s.theta_d),
-    ]
-    return all(is_identically_zero(c, angles) for c in checks)
+    checks = [a**2 + b**2 + c**2 - T_m**2, a / T_m - sp.sin(s.phi_d),
+              b / T_m - sp.cos(s.phi_d) * sp.sin(s.theta_d), c / T_m - sp.cos(s.phi_d) * sp.cos(s.theta_d)]
+    return all(is_identically_zero(x, angles) for x in checks)
+
+
+def check_phi_d_equals_printed_asin() -> bool:
+    """sin of the atan2 form of phi_d is the printed asin argument m a / T; its cosine is >= 0
+    because atan2's second argument is a square root, so both forms lie in [-pi/2, pi/2]."""
+    T, phi_d, _ = thrust_and_attitude()
+    a, _, _ = _attitude_components()
+    return sp.simplify(sp.sin(phi_d) - s.m / T * a) == 0

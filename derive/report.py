@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import allocation, dynamics, position_loop, rotations
+from . import allocation, attitude_loop, dynamics, position_loop, rotations
 from . import symbols as s
 
 
@@ -49,5 +49,21 @@ def sections() -> list[dict]:
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
         {"eq": "(24)", "title": "Thrust and reference attitude",
          "latex": r"T = " + _tex(T) + r",\quad \phi_d = " + _tex(phi_d) + r",\quad \theta_d = " + _tex(theta_d),
-         "note": ""},
+         "note": "atan2 forms: φ_d equals the printed arcsin, θ_d the printed arctan when v_z + g > 0."},
+        {"eq": "(29)", "title": "Outer loop", "latex": r"v = " + _tex(position_loop.outer_loop()),
+         "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains)."},
+        {"eq": "d(24)/dt", "title": "Reference attitude rates",
+         "latex": r"\dot v = " + _tex(position_loop.virtual_control_rate()) + r",\quad \hat{\ddot\xi} = "
+                  + _tex(position_loop.acceleration_estimate()),
+         "note": "η̇_d is the chain rule of (24) in (v, ψ_d), derived by sympy; the unmeasured ξ̈ in v̇ is "
+                 "the model acceleration at the measured attitude, with the previous command's side force."},
+        {"eq": "(18), (30)", "title": "Attitude error and filtered error",
+         "latex": r"e_\eta = " + _tex(attitude_loop.attitude_error()) + r",\quad s_\eta = \Phi(\eta)\Omega - \dot\eta_d + \alpha_\eta e_\eta",
+         "note": "Yaw error wrapped to (−π, π]."},
+        {"eq": "(39)", "title": "RISE law, integrated",
+         "latex": r"u = " + _tex(attitude_loop.rise_law()[0]) + r",\quad \dot\nu = " + _tex(attitude_loop.rise_law()[1]),
+         "note": "Forward-Euler integrator ν; s₀ = s at the first step. The PD baseline is u = −(k_s + 1)s."},
+        {"eq": "(15)", "title": "Feedback-linearising torque",
+         "latex": r"\tau = J(\Psi u + \dot\Psi\dot\eta) + \Omega \times J\Omega = J\Psi u + \Phi^T C \dot\eta",
+         "note": "Then (T, τ) → (f₁, f₂, f₃, δ) by the exact inverse allocation."},
     ]

@@ -58,6 +58,35 @@ def layout_size(fields: tuple[Field, ...]) -> int:
     return sum(f.size for f in fields)
 
 
+# Controller interface (Eqs. 17-39).  The measurement is the plant state (STATE_FIELDS).
+REFERENCE_FIELDS: tuple[Field, ...] = (
+    Field("xi_d", 3, "m", "reference position in {I}"),
+    Field("xi_d_dot", 3, "m/s", "its first time derivative"),
+    Field("xi_d_ddot", 3, "m/s^2", "its second time derivative (feedforward of Eq. 29)"),
+    Field("xi_d_dddot", 3, "m/s^3", "its third time derivative (enters the reference attitude rates)"),
+    Field("psi_d", 1, "rad", "reference yaw"),
+    Field("psi_d_dot", 1, "rad/s", "reference yaw rate"),
+)
+GAIN_FIELDS: tuple[Field, ...] = (
+    Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]"),
+    Field("alpha", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
+    Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
+    Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
+    Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
+)
+#: What tri_controller_step returns besides its status (struct tri_command).
+COMMAND_FIELDS: tuple[Field, ...] = (
+    Field("f", 3, "N", "rotor thrusts f1, f2, f3"),
+    Field("delta", 1, "rad", "tail servo angle"),
+    Field("T", 1, "N", "thrust demand along +z_B, Eq. (24)"),
+    Field("tau", 3, "N m", "body torque demand, Eq. (15)"),
+    Field("eta_d", 3, "rad", "reference attitude (phi_d, theta_d from Eq. 24, psi_d)"),
+    Field("eta_d_dot", 3, "rad/s", "reference attitude rates"),
+    Field("e", 3, "rad", "attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18)"),
+    Field("s", 3, "rad/s", "filtered attitude error, Eq. (30)"),
+    Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
+)
+
 STATE = layout_slices(STATE_FIELDS)
 N_STATE = layout_size(STATE_FIELDS)
 N_PARAM = layout_size(PARAM_FIELDS)
@@ -99,3 +128,32 @@ x_state = sp.Matrix.vstack(xi, xi_dot, eta, omega_body)
 v_ctrl = sp.Matrix(sp.symbols("v_x v_y v_z", real=True))
 phi_d, theta_d, psi_d = sp.symbols(r"\phi_d \theta_d \psi_d", real=True)
 eta_d = sp.Matrix([phi_d, theta_d, psi_d])
+
+#: Position-loop reference, in the order of REFERENCE_FIELDS.
+xi_d = sp.Matrix(sp.symbols("x_d y_d z_d", real=True))
+xi_d_dot = sp.Matrix(sp.symbols(r"\dot{x}_d \dot{y}_d \dot{z}_d", real=True))
+xi_d_ddot = sp.Matrix(sp.symbols(r"\ddot{x}_d \ddot{y}_d \ddot{z}_d", real=True))
+xi_d_dddot = sp.Matrix(sp.symbols(r"\dddot{x}_d \dddot{y}_d \dddot{z}_d", real=True))
+psi_d_dot = sp.Symbol(r"\dot{\psi}_d", real=True)
+reference = sp.Matrix.vstack(xi_d, xi_d_dot, xi_d_ddot, xi_d_dddot, sp.Matrix([psi_d, psi_d_dot]))
+
+#: Gains, in the order of GAIN_FIELDS.
+K_xi = sp.Matrix(3, 6, sp.symbols("K_1:19", real=True))
+alpha_eta = sp.Matrix(sp.symbols(r"\alpha_\phi \alpha_\theta \alpha_\psi", positive=True))
+beta_eta = sp.Matrix(sp.symbols(r"\beta_\phi \beta_\theta \beta_\psi", positive=True))
+k_s = sp.Matrix(sp.symbols(r"k_{s\phi} k_{s\theta} k_{s\psi}", positive=True))
+h_eta = sp.Matrix(sp.symbols(r"h_\phi h_\theta h_\psi", positive=True))
+gains = sp.Matrix.vstack(sp.Matrix(list(K_xi)), alpha_eta, beta_eta, k_s, h_eta)
+
+#: Time derivative of the virtual control [m/s^3] and the reference attitude rates [rad/s].
+v_ctrl_dot = sp.Matrix(sp.symbols(r"\dot{v}_x \dot{v}_y \dot{v}_z", real=True))
+phi_d_dot, theta_d_dot = sp.symbols(r"\dot{\phi}_d \dot{\theta}_d", real=True)
+eta_d_dot = sp.Matrix([phi_d_dot, theta_d_dot, psi_d_dot])
+#: Filtered attitude error s_eta of Eq. (30), its initial value, and the RISE integrator state.
+s_eta = sp.Matrix(sp.symbols("s_phi s_theta s_psi", real=True))
+s_eta0 = sp.Matrix(sp.symbols("s_phi0 s_theta0 s_psi0", real=True))
+nu = sp.Matrix(sp.symbols("nu_phi nu_theta nu_psi", real=True))
+#: Inner-loop control u = eta_ddot demand of Eq. (16) [rad/s^2].
+u_ctrl = sp.Matrix(sp.symbols("u_phi u_theta u_psi", real=True))
+#: The tail's side force f_3 sin(delta) [N] (along -y_B) of the previous command.
+side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)

@@ -8,9 +8,9 @@ from tririse.derive import symbols as s
 from tririse.derive.trig import matrix_is_identically_zero
 
 
-def test_table_covers_equations_1_to_24_and_names_existing_tests():
+def test_table_covers_equations_1_to_44_and_names_existing_tests():
     rows = errata.rows()
-    assert [r.eq for r in rows] == [str(i) for i in range(1, 25)]
+    assert [r.eq for r in rows] == [str(i) for i in range(1, 45)]
     here = sys.modules[__name__]
     for r in rows:
         assert callable(getattr(here, r.test, None)), f"Eq. ({r.eq}) names missing test {r.test}"
@@ -103,8 +103,44 @@ def test_eq24_inverts_derived_virtual_control():
 
 def test_table_statuses_are_the_checks():
     table = {r["eq"]: r["status"] for r in errata.table()}
-    differs = {"1", "13", "14", "16", "22", "23"}
-    definitions = {"4", "5", "17", "18", "19", "20"}
+    differs = {"1", "13", "14", "16", "22", "23", "26", "35", "36"}
+    definitions = {"4", "5", "17", "18", "19", "20", "25", "27", "28", "30", "31", "32", "33", "41", "42",
+                   "43", "44"}
     for eq, status in table.items():
         expected = "differs" if eq in differs else "definition" if eq in definitions else "reproduced"
         assert status == expected, f"Eq. ({eq}): {status}"
+
+
+def test_eq26_printed_coupling_has_gravity_sign_and_no_side_force():
+    assert not errata.check_eq26()
+    xi_ddot = dynamics.plant()[s.STATE["xi_dot"], :].subs(allocation.wrench()[0], s.T)
+    side = rotations.R_inertial_body() * sp.Matrix([0, -s.f_rotor[2] * sp.sin(s.delta), 0]) / s.m
+    gap = paper.eq26(-s.T) + s.v_ctrl - xi_ddot - 2 * s.g * dynamics.E3 + side
+    assert matrix_is_identically_zero(gap, errata.ANGLES)
+
+
+def test_eq29_outer_loop_is_hurwitz_for_positive_gains():
+    assert errata.check_eq29()
+
+
+def test_eq34_open_loop_error_rate():
+    assert errata.check_eq34()
+
+
+def test_eq35_and_eq36_print_phi_d_ddot_for_phi_d_dddot():
+    assert not errata.check_eq35() and not errata.check_eq36()
+    t, u, s_, r_dot, N, N_d, printed = errata._roll_channel()
+    phi_d = sp.Function("phi_d")(t)
+    # The printed N has phi_d'' where the derived one has phi_d''' and nothing else differs.
+    assert sp.simplify(N - printed["35"] - (-phi_d.diff(t, 3) + phi_d.diff(t, 2))) == 0
+    assert sp.simplify(r_dot - (-s_ + u.diff(t) + N)) == 0
+
+
+def test_eq37_to_eq40_follow_with_the_derived_n():
+    assert errata.check_eq37() and errata.check_eq38() and errata.check_eq40()
+
+
+def test_eq39_integral_form_differentiates_to_eq39():
+    from tririse.derive import attitude_loop
+
+    assert attitude_loop.check_integral_form_is_eq39()

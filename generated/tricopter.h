@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:793a84f0acdba9bf949aa704b17fadbd9bf961514806a5f59dd088e841b4c08e
+ * Input hash: sha256:f84e16b11c775c0b1fb3febe1fdb182c6ea81a3260e6a0da1589df2f0a6cb357
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -9,7 +9,8 @@
  * Three-Rotor UAV Based on RISE Method").  Conventions: inertial frame z up, body x forward and
  * z up, ZYX Euler angles eta = (phi, theta, psi), R = Rz(psi) Ry(theta) Rx(phi) maps body to
  * inertial; thrust T = f1 + f2 + f3 cos(delta) along +z_B; SI units, angles in radians.
- * Matrices are row-major.  No function allocates, prints or keeps state; all are reentrant.
+ * Matrices are row-major.  No function allocates or prints; apart from tri_controller_step, which
+ * updates the tri_controller it is given, none keeps state, and all are reentrant.
  */
 #ifndef TRICOPTER_H
 #define TRICOPTER_H
@@ -28,7 +29,8 @@ typedef double tri_real;
 /* Status returned by every function. */
 enum tri_status {
   TRI_OK = 0,          /* success */
-  TRI_ERR_NULL = 1     /* a pointer argument was NULL; nothing was written */
+  TRI_ERR_NULL = 1,    /* a pointer argument was NULL; nothing was written */
+  TRI_ERR_ARG = 2      /* an argument is out of range (see the function); nothing was written */
 };
 
 /* Vehicle parameters, read at run time: changing them needs no regeneration. */
@@ -50,6 +52,65 @@ enum tri_state_layout {
   TRI_X_OMEGA_BODY = 9, /* 3 entries [rad/s]: angular velocity of {B} relative to {I}, in {B} */
   TRI_NX = 12
 };
+
+/* Controller gains (Eqs. 29-39), read at run time. */
+typedef struct tri_gains {
+  tri_real K_xi[18]; /* [1/s^2 | 1/s] outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot] */
+  tri_real alpha[3]; /* [1/s] alpha_eta of Eq. (30), one per Euler angle */
+  tri_real beta[3]; /* [1/s] beta_eta of Eq. (31) */
+  tri_real k_s[3]; /* [1/s] the paper's g_eta of Eq. (39), renamed because g is gravity */
+  tri_real h[3]; /* [rad/s^3] h_eta of Eq. (39), the gain of the integral of sign(s) */
+} tri_gains;
+
+/* What the controller measures: the plant state, laid out as x[TRI_NX]. */
+typedef struct tri_measurement {
+  tri_real xi[3]; /* [m] position of the centre of mass in {I} */
+  tri_real xi_dot[3]; /* [m/s] velocity in {I} */
+  tri_real eta[3]; /* [rad] ZYX Euler angles (phi, theta, psi) */
+  tri_real omega_body[3]; /* [rad/s] angular velocity of {B} relative to {I}, in {B} */
+} tri_measurement;
+
+/* Position and yaw reference with the derivatives the controller uses. */
+typedef struct tri_reference {
+  tri_real xi_d[3]; /* [m] reference position in {I} */
+  tri_real xi_d_dot[3]; /* [m/s] its first time derivative */
+  tri_real xi_d_ddot[3]; /* [m/s^2] its second time derivative (feedforward of Eq. 29) */
+  tri_real xi_d_dddot[3]; /* [m/s^3] its third time derivative (enters the reference attitude rates) */
+  tri_real psi_d; /* [rad] reference yaw */
+  tri_real psi_d_dot; /* [rad/s] reference yaw rate */
+} tri_reference;
+
+/* Output of one controller step. */
+typedef struct tri_command {
+  tri_real f[3]; /* [N] rotor thrusts f1, f2, f3 */
+  tri_real delta; /* [rad] tail servo angle */
+  tri_real T; /* [N] thrust demand along +z_B, Eq. (24) */
+  tri_real tau[3]; /* [N m] body torque demand, Eq. (15) */
+  tri_real eta_d[3]; /* [rad] reference attitude (phi_d, theta_d from Eq. 24, psi_d) */
+  tri_real eta_d_dot[3]; /* [rad/s] reference attitude rates */
+  tri_real e[3]; /* [rad] attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18) */
+  tri_real s[3]; /* [rad/s] filtered attitude error, Eq. (30) */
+  tri_real u[3]; /* [rad/s^2] eta_ddot demand of the inner loop, Eq. (39) */
+  int status; /* enum tri_status of the step */
+} tri_command;
+
+/* Inner-loop law. */
+enum tri_law {
+  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1)(s - s0) - nu, nu' = (k_s+1) beta s + h sign(s) */
+  TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
+};
+
+/* Controller: a copy of the parameters and gains, and the RISE state.  Set up with
+ * tri_controller_init; plain data, so it may live anywhere and be copied. */
+typedef struct tri_controller {
+  tri_params params;
+  tri_gains gains;
+  int law;          /* enum tri_law */
+  int started;      /* 0 until the first step has taken s0 */
+  tri_real s0[3];   /* [rad/s] s_eta at the first step (RISE); 0 (PD) */
+  tri_real nu[3];   /* [rad/s^2] RISE integrator state */
+  tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
+} tri_controller;
 
 /* Fill *p with the default vehicle (0.5 kg, the paper's unless regenerated from another file). */
 void tri_params_default(tri_params *p);
@@ -95,6 +156,56 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
  *   out xdot[12] [SI] state derivative
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
 int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, const tri_real tau_d[3], tri_real xdot[12]);
+
+/* Eqs. (29), (24) and d(24)/dt: outer loop: thrust demand and reference attitude with its rates; side_force is the previous step's (0 at the first).
+ *   in  gains[30] [SI] controller gains
+ *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
+ *   in  r[14] [SI] position and yaw reference with derivatives
+ *   in  side_force [N] the tail's side force f3 sin(delta) along -y_B
+ *   out T [N] thrust demand along +z_B
+ *   out eta_d[3] [rad] reference attitude (phi_d, theta_d, psi_d)
+ *   out eta_d_dot[3] [rad/s] reference attitude rates
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_position_loop(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, tri_real side_force, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3]);
+
+/* Eqs. (18), (30): attitude error (yaw wrapped to (-pi, pi]) and s_eta.
+ *   in  gains[30] [SI] controller gains
+ *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
+ *   in  eta_d[3] [rad] reference attitude (phi_d, theta_d, psi_d)
+ *   in  eta_d_dot[3] [rad/s] reference attitude rates
+ *   out e[3] [rad] attitude error e_eta = eta - eta_d
+ *   out s[3] [rad/s] filtered attitude error s_eta, Eq. (30)
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_attitude_error(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_real eta_d[3], const tri_real eta_d_dot[3], tri_real e[3], tri_real s[3]);
+
+/* Eqs. (39), (15), (3) inverted: RISE law, feedback-linearising torque and exact inverse allocation.
+ *   in  gains[30] [SI] controller gains
+ *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
+ *   in  s[3] [rad/s] filtered attitude error s_eta, Eq. (30)
+ *   in  s0[3] [rad/s] s_eta at the first step (0 for the PD law)
+ *   in  nu[3] [rad/s^2] RISE integrator state (0 for the PD law)
+ *   in  T [N] thrust demand along +z_B
+ *   out u[3] [rad/s^2] eta_ddot demand u of Eq. (16)
+ *   out tau[3] [N m] body torque demand
+ *   out f[3] [N] rotor thrusts f1, f2, f3
+ *   out delta [rad] tail servo angle
+ *   out nu_dot[3] [rad/s^3] derivative of the RISE integrator state
+ *   out side_force [N] the tail's side force f3 sin(delta) along -y_B
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_attitude_loop(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_real s[3], const tri_real s0[3], const tri_real nu[3], tri_real T, tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real nu_dot[3], tri_real *side_force);
+
+/* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
+ * Returns TRI_ERR_NULL if a pointer is NULL, TRI_ERR_ARG (leaving *c unchanged) if a parameter
+ * is not positive, alpha is not in (0, pi/2), a gain alpha, beta or k_s is not positive, h is
+ * negative, K_xi is not finite, or law is unknown; else TRI_OK. */
+int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
+
+/* One control step of period dt [s] > 0: tri_position_loop, tri_attitude_error, then
+ * tri_attitude_loop; advances the RISE integrator by forward Euler.  Writes *cmd (status
+ * included) and returns the status: TRI_ERR_NULL if a pointer is NULL (nothing written),
+ * TRI_ERR_ARG if dt is not positive (only cmd->status written, *c unchanged), else TRI_OK. */
+int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
+                        tri_real dt, tri_command *cmd);
 
 #ifdef __cplusplus
 }

@@ -4,8 +4,14 @@
  * Three-Rotor UAV Based on RISE Method").  Conventions: inertial frame z up, body x forward and
  * z up, ZYX Euler angles eta = (phi, theta, psi), R = Rz(psi) Ry(theta) Rx(phi) maps body to
  * inertial; thrust T = f1 + f2 + f3 cos(delta) along +z_B; SI units, angles in radians.
- * Matrices are row-major.  No function allocates, prints or keeps state; all are reentrant.
+ * Matrices are row-major.  No function allocates or prints; apart from tri_controller_step, which
+ * updates the tri_controller it is given, none keeps state, and all are reentrant.
  */
+{% macro members(fields) %}
+{% for f in fields %}
+  tri_real {{ f.name }}{% if f.size > 1 %}[{{ f.size }}]{% endif %}; /* [{{ f.unit }}] {{ f.doc }} */
+{% endfor %}
+{% endmacro %}
 #ifndef TRICOPTER_H
 #define TRICOPTER_H
 
@@ -23,15 +29,13 @@ typedef double tri_real;
 /* Status returned by every function. */
 enum tri_status {
   TRI_OK = 0,          /* success */
-  TRI_ERR_NULL = 1     /* a pointer argument was NULL; nothing was written */
+  TRI_ERR_NULL = 1,    /* a pointer argument was NULL; nothing was written */
+  TRI_ERR_ARG = 2      /* an argument is out of range (see the function); nothing was written */
 };
 
 /* Vehicle parameters, read at run time: changing them needs no regeneration. */
 typedef struct tri_params {
-{% for f in param_fields %}
-  tri_real {{ f.name }}{% if f.size > 1 %}[{{ f.size }}]{% endif %}; /* [{{ f.unit }}] {{ f.doc }} */
-{% endfor %}
-} tri_params;
+{{ members(param_fields) }}} tri_params;
 
 /* Layout of the plant state x[TRI_NX] = [xi, xi_dot, eta, omega_body]. */
 enum tri_state_layout {
@@ -40,6 +44,41 @@ enum tri_state_layout {
 {% endfor %}
   TRI_NX = {{ n_state }}
 };
+
+/* Controller gains (Eqs. 29-39), read at run time. */
+typedef struct tri_gains {
+{{ members(gain_fields) }}} tri_gains;
+
+/* What the controller measures: the plant state, laid out as x[TRI_NX]. */
+typedef struct tri_measurement {
+{{ members(measurement_fields) }}} tri_measurement;
+
+/* Position and yaw reference with the derivatives the controller uses. */
+typedef struct tri_reference {
+{{ members(reference_fields) }}} tri_reference;
+
+/* Output of one controller step. */
+typedef struct tri_command {
+{{ members(command_fields) }}  int status; /* enum tri_status of the step */
+} tri_command;
+
+/* Inner-loop law. */
+enum tri_law {
+  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1)(s - s0) - nu, nu' = (k_s+1) beta s + h sign(s) */
+  TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
+};
+
+/* Controller: a copy of the parameters and gains, and the RISE state.  Set up with
+ * tri_controller_init; plain data, so it may live anywhere and be copied. */
+typedef struct tri_controller {
+  tri_params params;
+  tri_gains gains;
+  int law;          /* enum tri_law */
+  int started;      /* 0 until the first step has taken s0 */
+  tri_real s0[3];   /* [rad/s] s_eta at the first step (RISE); 0 (PD) */
+  tri_real nu[3];   /* [rad/s^2] RISE integrator state */
+  tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
+} tri_controller;
 
 /* Fill *p with the default vehicle ({{ "%.6g"|format(vehicle.m) }} kg, the paper's unless regenerated from another file). */
 void tri_params_default(tri_params *p);
@@ -56,6 +95,19 @@ void tri_params_default(tri_params *p);
 int {{ fn.name }}({{ fn.c_params }});
 
 {% endfor %}
+/* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
+ * Returns TRI_ERR_NULL if a pointer is NULL, TRI_ERR_ARG (leaving *c unchanged) if a parameter
+ * is not positive, alpha is not in (0, pi/2), a gain alpha, beta or k_s is not positive, h is
+ * negative, K_xi is not finite, or law is unknown; else TRI_OK. */
+int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
+
+/* One control step of period dt [s] > 0: tri_position_loop, tri_attitude_error, then
+ * tri_attitude_loop; advances the RISE integrator by forward Euler.  Writes *cmd (status
+ * included) and returns the status: TRI_ERR_NULL if a pointer is NULL (nothing written),
+ * TRI_ERR_ARG if dt is not positive (only cmd->status written, *c unchanged), else TRI_OK. */
+int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
+                        tri_real dt, tri_command *cmd);
+
 #ifdef __cplusplus
 }
 #endif
