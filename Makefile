@@ -1,15 +1,19 @@
 # make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
+# make figures: the paper scenario with RISE and PD, into docs/figures/paper (the README's figures)
 PYTHON ?= python3
 VENV   := .venv
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test system-deps clean
+.PHONY: run test figures system-deps clean
 run: $(STAMP)
 	$(VENV)/bin/tririse all
 
 test: $(STAMP) system-deps
 	$(VENV)/bin/pytest
+
+figures: $(STAMP)
+	$(VENV)/bin/tririse compare scenarios/paper.toml --out docs/figures/paper
 
 system-deps:
 	@sh .ci/system-deps
@@ -21,4 +25,4 @@ $(STAMP): pyproject.toml
 	@touch $@
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build results *.egg-info

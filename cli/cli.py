@@ -1,4 +1,4 @@
-"""The ``tririse`` command: generate, check, verify, and ``all`` (the main job)."""
+"""The ``tririse`` command: generate, check, verify, simulate, compare, and ``all`` (the main job)."""
 from __future__ import annotations
 
 import argparse
@@ -71,18 +71,100 @@ def _verify(args) -> int:
         _say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>26.3e}  {'ok' if r.ok else 'FAIL'}")
     failed = [r.function for r in results if not r.ok]
     _say(f"tolerance {equivalence.TOLERANCE:g}: " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
+    gap = _closed_loop_gap(args.generated)
+    if gap > CLOSED_LOOP_TOLERANCE:
+        failed.append("closed loop")
     return 1 if failed else 0
+
+
+CLOSED_LOOP_TOLERANCE = 1e-9
+CLOSED_LOOP_SECONDS = 2.0
+
+
+def _closed_loop_gap(generated: Path) -> float:
+    """The paper scenario's first seconds with the C in the loop and with the numpy loop."""
+    from dataclasses import replace
+
+    import numpy as np
+
+    from tririse.verify.closed_loop import Harness, run_python
+    from tririse.verify.scenario import load_scenario
+
+    s = replace(load_scenario(paths.PAPER_SCENARIO), duration=CLOSED_LOOP_SECONDS)
+    _say(f"\nclosed loop, C against numpy: {s.name} scenario, first {s.duration:g} s ({s.n_steps} steps) ...")
+    c, py = Harness(generated).run(s), run_python(s)
+    gap = max(float(np.max(np.abs(c.x - py.x))), float(np.max(np.abs(c.command - py.command))))
+    _say(f"  max |C - numpy| over states and commands: {gap:.3e} (tolerance {CLOSED_LOOP_TOLERANCE:g}): "
+         + ("ok" if gap <= CLOSED_LOOP_TOLERANCE else "FAIL"))
+    return gap
+
+
+def _num(x, spec: str = ".4f") -> str:
+    return "n/a" if x is None else format(x, spec)
+
+
+def _print_metrics(m: dict) -> None:
+    settle = m["attitude_settle_time_s"]
+    _say(f"  attitude error after 5 s: max {_num(m['attitude_error_max_deg_after_5s'])} deg, "
+         f"RMS {_num(m['attitude_error_rms_deg_after_5s'])} deg; inside +-1 deg from "
+         + (f"{settle:.2f} s" if settle is not None else "never"))
+    _say(f"  position error: RMS {_num(m['position_error_rms_m'])} m, max after 10 s "
+         f"{_num(m['position_error_max_after_10s_m'])} m")
+    _say(f"  servo |delta| max {m['servo_delta_max_deg']:.2f} deg; rotor thrusts "
+         f"{m['motor_thrust_min_N']:.3f} .. {m['motor_thrust_max_N']:.3f} N; all finite: {m['all_finite']}")
+
+
+def _harness(args):
+    from tririse.verify.closed_loop import Harness
+
+    _say(f"compiling {args.generated} with the closed-loop harness ...")
+    return Harness(args.generated)
+
+
+def _simulate(args) -> int:
+    from tririse.codegen.writer import write_tree
+    from tririse.verify import metrics, simulate
+    from tririse.verify.scenario import LAWS, load_scenario
+
+    s = load_scenario(args.scenario)
+    if args.law:
+        s = s.with_law(LAWS[args.law])
+    m, files = simulate.simulate(s, _harness(args), _say)
+    write_tree(files, args.out)
+    _say(f"wrote {', '.join(sorted(files))} to {args.out}")
+    _print_metrics(m)
+    failures = metrics.passes_paper_claims(m)
+    _say("paper's claims (attitude within +-1 deg from 5 s, |delta| <= 20 deg, thrusts > 0, finite): "
+         + ("hold" if not failures else "FAIL: " + "; ".join(failures)))
+    return 1 if failures and args.strict else 0
+
+
+def _compare(args) -> int:
+    from tririse.codegen.writer import write_tree
+    from tririse.verify import simulate
+    from tririse.verify.scenario import load_scenario
+
+    by_law, files = simulate.compare(load_scenario(args.scenario), _harness(args), _say)
+    write_tree(files, args.out)
+    _say(f"wrote {len(files)} files to {args.out}\n")
+    sys.stdout.write(simulate.comparison_table(by_law))
+    return 0
 
 
 def _all(args) -> int:
     args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
-    for step, fn in (("generate", _generate), ("check", _check), ("verify", _verify)):
+    sim = argparse.Namespace(scenario=paths.PAPER_SCENARIO, out=args.results, law=None, strict=True,
+                             generated=args.generated)
+    steps = (("generate", _generate), ("check", _check), ("verify", _verify),
+             ("simulate the paper's experiment", lambda _: _simulate(sim)))
+    for step, fn in steps:
         _say(f"\n== {step} ==")
         if fn(args):
             _say(f"\nstopped: '{step}' failed")
             return 1
-    _say(f"\nsummary: derive -> generate -> verify passed in {time.perf_counter() - t0:.1f} s")
+    _say(f"\nsummary: derive -> generate -> verify -> simulate passed in {time.perf_counter() - t0:.1f} s; "
+         f"figures and metrics in {args.results}")
     return 0
 
 
@@ -90,9 +172,10 @@ def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="tririse", description=__doc__)
     sub = ap.add_subparsers(dest="command", required=True)
 
-    def add(name, fn, help_):
+    def add(name, fn, help_, params=True):
         p = sub.add_parser(name, help=help_)
-        p.add_argument("--params", type=Path, default=paths.DEFAULT_PARAMS, help="vehicle parameter file (TOML)")
+        if params:  # a scenario names its own parameter files
+            p.add_argument("--params", type=Path, default=paths.DEFAULT_PARAMS, help="vehicle parameter file (TOML)")
         p.set_defaults(func=fn)
         return p
 
@@ -106,6 +189,19 @@ def parser() -> argparse.ArgumentParser:
         p.add_argument("--generated", type=Path, default=paths.GENERATED)
         p.add_argument("-n", type=int, default=10_000, help="random samples per function (default 10000)")
         p.add_argument("--seed", type=int, default=0)
+    # the last parser of the loop is "all"
+    p.add_argument("--results", type=Path, default=paths.RESULTS / "paper",
+                   help="where the paper scenario's metrics and figures go (default results/paper)")
+    p = add("simulate", _simulate, "run a closed-loop scenario with the generated C controller in the loop", False)
+    p.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
+    p.add_argument("--out", type=Path, required=True, help="output folder, replaced atomically")
+    p.add_argument("--law", choices=("rise", "pd"), help="override the scenario's inner-loop law")
+    p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
+    p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors", False)
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
     return ap
 
 

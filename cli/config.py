@@ -84,15 +84,20 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
     return Vehicle(**values)
 
 
+def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
+    """The parsed file; ``error`` names the file when it is missing or not TOML."""
+    try:
+        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise error(f"{path}: no such file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML: {exc}") from None
+
+
 def load_vehicle(path: Path | str) -> Vehicle:
     """Read and validate the ``[vehicle]`` table of a TOML file."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{path}: not valid TOML: {exc}") from None
+    data = read_toml(path)
     if "vehicle" not in data:
         raise ConfigError(f"{path}: missing table [vehicle]")
     return vehicle_from_table(data["vehicle"], where=f"{path} [vehicle]")

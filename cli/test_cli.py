@@ -1,5 +1,5 @@
 from tririse.cli import main
-from tririse.paths import DEFAULT_PARAMS
+from tririse.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 
 
 def test_bad_parameter_file_fails_and_writes_nothing(tmp_path, capsys):
@@ -33,8 +33,33 @@ def test_other_parameters_change_only_the_defaults(tmp_path):
     assert [y for _, y in changed if "Input hash" not in y] == ["  p->m = TRI_C(0.75);"]
 
 
-def test_main_job_generates_into_the_folder_it_verifies(tmp_path, capsys):
-    out = tmp_path / "generated"
-    assert main(["all", "--generated", str(out), "-n", "20"]) == 0
+def test_main_job_generates_verifies_and_reproduces_the_paper(tmp_path, capsys):
+    out, results = tmp_path / "generated", tmp_path / "results"
+    assert main(["all", "--generated", str(out), "-n", "20", "--results", str(results)]) == 0
     assert (out / "tricopter.c").exists()
-    assert "summary: derive -> generate -> verify passed" in capsys.readouterr().out
+    assert {"metrics.json", "attitude_errors.png", "timeseries.csv"} <= {p.name for p in results.iterdir()}
+    text = capsys.readouterr().out
+    assert "summary: derive -> generate -> verify -> simulate passed" in text
+    assert "paper's claims" in text and "hold" in text
+
+
+def test_simulate_writes_metrics_csv_and_figures(tmp_path, generated_dir, capsys):
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(PAPER_SCENARIO.read_text().replace("duration_s = 100.0", "duration_s = 6.0")
+                        .replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"'))
+    out = tmp_path / "sim"
+    assert main(["simulate", str(scenario), "--out", str(out), "--generated", str(generated_dir), "--strict"]) == 0
+    names = {p.name for p in out.iterdir()}
+    assert names == {"metrics.json", "timeseries.csv", "attitude_errors.png", "position_errors.png",
+                     "control_inputs.png", "trajectory_3d.png"}
+    assert all((out / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names if n.endswith(".png"))
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert len(rows) == 1 + 600 and rows[0].startswith("t_s,x_m,x_d_m")
+
+
+def test_bad_scenario_fails_with_the_field_named(tmp_path, capsys):
+    scenario = tmp_path / "bad.toml"
+    scenario.write_text(PAPER_SCENARIO.read_text().replace('law = "rise"', 'law = "lqr"'))
+    assert main(["simulate", str(scenario), "--out", str(tmp_path / "o")]) == 2
+    assert "[gains]: field 'law' must be one of rise, pd" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

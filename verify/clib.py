@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.derive.symbols import PARAM_FIELDS
+from tririse.derive.symbols import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
@@ -25,10 +25,11 @@ def find_compiler(name: str) -> str:
     return path
 
 
-def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=()) -> Path:
-    """Compile generated tricopter.c with the strict flags; raise with the compiler's output."""
-    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, str(Path(source_dir) / "tricopter.c"),
-           "-o", str(out), *libs]
+def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources=()) -> Path:
+    """Compile generated tricopter.c (and ``sources``, with generated/ on the include path) with
+    the strict flags; raise with the compiler's output."""
+    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, f"-I{source_dir}",
+           str(Path(source_dir) / "tricopter.c"), *map(str, sources), "-o", str(out), *libs]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
@@ -40,21 +41,46 @@ def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=())
     return _compile(compiler, source_dir, out, (*extra, "-c"))
 
 
-class TriParams(ctypes.Structure):
-    _fields_ = [(f.name, ctypes.c_double * f.size if f.size > 1 else ctypes.c_double)
-                for f in PARAM_FIELDS]
+def _layout_struct(name: str, fields, extra=()) -> type[ctypes.Structure]:
+    """A ctypes mirror of the C struct the template renders from a layout (double precision)."""
+    members = [(f.name, ctypes.c_double * f.size if f.size > 1 else ctypes.c_double) for f in fields]
+    return type(name, (ctypes.Structure,), {"_fields_": members + list(extra), "layout": fields})
+
+
+TriParams = _layout_struct("TriParams", PARAM_FIELDS)
+TriGains = _layout_struct("TriGains", GAIN_FIELDS)
+TriMeasurement = _layout_struct("TriMeasurement", STATE_FIELDS)
+TriReference = _layout_struct("TriReference", REFERENCE_FIELDS)
+TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_int)])
+
+
+class TriController(ctypes.Structure):
+    _fields_ = [("params", TriParams), ("gains", TriGains), ("law", ctypes.c_int),
+                ("started", ctypes.c_int), ("s0", ctypes.c_double * 3), ("nu", ctypes.c_double * 3),
+                ("side_force", ctypes.c_double)]
+
+
+def to_struct(cls: type[ctypes.Structure], vector):
+    """A layout struct filled from its flat vector (layout order)."""
+    out, i = cls(), 0
+    for f in cls.layout:
+        if f.size == 1:
+            setattr(out, f.name, float(vector[i]))
+        else:
+            getattr(out, f.name)[:] = [float(v) for v in vector[i:i + f.size]]
+        i += f.size
+    return out
+
+
+def from_struct(value: ctypes.Structure) -> dict[str, np.ndarray]:
+    """Each layout field of a struct as an array."""
+    return {f.name: np.array(getattr(value, f.name)[:] if f.size > 1 else [getattr(value, f.name)])
+            for f in type(value).layout}
 
 
 def params_struct(vector) -> TriParams:
     """struct tri_params from the flat parameter vector (derive.symbols.PARAMS order)."""
-    p, i = TriParams(), 0
-    for f in PARAM_FIELDS:
-        if f.size == 1:
-            setattr(p, f.name, float(vector[i]))
-        else:
-            getattr(p, f.name)[:] = [float(v) for v in vector[i:i + f.size]]
-        i += f.size
-    return p
+    return to_struct(TriParams, vector)
 
 
 _D = ctypes.POINTER(ctypes.c_double)
@@ -67,10 +93,10 @@ def _ptr(a: np.ndarray):
 class Library:
     """The generated model compiled at -O2 (double precision) and loaded with ctypes."""
 
-    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2"):
+    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=()):
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
         so = _compile(compiler, source_dir, Path(self._tmp.name) / "libtricopter.so",
-                      (opt, "-fPIC", "-shared"), libs=("-lm",))
+                      (opt, "-fPIC", "-shared"), libs=("-lm",), sources=sources)
         self.lib = ctypes.CDLL(str(so))
         P = ctypes.POINTER(TriParams)
         sig = {
@@ -81,6 +107,12 @@ class Library:
             "tri_wrench": (ctypes.c_int, [P, _D, ctypes.c_double, _D]),
             "tri_wrench_inverse": (ctypes.c_int, [P, _D, _D, _D]),
             "tri_dynamics": (ctypes.c_int, [P, _D, _D, ctypes.c_double, _D, _D]),
+            "tri_controller_init": (ctypes.c_int, [ctypes.POINTER(TriController), P,
+                                                   ctypes.POINTER(TriGains), ctypes.c_int]),
+            "tri_controller_step": (ctypes.c_int, [ctypes.POINTER(TriController),
+                                                   ctypes.POINTER(TriMeasurement),
+                                                   ctypes.POINTER(TriReference), ctypes.c_double,
+                                                   ctypes.POINTER(TriCommand)]),
         }
         for name, (res, args) in sig.items():
             fn = getattr(self.lib, name)
@@ -118,3 +150,15 @@ class Library:
 
     def dynamics(self, p, x, f, delta, tau_d):
         return self._call("tri_dynamics", p, x, f, float(delta), tau_d, out_sizes=[12])[0]
+
+    def controller_init(self, p: TriParams, gains: TriGains, law: int) -> tuple[int, TriController]:
+        c = TriController()
+        status = self.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(p), ctypes.byref(gains), law)
+        return status, c
+
+    def controller_step(self, c: TriController, y, r, dt: float) -> TriCommand:
+        """One step from flat measurement and reference vectors; the command carries the status."""
+        cmd = TriCommand()
+        self.lib.tri_controller_step(ctypes.byref(c), ctypes.byref(to_struct(TriMeasurement, y)),
+                                     ctypes.byref(to_struct(TriReference, r)), float(dt), ctypes.byref(cmd))
+        return cmd

@@ -3,7 +3,9 @@
 Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-180 deg, rates
 (eta_dot, Omega) in +-5 rad/s, thrusts in [0, 5] N, delta in +-45 deg, position in +-10 m,
 velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
-file's (alpha capped at 89 deg so that it stays a valid geometry).
+file's (alpha capped at 89 deg so that it stays a valid geometry).  tri_controller_step: two
+steps of a fresh controller (RISE or PD at random) with random gains, references and measurements
+(Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared.
 Error metric per sample: max over outputs of |c - ref| / (1 + |ref|); the check passes when
 the worst over all samples is <= TOLERANCE.
 """
@@ -15,10 +17,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from tririse.config import Vehicle
-from tririse.derive.symbols import PARAMS, alpha
+from tririse.derive.symbols import COMMAND_FIELDS, PARAMS, alpha
 
 from . import reference as ref
-from .clib import Library, params_struct
+from .clib import Library, TriGains, from_struct, params_struct, to_struct
+from .controller_reference import Controller
 
 TOLERANCE = 1e-12
 DEG = np.pi / 180.0
@@ -71,6 +74,24 @@ class Sampler:
     def tau_d(self):
         return self.rng.uniform(-0.5, 0.5, 3)
 
+    def gains(self):
+        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30]."""
+        K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
+        K += self.rng.uniform(-0.3, 0.3, K.shape)
+        return np.concatenate([K.ravel(), self.rng.uniform(1, 10, 6), self.rng.uniform(1, 40, 3),
+                               self.rng.uniform(0, 30, 3)])
+
+    def reference(self):
+        """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""
+        return np.concatenate([self.rng.uniform(-10, 10, 3), self.rng.uniform(-2, 2, 9),
+                               [self.rng.uniform(-np.pi, np.pi), self.rng.uniform(-1, 1)]])
+
+    def measurement(self):
+        """Near-hover flight: roll and pitch in +-40 deg, position within 1 m of the reference."""
+        return np.concatenate([self.rng.uniform(-10, 10, 3), self.rng.uniform(-2, 2, 3),
+                               [*self.rng.uniform(-40 * DEG, 40 * DEG, 2), self.rng.uniform(-np.pi, np.pi)],
+                               self.rng.uniform(-2, 2, 3)])
+
 
 def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
     def one(c_fn, r_fn, *draws):
@@ -88,6 +109,21 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         r_f, r_delta = ref.wrench_inverse(p, w)
         return max(_rel_err(c_f, r_f), _rel_err(c_delta, r_delta))
 
+    def controller():
+        """Two steps of a fresh controller: the first takes s0, the second uses nu and side_force."""
+        p, gains, law = s.params(), s.gains(), int(s.rng.integers(0, 2))
+        status, c = lib.controller_init(params_struct(p), to_struct(TriGains, gains), law)
+        if status != 0:
+            raise RuntimeError(f"tri_controller_init returned {status}")
+        py = Controller(p, gains, law)
+        worst = 0.0
+        for _ in range(2):
+            y, r, dt = s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))
+            got = from_struct(lib.controller_step(c, y, r, dt))
+            want = py.step(y, r, dt)
+            worst = max(worst, *(_rel_err(got[f.name], want[f.name]) for f in COMMAND_FIELDS))
+        return worst
+
     return {
         "tri_rotation": one(lib.rotation, lambda p, e: ref.rotation(e), s.eta),
         "tri_mass_matrix": one(lib.mass_matrix, ref.mass_matrix, s.eta),
@@ -95,6 +131,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         "tri_wrench": one(lib.wrench, ref.wrench, s.thrusts, s.delta),
         "tri_wrench_inverse": inverse,
         "tri_dynamics": one(lib.dynamics, ref.dynamics, s.state, s.thrusts, s.delta, s.tau_d),
+        "tri_controller_step": controller,
     }
 
 

@@ -15,19 +15,13 @@ def lib(generated_dir):
 def test_generated_c_matches_reference_on_10000_random_inputs(lib, paper_vehicle):
     results = equivalence.run(lib, paper_vehicle, n=10_000, seed=7)
     worst = {r.function: r.worst_error for r in results}
-    assert len(results) == 6
+    assert len(results) == 7
     assert all(r.ok for r in results), worst
 
 
-def test_a_wrong_sign_in_the_generated_c_is_caught(generated_dir, tmp_path, paper_vehicle):
-    broken = tmp_path / "broken"
-    broken.mkdir()
-    for f in generated_dir.iterdir():
-        (broken / f.name).write_bytes(f.read_bytes())
-    src = (broken / "tricopter.c").read_text()
-    start = src.index("int tri_wrench(")
-    i = src.index("a9 = a9-a8;", start)  # roll torque: f1 l cos(alpha) - f2 l cos(alpha)
-    (broken / "tricopter.c").write_text(src[:i] + "a9 = a9+a8;" + src[i + len("a9 = a9-a8;"):])
+def test_a_wrong_sign_in_the_generated_c_is_caught(mutated_generated, paper_vehicle):
+    # roll torque: f1 l cos(alpha) - f2 l cos(alpha)
+    broken = mutated_generated("tri_wrench", r"a9 = a9(-)a8;", "+")
     results = {r.function: r for r in equivalence.run(Library(broken), paper_vehicle, n=50)}
     assert not results["tri_wrench"].ok and results["tri_mass_matrix"].ok
 

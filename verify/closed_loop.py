@@ -1,0 +1,116 @@
+"""Closed-loop runs of a scenario: the generated C controller and plant (verify/sim_harness.c),
+and the same loop in numpy (controller_reference + reference.dynamics) to compare it with.
+
+Both loops do the same arithmetic schedule: the controller measures the plant state every dt,
+its (f, delta) is held over ``plant_substeps`` classical RK4 steps, and the disturbance is
+sampled at the RK4 stage times.
+"""
+from __future__ import annotations
+
+import ctypes
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tririse.derive.symbols import COMMAND_FIELDS, N_STATE, REFERENCE_FIELDS, layout_size, layout_slices
+
+from . import reference as ref
+from .clib import Library, TriCommand, TriGains, TriParams, TriReference, params_struct, to_struct
+from .controller_reference import Controller
+from .scenario import Scenario
+
+HARNESS = Path(__file__).with_name("sim_harness.c")
+COMMAND = layout_slices(COMMAND_FIELDS)
+N_COMMAND = layout_size(COMMAND_FIELDS)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One closed-loop run: state x(t_k) for k = 0..n (n + 1 rows), the command of each step
+    (n rows, columns laid out as COMMAND_FIELDS), and the inputs it ran on."""
+
+    t: np.ndarray  # (n,) controller sample times [s]
+    x: np.ndarray  # (n + 1, 12)
+    command: np.ndarray  # (n, N_COMMAND)
+    reference: np.ndarray  # (n, 14)
+    tau_d: np.ndarray  # (n, 3) disturbance at the controller sample times [N m]
+    status: int
+
+    def field(self, name: str) -> np.ndarray:
+        return self.command[:, COMMAND[name]]
+
+
+def _records(buffer) -> np.ndarray:
+    """A ctypes array of structs viewed as a numpy structured array (no copy)."""
+    return np.frombuffer(buffer, dtype=np.dtype(buffer._type_))
+
+
+def _command_array(buffer) -> np.ndarray:
+    """tri_command rows -> (n, N_COMMAND) array, columns in layout order."""
+    rows = _records(buffer)
+    out = np.empty((len(rows), N_COMMAND))
+    for f in COMMAND_FIELDS:
+        out[:, COMMAND[f.name]] = rows[f.name].reshape(len(rows), f.size)
+    return out
+
+
+class Harness:
+    """The generated sources and sim_harness.c compiled into one library."""
+
+    def __init__(self, generated_dir: Path, opt: str = "-O2"):
+        self.lib = Library(generated_dir, opt=opt, sources=(HARNESS,))
+        D, P = ctypes.POINTER(ctypes.c_double), ctypes.POINTER
+        fn = self.lib.lib.tri_sim_run
+        fn.restype = ctypes.c_int
+        fn.argtypes = [P(TriParams), P(TriParams), P(TriGains),
+                       ctypes.c_int, D, P(TriReference), D, ctypes.c_long, ctypes.c_int, ctypes.c_double,
+                       D, P(TriCommand)]
+
+    def run(self, s: Scenario) -> Run:
+        n = s.n_steps
+        refs = s.reference_samples()
+        ref_buf = (TriReference * n)()
+        rows, col = _records(ref_buf), 0
+        for f in REFERENCE_FIELDS:
+            rows[f.name] = refs[:, col:col + f.size].reshape(rows[f.name].shape)
+            col += f.size
+        tau_d = np.ascontiguousarray(s.disturbance_samples())
+        x_log = np.zeros((n + 1, N_STATE))
+        cmd_buf = (TriCommand * n)()
+        D = ctypes.POINTER(ctypes.c_double)
+        status = self.lib.lib.tri_sim_run(
+            ctypes.byref(params_struct(s.plant.vector())), ctypes.byref(params_struct(s.controller.vector())),
+            ctypes.byref(to_struct(TriGains, s.gains_vector())), s.law,
+            np.ascontiguousarray(s.x0).ctypes.data_as(D), ref_buf, tau_d.ctypes.data_as(D), n,
+            s.plant_substeps, s.dt, x_log.ctypes.data_as(D), cmd_buf)
+        return Run(s.times(), x_log, _command_array(cmd_buf), refs,
+                   tau_d[::2 * s.plant_substeps][:n], int(status))
+
+
+def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) -> Run:
+    """The same closed loop in numpy: slow (about 1 ms per step), for comparison runs."""
+    n, h = s.n_steps, s.dt / s.plant_substeps
+    refs, tau_d = s.reference_samples(), s.disturbance_samples()
+    p_plant = np.array(s.plant.vector())
+    ctl = Controller(np.array(s.controller.vector()), s.gains_vector(), s.law)
+    x = s.x0.copy()
+    x_log, command = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
+    x_log[0] = x
+    for k in range(n):
+        cmd = ctl.step(x, refs[k], s.dt)
+        for f in COMMAND_FIELDS:
+            command[k, COMMAND[f.name]] = cmd[f.name]
+        f_rotor, delta = cmd["f"], float(cmd["delta"])
+        for j in range(s.plant_substeps):
+            d = tau_d[2 * (k * s.plant_substeps + j):]
+            k1 = ref.dynamics(p_plant, x, f_rotor, delta, d[0])
+            k2 = ref.dynamics(p_plant, x + h / 2 * k1, f_rotor, delta, d[1])
+            k3 = ref.dynamics(p_plant, x + h / 2 * k2, f_rotor, delta, d[1])
+            k4 = ref.dynamics(p_plant, x + h * k3, f_rotor, delta, d[2])
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        x_log[k + 1] = x
+        if progress and (k + 1) % 1000 == 0:
+            progress(k + 1, n)
+    return Run(s.times(), x_log, command, refs, tau_d[::2 * s.plant_substeps][:n], 0)

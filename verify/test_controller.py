@@ -1,0 +1,121 @@
+"""The generated tri_controller_init / tri_controller_step: contract, error statuses, the two laws,
+and step-by-step agreement with the numpy reference (verify/controller_reference.py)."""
+import ctypes
+
+import numpy as np
+import pytest
+
+from tririse.verify import controller_reference as cr
+from tririse.verify import equivalence
+from tririse.verify.clib import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
+from tririse.verify.scenario import load_scenario
+from tririse.paths import PAPER_SCENARIO
+
+
+@pytest.fixture(scope="module")
+def lib(generated_dir):
+    return Library(generated_dir)
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_scenario(PAPER_SCENARIO)
+
+
+def _hover(s):
+    y = s.x0.copy()
+    r = s.reference_samples()[0]
+    return y, r
+
+
+def _init(lib, s, law=cr.RISE, gains=None):
+    status, c = lib.controller_init(params_struct(s.controller.vector()),
+                                    to_struct(TriGains, s.gains_vector() if gains is None else gains), law)
+    assert status == 0
+    return c
+
+
+def test_steps_agree_with_the_reference_on_random_inputs(lib, paper_vehicle):
+    (result,) = [r for r in equivalence.run(lib, paper_vehicle, n=3000, seed=11)
+                 if r.function == "tri_controller_step"]
+    assert result.ok, result
+
+
+def test_a_long_sequence_of_steps_agrees_with_the_reference(lib, paper):
+    """2000 steps on one controller with random measurements: the RISE state stays in step."""
+    rng = np.random.default_rng(5)
+    c, py = _init(lib, paper), cr.Controller(np.array(paper.controller.vector()), paper.gains_vector())
+    y0, r = _hover(paper)
+    worst = 0.0
+    for _ in range(2000):
+        y = y0 + rng.normal(0, 0.05, 12)
+        got, want = from_struct(lib.controller_step(c, y, r, 1e-3)), py.step(y, r, 1e-3)
+        worst = max(worst, max(np.max(np.abs(got[k] - np.ravel(v)) / (1 + np.abs(np.ravel(v)))) for k, v in want.items()))
+    assert worst < 1e-12, worst
+    assert np.allclose(np.array(c.nu[:]), py.nu, rtol=1e-12, atol=1e-15)
+
+
+def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
+    y, r = _hover(paper)
+    c = _init(lib, paper, cr.RISE)
+    first = lib.controller_step(c, y, r, 1e-3)
+    assert list(first.u) == [0.0, 0.0, 0.0] and list(c.s0) == list(first.s)
+    c = _init(lib, paper, cr.PD)
+    for _ in range(5):
+        cmd = lib.controller_step(c, y, r, 1e-3)
+    assert list(c.nu) == [0.0] * 3 and list(c.s0) == [0.0] * 3
+    assert np.allclose(cmd.u[:], -(paper.k_s + 1) * np.array(cmd.s[:]), rtol=1e-15)
+
+
+@pytest.mark.parametrize("field, index, value", [("alpha", 0, 0.0), ("beta", 2, -1.0), ("k_s", 1, float("nan")),
+                                                ("h", 0, -1e-9), ("K_xi", 7, float("inf"))])
+def test_init_rejects_bad_gains_and_leaves_the_controller_alone(lib, paper, field, index, value):
+    gains = to_struct(TriGains, paper.gains_vector())
+    getattr(gains, field)[index] = value
+    c = _init(lib, paper)
+    c.law = 1
+    before = bytes(c)
+    status = lib.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(params_struct(paper.controller.vector())),
+                                         ctypes.byref(gains), 0)
+    assert status == 2 and bytes(c) == before
+
+
+def test_init_rejects_bad_parameters_and_unknown_laws(lib, paper):
+    p = params_struct(paper.controller.vector())
+    p.alpha = np.pi / 2
+    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == 2
+    p = params_struct(paper.controller.vector())
+    p.J[1] = 0.0
+    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == 2
+    assert lib.controller_init(params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector()), 7)[0] == 2
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan")])
+def test_step_rejects_a_bad_period_without_touching_the_state(lib, paper, dt):
+    y, r = _hover(paper)
+    c = _init(lib, paper)
+    lib.controller_step(c, y, r, 1e-3)
+    before = bytes(c)
+    cmd = lib.controller_step(c, y, r, dt)
+    assert cmd.status == 2 and bytes(c) == before and list(cmd.f) == [0.0] * 3
+
+
+def test_null_pointers_are_refused(lib, paper):
+    c = _init(lib, paper)
+    cmd = TriCommand()
+    assert lib.lib.tri_controller_step(ctypes.byref(c), None, None, 1e-3, ctypes.byref(cmd)) == 1
+    assert lib.lib.tri_controller_init(None, None, None, 0) == 1
+
+
+def test_hover_command_is_the_trim(lib, paper):
+    """At rest on the reference the command is the hover trim of the exact inverse allocation."""
+    from tririse.verify import reference
+
+    y, r = _hover(paper)
+    y[0:3] = r[0:3]
+    y[3:12] = 0.0
+    r[3:14] = 0.0
+    cmd = lib.controller_step(_init(lib, paper), y, r, 1e-3)
+    p = np.array(paper.controller.vector())
+    f, delta = reference.wrench_inverse(p, [p[0] * p[1], 0, 0, 0])
+    assert np.allclose(cmd.f[:], f, rtol=1e-12) and abs(cmd.delta - delta) < 1e-12 and abs(cmd.T - p[0] * p[1]) < 1e-12
