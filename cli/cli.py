@@ -151,13 +151,64 @@ def _compare(args) -> int:
     return 0
 
 
+def _embedded(args) -> int:
+    import subprocess
+    import tempfile
+
+    from tririse.verify import embedded, metrics
+    from tririse.verify.closed_loop import Harness
+    from tririse.verify.scenario import load_scenario
+
+    vehicle, scenario = load_vehicle(args.params), load_scenario(paths.PAPER_SCENARIO)
+    with tempfile.TemporaryDirectory(prefix="tririse-arm-") as tmp:
+        tmp = Path(tmp)
+        _say(f"arm-none-eabi-gcc {' '.join(embedded.CROSS_FLAGS)}")
+        obj = embedded.cross_compile(args.generated, tmp / "lib")
+        helpers = embedded.double_helpers(obj)
+        _say(f"  compiled clean; undefined symbols: {', '.join(sorted(embedded.undefined_symbols(obj)))}")
+        _say("  double helpers: " + ("none" if not helpers else "FOUND " + ", ".join(sorted(helpers))))
+        sizes = embedded.section_sizes(obj)
+        _say(f"  size: .text {sizes['text']} B, .data {sizes['data']} B, .bss {sizes['bss']} B")
+        embedded.cppcheck(args.generated)
+        embedded.cppcheck(args.generated, ("-DTRI_SINGLE_PRECISION",))
+        _say("  cppcheck (warning, style, performance, portability; double and float): clean")
+        cases = embedded.make_cases(vehicle, scenario)
+        _say(f"\nprocessor in the loop on qemu-system-arm -M mps2-an386 ({cases.y.shape[0]} controller steps, "
+             f"{len(cases.model['p'])} cases per model function) ...")
+        target = embedded.parse(embedded.run_qemu(embedded.build_target(args.generated, tmp / "pil", cases)), cases)
+        exe = embedded.build_host(args.generated, tmp / "host", cases)
+        host = embedded.parse(subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout, cases)
+        stack = embedded.static_stack(obj)
+        _say(f"\n  {'function':<22}{'float vs double (M4)':>22}{'(host float)':>14}{'stack static':>14}{'measured':>10}")
+        for fn in embedded.PUBLIC:
+            err = target.worst.get(fn)
+            _say(f"  {fn:<22}{'' if err is None else f'{err:.2e}':>22}"
+                 f"{'' if err is None else f'{host.worst[fn]:.2e}':>14}"
+                 f"{stack[fn]['worst_in_library']:>12} B{target.stack[fn]:>8} B")
+        _say(f"  error |c - ref| / (1 + |ref|) against the double numpy reference, tolerance {embedded.TOLERANCE:g}; "
+             "static stack excludes libm, measured includes it")
+    _say(f"\nfloat controller, double plant, closed loop of {scenario.name} ...")
+    m = metrics.compute(scenario, Harness(args.generated, controller="float").run(scenario))
+    _print_metrics(m)
+    failures = metrics.passes_paper_claims(m)
+    ok = not helpers and target.ok and host.ok and not failures
+    _say("embedded target: " + ("all checks pass" if ok else "FAILED " + "; ".join(failures)))
+    return 0 if ok else 1
+
+
 def _all(args) -> int:
     args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
     sim = argparse.Namespace(scenario=paths.PAPER_SCENARIO, out=args.results, law=None, strict=True,
                              generated=args.generated)
-    steps = (("generate", _generate), ("check", _check), ("verify", _verify),
-             ("simulate the paper's experiment", lambda _: _simulate(sim)))
+    steps = [("generate", _generate), ("check", _check), ("verify", _verify),
+             ("simulate the paper's experiment", lambda _: _simulate(sim))]
+    missing = [t for t in ("arm-none-eabi-gcc", "qemu-system-arm", "cppcheck") if shutil.which(t) is None]
+    if missing:
+        _say(f"note: the embedded checks need {', '.join(missing)}, which are not installed; "
+             "`make test` installs them (Debian, as root). They are left out of this run.")
+    else:
+        steps.append(("embedded target (Cortex-M4F)", _embedded))
     for step, fn in steps:
         _say(f"\n== {step} ==")
         if fn(args):
@@ -197,6 +248,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, help="output folder, replaced atomically")
     p.add_argument("--law", choices=("rise", "pd"), help="override the scenario's inner-loop law")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
+    p = add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
     p.add_argument("--generated", type=Path, default=paths.GENERATED)
     p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors", False)
     p.add_argument("scenario", type=Path)

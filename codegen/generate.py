@@ -24,7 +24,7 @@ from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, PARAMS, REFERENCE_FIELDS,
-                                    STATE_FIELDS)
+                                    STATE_FIELDS, layout_size)
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .sympy_casadi import to_casadi
@@ -193,6 +193,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
                "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
+               "layout_sizes": [(name, layout_size(fields)) for name, fields in (
+                   ("PARAMS", PARAM_FIELDS), ("GAINS", GAIN_FIELDS), ("REFERENCE", REFERENCE_FIELDS),
+                   ("COMMAND", COMMAND_FIELDS))],
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID),

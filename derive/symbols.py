@@ -74,7 +74,8 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
     Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
 )
-#: What tri_controller_step returns besides its status (struct tri_command).
+#: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
+#: verify/sim_harness.c reads the command (f, delta) from the first four entries.
 COMMAND_FIELDS: tuple[Field, ...] = (
     Field("f", 3, "N", "rotor thrusts f1, f2, f3"),
     Field("delta", 1, "rad", "tail servo angle"),

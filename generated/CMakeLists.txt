@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
-# Input hash: sha256:f84e16b11c775c0b1fb3febe1fdb182c6ea81a3260e6a0da1589df2f0a6cb357
+# Input hash: sha256:8b35541fac67ccc731bccf26cb90903209ba8522504f8ce18fea5984c33ed48a
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
 cmake_minimum_required(VERSION 3.13)

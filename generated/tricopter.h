@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:f84e16b11c775c0b1fb3febe1fdb182c6ea81a3260e6a0da1589df2f0a6cb357
+ * Input hash: sha256:8b35541fac67ccc731bccf26cb90903209ba8522504f8ce18fea5984c33ed48a
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -51,6 +51,14 @@ enum tri_state_layout {
   TRI_X_ETA = 6, /* 3 entries [rad]: ZYX Euler angles (phi, theta, psi) */
   TRI_X_OMEGA_BODY = 9, /* 3 entries [rad/s]: angular velocity of {B} relative to {I}, in {B} */
   TRI_NX = 12
+};
+
+/* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
+enum tri_layout_size {
+  TRI_N_PARAMS = 9,
+  TRI_N_GAINS = 30,
+  TRI_N_REFERENCE = 14,
+  TRI_N_COMMAND = 23
 };
 
 /* Controller gains (Eqs. 29-39), read at run time. */

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import ctypes
+import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -12,33 +14,61 @@ import numpy as np
 from tririse.derive.symbols import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
+#: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/test_sanitizers.py runs the C
+#: tests that way in a child process with the sanitizer runtimes preloaded into Python.
+SANITIZE_FLAGS = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g")
+
+
+def _sanitize() -> tuple[str, ...]:
+    return SANITIZE_FLAGS if os.environ.get("TRIRISE_SANITIZE") == "1" else ()
 
 
 class CompilerMissing(RuntimeError):
     """The C compiler a check needs is not installed."""
 
 
+#: Debian packages of the tools whose package is not named like the tool.
+PACKAGES = {"arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi",
+            "arm-none-eabi-nm": "binutils-arm-none-eabi", "arm-none-eabi-size": "binutils-arm-none-eabi",
+            "nm": "binutils"}
+
+
 def find_compiler(name: str) -> str:
+    """The path of a tool the checks need; CompilerMissing names it and its Debian package."""
     path = shutil.which(name)
     if path is None:
-        raise CompilerMissing(f"'{name}' is not installed; the checks need it (Debian: apt-get install {name})")
+        raise CompilerMissing(f"'{name}' is not installed; the checks need it "
+                              f"(Debian: apt-get install {PACKAGES.get(name, name)})")
     return path
 
 
-def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources=()) -> Path:
-    """Compile generated tricopter.c (and ``sources``, with generated/ on the include path) with
-    the strict flags; raise with the compiler's output."""
-    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, f"-I{source_dir}",
-           str(Path(source_dir) / "tricopter.c"), *map(str, sources), "-o", str(out), *libs]
+def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources=None) -> Path:
+    """Compile ``sources`` (default: generated tricopter.c) with generated/ on the include path
+    and the strict flags; raise with the compiler's output."""
+    sources = [Path(source_dir) / "tricopter.c"] if sources is None else sources
+    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, *_sanitize(), f"-I{source_dir}", *map(str, sources),
+           "-o", str(out), *libs]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
     return out
 
 
-def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=()) -> Path:
-    """An object file of tricopter.c, with ``extra`` flags after the strict ones."""
-    return _compile(compiler, source_dir, out, (*extra, "-c"))
+def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=(), source: Path | None = None) -> Path:
+    """An object file of ``source`` (default tricopter.c), with ``extra`` flags after the strict ones."""
+    return _compile(compiler, source_dir, out, (*extra, "-c"), sources=None if source is None else [source])
+
+
+def compile_shared(source_dir: Path, out: Path, compiler: str = "gcc", opt: str = "-O2", sources=()) -> Path:
+    """A shared library of tricopter.c and ``sources``, for ctypes."""
+    return _compile(compiler, source_dir, out, (opt, "-fPIC", "-shared"), libs=("-lm",),
+                    sources=[Path(source_dir) / "tricopter.c", *sources])
+
+
+def public_functions(source_dir: Path) -> list[str]:
+    """Every function tricopter.h declares."""
+    header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+    return re.findall(r"^(?:int|void) (tri_\w+)\(", header, flags=re.MULTILINE)
 
 
 def _layout_struct(name: str, fields, extra=()) -> type[ctypes.Structure]:
@@ -95,8 +125,7 @@ class Library:
 
     def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=()):
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
-        so = _compile(compiler, source_dir, Path(self._tmp.name) / "libtricopter.so",
-                      (opt, "-fPIC", "-shared"), libs=("-lm",), sources=sources)
+        so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
         self.lib = ctypes.CDLL(str(so))
         P = ctypes.POINTER(TriParams)
         sig = {

@@ -8,20 +8,22 @@ sampled at the RK4 stage times.
 from __future__ import annotations
 
 import ctypes
+import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from tririse.derive.symbols import COMMAND_FIELDS, N_STATE, REFERENCE_FIELDS, layout_size, layout_slices
+from tririse.derive.symbols import COMMAND_FIELDS, N_STATE, layout_size, layout_slices
 
 from . import reference as ref
-from .clib import Library, TriCommand, TriGains, TriParams, TriReference, params_struct, to_struct
+from .clib import Library, compile_object, public_functions
 from .controller_reference import Controller
 from .scenario import Scenario
 
 HARNESS = Path(__file__).with_name("sim_harness.c")
+SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
 N_COMMAND = layout_size(COMMAND_FIELDS)
 
@@ -42,51 +44,45 @@ class Run:
         return self.command[:, COMMAND[name]]
 
 
-def _records(buffer) -> np.ndarray:
-    """A ctypes array of structs viewed as a numpy structured array (no copy)."""
-    return np.frombuffer(buffer, dtype=np.dtype(buffer._type_))
-
-
-def _command_array(buffer) -> np.ndarray:
-    """tri_command rows -> (n, N_COMMAND) array, columns in layout order."""
-    rows = _records(buffer)
-    out = np.empty((len(rows), N_COMMAND))
-    for f in COMMAND_FIELDS:
-        out[:, COMMAND[f.name]] = rows[f.name].reshape(len(rows), f.size)
-    return out
-
-
 class Harness:
-    """The generated sources and sim_harness.c compiled into one library."""
+    """The generated sources, sim_harness.c and sim_controller.c compiled into one library.
 
-    def __init__(self, generated_dir: Path, opt: str = "-O2"):
-        self.lib = Library(generated_dir, opt=opt, sources=(HARNESS,))
-        D, P = ctypes.POINTER(ctypes.c_double), ctypes.POINTER
+    ``controller="float"`` builds the controller side in single precision (its tri_* symbols
+    renamed tri_f_* by the preprocessor) while the plant stays double."""
+
+    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double"):
+        if controller not in ("double", "float"):
+            raise ValueError(f"controller precision must be 'double' or 'float', not {controller!r}")
+        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-harness-")
+        sources = [HARNESS]
+        if controller == "double":
+            sources.append(SIM_CONTROLLER)
+        else:
+            renames = [f"-D{n}=tri_f_{n[4:]}" for n in public_functions(generated_dir)]
+            for src in (Path(generated_dir) / "tricopter.c", SIM_CONTROLLER):
+                obj = Path(self._tmp.name) / f"{src.stem}-float.o"
+                compile_object(generated_dir, obj, extra=(opt, "-fPIC", "-DTRI_SINGLE_PRECISION", *renames),
+                               source=src)
+                sources.append(obj)
+        self.lib = Library(generated_dir, opt=opt, sources=sources)
+        D = ctypes.POINTER(ctypes.c_double)
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
-        fn.argtypes = [P(TriParams), P(TriParams), P(TriGains),
-                       ctypes.c_int, D, P(TriReference), D, ctypes.c_long, ctypes.c_int, ctypes.c_double,
-                       D, P(TriCommand)]
+        fn.argtypes = [D, D, D, ctypes.c_int, D, D, D, ctypes.c_long, ctypes.c_int, ctypes.c_double, D, D]
 
     def run(self, s: Scenario) -> Run:
         n = s.n_steps
-        refs = s.reference_samples()
-        ref_buf = (TriReference * n)()
-        rows, col = _records(ref_buf), 0
-        for f in REFERENCE_FIELDS:
-            rows[f.name] = refs[:, col:col + f.size].reshape(rows[f.name].shape)
-            col += f.size
+        refs = np.ascontiguousarray(s.reference_samples())
         tau_d = np.ascontiguousarray(s.disturbance_samples())
-        x_log = np.zeros((n + 1, N_STATE))
-        cmd_buf = (TriCommand * n)()
-        D = ctypes.POINTER(ctypes.c_double)
-        status = self.lib.lib.tri_sim_run(
-            ctypes.byref(params_struct(s.plant.vector())), ctypes.byref(params_struct(s.controller.vector())),
-            ctypes.byref(to_struct(TriGains, s.gains_vector())), s.law,
-            np.ascontiguousarray(s.x0).ctypes.data_as(D), ref_buf, tau_d.ctypes.data_as(D), n,
-            s.plant_substeps, s.dt, x_log.ctypes.data_as(D), cmd_buf)
-        return Run(s.times(), x_log, _command_array(cmd_buf), refs,
-                   tau_d[::2 * s.plant_substeps][:n], int(status))
+        x_log, cmd_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
+
+        def ptr(a):
+            return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+        vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
+        status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs), ptr(tau_d),
+                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log))
+        return Run(s.times(), x_log, cmd_log, refs, tau_d[::2 * s.plant_substeps][:n], int(status))
 
 
 def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) -> Run:

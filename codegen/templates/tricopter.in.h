@@ -45,6 +45,13 @@ enum tri_state_layout {
   TRI_NX = {{ n_state }}
 };
 
+/* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
+enum tri_layout_size {
+{% for name, size in layout_sizes %}
+  TRI_N_{{ name }} = {{ size }}{{ "," if not loop.last }}
+{% endfor %}
+};
+
 /* Controller gains (Eqs. 29-39), read at run time. */
 typedef struct tri_gains {
 {{ members(gain_fields) }}} tri_gains;

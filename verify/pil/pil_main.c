@@ -1,0 +1,153 @@
+/* Processor-in-the-loop program: runs every public function of generated/ on the input vectors of
+ * pil_cases.h (written by verify/embedded.py) and prints each output as the hex bits of its
+ * floats, one line per call: "<function> <case> <hex> <hex> ...".  On the Cortex-M4 it also
+ * measures each function's stack depth by painting the stack below it ("stack <function> <bytes>").
+ * Built in single precision only. */
+#include "tricopter.h"
+
+#include "pil_io.h"
+#include "pil_cases.h"
+
+typedef union {
+  tri_real value;
+  unsigned int bits;
+} pil_bits;
+
+static char line[4096];
+static int used;
+
+static void put(const char *s) {
+  while (*s && used < (int)sizeof line - 1) line[used++] = *s++;
+}
+
+static void put_hex(unsigned int u) {
+  static const char digits[] = "0123456789abcdef";
+  char text[10];
+  int i;
+  text[0] = ' ';
+  for (i = 0; i < 8; ++i) text[1 + i] = digits[(u >> (28 - 4 * i)) & 0xFu];
+  text[9] = '\0';
+  put(text);
+}
+
+static void put_int(long n) {
+  char text[24];
+  int i = 22;
+  text[23] = '\0';
+  if (n == 0) text[i--] = '0';
+  while (n > 0 && i > 0) {
+    text[i--] = (char)('0' + n % 10);
+    n /= 10;
+  }
+  text[i] = ' ';
+  put(text + i);
+}
+
+static void begin(const char *name, int index) {
+  used = 0;
+  put(name);
+  put_int(index);
+}
+
+static void emit(const tri_real *values, int n) {
+  int i;
+  for (i = 0; i < n; ++i) {
+    pil_bits b;
+    b.value = values[i];
+    put_hex(b.bits);
+  }
+}
+
+static void end(void) {
+  line[used++] = '\n';
+  line[used] = '\0';
+  pil_write(line);
+}
+
+#ifdef __arm__
+/* Stack depth of one call: paint PAINT words below the stack pointer, call, and find the deepest
+ * word that changed.  Painting and scanning happen inline in the caller's frame (ARM has no red
+ * zone below sp), so nothing but the call under test writes there. */
+#define PAINT 4096
+#define PATTERN 0xA5A5A5A5u
+static void report_depth(const char *name, int words) {
+  used = 0;
+  put("stack ");
+  put(name);
+  put_int((long)words * 4);
+  end();
+}
+#define MEASURE(name, call)                                  \
+  do {                                                       \
+    volatile unsigned int *sp_;                              \
+    int i_;                                                  \
+    __asm__ volatile("mov %0, sp" : "=r"(sp_));              \
+    for (i_ = 1; i_ <= PAINT; ++i_) sp_[-i_] = PATTERN;      \
+    (void)(call);                                            \
+    for (i_ = PAINT; i_ >= 1 && sp_[-i_] == PATTERN; --i_) { \
+    }                                                        \
+    report_depth(name, i_);                                  \
+  } while (0)
+#else
+#define MEASURE(name, call) ((void)0)
+#endif
+
+static void run_model(void) {
+  int i;
+  for (i = 0; i < PIL_N_MODEL; ++i) {
+    const tri_params *p = &MODEL_P[i];
+    tri_real out[12], f[3], delta;
+    (void)tri_rotation(p, MODEL_ETA[i], out);
+    begin("tri_rotation", i); emit(out, 9); end();
+    (void)tri_mass_matrix(p, MODEL_ETA[i], out);
+    begin("tri_mass_matrix", i); emit(out, 9); end();
+    (void)tri_coriolis(p, MODEL_ETA[i], MODEL_ETA_DOT[i], out);
+    begin("tri_coriolis", i); emit(out, 9); end();
+    (void)tri_wrench(p, MODEL_F[i], MODEL_DELTA[i], out);
+    begin("tri_wrench", i); emit(out, 4); end();
+    (void)tri_wrench_inverse(p, MODEL_W[i], f, &delta);
+    begin("tri_wrench_inverse", i); emit(f, 3); emit(&delta, 1); end();
+    (void)tri_dynamics(p, MODEL_X[i], MODEL_F[i], MODEL_DELTA[i], MODEL_TAU_D[i], out);
+    begin("tri_dynamics", i); emit(out, 12); end();
+  }
+}
+
+static void run_controller(void) {
+  tri_controller c;
+  tri_command cmd;
+  int k;
+  if (tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW) != TRI_OK) {
+    pil_write("init failed\n");
+    pil_exit(1);
+  }
+  for (k = 0; k < PIL_N_STEPS; ++k) {
+    (void)tri_controller_step(&c, &CTRL_Y[k], &CTRL_R[k], CTRL_DT[k], &cmd);
+    begin("tri_controller_step", k);
+    PIL_EMIT_COMMAND(cmd);
+    end();
+  }
+}
+
+static void measure_stack(void) {
+  tri_real out[12], f[3], delta;
+  tri_controller c;
+  tri_command cmd;
+  const tri_params *p = &MODEL_P[0];
+  (void)out; (void)f; (void)delta; (void)c; (void)cmd; (void)p;
+  MEASURE("tri_rotation", tri_rotation(p, MODEL_ETA[0], out));
+  MEASURE("tri_mass_matrix", tri_mass_matrix(p, MODEL_ETA[0], out));
+  MEASURE("tri_coriolis", tri_coriolis(p, MODEL_ETA[0], MODEL_ETA_DOT[0], out));
+  MEASURE("tri_wrench", tri_wrench(p, MODEL_F[0], MODEL_DELTA[0], out));
+  MEASURE("tri_wrench_inverse", tri_wrench_inverse(p, MODEL_W[0], f, &delta));
+  MEASURE("tri_dynamics", tri_dynamics(p, MODEL_X[0], MODEL_F[0], MODEL_DELTA[0], MODEL_TAU_D[0], out));
+  MEASURE("tri_controller_init", tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW));
+  MEASURE("tri_controller_step", tri_controller_step(&c, &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd));
+}
+
+int main(void) {
+  run_model();
+  run_controller();
+  measure_stack();
+  pil_write("done\n");
+  return 0;
+}
