@@ -1,11 +1,12 @@
 # make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
 # make figures: the paper scenario with RISE and PD, into docs/figures/paper (the README's figures)
+# make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv first)
 PYTHON ?= python3
 VENV   := .venv
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures system-deps clean
+.PHONY: run test figures bench system-deps clean
 run: $(STAMP)
 	$(VENV)/bin/tririse all
 
@@ -14,6 +15,10 @@ test: $(STAMP) system-deps
 
 figures: $(STAMP)
 	$(VENV)/bin/tririse compare scenarios/paper.toml --out docs/figures/paper
+
+bench: $(STAMP)
+	$(VENV)/bin/pip install --quiet -e '.[bench]'
+	$(VENV)/bin/tririse bench
 
 system-deps:
 	@sh .ci/system-deps

@@ -17,19 +17,31 @@ def _say(msg: str) -> None:
 
 
 def _generate(args) -> int:
-    from tririse.codegen.generate import generate
+    from tririse.codegen import cache
     from tririse.codegen.writer import write_tree
 
     vehicle = load_vehicle(args.params)
-    _say(f"deriving and generating from {args.params} ...")
     t0 = time.perf_counter()
-    out = generate(vehicle, progress=lambda msg: _say(f"  {msg} ..."))
-    write_tree(out.files, args.out)
-    elapsed = time.perf_counter() - t0
-    _say(f"wrote {len(out.files)} files to {args.out} in {elapsed:.1f} s (input hash {out.input_hash[:12]})")
-    _say(f"  {'function':<22}{'instructions':>14}{'operations':>12}")
-    for s in out.stats:
-        _say(f"  {s.name:<22}{s.n_instructions:>14}{s.n_operations:>12}")
+    digest = cache.key(vehicle.vector())
+    hit = None if getattr(args, "no_cache", False) else cache.load(digest)
+    if hit:
+        files, stats = hit
+        write_tree(files, args.out)
+        _say(f"sources, parameters and versions unchanged: wrote the cached generation {digest[:12]} "
+             f"({len(files)} files) to {args.out} in {time.perf_counter() - t0:.2f} s")
+    else:
+        from tririse.codegen.generate import generate
+
+        _say(f"deriving and generating from {args.params} ...")
+        out = generate(vehicle, progress=lambda msg: _say(f"  {msg} ..."))
+        files, stats = out.files, [(s.name, s.n_instructions, s.n_operations) for s in out.stats]
+        write_tree(files, args.out)
+        write_tree(cache.encode(files, stats), cache.entry(digest))
+        _say(f"wrote {len(files)} files to {args.out} in {time.perf_counter() - t0:.1f} s "
+             f"(input hash {out.input_hash[:12]})")
+    _say(f"  {'function':<24}{'instructions':>14}{'operations':>12}")
+    for name, n_instructions, n_operations in stats:
+        _say(f"  {name:<24}{n_instructions:>14}{n_operations:>12}")
     return 0
 
 
@@ -196,6 +208,43 @@ def _embedded(args) -> int:
     return 0 if ok else 1
 
 
+def _bench(args) -> int:
+    import json
+
+    from tririse.codegen.writer import write_tree
+    from tririse.verify import bench
+
+    import importlib.util
+
+    missing = [m for m in ("symforce",) if importlib.util.find_spec(m) is None]
+    if missing:
+        print("tririse bench: SymForce is not installed; install it with  .venv/bin/pip install -e '.[bench]'  "
+              "(or run  make bench)", file=sys.stderr)
+        return 2
+    _say("benchmark (medians; ratios measured side by side in this run) ...")
+    result = bench.run(args.generated, load_vehicle(args.params), _say)
+    _say("  regeneration, cold and unchanged (new processes) ...")
+    result["regeneration"] = bench.regeneration_seconds(args.params)
+    _say("  closed-loop simulation speed ...")
+    result["simulation"] = bench.simulation_speed(args.generated, paths.PAPER_SCENARIO)
+    write_tree({"bench.json": json.dumps(result, indent=2) + "\n"}, args.out)
+    _say(f"\n  {'function':<24}{'C ns':>8}{'sympy-C':>9}{'SymForce':>9}{'numpy':>10}{'x numpy':>9}"
+         f"{'Ir C':>7}{'Ir sympy':>9}{'Ir SymF':>8}{'ops C':>7}{'ops SymF':>9}")
+    for r in result["functions"]:
+        _say(f"  {r['function']:<24}{r['generated_ns']:>8.1f}{r['sympy_c_ns']:>9.1f}{_num(r['symforce_ns'], '.1f'):>9}"
+             f"{r['numpy_ns']:>10.0f}{r['speedup_vs_numpy']:>9.0f}{_num(r['generated_instructions_per_call'], '.0f'):>7}"
+             f"{_num(r['sympy_c_instructions_per_call'], '.0f'):>9}{_num(r['symforce_instructions_per_call'], '.0f'):>8}"
+             f"{r['casadi_operations']:>7}{_num(r['symforce_total_ops'], 'd'):>9}")
+    _say("  ns: median per call at -O2 (ratios from this one run); Ir: instructions per call under callgrind, libm "
+         "included; ops: CasADi operations after CSE, SymForce's 'Total ops'")
+    g, sim = result["regeneration"], result["simulation"]
+    _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, unchanged {g['regenerate_unchanged_s']:.2f} s")
+    _say(f"  simulation of {sim['scenario']}: {sim['simulated_s']:g} s in {sim['wall_s']:.3f} s wall = "
+         f"{sim['real_time_factor']:.0f}x real time")
+    _say(f"wrote {args.out / 'bench.json'}")
+    return 0
+
+
 def _all(args) -> int:
     args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
@@ -230,8 +279,9 @@ def parser() -> argparse.ArgumentParser:
         p.set_defaults(func=fn)
         return p
 
-    add("generate", _generate, "derive the model and write generated/ atomically").add_argument(
-        "--out", type=Path, default=paths.GENERATED, help="output folder (default: generated/)")
+    p = add("generate", _generate, "derive the model and write generated/ atomically")
+    p.add_argument("--out", type=Path, default=paths.GENERATED, help="output folder (default: generated/)")
+    p.add_argument("--no-cache", action="store_true", help="derive again even if nothing changed (.cache/)")
     add("check", _check, "fail if generated/ differs from a fresh generation").add_argument(
         "--generated", type=Path, default=paths.GENERATED)
     for name, fn, help_ in (("verify", _verify, "compile generated/ and compare it with the numpy reference"),
@@ -251,6 +301,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--generated", type=Path, default=paths.GENERATED)
     p = add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
     p.add_argument("--generated", type=Path, default=paths.GENERATED)
+    p = add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)")
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
+    p.add_argument("--out", type=Path, default=paths.RESULTS / "bench", help="folder for bench.json")
     p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors", False)
     p.add_argument("scenario", type=Path)
     p.add_argument("--out", type=Path, required=True)

@@ -122,12 +122,12 @@ def _validity_checks(ptr: str, fields, rules) -> list[str]:
 
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
-    """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse."""
+    """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse over all outputs."""
     sx_p = ca.SX.sym("p", len(PARAMS))
     sx_in = [ca.SX.sym(a.name, a.size) for a in spec.inputs]
     outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in),
                      spec.bindings)
-    outs = [ca.cse(o) for o in outs]
+    outs = ca.cse(outs)  # jointly, so that subexpressions stay shared across outputs
     return ca.Function(f"tri_{spec.name}", [sx_p, *sx_in], outs,
                        ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
 

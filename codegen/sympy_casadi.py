@@ -15,8 +15,10 @@ import sympy as sp
 _UNARY = {
     sp.sin: ca.sin, sp.cos: ca.cos, sp.tan: ca.tan, sp.asin: ca.asin, sp.acos: ca.acos,
     sp.atan: ca.atan, sp.exp: ca.exp, sp.log: ca.log, sp.Abs: ca.fabs, sp.sign: ca.sign,
-    sp.sinh: ca.sinh, sp.cosh: ca.cosh, sp.tanh: ca.tanh,
+    sp.sinh: ca.sinh, sp.cosh: ca.cosh, sp.tanh: ca.tanh, sp.floor: ca.floor,
 }
+_RELATIONAL = {sp.StrictGreaterThan: lambda a, b: a > b, sp.GreaterThan: lambda a, b: a >= b,
+               sp.StrictLessThan: lambda a, b: a < b, sp.LessThan: lambda a, b: a <= b}
 
 
 class UnsupportedExpression(TypeError):
@@ -58,10 +60,16 @@ class Bridge:
         if isinstance(e, sp.Symbol):
             raise UnsupportedExpression(f"free symbol {e} is not an input of the function")
         if e.is_Add:
-            terms = [self(a) for a in e.args]
-            out = terms[0]
-            for t in terms[1:]:
+            # a + (-c) b is built as a - c b: one subtraction instead of a negation or a multiply by -1
+            plus, minus = [], []
+            for a in e.args:
+                coeff, rest = a.as_coeff_Mul()
+                (minus if coeff.is_negative else plus).append(self(-a) if coeff.is_negative else self(a))
+            out = plus[0] if plus else -minus.pop(0)
+            for t in plus[1:]:
                 out = out + t
+            for t in minus:
+                out = out - t
             return out
         if e.is_Mul:
             return self._mul(e)
@@ -74,6 +82,11 @@ class Bridge:
                 return cafn(self(e.args[0]))
         if isinstance(e, sp.sec):
             return 1 / ca.cos(self(e.args[0]))
+        if isinstance(e, sp.Piecewise):
+            return self._piecewise(e.args)
+        for rel, op in _RELATIONAL.items():
+            if isinstance(e, rel):
+                return op(self(e.lhs), self(e.rhs))
         if isinstance(e, (sp.Min, sp.Max)):
             op = ca.fmin if isinstance(e, sp.Min) else ca.fmax
             args = [self(a) for a in e.args]
@@ -82,6 +95,15 @@ class Bridge:
                 out = op(out, a)
             return out
         raise UnsupportedExpression(f"no CasADi translation for {type(e).__name__}: {e}")
+
+    def _piecewise(self, pieces) -> ca.SX:
+        """Nested if_else: CasADi selects one branch exactly (the other is multiplied by nothing)."""
+        (value, cond), rest = pieces[0], pieces[1:]
+        if cond is sp.true:
+            return self(value)
+        if not rest:
+            raise UnsupportedExpression("Piecewise without a final (value, True) branch")
+        return ca.if_else(self(cond), self(value), self._piecewise(rest))
 
     def _mul(self, e: sp.Mul) -> ca.SX:
         # Split into numerator and denominator factors so a*b/c is one division, not a*b*(1/c).
@@ -126,17 +148,35 @@ class Bridge:
         self._memo[symbol] = value
 
 
+def _simplified(exprs: Sequence[sp.Expr], prefix: str) -> tuple[list[tuple[sp.Symbol, sp.Expr]], list[sp.Expr]]:
+    """Before CasADi's CSE: common factors pulled out of sums (sympy.factor_terms), then sympy.cse,
+    which also finds the shared products and powers that CasADi's purely structural CSE misses."""
+    return sp.cse([sp.factor_terms(e) for e in exprs], symbols=sp.numbered_symbols(prefix), order="none")
+
+
 def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
               sx_inputs: Sequence[ca.SX],
               bindings: Sequence[tuple[sp.Matrix, sp.Matrix]] = ()) -> list[ca.SX]:
     """Each sympy column ``exprs[i]`` as a dense SX column over the SX inputs.
 
     ``bindings`` are (symbols, expressions) pairs converted in order; each symbol then stands for
-    its converted expression, so a stage used by several outputs is built once."""
+    its converted expression, so a stage used by several outputs is built once.  Every stage and
+    the outputs go through ``_simplified`` first."""
     symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs) for i, sym in enumerate(mat)}
     bridge = Bridge(symbol_map)
-    for symbols, values in bindings:
-        converted = [bridge(v) for v in values]
-        for sym, value in zip(symbols, converted):
+
+    def convert(values: Sequence[sp.Expr], stage: int) -> list[ca.SX]:
+        replacements, reduced = _simplified(values, f"_cse{stage}_")
+        for sym, e in replacements:
+            bridge.bind(sym, bridge(e))
+        return [bridge(e) for e in reduced]
+
+    for k, (symbols, values) in enumerate(bindings):
+        for sym, value in zip(symbols, convert(list(values), k)):
             bridge.bind(sym, value)
-    return [ca.densify(ca.vertcat(*[bridge(e) for e in mat])) for mat in exprs]
+    flat = convert([e for mat in exprs for e in mat], len(bindings))
+    out, i = [], 0
+    for mat in exprs:
+        out.append(ca.densify(ca.vertcat(*flat[i:i + len(mat)])))
+        i += len(mat)
+    return out

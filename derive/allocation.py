@@ -116,6 +116,21 @@ def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
     return sp.Matrix([f1, f2, f3]), sp.atan2(sp.expand(num_b), sp.expand(num_a))
 
 
+@cache
+def inverse_matrix() -> sp.Matrix:
+    """A^-1 [1/m, 1/N...]: (f_1, f_2, a_3, b_3) = A^-1 (T, tau).  It depends on the parameters only,
+    so the controller computes it once (tri_controller_init); two entries are structurally zero."""
+    return allocation_matrix().inv().applyfunc(sp.factor)
+
+
+def linear_inverse_with(A_inv: sp.Matrix) -> sp.Matrix:
+    """(f_1, f_2, a_3, b_3) = A_inv (T, tau) for a run-time matrix A_inv, keeping the structural zeros
+    of ``inverse_matrix``."""
+    zeros = inverse_matrix()
+    structured = sp.Matrix(4, 4, lambda i, j: 0 if zeros[i, j] == 0 else A_inv[i, j])
+    return structured * sp.Matrix([s.T, *s.tau])
+
+
 def allocation_matrix() -> sp.Matrix:
     """The 4x4 matrix A of w = A (f_1, f_2, a_3, b_3)."""
     return _tail_linear_wrench().jacobian([s.f_rotor[0], s.f_rotor[1], tail_a, tail_b])

@@ -5,13 +5,17 @@ angular acceleration.  Integrating (39) from 0 to t removes it:
 
     u(t) = -(k_s + 1) (s(t) - s(0)) - nu(t),   nu_dot = (k_s + 1) beta s + h sign(s),  nu(0) = 0,
 
-which needs only s = e_dot + alpha e, i.e. attitude and body rate.  The controller keeps nu as
-an explicit integrator state (forward Euler: nu_{k+1} = nu_k + dt nu_dot_k, so u_k depends on
-samples before k only through nu_k) and u(0) = 0 makes the start bumpless.  Products are
-elementwise: alpha, beta, k_s and h are diagonal (one gain per Euler angle).
+which needs only s = e_dot + alpha e, i.e. attitude and body rate.  The controller keeps one
+state per axis, w = (k_s + 1) s(0) - nu, so that
+
+    u = -(k_s + 1) s + w,   w_dot = -(k_s + 1) beta s - h sign(s),   w(0) = (k_s + 1) s(0),
+
+advanced by forward Euler (w_{k+1} = w_k + dt w_dot_k: u_k depends on earlier samples only through
+w_k); w(0) makes u(0) = 0, a bumpless start.  Products are elementwise: alpha, beta, k_s and h are
+diagonal (one gain per Euler angle).
 
 The PD baseline the README compares against is the same law with its integral removed,
-u = -(k_s + 1) s = -(k_s + 1)(e_dot + alpha e): s0 = 0 and nu = 0 held.
+u = -(k_s + 1) s = -(k_s + 1)(e_dot + alpha e): w = 0 held.
 
 The torque map is (15) written through Omega: tau = J (Psi u + Psi_dot eta_dot) + Omega x J Omega,
 which equals the printed J Psi u + Phi^T C eta_dot (``check_torque_map_equals_eq15``) and costs a
@@ -39,12 +43,16 @@ def measured_euler_rates() -> sp.Matrix:
     return Phi() * s.omega_body
 
 
+def wrap_angle(a: sp.Expr) -> sp.Expr:
+    """a - 2 pi floor((a + pi) / (2 pi)) [rad]: a wrapped to [-pi, pi), one floor and no trigonometry."""
+    return a - 2 * sp.pi * sp.floor((a + sp.pi) / (2 * sp.pi))
+
+
 @cache
 def attitude_error() -> sp.Matrix:
-    """Eq. (18): e_eta = eta - eta_d [rad], with the yaw error wrapped to (-pi, pi] so that a yaw
+    """Eq. (18): e_eta = eta - eta_d [rad], with the yaw error wrapped to [-pi, pi) so that a yaw
     estimate reported in (-pi, pi] does not jump by 2 pi across the branch cut."""
-    e_yaw = s.psi - s.psi_d
-    return sp.Matrix([s.phi - s.phi_d, s.theta - s.theta_d, sp.atan2(sp.sin(e_yaw), sp.cos(e_yaw))])
+    return sp.Matrix([s.phi - s.phi_d, s.theta - s.theta_d, wrap_angle(s.psi - s.psi_d)])
 
 
 @cache
@@ -55,13 +63,29 @@ def filtered_error() -> sp.Matrix:
 
 @cache
 def rise_law() -> tuple[sp.Matrix, sp.Matrix]:
-    """Eq. (39), integrated: u = -(k_s + 1)(s - s0) - nu [rad/s^2] and nu_dot = (k_s + 1) beta s +
-    h sign(s) [rad/s^3], with s0 = s(0) [rad/s] and nu the integrator state [rad/s^2]."""
+    """Eq. (39), integrated: u = -(k_s + 1) s + w [rad/s^2] and w_dot = -(k_s + 1) beta s -
+    h sign(s) [rad/s^3], w the integrator state [rad/s^2]."""
     gain = s.k_s + sp.ones(3, 1)
-    u = -_elementwise(gain, s.s_eta - s.s_eta0) - s.nu
-    nu_dot = (_elementwise(_elementwise(gain, s.beta_eta), s.s_eta)
+    u = -_elementwise(gain, s.s_eta) + s.w_rise
+    w_dot = -(_elementwise(_elementwise(gain, s.beta_eta), s.s_eta)
               + _elementwise(s.h_eta, s.s_eta.applyfunc(sp.sign)))
-    return u, nu_dot
+    return u, w_dot
+
+
+@cache
+def rise_state_now() -> sp.Matrix:
+    """The state this step uses: w, or on the first step (first = 1) its initial value (k_s + 1) s,
+    which gives u(0) = 0."""
+    gain = s.k_s + sp.ones(3, 1)
+    return sp.Matrix([sp.Piecewise((g * si, s.first_step > 0), (wi, True))
+                      for g, si, wi in zip(gain, s.s_eta, s.w_rise)])
+
+
+@cache
+def rise_state_update() -> sp.Matrix:
+    """Forward Euler of w over dt [s]: w_now + dt w_dot (w_dot does not depend on w)."""
+    _, w_dot = rise_law()
+    return rise_state_now() + s.dt * w_dot
 
 
 @cache
@@ -84,12 +108,14 @@ def check_torque_map_equals_eq15() -> bool:
 
 def check_integral_form_is_eq39() -> bool:
     """d/dt of the integrated law is Eq. (39): u_dot = -(k_s + 1) r - h sign(s), r = s_dot + beta s
-    (Eq. 31), for arbitrary signals s(t) and the integrator nu_dot above (one channel)."""
+    (Eq. 31), for an arbitrary signal s(t) and the state w of ``rise_law`` (roll channel); and the
+    initial w gives u(0) = 0."""
     t = sp.Symbol("t", real=True)
-    k, b, h, s0 = sp.symbols("k b h s0", positive=True)
-    sig, nu = sp.Function("s")(t), sp.Function("nu")(t)
-    u = -(k + 1) * (sig - s0) - nu
-    nu_dot = (k + 1) * b * sig + h * sp.sign(sig)
+    u, w_dot = (x[0] for x in rise_law())
+    k, b, h = s.k_s[0], s.beta_eta[0], s.h_eta[0]
+    sig, w = sp.Function("s")(t), sp.Function("w")(t)
+    u_t = u.subs({s.s_eta[0]: sig, s.w_rise[0]: w})
+    u_dot = u_t.diff(t).subs(w.diff(t), w_dot.subs(s.s_eta[0], sig))
     r = sig.diff(t) + b * sig
-    u_dot = u.diff(t).subs(nu.diff(t), nu_dot)
-    return sp.simplify(u_dot - (-(k + 1) * r - h * sp.sign(sig))) == 0
+    starts_at_zero = sp.simplify(u.subs(s.w_rise[0], (k + 1) * s.s_eta[0])) == 0
+    return starts_at_zero and sp.simplify(u_dot - (-(k + 1) * r - h * sp.sign(sig))) == 0

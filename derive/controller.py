@@ -1,11 +1,10 @@
-"""The controller's exported functions, Eqs. (15), (18), (24), (29)-(39): what ``codegen`` turns
-into C beside the model layer.
+"""The controller's exported function, Eqs. (15), (18), (24), (29)-(39): what ``codegen`` turns into
+C beside the model layer.
 
-tri_controller_step (codegen/templates/tricopter.in.c) calls them in this order each step:
-``position_loop`` (outer loop and reference attitude), ``attitude_error`` (s of Eq. 30; on the first
-step it also gives s0), ``attitude_loop`` (RISE law, torque map, exact inverse allocation), then
-advances the RISE integrator nu by forward Euler.  The stages are separate functions because s0
-must be taken between the second and the third.
+One function computes a whole step, so that CasADi's CSE shares the trigonometry of eta and psi_d
+and the rotation matrices between the outer loop, the attitude error, the torque map and the
+allocation.  tri_controller_step (codegen/templates/tricopter.in.c) calls it with the controller's
+state and stores the updated state it returns.
 """
 from __future__ import annotations
 
@@ -24,43 +23,58 @@ def _vec(name: str, unit: str, doc: str, size: int = 3) -> Arg:
     return Arg(name, size, unit, doc)
 
 
+def _scalar(name: str, unit: str, doc: str) -> Arg:
+    return Arg(name, 1, unit, doc, scalar=True)
+
+
 def controller_functions() -> tuple[FunctionSpec, ...]:
-    T, phi_d, theta_d = position_loop.thrust_and_attitude()
-    u, nu_dot = attitude_loop.rise_law()
-    inverse_f, inverse_delta = allocation.wrench_inverse()
-    thrust = Arg("T", 1, "N", "thrust demand along +z_B", scalar=True)
-    side = Arg("side_force", 1, "N", "the tail's side force f3 sin(delta) along -y_B", scalar=True)
-    eta_d = _vec("eta_d", "rad", "reference attitude (phi_d, theta_d, psi_d)")
-    eta_d_dot = _vec("eta_d_dot", "rad/s", "reference attitude rates")
-    s_eta = _vec("s", "rad/s", "filtered attitude error s_eta, Eq. (30)")
+    T, phi_d, theta_d, rates = position_loop.staged_attitude()
+    u, _ = attitude_loop.rise_law()
+    f1, f2, a3, b3 = allocation.linear_inverse_with(s.A_inv)
+    side = "the tail's side force f3 sin(delta) along -y_B"
     return (
         FunctionSpec(
-            "position_loop", "Eqs. (29), (24) and d(24)/dt",
-            "outer loop: thrust demand and reference attitude with its rates; side_force is the "
-            "previous step's (0 at the first)",
-            (GAINS, MEASUREMENT, REFERENCE, side), (thrust, eta_d, eta_d_dot),
-            (s.gains, s.x_state, s.reference, sp.Matrix([s.side_force])),
-            (sp.Matrix([s.T]), s.eta_d, position_loop.reference_attitude_rates()),
-            bindings=((s.v_ctrl, position_loop.outer_loop()),
-                      (sp.Matrix([s.T, s.phi_d, s.theta_d]), sp.Matrix([T, phi_d, theta_d])),
-                      (s.v_ctrl_dot, position_loop.virtual_control_rate()))),
+            "allocation_inverse", "Eq. (3) inverted, linear part",
+            "the matrix A^-1 with (f1, f2, f3 cos(delta), f3 sin(delta)) = A^-1 (T, tau); "
+            "tri_controller_init computes it once",
+            (), (Arg("A_inv", 16, "1, 1/m", "row-major 4x4"),), (),
+            (sp.Matrix(list(allocation.inverse_matrix())),)),
         FunctionSpec(
-            "attitude_error", "Eqs. (18), (30)", "attitude error (yaw wrapped to (-pi, pi]) and s_eta",
-            (GAINS, MEASUREMENT, eta_d, eta_d_dot),
-            (_vec("e", "rad", "attitude error e_eta = eta - eta_d"), s_eta),
-            (s.gains, s.x_state, s.eta_d, s.eta_d_dot),
-            (attitude_loop.attitude_error(), attitude_loop.filtered_error())),
-        FunctionSpec(
-            "attitude_loop", "Eqs. (39), (15), (3) inverted",
-            "RISE law, feedback-linearising torque and exact inverse allocation",
-            (GAINS, MEASUREMENT, s_eta, _vec("s0", "rad/s", "s_eta at the first step (0 for the PD law)"),
-             _vec("nu", "rad/s^2", "RISE integrator state (0 for the PD law)"), thrust),
-            (_vec("u", "rad/s^2", "eta_ddot demand u of Eq. (16)"),
+            "controller_update", "Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted",
+            "one controller step: outer loop, reference attitude and rates, filtered error, RISE law, "
+            "feedback-linearising torque, exact inverse allocation, and the next RISE state",
+            (GAINS, MEASUREMENT, REFERENCE, Arg("A_inv", 16, "1, 1/m", "tri_allocation_inverse of the parameters"),
+             _scalar("side_force", "N", f"{side}, of the previous step (0 at the first)"),
+             _vec("w", "rad/s^2", "RISE integrator state (0 for the PD law)"),
+             _scalar("first", "-", "1 on the first step of the RISE law, which sets w to (k_s + 1) s; else 0"),
+             _scalar("dt", "s", "step period")),
+            (_scalar("T", "N", "thrust demand along +z_B"),
+             _vec("eta_d", "rad", "reference attitude (phi_d, theta_d, psi_d)"),
+             _vec("eta_d_dot", "rad/s", "reference attitude rates"),
+             _vec("e", "rad", "attitude error e_eta = eta - eta_d"),
+             _vec("s", "rad/s", "filtered attitude error s_eta, Eq. (30)"),
+             _vec("u", "rad/s^2", "eta_ddot demand u of Eq. (16)"),
              _vec("tau", "N m", "body torque demand"), _vec("f", "N", "rotor thrusts f1, f2, f3"),
-             Arg("delta", 1, "rad", "tail servo angle", scalar=True),
-             _vec("nu_dot", "rad/s^3", "derivative of the RISE integrator state"), side),
-            (s.gains, s.x_state, s.s_eta, s.s_eta0, s.nu, sp.Matrix([s.T])),
-            (s.u_ctrl, s.tau, inverse_f, sp.Matrix([inverse_delta]), nu_dot,
-             sp.Matrix([allocation.linear_inverse()[3]])),
-            bindings=((s.u_ctrl, u), (s.tau, attitude_loop.torque_map()))),
+             _scalar("delta", "rad", "tail servo angle"),
+             _vec("w_next", "rad/s^2", "RISE integrator state for the next step"),
+             _scalar("side_force_next", "N", f"{side}, of this step's command")),
+            (s.gains, s.x_state, s.reference, sp.Matrix(list(s.A_inv)), sp.Matrix([s.side_force]), s.w_rise,
+             sp.Matrix([s.first_step]), sp.Matrix([s.dt])),
+            (sp.Matrix([s.T]), s.eta_d, s.eta_d_dot,
+             attitude_loop.attitude_error(), s.s_eta, s.u_ctrl, s.tau,
+             sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
+             sp.Matrix([sp.atan2(allocation.tail_b, allocation.tail_a)]),
+             attitude_loop.rise_state_update(), sp.Matrix([allocation.tail_b])),
+            bindings=((s.v_ctrl, position_loop.outer_loop()),
+                      *position_loop.attitude_stages()[0:1],
+                      *position_loop.attitude_stages()[2:3],
+                      (sp.Matrix([s.T, s.phi_d, s.theta_d]), sp.Matrix([T, phi_d, theta_d])),
+                      (s.v_ctrl_dot, position_loop.virtual_control_rate()),
+                      *position_loop.attitude_stages()[1:2],
+                      *position_loop.attitude_stages()[3:4],
+                      (s.eta_d_dot[0:2, 0], rates[0:2, 0]),
+                      (s.s_eta, attitude_loop.filtered_error()),
+                      (s.u_ctrl, u.subs(dict(zip(s.w_rise, attitude_loop.rise_state_now())))),
+                      (s.tau, attitude_loop.torque_map()),
+                      (sp.Matrix([allocation.tail_a, allocation.tail_b]), sp.Matrix([a3, b3])))),
     )

@@ -82,17 +82,21 @@ def check_passivity() -> bool:
     return matrix_is_identically_zero(sp.Matrix([form]), s.eta)
 
 
-@cache
-def plant() -> sp.Matrix:
-    """The full 6-DOF plant x_dot = f(x, f, delta, tau_d), x = [xi, xi_dot, eta, Omega].
-
-    m xi_ddot = R F_B - m g e3, with F_B the rotor force vector in {B} (including the tail's side
-    force -f_3 sin(delta) y_B); J Omega_dot = -Omega x J Omega + tau + tau_d (Eq. 1);
-    eta_dot = Phi(eta) Omega (Eq. 8).  Units: [m/s, m/s^2, rad/s, rad/s^2].
-    """
-    force_body, torque_body = force_torque_body()
+def rigid_body(force_body: sp.Matrix, torque_body: sp.Matrix) -> sp.Matrix:
+    """Eqs. (1), (8): x_dot of the rigid body under a body force F_B [N] and torque tau_B [N m]:
+    m xi_ddot = R F_B - m g e3, J Omega_dot = -Omega x J Omega + tau_B, eta_dot = Phi(eta) Omega.
+    Units: [m/s, m/s^2, rad/s, rad/s^2]."""
     omega = s.omega_body
     xi_ddot = R_inertial_body() * force_body / s.m - s.g * E3
     eta_dot = Phi() * omega
-    omega_dot = s.J.inv() * (-omega.cross(s.J * omega) + torque_body + s.tau_d)
+    omega_dot = s.J.inv() * (-omega.cross(s.J * omega) + torque_body)
     return sp.Matrix.vstack(s.xi_dot, xi_ddot, eta_dot, omega_dot)
+
+
+@cache
+def plant() -> sp.Matrix:
+    """The full 6-DOF plant x_dot = f(x, f, delta, tau_d), x = [xi, xi_dot, eta, Omega]: the rigid
+    body under the rotor force vector F_B (including the tail's side force -f_3 sin(delta) y_B)
+    and the rotor torque plus the disturbance tau_d."""
+    force_body, torque_body = force_torque_body()
+    return rigid_body(force_body, torque_body + s.tau_d)

@@ -340,9 +340,9 @@ def rows() -> tuple[Row, ...]:
         Row("38", "Open-loop error dynamics", check_eq38, "",
             "Reproduced with the derived (35)-(36).", "test_eq37_to_eq40_follow_with_the_derived_n"),
         Row("39", "RISE law u̇ = −(g+1)r − h sign(s)", attitude_loop.check_integral_form_is_eq39, "",
-            "Reproduced by the implemented integral form u = −(g+1)(s − s(0)) − ν, "
-            "ν̇ = (g+1)βs + h sign(s), which needs no η̈ (derive/attitude_loop.py). The gain g is "
-            "called k_s in the toolchain: g is gravity.", "test_eq39_integral_form_differentiates_to_eq39"),
+            "Reproduced by the implemented integral form u = −(g+1)s + w, ẇ = −(g+1)βs − h sign(s), "
+            "w(0) = (g+1)s(0), i.e. u = −(g+1)(s − s(0)) − ∫((g+1)βs + h sign s), which needs no η̈ "
+            "(derive/attitude_loop.py). The gain g is called k_s in the toolchain: g is gravity.", "test_eq39_integral_form_differentiates_to_eq39"),
         Row("40", "Closed-loop error dynamics", check_eq40, "", "Reproduced: (38) with (39).",
             "test_eq37_to_eq40_follow_with_the_derived_n"),
         Row("41", "‖Ñ‖ ≤ ρ(‖η_φ‖)‖η_φ‖", _always_consistent, "",

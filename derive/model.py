@@ -78,4 +78,13 @@ def model_functions() -> tuple[FunctionSpec, ...]:
                       Arg("tau_d", 3, "N m", "disturbance torque in {B}")),
                      (Arg("xdot", s.N_STATE, "SI", "state derivative"),),
                      (s.x_state, s.f_rotor, sp.Matrix([s.delta]), s.tau_d), (dynamics.plant(),)),
+        FunctionSpec("rotor_forces", "Eq. (3), as vectors",
+                     "rotor thrusts and servo angle -> body force F_B (with the tail's side force) and torque",
+                     (f, delta), (Arg("F_B", 3, "N", "rotor force in {B}"), Arg("tau_B", 3, "N m", "rotor torque in {B}")),
+                     (s.f_rotor, sp.Matrix([s.delta])), allocation.force_torque_body()),
+        FunctionSpec("rigid_body", "Eqs. (1), (8)", "rigid body x_dot = f(x, F_B, tau_B) under a body wrench",
+                     (Arg("x", s.N_STATE, "SI", "state [xi, xi_dot, eta, omega_body]"),
+                      Arg("F_B", 3, "N", "body force in {B}"), Arg("tau_B", 3, "N m", "body torque in {B}")),
+                     (Arg("xdot", s.N_STATE, "SI", "state derivative"),),
+                     (s.x_state, s.force_body, s.torque_body), (dynamics.rigid_body(s.force_body, s.torque_body),)),
     )

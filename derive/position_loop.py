@@ -87,16 +87,52 @@ def virtual_control_rate() -> sp.Matrix:
     return -s.K_xi * E_xi_dot + s.xi_d_dddot
 
 
+#: Stage symbols of (24): (a, b, c) of ``_attitude_components``, rho = sqrt(b^2 + c^2), and their rates.
+STAGE = sp.Matrix(sp.symbols("a_v b_v c_v rho_v", real=True))
+STAGE_DOT = sp.Matrix(sp.symbols(r"\dot{a}_v \dot{b}_v \dot{c}_v \dot{\rho}_v", real=True))
+
+
+def _time_derivative(expr: sp.Expr, variables, rates) -> sp.Expr:
+    return sum((sp.diff(expr, x) * xd for x, xd in zip(variables, rates)), sp.Integer(0))
+
+
+@cache
+def attitude_stages() -> tuple[tuple[sp.Matrix, sp.Matrix], ...]:
+    """(symbols, expressions) in evaluation order: (a, b, c) in (v, psi_d), their time derivatives in
+    (v_dot, psi_d_dot), then rho and its time derivative.  Every derivative is sympy's chain rule."""
+    a, b, c, rho = STAGE
+    abc = sp.Matrix(_attitude_components())
+    inputs, rates = [*s.v_ctrl, s.psi_d], [*s.v_ctrl_dot, s.psi_d_dot]
+    rho_expr = sp.sqrt(b**2 + c**2)
+    return ((STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], abc.applyfunc(lambda e: _time_derivative(e, inputs, rates))),
+            (STAGE[3:4, 0], sp.Matrix([rho_expr])),
+            (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, STAGE[1:3, 0], STAGE_DOT[1:3, 0])])))
+
+
+def staged_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Matrix]:
+    """T, phi_d, theta_d of (24) and eta_d_dot, over the stage symbols of ``attitude_stages``:
+    T = m sqrt(a^2 + rho^2), phi_d = atan2(a, rho), theta_d = atan2(b, c), and the rates by the
+    chain rule through the stages."""
+    a, b, c, rho = STAGE
+    phi_d, theta_d = sp.atan2(a, rho), sp.atan2(b, c)
+    rates = [_time_derivative(phi_d, (a, rho), (STAGE_DOT[0], STAGE_DOT[3])),
+             _time_derivative(theta_d, (b, c), (STAGE_DOT[1], STAGE_DOT[2]))]
+    return s.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, s.psi_d_dot])
+
+
+def unstage(expr):
+    """An expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot)."""
+    for symbols, values in reversed(attitude_stages()):
+        expr = expr.subs(dict(zip(symbols, values)))
+    return expr
+
+
 @cache
 def reference_attitude_rates() -> sp.Matrix:
     """eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d), d/dt (phi_d, theta_d) =
-    d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself."""
-    _, phi_d, theta_d = thrust_and_attitude()
-    rates = []
-    for angle in (phi_d, theta_d):
-        rate = sum((sp.diff(angle, vi) * vdi for vi, vdi in zip(s.v_ctrl, s.v_ctrl_dot)), sp.Integer(0))
-        rates.append(rate + sp.diff(angle, s.psi_d) * s.psi_d_dot)
-    return sp.Matrix([*rates, s.psi_d_dot])
+    d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself; the
+    generated code evaluates the staged form of ``staged_attitude``."""
+    return unstage(staged_attitude()[3])
 
 
 def check_thrust_and_attitude_invert_virtual_control() -> bool:

@@ -118,6 +118,9 @@ f_rotor = sp.Matrix(sp.symbols("f_1:4", real=True))
 delta = sp.Symbol("delta", real=True)
 #: External disturbance torque in {B} [N m].
 tau_d = sp.Matrix(sp.symbols(r"\tau_{d1} \tau_{d2} \tau_{d3}", real=True))
+#: A body force and torque acting on the rigid body [N, N m].
+force_body = sp.Matrix(sp.symbols("F_B1:4", real=True))
+torque_body = sp.Matrix(sp.symbols("tau_B1:4", real=True))
 #: Wrench demand: thrust magnitude T along +z_B [N] and body torque tau [N m].
 T = sp.Symbol("T", real=True)
 tau = sp.Matrix(sp.symbols(r"\tau_\phi \tau_\theta \tau_\psi", real=True))
@@ -150,11 +153,14 @@ gains = sp.Matrix.vstack(sp.Matrix(list(K_xi)), alpha_eta, beta_eta, k_s, h_eta)
 v_ctrl_dot = sp.Matrix(sp.symbols(r"\dot{v}_x \dot{v}_y \dot{v}_z", real=True))
 phi_d_dot, theta_d_dot = sp.symbols(r"\dot{\phi}_d \dot{\theta}_d", real=True)
 eta_d_dot = sp.Matrix([phi_d_dot, theta_d_dot, psi_d_dot])
-#: Filtered attitude error s_eta of Eq. (30), its initial value, and the RISE integrator state.
+#: Filtered attitude error s_eta of Eq. (30), and the RISE integrator state w (derive.attitude_loop).
 s_eta = sp.Matrix(sp.symbols("s_phi s_theta s_psi", real=True))
-s_eta0 = sp.Matrix(sp.symbols("s_phi0 s_theta0 s_psi0", real=True))
-nu = sp.Matrix(sp.symbols("nu_phi nu_theta nu_psi", real=True))
+w_rise = sp.Matrix(sp.symbols("w_phi w_theta w_psi", real=True))
+#: Controller period [s], and 1 on the first step of the RISE law (else 0).
+dt, first_step = sp.symbols("dt first", real=True)
 #: Inner-loop control u = eta_ddot demand of Eq. (16) [rad/s^2].
 u_ctrl = sp.Matrix(sp.symbols("u_phi u_theta u_psi", real=True))
+#: The inverse allocation matrix A^-1 (derive.allocation.inverse_matrix), row-major, at run time.
+A_inv = sp.Matrix(4, 4, sp.symbols("Ainv_1:17", real=True))
 #: The tail's side force f_3 sin(delta) [N] (along -y_B) of the previous command.
 side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)

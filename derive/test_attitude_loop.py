@@ -16,16 +16,19 @@ def test_integral_form_differentiates_to_eq39():
 
 
 def test_rise_law_starts_at_zero_and_integrates_sign_of_s():
-    u, nu_dot = al.rise_law()
-    start = {**dict(zip(s.s_eta0, s.s_eta)), **dict(zip(s.nu, [0, 0, 0]))}
-    assert u.subs(start) == sp.zeros(3, 1)  # bumpless: u(0) = 0
-    assert nu_dot.diff(s.h_eta[0]) == sp.Matrix([sp.sign(s.s_eta[0]), 0, 0])
+    u, w_dot = al.rise_law()
+    first = dict(zip(s.w_rise, al.rise_state_now().subs(s.first_step, 1)))
+    assert u.subs(first) == sp.zeros(3, 1)  # bumpless: u(0) = 0
+    assert al.rise_state_now().subs(s.first_step, 0) == s.w_rise  # later steps keep their state
+    assert w_dot.diff(s.h_eta[0]) == sp.Matrix([-sp.sign(s.s_eta[0]), 0, 0])
+    assert al.rise_state_update().diff(s.dt).subs(s.first_step, 0) == w_dot
 
 
 def test_yaw_error_is_wrapped_across_the_branch_cut():
     e = al.attitude_error()[2]
-    value = float(e.subs({s.psi: math.pi - 0.1, s.psi_d: -math.pi + 0.1}))
-    assert abs(value - (-0.2)) < 1e-12
+    for psi, psi_d, wrapped in ((math.pi - 0.1, -math.pi + 0.1, -0.2), (-3.0, 3.0, 2 * math.pi - 6.0),
+                                (0.3, 0.1, 0.2), (7.0, 0.0, 7.0 - 2 * math.pi)):
+        assert abs(float(e.subs({s.psi: psi, s.psi_d: psi_d})) - wrapped) < 1e-12
     assert al.attitude_error()[0] == s.phi - s.phi_d
 
 

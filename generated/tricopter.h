@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:8b35541fac67ccc731bccf26cb90903209ba8522504f8ce18fea5984c33ed48a
+ * Input hash: sha256:f2def9b5e2d344ea314b9d764b3e19f600b8f602c21890492403d0ebb7b5525b
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -104,7 +104,7 @@ typedef struct tri_command {
 
 /* Inner-loop law. */
 enum tri_law {
-  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1)(s - s0) - nu, nu' = (k_s+1) beta s + h sign(s) */
+  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
   TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
 };
 
@@ -114,10 +114,10 @@ typedef struct tri_controller {
   tri_params params;
   tri_gains gains;
   int law;          /* enum tri_law */
-  int started;      /* 0 until the first step has taken s0 */
-  tri_real s0[3];   /* [rad/s] s_eta at the first step (RISE); 0 (PD) */
-  tri_real nu[3];   /* [rad/s^2] RISE integrator state */
+  int started;      /* 0 until the first step */
+  tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
+  tri_real A_inv[16];  /* tri_allocation_inverse of params, computed once */
 } tri_controller;
 
 /* Fill *p with the default vehicle (0.5 kg, the paper's unless regenerated from another file). */
@@ -165,42 +165,49 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
 int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, const tri_real tau_d[3], tri_real xdot[12]);
 
-/* Eqs. (29), (24) and d(24)/dt: outer loop: thrust demand and reference attitude with its rates; side_force is the previous step's (0 at the first).
+/* Eq. (3), as vectors: rotor thrusts and servo angle -> body force F_B (with the tail's side force) and torque.
+ *   in  f[3] [N] rotor thrusts f1, f2, f3
+ *   in  delta [rad] tail servo angle
+ *   out F_B[3] [N] rotor force in {B}
+ *   out tau_B[3] [N m] rotor torque in {B}
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_rotor_forces(const tri_params *p, const tri_real f[3], tri_real delta, tri_real F_B[3], tri_real tau_B[3]);
+
+/* Eqs. (1), (8): rigid body x_dot = f(x, F_B, tau_B) under a body wrench.
+ *   in  x[12] [SI] state [xi, xi_dot, eta, omega_body]
+ *   in  F_B[3] [N] body force in {B}
+ *   in  tau_B[3] [N m] body torque in {B}
+ *   out xdot[12] [SI] state derivative
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_rigid_body(const tri_params *p, const tri_real x[12], const tri_real F_B[3], const tri_real tau_B[3], tri_real xdot[12]);
+
+/* Eq. (3) inverted, linear part: the matrix A^-1 with (f1, f2, f3 cos(delta), f3 sin(delta)) = A^-1 (T, tau); tri_controller_init computes it once.
+ *   out A_inv[16] [1, 1/m] row-major 4x4
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
+
+/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.
  *   in  gains[30] [SI] controller gains
  *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
  *   in  r[14] [SI] position and yaw reference with derivatives
- *   in  side_force [N] the tail's side force f3 sin(delta) along -y_B
+ *   in  A_inv[16] [1, 1/m] tri_allocation_inverse of the parameters
+ *   in  side_force [N] the tail's side force f3 sin(delta) along -y_B, of the previous step (0 at the first)
+ *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
+ *   in  first [-] 1 on the first step of the RISE law, which sets w to (k_s + 1) s; else 0
+ *   in  dt [s] step period
  *   out T [N] thrust demand along +z_B
  *   out eta_d[3] [rad] reference attitude (phi_d, theta_d, psi_d)
  *   out eta_d_dot[3] [rad/s] reference attitude rates
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_position_loop(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, tri_real side_force, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3]);
-
-/* Eqs. (18), (30): attitude error (yaw wrapped to (-pi, pi]) and s_eta.
- *   in  gains[30] [SI] controller gains
- *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
- *   in  eta_d[3] [rad] reference attitude (phi_d, theta_d, psi_d)
- *   in  eta_d_dot[3] [rad/s] reference attitude rates
  *   out e[3] [rad] attitude error e_eta = eta - eta_d
  *   out s[3] [rad/s] filtered attitude error s_eta, Eq. (30)
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_attitude_error(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_real eta_d[3], const tri_real eta_d_dot[3], tri_real e[3], tri_real s[3]);
-
-/* Eqs. (39), (15), (3) inverted: RISE law, feedback-linearising torque and exact inverse allocation.
- *   in  gains[30] [SI] controller gains
- *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
- *   in  s[3] [rad/s] filtered attitude error s_eta, Eq. (30)
- *   in  s0[3] [rad/s] s_eta at the first step (0 for the PD law)
- *   in  nu[3] [rad/s^2] RISE integrator state (0 for the PD law)
- *   in  T [N] thrust demand along +z_B
  *   out u[3] [rad/s^2] eta_ddot demand u of Eq. (16)
  *   out tau[3] [N m] body torque demand
  *   out f[3] [N] rotor thrusts f1, f2, f3
  *   out delta [rad] tail servo angle
- *   out nu_dot[3] [rad/s^3] derivative of the RISE integrator state
- *   out side_force [N] the tail's side force f3 sin(delta) along -y_B
+ *   out w_next[3] [rad/s^2] RISE integrator state for the next step
+ *   out side_force_next [N] the tail's side force f3 sin(delta) along -y_B, of this step's command
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_attitude_loop(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_real s[3], const tri_real s0[3], const tri_real nu[3], tri_real T, tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real nu_dot[3], tri_real *side_force);
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real w_next[3], tri_real *side_force_next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL, TRI_ERR_ARG (leaving *c unchanged) if a parameter
@@ -208,8 +215,8 @@ int tri_attitude_loop(const tri_params *p, const tri_gains *gains, const tri_mea
  * negative, K_xi is not finite, or law is unknown; else TRI_OK. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
-/* One control step of period dt [s] > 0: tri_position_loop, tri_attitude_error, then
- * tri_attitude_loop; advances the RISE integrator by forward Euler.  Writes *cmd (status
+/* One control step of period dt [s] > 0: tri_controller_update with the controller's state, then
+ * the state it returns (the RISE integrator, by forward Euler, and the side force).  Writes *cmd (status
  * included) and returns the status: TRI_ERR_NULL if a pointer is NULL (nothing written),
  * TRI_ERR_ARG if dt is not positive (only cmd->status written, *c unchanged), else TRI_OK. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,

@@ -86,8 +86,8 @@ TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_i
 
 class TriController(ctypes.Structure):
     _fields_ = [("params", TriParams), ("gains", TriGains), ("law", ctypes.c_int),
-                ("started", ctypes.c_int), ("s0", ctypes.c_double * 3), ("nu", ctypes.c_double * 3),
-                ("side_force", ctypes.c_double)]
+                ("started", ctypes.c_int), ("w", ctypes.c_double * 3), ("side_force", ctypes.c_double),
+                ("A_inv", ctypes.c_double * 16)]
 
 
 def to_struct(cls: type[ctypes.Structure], vector):
@@ -136,6 +136,8 @@ class Library:
             "tri_wrench": (ctypes.c_int, [P, _D, ctypes.c_double, _D]),
             "tri_wrench_inverse": (ctypes.c_int, [P, _D, _D, _D]),
             "tri_dynamics": (ctypes.c_int, [P, _D, _D, ctypes.c_double, _D, _D]),
+            "tri_rotor_forces": (ctypes.c_int, [P, _D, ctypes.c_double, _D, _D]),
+            "tri_rigid_body": (ctypes.c_int, [P, _D, _D, _D, _D]),
             "tri_controller_init": (ctypes.c_int, [ctypes.POINTER(TriController), P,
                                                    ctypes.POINTER(TriGains), ctypes.c_int]),
             "tri_controller_step": (ctypes.c_int, [ctypes.POINTER(TriController),
@@ -179,6 +181,12 @@ class Library:
 
     def dynamics(self, p, x, f, delta, tau_d):
         return self._call("tri_dynamics", p, x, f, float(delta), tau_d, out_sizes=[12])[0]
+
+    def rotor_forces(self, p, f, delta):
+        return np.concatenate(self._call("tri_rotor_forces", p, f, float(delta), out_sizes=[3, 3]))
+
+    def rigid_body(self, p, x, force, torque):
+        return self._call("tri_rigid_body", p, x, force, torque, out_sizes=[12])[0]
 
     def controller_init(self, p: TriParams, gains: TriGains, law: int) -> tuple[int, TriController]:
         c = TriController()

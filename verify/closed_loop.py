@@ -20,7 +20,7 @@ from tririse.derive.symbols import COMMAND_FIELDS, N_STATE, layout_size, layout_
 from . import reference as ref
 from .clib import Library, compile_object, public_functions
 from .controller_reference import Controller
-from .scenario import Scenario
+from .scenario import Scenario, disturbance
 
 HARNESS = Path(__file__).with_name("sim_harness.c")
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
@@ -68,21 +68,24 @@ class Harness:
         D = ctypes.POINTER(ctypes.c_double)
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
-        fn.argtypes = [D, D, D, ctypes.c_int, D, D, D, ctypes.c_long, ctypes.c_int, ctypes.c_double, D, D]
+        fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_long, ctypes.c_int,
+                       ctypes.c_double, D, D]
 
     def run(self, s: Scenario) -> Run:
         n = s.n_steps
         refs = np.ascontiguousarray(s.reference_samples())
-        tau_d = np.ascontiguousarray(s.disturbance_samples())
+        sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
+        steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
         x_log, cmd_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
 
         def ptr(a):
             return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
-        status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs), ptr(tau_d),
+        status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
+                                          len(sines), ptr(sines), len(steps), ptr(steps),
                                           n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log))
-        return Run(s.times(), x_log, cmd_log, refs, tau_d[::2 * s.plant_substeps][:n], int(status))
+        return Run(s.times(), x_log, cmd_log, refs, disturbance(s.sines, s.steps, s.times()), int(status))
 
 
 def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) -> Run:

@@ -40,7 +40,7 @@ TOLERANCE = 1e-4
 QEMU = ("qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
         "-semihosting-config", "enable=on,target=native")
 PUBLIC = ("tri_rotation", "tri_mass_matrix", "tri_coriolis", "tri_wrench", "tri_wrench_inverse", "tri_dynamics",
-          "tri_controller_init", "tri_controller_step")
+          "tri_rotor_forces", "tri_rigid_body", "tri_controller_init", "tri_controller_step")
 
 
 def _run(cmd, **kw) -> str:
@@ -195,6 +195,8 @@ class Cases:
                 "tri_wrench": ref.wrench(p, m["f"][i], m["delta"][i]),
                 "tri_wrench_inverse": np.concatenate([*(lambda fd: (fd[0], [fd[1]]))(ref.wrench_inverse(p, m["w"][i]))]),
                 "tri_dynamics": ref.dynamics(p, m["x"][i], m["f"][i], m["delta"][i], m["tau_d"][i]),
+                "tri_rotor_forces": np.concatenate(ref.force_torque(p, m["f"][i], m["delta"][i])),
+                "tri_rigid_body": ref.rigid_body(p, m["x"][i], m["f"][i], m["tau_d"][i]),
             }
             for k, v in rows.items():
                 out.setdefault(k, []).append(np.asarray(v, float))

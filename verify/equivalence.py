@@ -74,6 +74,10 @@ class Sampler:
     def tau_d(self):
         return self.rng.uniform(-0.5, 0.5, 3)
 
+    def wrench_vector(self):
+        """A body force [N] or torque [N m] component vector, uniform in +-5."""
+        return self.rng.uniform(-5, 5, 3)
+
     def gains(self):
         """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30]."""
         K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
@@ -110,7 +114,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         return max(_rel_err(c_f, r_f), _rel_err(c_delta, r_delta))
 
     def controller():
-        """Two steps of a fresh controller: the first takes s0, the second uses nu and side_force."""
+        """Two steps of a fresh controller: the first sets the RISE state, the second uses it and side_force."""
         p, gains, law = s.params(), s.gains(), int(s.rng.integers(0, 2))
         status, c = lib.controller_init(params_struct(p), to_struct(TriGains, gains), law)
         if status != 0:
@@ -131,6 +135,9 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         "tri_wrench": one(lib.wrench, ref.wrench, s.thrusts, s.delta),
         "tri_wrench_inverse": inverse,
         "tri_dynamics": one(lib.dynamics, ref.dynamics, s.state, s.thrusts, s.delta, s.tau_d),
+        "tri_rotor_forces": one(lib.rotor_forces, lambda p, f, d: np.concatenate(ref.force_torque(p, f, d)),
+                                s.thrusts, s.delta),
+        "tri_rigid_body": one(lib.rigid_body, ref.rigid_body, s.state, s.wrench_vector, s.wrench_vector),
         "tri_controller_step": controller,
     }
 

@@ -111,12 +111,17 @@ def wrench_inverse(p, w):
     return np.array([f1, f2, np.hypot(a, b)]), np.arctan2(b, a)
 
 
-def dynamics(p, x, f, delta, tau_d):
+def rigid_body(p, x, force, torque):
+    """x_dot under a body force [N] and torque [N m] in {B}."""
     m, g, J, *_ = unpack(p)
     x = np.asarray(x, float)
     xi_dot, eta, omega = x[STATE["xi_dot"]], x[STATE["eta"]], x[STATE["omega_body"]]
-    force, torque = force_torque(p, np.asarray(f, float), delta)
-    xi_ddot = rotation(eta) @ force / m - g * E3
+    xi_ddot = rotation(eta) @ np.asarray(force, float) / m - g * E3
     eta_dot = np.linalg.solve(psi_matrix(eta), omega)
-    omega_dot = np.linalg.solve(J, -np.cross(omega, J @ omega) + torque + np.asarray(tau_d, float))
+    omega_dot = np.linalg.solve(J, -np.cross(omega, J @ omega) + np.asarray(torque, float))
     return np.concatenate([xi_dot, xi_ddot, eta_dot, omega_dot])
+
+
+def dynamics(p, x, f, delta, tau_d):
+    force, torque = force_torque(p, np.asarray(f, float), delta)
+    return rigid_body(p, x, force, torque + np.asarray(tau_d, float))

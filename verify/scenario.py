@@ -268,7 +268,7 @@ def load_scenario(path: Path | str) -> Scenario:
     where = f"{path} [simulation]"
     duration = _num(where, "duration_s", sim.get("duration_s"), positive=True)
     rate = _num(where, "controller_rate_hz", sim.get("controller_rate_hz", 1000.0), positive=True)
-    substeps = sim.get("plant_substeps", 4)
+    substeps = sim.get("plant_substeps", 2)
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
         raise ScenarioError(f"{where}: field 'plant_substeps' must be a positive integer, got {substeps!r}")
     log_rate = _num(where, "log_rate_hz", sim.get("log_rate_hz", 100.0), positive=True)

@@ -44,7 +44,8 @@ def test_pd_closed_loops_agree_too(harness):
 
 
 def test_a_wrong_sign_in_the_controller_breaks_the_agreement(mutated_generated):
-    broken = mutated_generated("tri_attitude_loop", r"a\d+ = a\d+(-)a\d+;", "+")  # s - s0 of the RISE law
+    # z - z_d becomes z + z_d
+    broken = mutated_generated("tri_controller_update", r"= r->xi_d\[2\];\n\s+a\d+ = a\d+(-)a\d+;", "+")
     s = replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=0.5)
     assert _gap(Harness(broken).run(s), run_python(s)) > 1e-3
 
@@ -86,3 +87,12 @@ def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
     b3 = good.field("f")[-1, 2] * np.sin(good.field("delta")[-1, 0])
     expected = np.degrees(b3 / (m * g) * -s.K_xi[1, 4] / s.alpha[0])
     assert abs(e_good) < 0.05 and abs(abs(e_biased) - abs(expected)) < 0.25 * abs(expected), (e_biased, expected)
+
+
+def test_plant_integration_has_converged_at_the_shipped_step(harness, paper):
+    """Halving the RK4 step of scenarios/paper.toml changes none of its metrics by more than 1e-9."""
+    coarse = metrics.compute(paper, harness.run(paper))
+    fine = metrics.compute(paper, harness.run(replace(paper, plant_substeps=2 * paper.plant_substeps)))
+    for key in ("attitude_error_max_deg_after_5s", "attitude_error_rms_deg_after_5s", "position_error_rms_m",
+                "position_error_max_after_10s_m", "servo_delta_max_deg", "motor_thrust_min_N", "motor_thrust_max_N"):
+        assert abs(coarse[key] - fine[key]) < 1e-9, key

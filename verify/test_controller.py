@@ -52,18 +52,21 @@ def test_a_long_sequence_of_steps_agrees_with_the_reference(lib, paper):
         got, want = from_struct(lib.controller_step(c, y, r, 1e-3)), py.step(y, r, 1e-3)
         worst = max(worst, max(np.max(np.abs(got[k] - np.ravel(v)) / (1 + np.abs(np.ravel(v)))) for k, v in want.items()))
     assert worst < 1e-12, worst
-    assert np.allclose(np.array(c.nu[:]), py.nu, rtol=1e-12, atol=1e-15)
+    # The C keeps w = (k_s + 1) s0 - nu, the reference s0 and nu.
+    assert np.allclose(np.array(c.w[:]), (paper.k_s + 1) * py.s0 - py.nu, rtol=1e-12, atol=1e-15)
 
 
 def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
     y, r = _hover(paper)
     c = _init(lib, paper, cr.RISE)
     first = lib.controller_step(c, y, r, 1e-3)
-    assert list(first.u) == [0.0, 0.0, 0.0] and list(c.s0) == list(first.s)
+    assert list(first.u) == [0.0, 0.0, 0.0]
+    assert np.allclose(c.w[:], (paper.k_s + 1) * np.array(first.s[:]) - 1e-3 * (
+        (paper.k_s + 1) * paper.beta * np.array(first.s[:]) + paper.h * np.sign(first.s[:])), rtol=1e-14)
     c = _init(lib, paper, cr.PD)
     for _ in range(5):
         cmd = lib.controller_step(c, y, r, 1e-3)
-    assert list(c.nu) == [0.0] * 3 and list(c.s0) == [0.0] * 3
+    assert list(c.w) == [0.0] * 3
     assert np.allclose(cmd.u[:], -(paper.k_s + 1) * np.array(cmd.s[:]), rtol=1e-15)
 
 

@@ -61,7 +61,7 @@ def pil_target(generated_dir, cases, tmp_path_factory):
 
 def test_pil_on_qemu_matches_the_double_reference(pil_target):
     assert pil_target.ok, pil_target.worst
-    assert pil_target.calls == 6 * 200 + 300
+    assert pil_target.calls == 8 * 200 + 300
 
 
 def test_measured_stack_on_the_target_fits(pil_target):

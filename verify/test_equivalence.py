@@ -15,13 +15,13 @@ def lib(generated_dir):
 def test_generated_c_matches_reference_on_10000_random_inputs(lib, paper_vehicle):
     results = equivalence.run(lib, paper_vehicle, n=10_000, seed=7)
     worst = {r.function: r.worst_error for r in results}
-    assert len(results) == 7
+    assert len(results) == 9
     assert all(r.ok for r in results), worst
 
 
 def test_a_wrong_sign_in_the_generated_c_is_caught(mutated_generated, paper_vehicle):
-    # roll torque: f1 l cos(alpha) - f2 l cos(alpha)
-    broken = mutated_generated("tri_wrench", r"a9 = a9(-)a8;", "+")
+    # roll torque: l (f1 - f2) cos(alpha)
+    broken = mutated_generated("tri_wrench", r"= a0(-)a1;", "+")
     results = {r.function: r for r in equivalence.run(Library(broken), paper_vehicle, n=50)}
     assert not results["tri_wrench"].ok and results["tri_mass_matrix"].ok
 

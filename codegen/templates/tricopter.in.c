@@ -48,36 +48,29 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   c->law = law;
   c->started = 0;
   c->side_force = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) {
-    c->s0[i] = TRI_C(0.0);
-    c->nu[i] = TRI_C(0.0);
-  }
+  for (i = 0; i < 3; ++i) c->w[i] = TRI_C(0.0);
+  (void)tri_allocation_inverse(p, c->A_inv);
   return TRI_OK;
 }
 
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
-  tri_real nu_dot[3];
-  int i;
+  tri_real w_next[3], side_force_next;
+  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
+  const tri_real first = (c && c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (!(dt > TRI_C(0.0))) {
     cmd->status = TRI_ERR_ARG;
     return TRI_ERR_ARG;
   }
-  (void)tri_position_loop(&c->params, &c->gains, y, r, c->side_force, &cmd->T, cmd->eta_d, cmd->eta_d_dot);
-  (void)tri_attitude_error(&c->params, &c->gains, y, cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s);
-  if (!c->started) {
-    /* RISE starts bumpless, u(0) = 0; PD has no offset. */
-    if (c->law == TRI_LAW_RISE) {
-      for (i = 0; i < 3; ++i) c->s0[i] = cmd->s[i];
-    }
-    c->started = 1;
-  }
-  (void)tri_attitude_loop(&c->params, &c->gains, y, cmd->s, c->s0, c->nu, cmd->T, cmd->u, cmd->tau,
-                          cmd->f, &cmd->delta, nu_dot, &c->side_force);
+  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w, first, dt, &cmd->T,
+                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f,
+                              &cmd->delta, w_next, &side_force_next);
   if (c->law == TRI_LAW_RISE) {
-    for (i = 0; i < 3; ++i) c->nu[i] += dt * nu_dot[i];
+    for (int i = 0; i < 3; ++i) c->w[i] = w_next[i];
   }
+  c->side_force = side_force_next;
+  c->started = 1;
   cmd->status = TRI_OK;
   return TRI_OK;
 }

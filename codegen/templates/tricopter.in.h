@@ -71,7 +71,7 @@ typedef struct tri_command {
 
 /* Inner-loop law. */
 enum tri_law {
-  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1)(s - s0) - nu, nu' = (k_s+1) beta s + h sign(s) */
+  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
   TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
 };
 
@@ -81,10 +81,10 @@ typedef struct tri_controller {
   tri_params params;
   tri_gains gains;
   int law;          /* enum tri_law */
-  int started;      /* 0 until the first step has taken s0 */
-  tri_real s0[3];   /* [rad/s] s_eta at the first step (RISE); 0 (PD) */
-  tri_real nu[3];   /* [rad/s^2] RISE integrator state */
+  int started;      /* 0 until the first step */
+  tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
+  tri_real A_inv[16];  /* tri_allocation_inverse of params, computed once */
 } tri_controller;
 
 /* Fill *p with the default vehicle ({{ "%.6g"|format(vehicle.m) }} kg, the paper's unless regenerated from another file). */
@@ -108,8 +108,8 @@ int {{ fn.name }}({{ fn.c_params }});
  * negative, K_xi is not finite, or law is unknown; else TRI_OK. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
-/* One control step of period dt [s] > 0: tri_position_loop, tri_attitude_error, then
- * tri_attitude_loop; advances the RISE integrator by forward Euler.  Writes *cmd (status
+/* One control step of period dt [s] > 0: tri_controller_update with the controller's state, then
+ * the state it returns (the RISE integrator, by forward Euler, and the side force).  Writes *cmd (status
  * included) and returns the status: TRI_ERR_NULL if a pointer is NULL (nothing written),
  * TRI_ERR_ARG if dt is not positive (only cmd->status written, *c unchanged), else TRI_OK. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,

@@ -109,6 +109,10 @@ static void run_model(void) {
     begin("tri_wrench_inverse", i); emit(f, 3); emit(&delta, 1); end();
     (void)tri_dynamics(p, MODEL_X[i], MODEL_F[i], MODEL_DELTA[i], MODEL_TAU_D[i], out);
     begin("tri_dynamics", i); emit(out, 12); end();
+    (void)tri_rotor_forces(p, MODEL_F[i], MODEL_DELTA[i], out, out + 3);
+    begin("tri_rotor_forces", i); emit(out, 6); end();
+    (void)tri_rigid_body(p, MODEL_X[i], MODEL_F[i], MODEL_TAU_D[i], out);
+    begin("tri_rigid_body", i); emit(out, 12); end();
   }
 }
 
@@ -140,6 +144,8 @@ static void measure_stack(void) {
   MEASURE("tri_wrench", tri_wrench(p, MODEL_F[0], MODEL_DELTA[0], out));
   MEASURE("tri_wrench_inverse", tri_wrench_inverse(p, MODEL_W[0], f, &delta));
   MEASURE("tri_dynamics", tri_dynamics(p, MODEL_X[0], MODEL_F[0], MODEL_DELTA[0], MODEL_TAU_D[0], out));
+  MEASURE("tri_rotor_forces", tri_rotor_forces(p, MODEL_F[0], MODEL_DELTA[0], out, out + 3));
+  MEASURE("tri_rigid_body", tri_rigid_body(p, MODEL_X[0], MODEL_F[0], MODEL_TAU_D[0], out));
   MEASURE("tri_controller_init", tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW));
   MEASURE("tri_controller_step", tri_controller_step(&c, &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd));
 }
