@@ -263,8 +263,8 @@ def _all(args) -> int:
         if fn(args):
             _say(f"\nstopped: '{step}' failed")
             return 1
-    _say(f"\nsummary: derive -> generate -> verify -> simulate passed in {time.perf_counter() - t0:.1f} s; "
-         f"figures and metrics in {args.results}")
+    _say(f"\nsummary: {' -> '.join(['derive', *(name.split()[0] for name, _ in steps)])} passed in "
+         f"{time.perf_counter() - t0:.1f} s; figures and metrics in {args.results}")
     return 0
 
 

@@ -39,7 +39,7 @@ def test_main_job_generates_verifies_and_reproduces_the_paper(tmp_path, capsys):
     assert (out / "tricopter.c").exists()
     assert {"metrics.json", "attitude_errors.png", "timeseries.csv"} <= {p.name for p in results.iterdir()}
     text = capsys.readouterr().out
-    assert "summary: derive -> generate -> verify -> simulate passed" in text
+    assert "summary: derive -> generate -> check -> verify -> simulate" in text and "passed in" in text
     assert "paper's claims" in text and "hold" in text
 
 
