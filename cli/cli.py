@@ -126,6 +126,13 @@ def _print_metrics(m: dict) -> None:
          f"{m['motor_thrust_min_N']:.3f} .. {m['motor_thrust_max_N']:.3f} N; all finite: {m['all_finite']}")
 
 
+def _warn_gains(s) -> None:
+    from tririse.verify.scenario import gain_warnings
+
+    for line in gain_warnings(s):
+        print(f"tririse: warning: {s.name}: {line}", file=sys.stderr)
+
+
 def _harness(args):
     from tririse.verify.closed_loop import Harness
 
@@ -141,6 +148,7 @@ def _simulate(args) -> int:
     s = load_scenario(args.scenario)
     if args.law:
         s = s.with_law(LAWS[args.law])
+    _warn_gains(s)
     m, files = simulate.simulate(s, _harness(args), _say)
     write_tree(files, args.out)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
@@ -156,7 +164,9 @@ def _compare(args) -> int:
     from tririse.verify import simulate
     from tririse.verify.scenario import load_scenario
 
-    by_law, files = simulate.compare(load_scenario(args.scenario), _harness(args), _say)
+    s = load_scenario(args.scenario)
+    _warn_gains(s)
+    by_law, files = simulate.compare(s, _harness(args), _say)
     write_tree(files, args.out)
     _say(f"wrote {len(files)} files to {args.out}\n")
     sys.stdout.write(simulate.comparison_table(by_law))

@@ -157,6 +157,15 @@ def condition_44_bound(s: Scenario) -> np.ndarray:
     return rate + accel / s.beta
 
 
+def gain_warnings(s: Scenario) -> list[str]:
+    """Eq. (44) checked for the scenario's disturbance: one line per axis whose h is not above the
+    bound (a sufficient condition, so the run may still be fine; it is a warning, not an error)."""
+    bound = condition_44_bound(s)
+    return [f"[gains] h[{i}] = {s.h[i]:g} rad/s^3 does not exceed the {axis} bound {bound[i]:.3g} of Eq. (44) "
+            "for this disturbance (sufficient condition, verify/scenario.py::condition_44_bound)"
+            for i, axis in enumerate(AXES) if s.law == RISE and not s.h[i] > bound[i]]
+
+
 # --- loading ---------------------------------------------------------------------------------
 
 def _num(where, key, value, positive=False, nonneg=False) -> float:

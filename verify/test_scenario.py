@@ -81,3 +81,13 @@ def test_bad_scenarios_name_the_field(tmp_path, old, new, message):
 def test_controller_parameters_may_differ_from_the_plant(tmp_path):
     s = load_scenario(_write(tmp_path, "[controller]\nfrom", "[controller]\nm = 0.6\nfrom"))
     assert s.controller.m == 0.6 and s.plant.m == 0.5
+
+
+def test_a_gain_h_below_eq44_gets_a_warning_not_an_error(tmp_path):
+    from tririse.verify.scenario import gain_warnings
+
+    assert gain_warnings(load_scenario(PAPER_SCENARIO)) == []
+    weak = load_scenario(_write(tmp_path, "h = [25.0, 3.5, 2.5]", "h = [25.0, 1.0, 2.5]"))
+    (line,) = gain_warnings(weak)
+    assert "h[1] = 1" in line and "pitch bound 2.68" in line and "Eq. (44)" in line
+    assert gain_warnings(weak.with_law(1)) == []  # the PD law has no h
