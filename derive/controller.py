@@ -31,7 +31,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
     T, phi_d, theta_d, rates = position_loop.staged_attitude()
     u, _ = attitude_loop.rise_law()
     f1, f2, a3, b3 = allocation.linear_inverse_with(s.A_inv)
-    side = "the tail's side force f3 sin(delta) along -y_B"
+    side = "the tail's lateral thrust b3 = f3 sin(delta) along -y_B"
     return (
         FunctionSpec(
             "allocation_inverse", "Eq. (3) inverted, linear part",
@@ -55,7 +55,8 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
              _vec("s", "rad/s", "filtered attitude error s_eta, Eq. (30)"),
              _vec("u", "rad/s^2", "eta_ddot demand u of Eq. (16)"),
              _vec("tau", "N m", "body torque demand"), _vec("f", "N", "rotor thrusts f1, f2, f3"),
-             _scalar("delta", "rad", "tail servo angle"),
+             _scalar("delta", "rad", "tail servo angle, arctan(b3 / a3): the branch a3 = f3 cos(delta) > 0, "
+                     "the tail rotor pushing up (tri_wrench_inverse keeps atan2)"),
              _vec("w_next", "rad/s^2", "RISE integrator state for the next step"),
              _scalar("side_force_next", "N", f"{side}, of this step's command")),
             (s.gains, s.x_state, s.reference, sp.Matrix(list(s.A_inv)), sp.Matrix([s.side_force]), s.w_rise,
@@ -63,7 +64,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (sp.Matrix([s.T]), s.eta_d, s.eta_d_dot,
              attitude_loop.attitude_error(), s.s_eta, s.u_ctrl, s.tau,
              sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
-             sp.Matrix([sp.atan2(allocation.tail_b, allocation.tail_a)]),
+             sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
              attitude_loop.rise_state_update(), sp.Matrix([allocation.tail_b])),
             bindings=((s.v_ctrl, position_loop.outer_loop()),
                       *position_loop.attitude_stages()[0:1],

@@ -298,8 +298,8 @@ def rows() -> tuple[Row, ...]:
             "test_eq22_and_eq23_printed_gravity_sign"),
         Row("24", "Thrust and reference attitude", check_eq24, "",
             "Reproduced with F read as the thrust magnitude T > 0 and v₁,v₂,v₃ as v_x,v_y,v_z; it "
-            "inverts the derived (22) on the principal branches. The toolchain uses atan2, equal "
-            "to the printed arctan when v_z + g > 0.",
+            "inverts the derived (22) on the principal branches. The toolchain uses the printed arctan "
+            "for θ_d and arctan(a/ρ) for φ_d, valid while v_z + g > 0.",
             "test_eq24_inverts_derived_virtual_control"),
         Row("25", "ξ̈ = v + δ(η_d, e_η)", _always_consistent, "",
             "Definition of the coupling; it is the Δ of (21), renamed δ here although δ is the servo angle.",

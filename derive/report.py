@@ -49,7 +49,7 @@ def sections() -> list[dict]:
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
         {"eq": "(24)", "title": "Thrust and reference attitude",
          "latex": r"T = " + _tex(T) + r",\quad \phi_d = " + _tex(phi_d) + r",\quad \theta_d = " + _tex(theta_d),
-         "note": "atan2 forms: φ_d equals the printed arcsin, θ_d the printed arctan when v_z + g > 0."},
+         "note": "φ_d = arctan(a/ρ) equals the printed arcsin; θ_d is the printed arctan; both hold while v_z + g > 0."},
         {"eq": "(29)", "title": "Outer loop", "latex": r"v = " + _tex(position_loop.outer_loop()),
          "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains)."},
         {"eq": "d(24)/dt", "title": "Reference attitude rates",

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
-# Input hash: sha256:f2def9b5e2d344ea314b9d764b3e19f600b8f602c21890492403d0ebb7b5525b
+# Input hash: sha256:0aa997f3c573119ef9f394b3b3862cbc68d3df54db1fddfe869a368b993c01f8
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
 cmake_minimum_required(VERSION 3.13)

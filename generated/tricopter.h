@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:f2def9b5e2d344ea314b9d764b3e19f600b8f602c21890492403d0ebb7b5525b
+ * Input hash: sha256:0aa997f3c573119ef9f394b3b3862cbc68d3df54db1fddfe869a368b993c01f8
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -191,7 +191,7 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
  *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
  *   in  r[14] [SI] position and yaw reference with derivatives
  *   in  A_inv[16] [1, 1/m] tri_allocation_inverse of the parameters
- *   in  side_force [N] the tail's side force f3 sin(delta) along -y_B, of the previous step (0 at the first)
+ *   in  side_force [N] the tail's lateral thrust b3 = f3 sin(delta) along -y_B, of the previous step (0 at the first)
  *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
  *   in  first [-] 1 on the first step of the RISE law, which sets w to (k_s + 1) s; else 0
  *   in  dt [s] step period
@@ -203,9 +203,9 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
  *   out u[3] [rad/s^2] eta_ddot demand u of Eq. (16)
  *   out tau[3] [N m] body torque demand
  *   out f[3] [N] rotor thrusts f1, f2, f3
- *   out delta [rad] tail servo angle
+ *   out delta [rad] tail servo angle, arctan(b3 / a3): the branch a3 = f3 cos(delta) > 0, the tail rotor pushing up (tri_wrench_inverse keeps atan2)
  *   out w_next[3] [rad/s^2] RISE integrator state for the next step
- *   out side_force_next [N] the tail's side force f3 sin(delta) along -y_B, of this step's command
+ *   out side_force_next [N] the tail's lateral thrust b3 = f3 sin(delta) along -y_B, of this step's command
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
 int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real w_next[3], tri_real *side_force_next);
 

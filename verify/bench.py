@@ -163,7 +163,35 @@ def ref_allocation(p) -> np.ndarray:
     return np.linalg.inv(A).ravel()
 
 
-def _driver(specs, inputs, sympy_c: str, symforce_names=()) -> str:
+def step_inputs(generated_dir: Path) -> dict[str, np.ndarray]:
+    """tri_controller_step's inputs at t = 50 s of scenarios/paper.toml's closed loop (C in the
+    loop): parameters, gains, measurement and reference, as a flight computer would see them."""
+    from tririse.paths import PAPER_SCENARIO
+
+    from .closed_loop import Harness
+    from .scenario import load_scenario
+
+    s = load_scenario(PAPER_SCENARIO)
+    run = Harness(generated_dir).run(s)
+    k = int(50.0 / s.dt)
+    return {"p": np.array(s.controller.vector()), "gains": s.gains_vector(), "y": run.x[k], "r": run.reference[k]}
+
+
+def _step_block(step) -> list[str]:
+    """bench_c_controller_step: tri_controller_step on a controller set up with the paper's gains."""
+    return [_c_array("step_p", step["p"]), _c_array("step_g", step["gains"]), _c_array("step_y", step["y"]),
+            _c_array("step_r", step["r"]),
+            "static tri_controller CTL; static tri_command CMD; static tri_measurement Y; static tri_reference R;",
+            "static void step_setup(void) { tri_params p; tri_gains g; memcpy(&p, step_p, sizeof p); "
+            "memcpy(&g, step_g, sizeof g); memcpy(&Y, step_y, sizeof Y); memcpy(&R, step_r, sizeof R); "
+            "tri_controller_init(&CTL, &p, &g, TRI_LAW_RISE); }",
+            "__attribute__((noinline)) static void bench_c_controller_step(long n) { long i; "
+            "for (i = 0; i < n; ++i) { Y.eta[0] += 1e-12; tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); "
+            "sink += CMD.f[0]; } }",
+            "static void dump_controller_step(void) { printf(\" %.17g\\n\", CMD.f[0]); }"]
+
+
+def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
     """bench.c: each function wrapped in a noinline bench_<impl>_<name>(n) running it n times."""
     out = ["#define _POSIX_C_SOURCE 199309L", "#define M_PI 3.14159265358979323846", "#include \"tricopter.h\"", "#include <math.h>", "#include <stdio.h>", "#include <stdlib.h>",
            "#include <string.h>", "#include <time.h>", "", sympy_c]
@@ -201,6 +229,8 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=()) -> str:
         out.append(f"static void dump_{spec.name}(void) {{ int i; {dump} printf(\"\\n\"); }}")
     table = ", ".join(f'{{"{impl}_{s.name}", bench_{impl}_{s.name}, dump_{s.name}}}' for s in specs
                       for impl in ("c", "sympy", *(("symforce",) if s.name in symforce_names else ())))
+    out += _step_block(step)
+    table += ', {"c_controller_step", bench_c_controller_step, dump_controller_step}'
     out.append(f"static const struct {{ const char *name; void (*run)(long); void (*dump)(void); }} "
                f"BENCH[] = {{{table}}};")
     out.append("""
@@ -213,6 +243,7 @@ int main(int argc, char **argv) {
   double *t = malloc(sizeof(double) * (size_t)repeats * N);
   tri_params_default(&P);
   memcpy(p_vec, &P, sizeof P);
+  step_setup();
   if (calls == 0) { /* check mode: one call of each, outputs printed */
     for (k = 0; k < N; ++k) { BENCH[k].run(1); printf("%s", BENCH[k].name); BENCH[k].dump(); }
     free(t);
@@ -241,13 +272,13 @@ def _check(cmd):
         raise RuntimeError(f"{' '.join(map(str, cmd))} failed:\n{proc.stderr[-4000:]}")
 
 
-def build(generated_dir: Path, build_dir: Path, specs, inputs) -> tuple[Path, dict[str, int]]:
+def build(generated_dir: Path, build_dir: Path, specs, inputs, step) -> tuple[Path, dict[str, int]]:
     """The driver with the generated C, sympy's C and SymForce's C++, all at -O2."""
     if not (EIGEN / "Eigen" / "Core").exists():
         raise RuntimeError("SymForce's C++ needs Eigen (Debian: apt-get install libeigen3-dev)")
     sympy_c = "\n".join(SympyC().function(s) for s in specs)
     sf_cpp, sf_ops = symforce_sources(specs, build_dir)
-    (build_dir / "bench.c").write_text(_driver(specs, inputs, sympy_c, tuple(sf_ops)))
+    (build_dir / "bench.c").write_text(_driver(specs, inputs, sympy_c, tuple(sf_ops), step))
     (build_dir / "symforce.cc").write_text(sf_cpp)
     objs = []
     for src, compiler, std in (("bench.c", "gcc", "-std=c99"), ("symforce.cc", "g++", "-std=c++17")):
@@ -278,7 +309,7 @@ def agreement(exe: Path) -> dict[str, float]:
     worst = {}
     for name, v in values.items():
         impl, fn = name.split("_", 1)
-        if impl != "c":
+        if impl != "c" and f"c_{fn}" in values:
             ref_v = values[f"c_{fn}"]
             worst[name] = float(np.max(np.abs(v - ref_v) / (1 + np.abs(ref_v))))
     return worst
@@ -373,7 +404,8 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
     with tempfile.TemporaryDirectory(prefix="tririse-bench-") as tmp:
         tmp = Path(tmp)
         say("  building the driver: generated C and sympy's C99 printer over sympy.cse ...")
-        exe, sf_ops = build(Path(generated_dir).resolve(), tmp, specs, inputs)
+        step = step_inputs(Path(generated_dir).resolve())
+        exe, sf_ops = build(Path(generated_dir).resolve(), tmp, specs, inputs, step)
         agree = agreement(exe)
         bad = {k: v for k, v in agree.items() if not v < 1e-9}
         if bad:
@@ -382,7 +414,7 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
         say(f"  timing C: {REPEATS} repeats of {CALLS} calls, median ...")
         c_ns = time_c(exe)
         say("  counting instructions under callgrind ...")
-        names = [f"{impl}_{s.name}" for s in specs for impl in ("c", "sympy", "symforce")]
+        names = [f"{impl}_{s.name}" for s in specs for impl in ("c", "sympy", "symforce")] + ["c_controller_step"]
         ir = callgrind(exe, tmp, names) if shutil.which("valgrind") else {n: None for n in names}
     say("  timing the numpy reference ...")
     np_ns = time_numpy(vehicle, inputs)
@@ -405,4 +437,15 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
             "symforce_instructions_per_call": ir.get(f"symforce_{spec.name}"),
             "symforce_total_ops": sf_ops.get(spec.name),
         })
+    ctl = Controller(step["p"], step["gains"])
+    ctl.step(step["y"], step["r"], 1e-3)
+    numpy_step = statistics.median(timeit.repeat(lambda: ctl.step(step["y"], step["r"], 1e-3), number=200,
+                                                 repeat=7)) / 200 * 1e9
+    rows.append({"function": "tri_controller_step", "inputs": "scenarios/paper.toml at t = 50 s",
+                 "generated_ns": c_ns["c_controller_step"], "numpy_ns": numpy_step,
+                 "speedup_vs_numpy": numpy_step / c_ns["c_controller_step"],
+                 "generated_instructions_per_call": ir["c_controller_step"],
+                 "sympy_c_ns": None, "speedup_vs_sympy_c": None, "sympy_c_instructions_per_call": None,
+                 "casadi_n_instructions": None, "casadi_operations": None, "symforce_ns": None,
+                 "speedup_vs_symforce": None, "symforce_instructions_per_call": None, "symforce_total_ops": None})
     return {"functions": rows, "agreement_with_generated": agree}

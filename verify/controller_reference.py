@@ -3,7 +3,7 @@ closed-loop comparison with the generated tri_controller_step.
 
 Written again by hand and computed another way where possible: the reference attitude rates
 by differentiating (24) by hand (derive/ uses sympy's diff); the yaw error wrapped with the exact
-IEEE remainder (derive/ uses atan2(sin, cos)); eta_dot and the torque map by linear solves,
+IEEE remainder (derive/ uses floor); eta_dot and the torque map by linear solves,
 tau = Psi^-T (M u + C eta_dot) (derive/ has J (Psi u + Psi_dot eta_dot) + Omega x J Omega);
 the inverse allocation by a numerical 4x4 solve.  Vectors follow derive.symbols' layouts.
 """
@@ -47,7 +47,7 @@ def position_loop(p, gains, y, r, side_force):
     c = v[2] + g
     T = m * float(np.linalg.norm(v + g * ref.E3))
     rho = math.hypot(b, c)
-    phi_d, theta_d = math.atan2(a, rho), math.atan2(b, c)
+    phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c = v_z + g > 0
     accel = ref.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * ref.E3
     v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot
     a_dot = v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * b
@@ -69,7 +69,7 @@ def attitude_error(gains, y, eta_d, eta_d_dot):
 
 
 def attitude_loop(p, gains, y, s, s0, nu, T):
-    """Eqs. (39), (15), (3) inverted: u, tau, f, delta, nu_dot."""
+    """Eqs. (39), (15), (3) inverted: u, tau, f, delta, nu_dot, and the tail's lateral thrust b3."""
     G = split_gains(gains)
     eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
     gain = G["k_s"] + 1.0
@@ -78,8 +78,9 @@ def attitude_loop(p, gains, y, s, s0, nu, T):
     P = ref.psi_matrix(eta)
     eta_dot = np.linalg.solve(P, omega)
     tau = np.linalg.solve(P.T, ref.mass_matrix(p, eta) @ u + ref.coriolis(p, eta, eta_dot) @ eta_dot)
-    f, delta = ref.wrench_inverse(p, np.array([T, *tau]))
-    return u, tau, f, delta, nu_dot
+    f1, f2, a3, b3 = ref.allocation_solve(p, np.array([T, *tau]))
+    # delta on the branch the controller uses, a3 = f3 cos(delta) > 0 (the tail rotor pushes up)
+    return u, tau, np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3), nu_dot, b3
 
 
 @dataclass
@@ -102,9 +103,9 @@ class Controller:
             if self.law == RISE:
                 self.s0 = s.copy()
             self.started = True
-        u, tau, f, delta, nu_dot = attitude_loop(self.p, self.gains, y, s, self.s0, self.nu, T)
+        u, tau, f, delta, nu_dot, b3 = attitude_loop(self.p, self.gains, y, s, self.s0, self.nu, T)
         if self.law == RISE:
             self.nu = self.nu + dt * nu_dot
-        self.side_force = float(f[2] * math.sin(delta))
+        self.side_force = float(b3)  # f3 sin(delta) of the command while a3 = f3 cos(delta) > 0
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
                 "e": e, "s": s, "u": u}

@@ -98,8 +98,8 @@ def wrench(p, f, delta):
     return np.array([force[2], *torque])
 
 
-def wrench_inverse(p, w):
-    """Solve w = A (f1, f2, f3 cos delta, f3 sin delta) numerically; A from the geometry."""
+def allocation_solve(p, w):
+    """(f1, f2, f3 cos delta, f3 sin delta) from w = (T, tau), by a numerical solve; A from the geometry."""
     k = p[8]
     r, _ = rotor_geometry(p, 0.0)
     # Columns: unit thrust of rotor 1 and 2 along e3, tail force (0, 0, 1) and (0, -1, 0).
@@ -107,7 +107,12 @@ def wrench_inverse(p, w):
     for idx, vec, spin in ((0, E3, SPIN[0]), (1, E3, SPIN[1]), (2, E3, SPIN[2]), (2, -E2, SPIN[2])):
         torque = np.cross(r[idx], vec) - k * spin * vec
         cols.append([vec[2], *torque])
-    f1, f2, a, b = np.linalg.solve(np.array(cols).T, np.asarray(w, float))
+    return np.linalg.solve(np.array(cols).T, np.asarray(w, float))
+
+
+def wrench_inverse(p, w):
+    """The exact inverse: f3 = |(a, b)|, delta = atan2(b, a)."""
+    f1, f2, a, b = allocation_solve(p, w)
     return np.array([f1, f2, np.hypot(a, b)]), np.arctan2(b, a)
 
 
