@@ -11,6 +11,15 @@ def paper_vehicle():
 
 
 @pytest.fixture(scope="session")
+def paper():
+    """scenarios/paper.toml, loaded."""
+    from tririse.paths import PAPER_SCENARIO
+    from tririse.verify.scenario import load_scenario
+
+    return load_scenario(PAPER_SCENARIO)
+
+
+@pytest.fixture(scope="session")
 def generated(paper_vehicle):
     from tririse.codegen.generate import generate
 

@@ -83,32 +83,28 @@ def _verify(args) -> int:
         _say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>26.3e}  {'ok' if r.ok else 'FAIL'}")
     failed = [r.function for r in results if not r.ok]
     _say(f"tolerance {equivalence.TOLERANCE:g}: " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
-    gap = _closed_loop_gap(args.generated)
-    if gap > CLOSED_LOOP_TOLERANCE:
+    if not _closed_loop_agrees(args.generated):
         failed.append("closed loop")
     return 1 if failed else 0
 
 
-CLOSED_LOOP_TOLERANCE = 1e-9
 CLOSED_LOOP_SECONDS = 2.0
 
 
-def _closed_loop_gap(generated: Path) -> float:
+def _closed_loop_agrees(generated: Path) -> bool:
     """The paper scenario's first seconds with the C in the loop and with the numpy loop."""
     from dataclasses import replace
 
-    import numpy as np
-
-    from tririse.verify.closed_loop import Harness, run_python
+    from tririse.verify.closed_loop import AGREEMENT, Harness, run_python
     from tririse.verify.scenario import load_scenario
 
     s = replace(load_scenario(paths.PAPER_SCENARIO), duration=CLOSED_LOOP_SECONDS)
     _say(f"\nclosed loop, C against numpy: {s.name} scenario, first {s.duration:g} s ({s.n_steps} steps) ...")
     c, py = Harness(generated).run(s), run_python(s)
-    gap = max(float(np.max(np.abs(c.x - py.x))), float(np.max(np.abs(c.command - py.command))))
-    _say(f"  max |C - numpy| over states and commands: {gap:.3e} (tolerance {CLOSED_LOOP_TOLERANCE:g}): "
-         + ("ok" if gap <= CLOSED_LOOP_TOLERANCE else "FAIL"))
-    return gap
+    gap = c.largest_difference(py)
+    _say(f"  max |C - numpy| over states and commands: {gap:.3e} (tolerance {AGREEMENT:g}): "
+         + ("ok" if gap <= AGREEMENT else "FAIL"))
+    return gap <= AGREEMENT
 
 
 def _num(x, spec: str = ".4f") -> str:
@@ -174,9 +170,6 @@ def _compare(args) -> int:
 
 
 def _embedded(args) -> int:
-    import subprocess
-    import tempfile
-
     from tririse.verify import embedded, metrics
     from tririse.verify.closed_loop import Harness
     from tririse.verify.scenario import load_scenario
@@ -199,7 +192,7 @@ def _embedded(args) -> int:
              f"{len(cases.model['p'])} cases per model function) ...")
         target = embedded.parse(embedded.run_qemu(embedded.build_target(args.generated, tmp / "pil", cases)), cases)
         exe = embedded.build_host(args.generated, tmp / "host", cases)
-        host = embedded.parse(subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout, cases)
+        host = embedded.parse(embedded.run_host(exe), cases)
         stack = embedded.static_stack(obj)
         _say(f"\n  {'function':<22}{'float vs double (M4)':>22}{'(host float)':>14}{'stack static':>14}{'measured':>10}")
         for fn in embedded.PUBLIC:

@@ -14,7 +14,7 @@ import sympy as sp
 
 from . import allocation, attitude_loop, dynamics, paper, position_loop, rotations
 from . import symbols as s
-from .trig import is_identically_zero, matrix_is_identically_zero
+from .trig import matrix_is_identically_zero
 
 ANGLES = (*s.eta, s.delta, s.alpha)
 REF_ANGLES = (*s.eta_d,)
@@ -198,17 +198,22 @@ def check_eq37() -> bool:
     return _same(N - N_d, printed["37"])
 
 
+def _eq38_right_side() -> sp.Expr:
+    """-s + u_dot + N_d + N~, with the derived N and N_d."""
+    t, u, s_, _, N, N_d, _ = _roll_channel()
+    return -s_ + u.diff(t) + N_d + (N - N_d)
+
+
 def check_eq38() -> bool:
-    t, u, s_, r_dot, N, N_d, _ = _roll_channel()
-    return _same(r_dot, -s_ + u.diff(t) + N_d + (N - N_d))
+    return _same(_roll_channel()[3], _eq38_right_side())
 
 
 def check_eq40() -> bool:
     """(38) with (39) substituted, u_dot = -(g + 1) r - h sign(s)."""
-    t, u, s_, r_dot, N, N_d, _ = _roll_channel()
+    t, u, s_, _, N, N_d, _ = _roll_channel()
     k, h, b = sp.Symbol("g_phi", positive=True), sp.Symbol("h_phi", positive=True), sp.Symbol("beta_phi", positive=True)
     r = s_.diff(t) + b * s_
-    closed = (-s_ + u.diff(t) + N_d + (N - N_d)).subs(u.diff(t), -(k + 1) * r - h * sp.sign(s_))
+    closed = _eq38_right_side().subs(u.diff(t), -(k + 1) * r - h * sp.sign(s_))
     printed = -s_ - (k + 1) * r - h * sp.sign(s_) + N_d + (N - N_d)
     return _same(closed, printed)
 

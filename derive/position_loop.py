@@ -57,12 +57,11 @@ def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     from ``_attitude_components``.  phi_d equals the printed asin(m a / T) (same sine, cosine
     > 0) but cannot leave asin's domain by rounding; theta_d is the printed arctan.  Both are the
     principal branches, valid while the thrust demand points up, c = v_z + g > 0; arctan costs
-    less than atan2 (59 against 149 instructions in glibc).
+    less than atan2 (59 against 149 instructions in glibc).  The staged form of
+    ``staged_attitude``, written out in v and psi_d.
     """
-    vx, vy, vz = s.v_ctrl
-    a, b, c = _attitude_components()
-    T = s.m * sp.sqrt(vx**2 + vy**2 + (vz + s.g) ** 2)
-    return T, sp.atan(a / sp.sqrt(b**2 + c**2)), sp.atan(b / c)
+    T, phi_d, theta_d, _ = staged_attitude()
+    return unstage(T), unstage(phi_d), unstage(theta_d)
 
 
 @cache

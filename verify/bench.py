@@ -33,7 +33,7 @@ from tririse.config import Vehicle
 from tririse.derive.symbols import PARAMS
 
 from . import reference as ref
-from .clib import STRICT_FLAGS, find_compiler
+from .clib import find_compiler
 from .controller_reference import Controller
 from .equivalence import Sampler
 
@@ -147,7 +147,6 @@ def _inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
         "rotation": [s.eta()], "mass_matrix": [s.eta()], "coriolis": [s.eta(), s.rates()],
         "wrench": [f, np.array([delta])], "wrench_inverse": [ref.wrench(p, f, delta)],
         "dynamics": [s.state(), f, np.array([delta]), s.tau_d()],
-        "allocation_inverse": [],
         "controller_update": [gains, y, r, ref_allocation(p), np.array([0.1]), np.array([0.01, -0.02, 0.03]),
                               np.array([0.0]), np.array([1e-3])],
     }
@@ -155,12 +154,8 @@ def _inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
 
 
 def ref_allocation(p) -> np.ndarray:
-    """A^-1 row-major, from the reference geometry: the columns of A are the wrenches of a unit
-    f1, f2, tail thrust along z_B (delta = 0) and along -y_B (delta = pi/2)."""
-    f = np.eye(3)
-    A = np.column_stack([ref.wrench(p, f[0], 0.0), ref.wrench(p, f[1], 0.0), ref.wrench(p, f[2], 0.0),
-                         ref.wrench(p, f[2], np.pi / 2)])
-    return np.linalg.inv(A).ravel()
+    """A^-1 row-major from the reference's allocation solve: column j solves A x = e_j."""
+    return np.column_stack([ref.allocation_solve(p, e) for e in np.eye(4)]).ravel()
 
 
 def step_inputs(generated_dir: Path) -> dict[str, np.ndarray]:
@@ -209,7 +204,7 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
         c_args = ["&P"]
         for a, name in zip(spec.inputs, ins):
             c_args.append(f"({a.struct} *){name}" if a.struct else (f"{name}[0]" if a.scalar else name))
-        c_args += [name if not a.scalar else name for a, name in zip(spec.outputs, outs)]
+        c_args += outs
         perturb = f"{ins[0]}[0] += 1e-12;" if ins else ""
         out.append(f"__attribute__((noinline)) static void bench_c_{spec.name}(long n) {{ long i; "
                    f"for (i = 0; i < n; ++i) {{ {perturb} tri_{spec.name}({', '.join(c_args)}); "

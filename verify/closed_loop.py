@@ -26,6 +26,8 @@ HARNESS = Path(__file__).with_name("sim_harness.c")
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
 N_COMMAND = layout_size(COMMAND_FIELDS)
+#: How closely the C loop and the numpy loop must agree over a whole run.
+AGREEMENT = 1e-9
 
 
 @dataclass(frozen=True)
@@ -42,6 +44,10 @@ class Run:
 
     def field(self, name: str) -> np.ndarray:
         return self.command[:, COMMAND[name]]
+
+    def largest_difference(self, other: "Run") -> float:
+        """max |self - other| over every state and command sample (compared with AGREEMENT)."""
+        return max(float(np.max(np.abs(self.x - other.x))), float(np.max(np.abs(self.command - other.command))))
 
 
 class Harness:

@@ -193,7 +193,7 @@ class Cases:
                 "tri_mass_matrix": ref.mass_matrix(p, m["eta"][i]).ravel(),
                 "tri_coriolis": ref.coriolis(p, m["eta"][i], m["eta_dot"][i]).ravel(),
                 "tri_wrench": ref.wrench(p, m["f"][i], m["delta"][i]),
-                "tri_wrench_inverse": np.concatenate([*(lambda fd: (fd[0], [fd[1]]))(ref.wrench_inverse(p, m["w"][i]))]),
+                "tri_wrench_inverse": np.append(*ref.wrench_inverse(p, m["w"][i])),
                 "tri_dynamics": ref.dynamics(p, m["x"][i], m["f"][i], m["delta"][i], m["tau_d"][i]),
                 "tri_rotor_forces": np.concatenate(ref.force_torque(p, m["f"][i], m["delta"][i])),
                 "tri_rigid_body": ref.rigid_body(p, m["x"][i], m["f"][i], m["tau_d"][i]),
@@ -265,6 +265,11 @@ def build_host(generated_dir: Path, build: Path, cases: Cases) -> Path:
     _run(["gcc", *STRICT_FLAGS, "-O2", "-DTRI_SINGLE_PRECISION", f"-I{generated_dir}", f"-I{PIL_DIR}",
           f"-I{build}", *sources, PIL_DIR / "host_io.c", "-o", exe, "-lm"])
     return exe
+
+
+def run_host(exe: Path) -> str:
+    """Output of the host build of the PIL program."""
+    return _run([exe])
 
 
 def run_qemu(elf: Path, timeout: float = 300.0) -> str:

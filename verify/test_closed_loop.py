@@ -4,13 +4,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tririse.paths import PAPER_SCENARIO, REPO
+from tririse.paths import REPO
 from tririse.verify import metrics
 from tririse.verify import controller_reference as cr
-from tririse.verify.closed_loop import Harness, run_python
+from tririse.verify.closed_loop import AGREEMENT, Harness, run_python
 from tririse.verify.scenario import condition_44_bound, load_scenario
 
-AGREEMENT = 1e-9  # max |C - numpy| over a whole run, states and commands
 
 
 @pytest.fixture(scope="module")
@@ -18,21 +17,12 @@ def harness(generated_dir):
     return Harness(generated_dir)
 
 
-@pytest.fixture(scope="module")
-def paper():
-    return load_scenario(PAPER_SCENARIO)
-
-
-def _gap(a, b) -> float:
-    return max(float(np.max(np.abs(a.x - b.x))), float(np.max(np.abs(a.command - b.command))))
-
-
 def test_c_and_numpy_closed_loops_agree_over_a_whole_run(harness):
     """The step scenario with its model mismatch, shortened to 3 s with the step at 1 s."""
     s = load_scenario(REPO / "scenarios" / "step.toml")
     s = replace(s, duration=3.0, plant_substeps=2, reference={**s.reference, "at_s": 1.0})
     c, py = harness.run(s), run_python(s)
-    assert c.status == 0 and _gap(c, py) < AGREEMENT, _gap(c, py)
+    assert c.status == 0 and c.largest_difference(py) < AGREEMENT, c.largest_difference(py)
     assert np.max(np.abs(c.x[-1, 0:3] - c.x[0, 0:3])) > 0.2  # it did fly the step
 
 
@@ -40,14 +30,14 @@ def test_pd_closed_loops_agree_too(harness):
     s = load_scenario(REPO / "scenarios" / "hover.toml").with_law(cr.PD)
     s = replace(s, duration=1.5)
     c, py = harness.run(s), run_python(s)
-    assert _gap(c, py) < AGREEMENT, _gap(c, py)
+    assert c.largest_difference(py) < AGREEMENT, c.largest_difference(py)
 
 
 def test_a_wrong_sign_in_the_controller_breaks_the_agreement(mutated_generated):
     # z - z_d becomes z + z_d
     broken = mutated_generated("tri_controller_update", r"= r->xi_d\[2\];\n\s+a\d+ = a\d+(-)a\d+;", "+")
     s = replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=0.5)
-    assert _gap(Harness(broken).run(s), run_python(s)) > 1e-3
+    assert Harness(broken).run(s).largest_difference(run_python(s)) > 1e-3
 
 
 def test_paper_scenario_holds_the_papers_claims(harness, paper):

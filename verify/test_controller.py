@@ -8,18 +8,11 @@ import pytest
 from tririse.verify import controller_reference as cr
 from tririse.verify import equivalence
 from tririse.verify.clib import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
-from tririse.verify.scenario import load_scenario
-from tririse.paths import PAPER_SCENARIO
 
 
 @pytest.fixture(scope="module")
 def lib(generated_dir):
     return Library(generated_dir)
-
-
-@pytest.fixture(scope="module")
-def paper():
-    return load_scenario(PAPER_SCENARIO)
 
 
 def _hover(s):

@@ -71,7 +71,7 @@ def test_measured_stack_on_the_target_fits(pil_target):
 
 def test_same_program_on_the_host_in_float_agrees(generated_dir, cases, tmp_path):
     exe = embedded.build_host(generated_dir, tmp_path, cases)
-    host = embedded.parse(subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout, cases)
+    host = embedded.parse(embedded.run_host(exe), cases)
     assert host.ok, host.worst
 
 
