@@ -25,7 +25,7 @@ from tririse.derive.symbols import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, RE
 from . import reference as ref
 from .clib import STRICT_FLAGS, find_compiler
 from .controller_reference import Controller
-from .equivalence import Sampler, _rel_err
+from .equivalence import Sampler, relative_error
 from .scenario import Scenario
 
 PIL_DIR = Path(__file__).with_name("pil")
@@ -292,7 +292,7 @@ def parse(output: str, cases: Cases) -> PilResult:
             want = expected[parts[0]][int(parts[1])]
             if values.size != want.size:
                 raise RuntimeError(f"{parts[0]} case {parts[1]}: {values.size} values, expected {want.size}")
-            worst[parts[0]] = max(worst[parts[0]], _rel_err(values.astype(np.float64), want))
+            worst[parts[0]] = max(worst[parts[0]], relative_error(values.astype(np.float64), want))
             calls += 1
     expected_calls = sum(len(v) for v in expected.values())
     if calls != expected_calls:

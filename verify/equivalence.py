@@ -40,7 +40,7 @@ class Result:
         return self.worst_error <= TOLERANCE
 
 
-def _rel_err(c, r) -> float:
+def relative_error(c, r) -> float:
     c, r = np.ravel(c), np.ravel(r)
     return float(np.max(np.abs(c - r) / (1.0 + np.abs(r))))
 
@@ -102,7 +102,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         def run():
             p = s.params()
             args = [d() for d in draws]
-            return _rel_err(c_fn(params_struct(p), *args), r_fn(p, *args))
+            return relative_error(c_fn(params_struct(p), *args), r_fn(p, *args))
         return run
 
     def inverse():
@@ -111,7 +111,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         w = ref.wrench(p, f, delta)
         c_f, c_delta = lib.wrench_inverse(params_struct(p), w)
         r_f, r_delta = ref.wrench_inverse(p, w)
-        return max(_rel_err(c_f, r_f), _rel_err(c_delta, r_delta))
+        return max(relative_error(c_f, r_f), relative_error(c_delta, r_delta))
 
     def controller():
         """Two steps of a fresh controller: the first sets the RISE state, the second uses it and side_force."""
@@ -125,7 +125,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
             y, r, dt = s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))
             got = from_struct(lib.controller_step(c, y, r, dt))
             want = py.step(y, r, dt)
-            worst = max(worst, *(_rel_err(got[f.name], want[f.name]) for f in COMMAND_FIELDS))
+            worst = max(worst, *(relative_error(got[f.name], want[f.name]) for f in COMMAND_FIELDS))
         return worst
 
     return {
