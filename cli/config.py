@@ -1,7 +1,8 @@
 """Vehicle parameter files (TOML): loading and validation.
 
 Schema (docs/conventions.md#parameter-file): one table ``[vehicle]`` with every field of
-derive.symbols.PARAM_FIELDS, in SI units, except ``alpha_deg`` in degrees.  Every error names the
+derive.symbols.PARAM_FIELDS, in SI units, except the angles ``alpha_deg``, ``delta_max_deg`` and
+``delta_rate_max_deg_s``, in degrees.  Every error names the
 file and the field.
 """
 from __future__ import annotations
@@ -29,17 +30,26 @@ class Vehicle:
     l3: float
     alpha: float
     k: float
+    f_min: float
+    f_max: float
+    delta_max: float
+    delta_rate_max: float
 
     def vector(self) -> list[float]:
-        """The flat run-time parameter vector (J expanded)."""
-        return [self.m, self.g, *self.J, self.l, self.l3, self.alpha, self.k]
+        """The flat run-time parameter vector (J expanded), in PARAM_FIELDS order."""
+        out = []
+        for f in PARAM_FIELDS:
+            value = getattr(self, f.name)
+            out += list(value) if f.size > 1 else [value]
+        return out
 
     def fields(self) -> dict[str, float | tuple[float, ...]]:
         return {f.name: getattr(self, f.name) for f in PARAM_FIELDS}
 
 
-# TOML key of each struct field: alpha is given in degrees, the rest as the struct stores them.
-_TOML_KEY = {f.name: ("alpha_deg" if f.name == "alpha" else f.name) for f in PARAM_FIELDS}
+# TOML key of each struct field: the angles are given in degrees, the rest as the struct stores them.
+_DEGREES = {"alpha": "alpha_deg", "delta_max": "delta_max_deg", "delta_rate_max": "delta_rate_max_deg_s"}
+_TOML_KEY = {f.name: _DEGREES.get(f.name, f.name) for f in PARAM_FIELDS}
 
 
 def _number(where: str, key: str, value) -> float:
@@ -61,7 +71,8 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
     for f in PARAM_FIELDS:
         key = _TOML_KEY[f.name]
         if key not in table:
-            raise ConfigError(f"{where}: missing field '{key}' ({f.doc} [{'deg' if key == 'alpha_deg' else f.unit}])")
+            unit = f.unit.replace("rad", "deg") if f.name in _DEGREES else f.unit
+            raise ConfigError(f"{where}: missing field '{key}' ({f.doc} [{unit}])")
         raw = table[key]
         if f.size == 1:
             values[f.name] = _number(where, key, raw)
@@ -78,9 +89,17 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
     Jx, Jy, Jz = values["J"]
     if Jx > Jy + Jz or Jy > Jx + Jz or Jz > Jx + Jy:
         raise ConfigError(f"{where}: field 'J' = {values['J']} violates the triangle inequality of a rigid body")
-    if not 0.0 < values["alpha"] < 90.0:
-        raise ConfigError(f"{where}: field 'alpha_deg' must lie in (0, 90) degrees, got {values['alpha']}")
-    values["alpha"] = math.radians(values["alpha"])
+    for key in ("alpha", "delta_max"):
+        if not 0.0 < values[key] < 90.0:
+            raise ConfigError(f"{where}: field '{_TOML_KEY[key]}' must lie in (0, 90) degrees, got {values[key]}")
+    if values["f_min"] < 0:
+        raise ConfigError(f"{where}: field 'f_min' must not be negative (a propeller cannot pull), got {values['f_min']}")
+    if not values["f_max"] > values["f_min"]:
+        raise ConfigError(f"{where}: field 'f_max' must exceed f_min = {values['f_min']}, got {values['f_max']}")
+    if values["delta_rate_max"] <= 0:
+        raise ConfigError(f"{where}: field 'delta_rate_max_deg_s' must be positive, got {values['delta_rate_max']}")
+    for key in _DEGREES:
+        values[key] = math.radians(values[key])
     return Vehicle(**values)
 
 

@@ -30,6 +30,9 @@ from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .sympy_casadi import to_casadi
 
 TEMPLATE_DIR = Path(__file__).parent / "templates"
+#: |theta| from which tri_controller_step refuses the measurement: Phi(eta) of Eq. (8) has
+#: 1/cos(theta), singular at 90 deg (1/cos = 11.5 here).
+PITCH_LIMIT_DEG = 85.0
 #: Output file -> template.
 OUTPUTS = {
     "tricopter.h": "tricopter.in.h",
@@ -94,6 +97,10 @@ def _ports(args, output: bool) -> list[Port]:
     return ports
 
 
+def _ports_access(ports: list[Port]) -> list[str]:
+    return [x for port in ports for x in port.access]
+
+
 def _c_params(spec: FunctionSpec) -> str:
     parts = ["const tri_params *p"]
     parts += [f"const {a.struct} *{a.name}" if a.struct else
@@ -102,22 +109,38 @@ def _c_params(spec: FunctionSpec) -> str:
     return ", ".join(parts)
 
 
-#: Valid range of each run-time input tri_controller_init checks: C condition on member {x}.
-_PARAM_VALID = {"alpha": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2)}
-_GAIN_VALID = {"K_xi": "isfinite({x})", "h": "{x} >= TRI_C(0.0)"}
-_POSITIVE = "{x} > TRI_C(0.0)"
+#: Valid range of each run-time input tri_controller_init checks: C condition on member {x}, which
+#: is also false for NaN and +-Inf.
+_FINITE = "isfinite({x})"
+_PARAM_VALID = {"alpha": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2),
+                "delta_max": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2),
+                "f_min": "{x} >= TRI_C(0.0) && " + _FINITE}
+_GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE}
+_POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
+#: Conditions across fields: f_max above f_min, and a servo travel within which the thrust
+#: direction of derive.allocation.fixed_servo_inverse stays positive (k tan(delta_max) < l3).
+_PARAM_RELATIONS = ("p->f_max > p->f_min", "p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max)")
 
 
-def _validity_checks(ptr: str, fields, rules) -> list[str]:
-    """One C statement per field that returns TRI_ERR_ARG when ``ptr->field`` is out of range."""
+def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
+    """C statements that return ``status`` when a field of ``ptr`` is out of range."""
     out = []
     for f in fields:
         cond = rules.get(f.name, _POSITIVE)
         if f.size == 1:
-            out.append(f"if (!({cond.format(x=f'{ptr}->{f.name}')})) return TRI_ERR_ARG;")
+            out.append(f"if (!({cond.format(x=f'{ptr}->{f.name}')})) return {status};")
         else:
             out.append(f"for (i = 0; i < {f.size}; ++i) if (!({cond.format(x=f'{ptr}->{f.name}[i]')})) "
-                       "return TRI_ERR_ARG;")
+                       f"return {status};")
+    return out + [f"if (!({cond})) return {status};" for cond in relations]
+
+
+def _finite_terms(fields, ptr: str) -> list[str]:
+    """``ptr->member`` for every tri_real of a struct layout, for the finiteness checks."""
+    out = []
+    for f in fields:
+        member = f"{ptr}->{f.name}"
+        out += [member] if f.size == 1 else [f"{member}[{i}]" for i in range(f.size)]
     return out
 
 
@@ -176,7 +199,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,
                           "c_params": _c_params(spec), "inputs": spec.inputs, "outputs": spec.outputs,
                           "null_check": " || ".join(f"!{n}" for n in pointers), "body": body.lines,
-                          "n_instructions": body.n_instructions, "n_operations": body.n_operations})
+                          "n_instructions": body.n_instructions, "n_operations": body.n_operations,
+                          "output_check": _ports_access(_ports(spec.outputs, True)) if spec.checked else []})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
     defaults = []
     for f in PARAM_FIELDS:
@@ -198,8 +222,13 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                    ("COMMAND", COMMAND_FIELDS))],
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID),
-               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID),
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID, "TRI_ERR_PARAMS",
+                                                  _PARAM_RELATIONS),
+               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS"),
+               "measurement_terms": _finite_terms(STATE_FIELDS, "y"),
+               "reference_terms": _finite_terms(REFERENCE_FIELDS, "r"),
+               "command_terms": _finite_terms(COMMAND_FIELDS, "cmd"),
+               "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
                "report": report.sections(), "errata": errata.table()}
     env = _environment()
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)

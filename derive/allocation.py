@@ -131,6 +131,31 @@ def linear_inverse_with(A_inv: sp.Matrix) -> sp.Matrix:
     return structured * sp.Matrix([s.T, *s.tau])
 
 
+@cache
+def fixed_servo_inverse() -> sp.Matrix:
+    """Eq. (3) rows T, tau_phi, tau_theta solved for (f_1, f_2, f_3) at a given servo angle delta:
+    the 3x3 matrix F(delta) [1, 1/m] with f = F (T, tau_phi, tau_theta).  The saturating allocation
+    of tri_controller_step uses it once delta is at its limit: the three motors then keep thrust,
+    roll and pitch and give up yaw.  Its determinant is
+    -2 l cos(alpha) ((l sin(alpha) + l3) cos(delta) - k sin(delta)); its first column, the thrust
+    direction, is positive while k tan|delta| < l3 (``thrust_direction_is_positive``), which
+    tri_controller_init requires of delta_max (86.3 deg for the paper's vehicle).
+    """
+    rows = wrench()[0:3, 0]
+    B = rows.jacobian(s.f_rotor)
+    return B.inv().applyfunc(sp.factor)
+
+
+def thrust_direction_is_positive() -> bool:
+    """With D = (l sin(alpha) + l3) cos(delta) - k sin(delta), the thrust column of
+    ``fixed_servo_inverse`` is ((l3 cos(delta) - k sin(delta)) / 2D, the same, l sin(alpha) / D):
+    positive for 0 <= delta < atan(l3 / k), and for negative delta since sin(delta) < 0 there."""
+    D = (s.l * sp.sin(s.alpha) + s.l3) * sp.cos(s.delta) - s.k * sp.sin(s.delta)
+    expected = sp.Matrix([(s.l3 * sp.cos(s.delta) - s.k * sp.sin(s.delta)) / (2 * D)] * 2
+                         + [s.l * sp.sin(s.alpha) / D])
+    return all(sp.simplify(x - y) == 0 for x, y in zip(fixed_servo_inverse()[:, 0], expected))
+
+
 def allocation_matrix() -> sp.Matrix:
     """The 4x4 matrix A of w = A (f_1, f_2, a_3, b_3)."""
     return _tail_linear_wrench().jacobian([s.f_rotor[0], s.f_rotor[1], tail_a, tail_b])

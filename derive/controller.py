@@ -40,9 +40,16 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (), (Arg("A_inv", 16, "1, 1/m", "row-major 4x4"),), (),
             (sp.Matrix(list(allocation.inverse_matrix())),)),
         FunctionSpec(
+            "allocation_fixed_servo", "Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle",
+            "the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of "
+            "tri_controller_step uses it once delta is at a limit",
+            (Arg("delta", 1, "rad", "tail servo angle, k tan|delta| < l3", scalar=True),),
+            (Arg("F", 9, "1, 1/m", "row-major 3x3; column 0, the thrust direction, is positive"),),
+            (sp.Matrix([s.delta]),), (sp.Matrix(list(allocation.fixed_servo_inverse())),)),
+        FunctionSpec(
             "controller_update", "Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted",
-            "one controller step: outer loop, reference attitude and rates, filtered error, RISE law, "
-            "feedback-linearising torque, exact inverse allocation, and the next RISE state",
+            "one controller step before saturation: outer loop, reference attitude and rates, filtered error, "
+            "RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state",
             (GAINS, MEASUREMENT, REFERENCE, Arg("A_inv", 16, "1, 1/m", "tri_allocation_inverse of the parameters"),
              _scalar("side_force", "N", f"{side}, of the previous step (0 at the first)"),
              _vec("w", "rad/s^2", "RISE integrator state (0 for the PD law)"),
@@ -57,15 +64,21 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
              _vec("tau", "N m", "body torque demand"), _vec("f", "N", "rotor thrusts f1, f2, f3"),
              _scalar("delta", "rad", "tail servo angle, arctan(b3 / a3): the branch a3 = f3 cos(delta) > 0, "
                      "the tail rotor pushing up (tri_wrench_inverse keeps atan2)"),
-             _vec("w_next", "rad/s^2", "RISE integrator state for the next step"),
-             _scalar("side_force_next", "N", f"{side}, of this step's command")),
+             _scalar("tail_a", "N", "a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0"),
+             _scalar("side_force_next", "N", f"{side}, of this step's command"),
+             _vec("w_now", "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
+             _vec("w_next", "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
+             _scalar("lift", "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; "
+                     "(24) holds for lift > 0")),
             (s.gains, s.x_state, s.reference, sp.Matrix(list(s.A_inv)), sp.Matrix([s.side_force]), s.w_rise,
              sp.Matrix([s.first_step]), sp.Matrix([s.dt])),
             (sp.Matrix([s.T]), s.eta_d, s.eta_d_dot,
              attitude_loop.attitude_error(), s.s_eta, s.u_ctrl, s.tau,
              sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
              sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
-             attitude_loop.rise_state_update(), sp.Matrix([allocation.tail_b])),
+             sp.Matrix([allocation.tail_a]), sp.Matrix([allocation.tail_b]),
+             attitude_loop.rise_state_now(), attitude_loop.rise_state_update(),
+             position_loop.STAGE[2:3, 0]),
             bindings=((s.v_ctrl, position_loop.outer_loop()),
                       *position_loop.attitude_stages()[0:1],
                       *position_loop.attitude_stages()[2:3],

@@ -42,6 +42,8 @@ class FunctionSpec:
     #: (symbols, expressions) bound in order before the outputs are built: the outputs and later
     #: bindings may use the symbols, so shared stages stay shared in the SX graph.
     bindings: tuple[tuple[sp.Matrix, sp.Matrix], ...] = ()
+    #: The C function returns TRI_ERR_NUMERIC when an output is not finite.
+    checked: bool = False
 
 
 def flat(mat: sp.Matrix) -> sp.Matrix:
@@ -72,7 +74,7 @@ def model_functions() -> tuple[FunctionSpec, ...]:
                      "w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle",
                      (Arg("w", 4, "N, N m", "thrust along +z_B and body torque"),),
                      (f, Arg("delta", 1, "rad", "tail servo angle", scalar=True)),
-                     (sp.Matrix([s.T, *s.tau]),), (inverse_f, sp.Matrix([inverse_delta]))),
+                     (sp.Matrix([s.T, *s.tau]),), (inverse_f, sp.Matrix([inverse_delta])), checked=True),
         FunctionSpec("dynamics", "Eqs. (1), (3), (8)", "6-DOF plant x_dot = f(x, f, delta, tau_d)",
                      (Arg("x", s.N_STATE, "SI", "state [xi, xi_dot, eta, omega_body]"), f, delta,
                       Arg("tau_d", 3, "N m", "disturbance torque in {B}")),

@@ -34,6 +34,10 @@ PARAM_FIELDS: tuple[Field, ...] = (
     Field("l3", 1, "m", "distance of the tail motor 3 from the centre of mass"),
     Field("alpha", 1, "rad", "angle between the line motor1-motor2 and the line motor1-origin"),
     Field("k", 1, "m", "anti-torque ratio mu_i / f_i of every rotor (Eq. 6)"),
+    Field("f_min", 1, "N", "lowest thrust of each motor (tri_controller_step saturates to it)"),
+    Field("f_max", 1, "N", "highest thrust of each motor"),
+    Field("delta_max", 1, "rad", "servo travel: |delta| <= delta_max, in (0, pi/2)"),
+    Field("delta_rate_max", 1, "rad/s", "servo slew rate: |delta_k - delta_(k-1)| <= delta_rate_max dt"),
 )
 
 # Plant state x = [xi, xi_dot, eta, Omega].
@@ -97,9 +101,12 @@ m, g = sp.symbols("m g", positive=True)
 Jxx, Jyy, Jzz = sp.symbols("J_xx J_yy J_zz", positive=True)
 l, l3, k = sp.symbols("l l_3 k", positive=True)
 alpha = sp.Symbol("alpha", positive=True)
+#: Actuator limits: read by the saturation of tri_controller_step, not by any derived expression.
+f_min = sp.Symbol(r"f_\min", nonnegative=True)
+f_max, delta_max, delta_rate_max = sp.symbols(r"f_\max \delta_\max \dot{\delta}_\max", positive=True)
 
 #: Parameter symbols in the order of PARAM_FIELDS (J expands to its three entries).
-PARAMS: tuple[sp.Symbol, ...] = (m, g, Jxx, Jyy, Jzz, l, l3, alpha, k)
+PARAMS: tuple[sp.Symbol, ...] = (m, g, Jxx, Jyy, Jzz, l, l3, alpha, k, f_min, f_max, delta_max, delta_rate_max)
 J = sp.diag(Jxx, Jyy, Jzz)
 
 phi, theta, psi = sp.symbols("phi theta psi", real=True)

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:0aa997f3c573119ef9f394b3b3862cbc68d3df54db1fddfe869a368b993c01f8
+ * Input hash: sha256:51d554371be175a2a0c8ab9dfdf580c6b70b8e4145d73a3366f1be3beb85233a
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -49,6 +49,9 @@
 #define TRI_TANH tanh
 #endif
 
+/* 0 x is 0 for every finite x and NaN for NaN and +-Inf, so one comparison of the sum tests a
+ * whole struct for finiteness (all_finite below), at two flops a member. */
+
 void tri_params_default(tri_params *p) {
   if (!p) return;
   p->m = TRI_C(0.5);
@@ -60,6 +63,10 @@ void tri_params_default(tri_params *p) {
   p->l3 = TRI_C(0.25);
   p->alpha = TRI_C(0.4537856055185257);
   p->k = TRI_C(0.016);
+  p->f_min = TRI_C(0.0);
+  p->f_max = TRI_C(4.0);
+  p->delta_max = TRI_C(0.5235987755982988);
+  p->delta_rate_max = TRI_C(10.471975511965978);
 }
 
 /* Eq. (1): R_inertial_body(eta): maps body vectors to {I}.  CasADi: 35 instructions, 23 operations. */
@@ -409,6 +416,7 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
     a19 = TRI_ATAN2(a19,a11);
     *delta = a19;
   }
+  if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }
 
@@ -774,9 +782,55 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]) {
   return TRI_OK;
 }
 
-/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.  CasADi: 433 instructions, 321 operations. */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real w_next[3], tri_real *side_force_next) {
-  if (!p || !gains || !y || !r || !A_inv || !w || !T || !eta_d || !eta_d_dot || !e || !s || !u || !tau || !f || !delta || !w_next || !side_force_next) return TRI_ERR_NULL;
+/* Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle: the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of tri_controller_step uses it once delta is at a limit.  CasADi: 37 instructions, 21 operations. */
+int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]) {
+  if (!p || !F) return TRI_ERR_NULL;
+  {
+    tri_real a0, a1, a2, a3, a4, a5, a6, a7;
+    a0 = delta;
+    a1 = TRI_SIN(a0);
+    a2 = p->k;
+    a1 = a1*a2;
+    a0 = TRI_COS(a0);
+    a2 = p->l3;
+    a2 = a0*a2;
+    a1 = a1-a2;
+    a2 = p->l;
+    a3 = p->alpha;
+    a4 = TRI_SIN(a3);
+    a4 = a2*a4;
+    a5 = a0*a4;
+    a5 = a1-a5;
+    a6 = TRI_C(1.0)/a5;
+    a7 = TRI_C(2.0);
+    a7 = a6/a7;
+    a1 = a7*a1;
+    F[0] = a1;
+    a2 = a2+a2;
+    a3 = TRI_COS(a3);
+    a2 = a2*a3;
+    a2 = TRI_C(1.0)/a2;
+    F[1] = a2;
+    a0 = a0*a7;
+    F[2] = a0;
+    F[3] = a1;
+    a2 = -a2;
+    F[4] = a2;
+    F[5] = a0;
+    a4 = a4/a5;
+    a4 = -a4;
+    F[6] = a4;
+    a4 = TRI_C(0.0);
+    F[7] = a4;
+    a6 = -a6;
+    F[8] = a6;
+  }
+  return TRI_OK;
+}
+
+/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.  CasADi: 438 instructions, 321 operations. */
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real *tail_a, tri_real *side_force_next, tri_real w_now[3], tri_real w_next[3], tri_real *lift) {
+  if (!p || !gains || !y || !r || !A_inv || !w || !T || !eta_d || !eta_d_dot || !e || !s || !u || !tau || !f || !delta || !tail_a || !side_force_next || !w_now || !w_next || !lift) return TRI_ERR_NULL;
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23, a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35, a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47, a48, a49, a50, a51, a52, a53, a54, a55, a56;
     a0 = p->m;
@@ -1017,23 +1071,23 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
     a45 = a52*a31;
     a45 = a42+a45;
     a38 = a48/a0;
-    a4 = y->omega_body[2];
-    a38 = a38*a4;
-    a17 = a52*a38;
-    a45 = a45+a17;
-    a17 = gains->alpha[0];
-    a17 = a17*a8;
-    a45 = a45+a17;
+    a17 = y->omega_body[2];
+    a38 = a38*a17;
+    a30 = a52*a38;
+    a45 = a45+a30;
+    a30 = gains->alpha[0];
+    a30 = a30*a8;
+    a45 = a45+a30;
     a45 = a45-a10;
     s[0] = a45;
     a10 = a48*a1;
-    a17 = gains->alpha[1];
-    a17 = a17*a51;
-    a17 = a10+a17;
-    a17 = a17-a18;
-    a18 = a5*a4;
-    a17 = a17-a18;
-    s[1] = a17;
+    a30 = gains->alpha[1];
+    a30 = a30*a51;
+    a30 = a10+a30;
+    a30 = a30-a18;
+    a18 = a5*a17;
+    a30 = a30-a18;
+    s[1] = a30;
     a31 = a31+a38;
     a38 = gains->alpha[2];
     a38 = a38*a43;
@@ -1053,68 +1107,68 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
     a43 = a43+a8;
     a8 = a43-a38;
     u[0] = a8;
-    a30 = gains->k_s[1];
-    a30 = a41+a30;
-    a30 = a17*a30;
-    a29 = (a16!=TRI_C(0.0)?a30:TRI_C(0.0));
-    a39 = w[1];
-    a39 = (a51!=TRI_C(0.0)?a39:TRI_C(0.0));
-    a29 = a29+a39;
-    a39 = a29-a30;
-    u[1] = a39;
-    a27 = gains->k_s[2];
-    a41 = a41+a27;
+    a29 = gains->k_s[1];
+    a29 = a41+a29;
+    a29 = a30*a29;
+    a39 = (a16!=TRI_C(0.0)?a29:TRI_C(0.0));
+    a27 = w[1];
+    a27 = (a51!=TRI_C(0.0)?a27:TRI_C(0.0));
+    a39 = a39+a27;
+    a27 = a39-a29;
+    u[1] = a27;
+    a28 = gains->k_s[2];
+    a41 = a41+a28;
     a41 = a31*a41;
     a16 = (a16!=TRI_C(0.0)?a41:TRI_C(0.0));
-    a27 = w[2];
-    a51 = (a51!=TRI_C(0.0)?a27:TRI_C(0.0));
+    a28 = w[2];
+    a51 = (a51!=TRI_C(0.0)?a28:TRI_C(0.0));
     a16 = a16+a51;
     a51 = a16-a41;
     u[2] = a51;
-    a27 = a1*a4;
-    a28 = p->J[2];
-    a15 = a27*a28;
-    a7 = p->J[0];
-    a14 = a52*a51;
-    a8 = a8-a14;
+    a28 = a1*a17;
+    a15 = p->J[2];
+    a7 = a28*a15;
+    a14 = p->J[0];
+    a36 = a52*a51;
+    a8 = a8-a36;
     a10 = a10-a18;
     a18 = a5*a1;
-    a14 = a48*a4;
-    a36 = a18+a14;
-    a46 = a10*a36;
-    a8 = a8-a46;
-    a8 = a7*a8;
-    a15 = a15+a8;
+    a36 = a48*a17;
+    a46 = a18+a36;
+    a35 = a10*a46;
+    a8 = a8-a35;
+    a8 = a14*a8;
+    a7 = a7+a8;
     a8 = p->J[1];
-    a27 = a27*a8;
-    a15 = a15-a27;
-    tau[0] = a15;
-    a4 = a42*a4;
-    a27 = a4*a7;
-    a46 = a48*a39;
-    a36 = a36/a0;
-    a35 = a52/a0;
-    a18 = a35*a18;
+    a28 = a28*a8;
+    a7 = a7-a28;
+    tau[0] = a7;
+    a17 = a42*a17;
+    a28 = a17*a14;
+    a35 = a48*a27;
+    a46 = a46/a0;
+    a53 = a52/a0;
+    a18 = a53*a18;
     a18 = a42+a18;
-    a35 = a35*a14;
-    a18 = a18+a35;
-    a35 = a48*a18;
-    a35 = a35*a0;
-    a14 = a5*a10;
-    a53 = a52*a14;
-    a35 = a35-a53;
-    a35 = a36*a35;
-    a46 = a46+a35;
-    a35 = a5*a0;
-    a35 = a35*a51;
-    a46 = a46+a35;
-    a14 = a18*a14;
-    a46 = a46-a14;
-    a46 = a8*a46;
-    a27 = a27+a46;
-    a4 = a4*a28;
-    a27 = a27-a4;
-    tau[1] = a27;
+    a53 = a53*a36;
+    a18 = a18+a53;
+    a53 = a48*a18;
+    a53 = a53*a0;
+    a36 = a5*a10;
+    a9 = a52*a36;
+    a53 = a53-a9;
+    a53 = a46*a53;
+    a35 = a35+a53;
+    a53 = a5*a0;
+    a53 = a53*a51;
+    a35 = a35+a53;
+    a36 = a18*a36;
+    a35 = a35-a36;
+    a35 = a8*a35;
+    a28 = a28+a35;
+    a17 = a17*a15;
+    a28 = a28-a17;
+    tau[1] = a28;
     a42 = a42*a1;
     a8 = a42*a8;
     a1 = a48*a0;
@@ -1126,139 +1180,283 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
     a18 = a18*a5;
     a18 = a18*a0;
     a52 = a52+a18;
-    a36 = a36*a52;
-    a1 = a1-a36;
-    a5 = a5*a39;
+    a46 = a46*a52;
+    a1 = a1-a46;
+    a5 = a5*a27;
     a1 = a1-a5;
-    a28 = a28*a1;
-    a8 = a8+a28;
-    a42 = a42*a7;
+    a15 = a15*a1;
+    a8 = a8+a15;
+    a42 = a42*a14;
     a8 = a8-a42;
     tau[2] = a8;
     a42 = A_inv[0];
     a42 = a42*a40;
-    a7 = A_inv[1];
-    a7 = a7*a15;
-    a42 = a42+a7;
-    a7 = A_inv[2];
-    a7 = a7*a27;
-    a42 = a42+a7;
-    a7 = A_inv[3];
-    a7 = a7*a8;
-    a42 = a42+a7;
+    a14 = A_inv[1];
+    a14 = a14*a7;
+    a42 = a42+a14;
+    a14 = A_inv[2];
+    a14 = a14*a28;
+    a42 = a42+a14;
+    a14 = A_inv[3];
+    a14 = a14*a8;
+    a42 = a42+a14;
     f[0] = a42;
     a42 = A_inv[4];
     a42 = a42*a40;
-    a7 = A_inv[5];
-    a7 = a7*a15;
-    a42 = a42+a7;
-    a7 = A_inv[6];
-    a7 = a7*a27;
-    a42 = a42+a7;
-    a7 = A_inv[7];
-    a7 = a7*a8;
-    a42 = a42+a7;
+    a14 = A_inv[5];
+    a14 = a14*a7;
+    a42 = a42+a14;
+    a14 = A_inv[6];
+    a14 = a14*a28;
+    a42 = a42+a14;
+    a14 = A_inv[7];
+    a14 = a14*a8;
+    a42 = a42+a14;
     f[1] = a42;
     a42 = A_inv[10];
-    a42 = a42*a27;
-    a7 = A_inv[11];
-    a7 = a7*a8;
-    a42 = a42+a7;
-    a7 = A_inv[8];
+    a42 = a42*a28;
+    a14 = A_inv[11];
+    a14 = a14*a8;
+    a42 = a42+a14;
+    a14 = A_inv[8];
+    a14 = a14*a40;
+    a42 = a42+a14;
+    a14 = a42*a42;
+    a7 = A_inv[12];
     a7 = a7*a40;
-    a42 = a42+a7;
-    a7 = a42*a42;
-    a15 = A_inv[12];
-    a15 = a15*a40;
     a40 = A_inv[14];
-    a40 = a40*a27;
-    a15 = a15+a40;
+    a40 = a40*a28;
+    a7 = a7+a40;
     a40 = A_inv[15];
     a40 = a40*a8;
-    a15 = a15+a40;
-    a40 = a15*a15;
     a7 = a7+a40;
-    a7 = TRI_SQRT(a7);
-    f[2] = a7;
-    a42 = a15/a42;
-    a42 = TRI_ATAN(a42);
-    *delta = a42;
-    a42 = dt;
-    a7 = gains->beta[0];
-    a38 = a38*a7;
-    a7 = gains->h[0];
+    a40 = a7*a7;
+    a14 = a14+a40;
+    a14 = TRI_SQRT(a14);
+    f[2] = a14;
+    a14 = a7/a42;
+    a14 = TRI_ATAN(a14);
+    *delta = a14;
+    *tail_a = a42;
+    *side_force_next = a7;
+    w_now[0] = a43;
+    w_now[1] = a39;
+    w_now[2] = a16;
+    a7 = dt;
+    a42 = gains->beta[0];
+    a38 = a38*a42;
+    a42 = gains->h[0];
     a45 = (a45>TRI_C(0.0)?TRI_C(1.0):(a45<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
-    a7 = a7*a45;
-    a38 = a38+a7;
-    a38 = a42*a38;
+    a42 = a42*a45;
+    a38 = a38+a42;
+    a38 = a7*a38;
     a43 = a43-a38;
     w_next[0] = a43;
     a43 = gains->beta[1];
-    a30 = a30*a43;
+    a29 = a29*a43;
     a43 = gains->h[1];
-    a17 = (a17>TRI_C(0.0)?TRI_C(1.0):(a17<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
-    a43 = a43*a17;
-    a30 = a30+a43;
-    a30 = a42*a30;
-    a29 = a29-a30;
-    w_next[1] = a29;
-    a29 = gains->beta[2];
-    a41 = a41*a29;
-    a29 = gains->h[2];
+    a30 = (a30>TRI_C(0.0)?TRI_C(1.0):(a30<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
+    a43 = a43*a30;
+    a29 = a29+a43;
+    a29 = a7*a29;
+    a39 = a39-a29;
+    w_next[1] = a39;
+    a39 = gains->beta[2];
+    a41 = a41*a39;
+    a39 = gains->h[2];
     a31 = (a31>TRI_C(0.0)?TRI_C(1.0):(a31<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
-    a29 = a29*a31;
-    a41 = a41+a29;
-    a42 = a42*a41;
-    a16 = a16-a42;
+    a39 = a39*a31;
+    a41 = a41+a39;
+    a7 = a7*a41;
+    a16 = a16-a7;
     w_next[2] = a16;
-    *side_force_next = a15;
+    *lift = a4;
   }
+  return TRI_OK;
+}
+
+/* Disarm *c: every step returns status and holds f = 0, delta = 0. */
+static int tri_disarm(tri_controller *c, int status) {
+  int i;
+  c->status = status;
+  c->started = 0;
+  c->side_force = TRI_C(0.0);
+  c->delta_last = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->f_last[i] = TRI_C(0.0);
+  return status;
+}
+
+static int tri_check_params(const tri_params *p) {
+  int i;
+  if (!(p->m > TRI_C(0.0) && isfinite(p->m))) return TRI_ERR_PARAMS;
+  if (!(p->g > TRI_C(0.0) && isfinite(p->g))) return TRI_ERR_PARAMS;
+  for (i = 0; i < 3; ++i) if (!(p->J[i] > TRI_C(0.0) && isfinite(p->J[i]))) return TRI_ERR_PARAMS;
+  if (!(p->l > TRI_C(0.0) && isfinite(p->l))) return TRI_ERR_PARAMS;
+  if (!(p->l3 > TRI_C(0.0) && isfinite(p->l3))) return TRI_ERR_PARAMS;
+  if (!(p->alpha > TRI_C(0.0) && p->alpha < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
+  if (!(p->k > TRI_C(0.0) && isfinite(p->k))) return TRI_ERR_PARAMS;
+  if (!(p->f_min >= TRI_C(0.0) && isfinite(p->f_min))) return TRI_ERR_PARAMS;
+  if (!(p->f_max > TRI_C(0.0) && isfinite(p->f_max))) return TRI_ERR_PARAMS;
+  if (!(p->delta_max > TRI_C(0.0) && p->delta_max < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
+  if (!(p->delta_rate_max > TRI_C(0.0) && isfinite(p->delta_rate_max))) return TRI_ERR_PARAMS;
+  if (!(p->f_max > p->f_min)) return TRI_ERR_PARAMS;
+  if (!(p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max))) return TRI_ERR_PARAMS;
+  (void)i;
+  return TRI_OK;
+}
+
+static int tri_check_gains(const tri_gains *g) {
+  int i;
+  for (i = 0; i < 18; ++i) if (!(isfinite(g->K_xi[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->alpha[i] > TRI_C(0.0) && isfinite(g->alpha[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->beta[i] > TRI_C(0.0) && isfinite(g->beta[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->k_s[i] > TRI_C(0.0) && isfinite(g->k_s[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->h[i] >= TRI_C(0.0) && isfinite(g->h[i]))) return TRI_ERR_GAINS;
   return TRI_OK;
 }
 
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law) {
-  int i;
+  int i, status;
   if (!c || !p || !g) return TRI_ERR_NULL;
-  if (law != TRI_LAW_RISE && law != TRI_LAW_PD) return TRI_ERR_ARG;
-  if (!(p->m > TRI_C(0.0))) return TRI_ERR_ARG;
-  if (!(p->g > TRI_C(0.0))) return TRI_ERR_ARG;
-  for (i = 0; i < 3; ++i) if (!(p->J[i] > TRI_C(0.0))) return TRI_ERR_ARG;
-  if (!(p->l > TRI_C(0.0))) return TRI_ERR_ARG;
-  if (!(p->l3 > TRI_C(0.0))) return TRI_ERR_ARG;
-  if (!(p->alpha > TRI_C(0.0) && p->alpha < TRI_C(1.5707963267948966))) return TRI_ERR_ARG;
-  if (!(p->k > TRI_C(0.0))) return TRI_ERR_ARG;
-  for (i = 0; i < 18; ++i) if (!(isfinite(g->K_xi[i]))) return TRI_ERR_ARG;
-  for (i = 0; i < 3; ++i) if (!(g->alpha[i] > TRI_C(0.0))) return TRI_ERR_ARG;
-  for (i = 0; i < 3; ++i) if (!(g->beta[i] > TRI_C(0.0))) return TRI_ERR_ARG;
-  for (i = 0; i < 3; ++i) if (!(g->k_s[i] > TRI_C(0.0))) return TRI_ERR_ARG;
-  for (i = 0; i < 3; ++i) if (!(g->h[i] >= TRI_C(0.0))) return TRI_ERR_ARG;
+  if (law != TRI_LAW_RISE && law != TRI_LAW_PD) return tri_disarm(c, TRI_ERR_ARG);
+  status = tri_check_params(p);
+  if (status == TRI_OK) status = tri_check_gains(g);
+  if (status != TRI_OK) return tri_disarm(c, status);
+  (void)tri_disarm(c, TRI_OK);
   c->params = *p;
   c->gains = *g;
   c->law = law;
-  c->started = 0;
-  c->side_force = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse(p, c->A_inv);
   return TRI_OK;
 }
 
+/* The saturating allocation of tri_controller_step (documented there).  In: f and *delta of the
+ * exact inverse, tail_a = f3 cos(delta) and *side_force = f3 sin(delta) of it.  Out: the command
+ * and its side force.  Returns the TRI_SAT_* bits. */
+static int tri_saturate(const tri_controller *c, tri_real dt, tri_real T, const tri_real tau[3], tri_real tail_a,
+                        tri_real f[3], tri_real *delta, tri_real *side_force) {
+  const tri_params *p = &c->params;
+  tri_real lo = -p->delta_max, hi = p->delta_max, d = *delta, F[9], dir[3], rp[3], lambda = TRI_C(1.0), t_lo, t_hi,
+           t = T;
+  int i, j, flags = 0;
+  if (c->started) {
+    const tri_real slew = p->delta_rate_max * dt;
+    if (c->delta_last - slew > lo) lo = c->delta_last - slew;
+    if (c->delta_last + slew < hi) hi = c->delta_last + slew;
+  }
+  /* a3 <= 0: the tail would have to push down; tilt as far as allowed towards the side force. */
+  if (!(tail_a > TRI_C(0.0))) d = *side_force >= TRI_C(0.0) ? hi : lo;
+  if (d < lo) d = lo;
+  if (d > hi) d = hi;
+  if (d != *delta) flags = TRI_SAT_SERVO;
+  if (!flags && f[0] >= p->f_min && f[0] <= p->f_max && f[1] >= p->f_min && f[1] <= p->f_max &&
+      f[2] >= p->f_min && f[2] <= p->f_max)
+    return 0;
+  flags |= TRI_SAT_YAW;
+  (void)tri_allocation_fixed_servo(p, d, F);
+  for (i = 0; i < 3; ++i) {
+    dir[i] = F[3 * i];
+    rp[i] = F[3 * i + 1] * tau[0] + F[3 * i + 2] * tau[1];
+  }
+  /* Largest lambda with max_i (f_min - lambda rp_i) / dir_i <= min_j (f_max - lambda rp_j) / dir_j. */
+  for (i = 0; i < 3; ++i) {
+    for (j = 0; j < 3; ++j) {
+      const tri_real slope = rp[j] / dir[j] - rp[i] / dir[i], room = p->f_max / dir[j] - p->f_min / dir[i];
+      if (slope * lambda > room) lambda = room > TRI_C(0.0) ? room / slope : TRI_C(0.0);
+    }
+  }
+  if (lambda < TRI_C(1.0)) flags |= TRI_SAT_ROLL_PITCH;
+  t_lo = (p->f_min - lambda * rp[0]) / dir[0];
+  t_hi = (p->f_max - lambda * rp[0]) / dir[0];
+  for (i = 1; i < 3; ++i) {
+    const tri_real a = (p->f_min - lambda * rp[i]) / dir[i], b = (p->f_max - lambda * rp[i]) / dir[i];
+    if (a > t_lo) t_lo = a;
+    if (b < t_hi) t_hi = b;
+  }
+  if (t < t_lo) t = t_lo;
+  if (t > t_hi) t = t_hi;
+  if (t != T) flags |= TRI_SAT_THRUST;
+  /* Moving the thrust or scaling roll-pitch is what puts a motor on a limit. */
+  if (flags & (TRI_SAT_THRUST | TRI_SAT_ROLL_PITCH)) flags |= TRI_SAT_MOTOR;
+  for (i = 0; i < 3; ++i) {
+    f[i] = dir[i] * t + lambda * rp[i];
+    if (f[i] < p->f_min) f[i] = p->f_min; /* rounding, or a thrust range no direction fits */
+    if (f[i] > p->f_max) f[i] = p->f_max;
+  }
+  *delta = d;
+  *side_force = f[2] * TRI_SIN(d);
+  return flags;
+}
+
+/* The first reason the step cannot run, or TRI_OK. */
+static int tri_step_inputs(const tri_controller *c, const tri_measurement *y, const tri_reference *r, tri_real dt) {
+  if (c->status != TRI_OK) return c->status;
+  if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return TRI_ERR_DT;
+  if (!(TRI_C(0.0) * y->xi[0] + TRI_C(0.0) * y->xi[1] + TRI_C(0.0) * y->xi[2] + TRI_C(0.0) * y->xi_dot[0] + TRI_C(0.0) * y->xi_dot[1] + TRI_C(0.0) * y->xi_dot[2] + TRI_C(0.0) * y->eta[0] + TRI_C(0.0) * y->eta[1] + TRI_C(0.0) * y->eta[2] + TRI_C(0.0) * y->omega_body[0] + TRI_C(0.0) * y->omega_body[1] + TRI_C(0.0) * y->omega_body[2] == TRI_C(0.0))) return TRI_ERR_MEASUREMENT;
+  if (!(TRI_C(0.0) * r->xi_d[0] + TRI_C(0.0) * r->xi_d[1] + TRI_C(0.0) * r->xi_d[2] + TRI_C(0.0) * r->xi_d_dot[0] + TRI_C(0.0) * r->xi_d_dot[1] + TRI_C(0.0) * r->xi_d_dot[2] + TRI_C(0.0) * r->xi_d_ddot[0] + TRI_C(0.0) * r->xi_d_ddot[1] + TRI_C(0.0) * r->xi_d_ddot[2] + TRI_C(0.0) * r->xi_d_dddot[0] + TRI_C(0.0) * r->xi_d_dddot[1] + TRI_C(0.0) * r->xi_d_dddot[2] + TRI_C(0.0) * r->psi_d + TRI_C(0.0) * r->psi_d_dot == TRI_C(0.0))) return TRI_ERR_REFERENCE;
+  if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return TRI_ERR_ATTITUDE;
+  return TRI_OK;
+}
+
+/* A failed step: hold the last good actuator command, zero the rest. */
+static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
+  int i;
+  cmd->f[0] = TRI_C(0.0);
+  cmd->f[1] = TRI_C(0.0);
+  cmd->f[2] = TRI_C(0.0);
+  cmd->delta = TRI_C(0.0);
+  cmd->T = TRI_C(0.0);
+  cmd->tau[0] = TRI_C(0.0);
+  cmd->tau[1] = TRI_C(0.0);
+  cmd->tau[2] = TRI_C(0.0);
+  cmd->eta_d[0] = TRI_C(0.0);
+  cmd->eta_d[1] = TRI_C(0.0);
+  cmd->eta_d[2] = TRI_C(0.0);
+  cmd->eta_d_dot[0] = TRI_C(0.0);
+  cmd->eta_d_dot[1] = TRI_C(0.0);
+  cmd->eta_d_dot[2] = TRI_C(0.0);
+  cmd->e[0] = TRI_C(0.0);
+  cmd->e[1] = TRI_C(0.0);
+  cmd->e[2] = TRI_C(0.0);
+  cmd->s[0] = TRI_C(0.0);
+  cmd->s[1] = TRI_C(0.0);
+  cmd->s[2] = TRI_C(0.0);
+  cmd->u[0] = TRI_C(0.0);
+  cmd->u[1] = TRI_C(0.0);
+  cmd->u[2] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) cmd->f[i] = c->f_last[i];
+  cmd->delta = c->delta_last;
+  cmd->saturation = 0;
+  cmd->status = status;
+  return status;
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
-  tri_real w_next[3], side_force_next;
-  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
-  const tri_real first = (c && c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
+  tri_real w_now[3], w_next[3], tail_a, side_force, lift;
+  int i, status;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
-  if (!(dt > TRI_C(0.0))) {
-    cmd->status = TRI_ERR_ARG;
-    return TRI_ERR_ARG;
-  }
-  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w, first, dt, &cmd->T,
-                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f,
-                              &cmd->delta, w_next, &side_force_next);
+  status = tri_step_inputs(c, y, r, dt);
+  if (status != TRI_OK) return tri_hold(c, cmd, status);
+  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
+  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
+                              (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0), dt, &cmd->T,
+                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f, &cmd->delta,
+                              &tail_a, &side_force, w_now, w_next, &lift);
+  if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+  if (!((TRI_C(0.0) * cmd->f[0] + TRI_C(0.0) * cmd->f[1] + TRI_C(0.0) * cmd->f[2] + TRI_C(0.0) * cmd->delta + TRI_C(0.0) * cmd->T + TRI_C(0.0) * cmd->tau[0] + TRI_C(0.0) * cmd->tau[1] + TRI_C(0.0) * cmd->tau[2] + TRI_C(0.0) * cmd->eta_d[0] + TRI_C(0.0) * cmd->eta_d[1] + TRI_C(0.0) * cmd->eta_d[2] + TRI_C(0.0) * cmd->eta_d_dot[0] + TRI_C(0.0) * cmd->eta_d_dot[1] + TRI_C(0.0) * cmd->eta_d_dot[2] + TRI_C(0.0) * cmd->e[0] + TRI_C(0.0) * cmd->e[1] + TRI_C(0.0) * cmd->e[2] + TRI_C(0.0) * cmd->s[0] + TRI_C(0.0) * cmd->s[1] + TRI_C(0.0) * cmd->s[2] + TRI_C(0.0) * cmd->u[0] + TRI_C(0.0) * cmd->u[1] + TRI_C(0.0) * cmd->u[2] == TRI_C(0.0)) &&
+        (TRI_C(0.0) * w_next[0] + TRI_C(0.0) * w_next[1] + TRI_C(0.0) * w_next[2] + TRI_C(0.0) * w_now[0] + TRI_C(0.0) * w_now[1] + TRI_C(0.0) * w_now[2] + TRI_C(0.0) * tail_a + TRI_C(0.0) * side_force == TRI_C(0.0))))
+    return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+  cmd->saturation = tri_saturate(c, dt, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta, &side_force);
   if (c->law == TRI_LAW_RISE) {
-    for (int i = 0; i < 3; ++i) c->w[i] = w_next[i];
+    const int held[3] = {cmd->saturation & TRI_SAT_ROLL_PITCH, cmd->saturation & TRI_SAT_ROLL_PITCH,
+                         cmd->saturation & TRI_SAT_YAW};
+    for (i = 0; i < 3; ++i) c->w[i] = held[i] ? w_now[i] : w_next[i];
   }
-  c->side_force = side_force_next;
+  for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
+  c->delta_last = cmd->delta;
+  c->side_force = side_force;
   c->started = 1;
   cmd->status = TRI_OK;
   return TRI_OK;

@@ -81,13 +81,22 @@ TriParams = _layout_struct("TriParams", PARAM_FIELDS)
 TriGains = _layout_struct("TriGains", GAIN_FIELDS)
 TriMeasurement = _layout_struct("TriMeasurement", STATE_FIELDS)
 TriReference = _layout_struct("TriReference", REFERENCE_FIELDS)
-TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_int)])
+TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_int), ("saturation", ctypes.c_int)])
 
 
 class TriController(ctypes.Structure):
-    _fields_ = [("params", TriParams), ("gains", TriGains), ("law", ctypes.c_int),
+    _fields_ = [("params", TriParams), ("gains", TriGains), ("law", ctypes.c_int), ("status", ctypes.c_int),
                 ("started", ctypes.c_int), ("w", ctypes.c_double * 3), ("side_force", ctypes.c_double),
-                ("A_inv", ctypes.c_double * 16)]
+                ("A_inv", ctypes.c_double * 16), ("f_last", ctypes.c_double * 3), ("delta_last", ctypes.c_double)]
+
+
+def header_enum(source_dir: Path, enum: str) -> dict[str, int]:
+    """The members of ``enum <enum>`` of the generated header, without their TRI_ prefix."""
+    header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+    body = re.search(rf"enum {enum} {{(.*?)}};", header, flags=re.DOTALL)
+    if not body:
+        raise RuntimeError(f"tricopter.h has no enum {enum}")
+    return {name: int(value) for name, value in re.findall(r"TRI_(\w+) = (\d+)", body.group(1))}
 
 
 def to_struct(cls: type[ctypes.Structure], vector):
@@ -127,6 +136,9 @@ class Library:
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
         so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
         self.lib = ctypes.CDLL(str(so))
+        #: enum tri_status and enum tri_saturation, by name without the TRI_ prefix.
+        self.status = header_enum(source_dir, "tri_status")
+        self.saturation = header_enum(source_dir, "tri_saturation")
         P = ctypes.POINTER(TriParams)
         sig = {
             "tri_params_default": (None, [P]),
@@ -138,6 +150,7 @@ class Library:
             "tri_dynamics": (ctypes.c_int, [P, _D, _D, ctypes.c_double, _D, _D]),
             "tri_rotor_forces": (ctypes.c_int, [P, _D, ctypes.c_double, _D, _D]),
             "tri_rigid_body": (ctypes.c_int, [P, _D, _D, _D, _D]),
+            "tri_allocation_fixed_servo": (ctypes.c_int, [P, ctypes.c_double, _D]),
             "tri_controller_init": (ctypes.c_int, [ctypes.POINTER(TriController), P,
                                                    ctypes.POINTER(TriGains), ctypes.c_int]),
             "tri_controller_step": (ctypes.c_int, [ctypes.POINTER(TriController),

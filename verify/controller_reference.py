@@ -69,7 +69,7 @@ def attitude_error(gains, y, eta_d, eta_d_dot):
 
 
 def attitude_loop(p, gains, y, s, s0, nu, T):
-    """Eqs. (39), (15), (3) inverted: u, tau, f, delta, nu_dot, and the tail's lateral thrust b3."""
+    """Eqs. (39), (15), (3) inverted: u, tau, (f1, f2, a3, b3) of the exact inverse, nu_dot."""
     G = split_gains(gains)
     eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
     gain = G["k_s"] + 1.0
@@ -78,14 +78,61 @@ def attitude_loop(p, gains, y, s, s0, nu, T):
     P = ref.psi_matrix(eta)
     eta_dot = np.linalg.solve(P, omega)
     tau = np.linalg.solve(P.T, ref.mass_matrix(p, eta) @ u + ref.coriolis(p, eta, eta_dot) @ eta_dot)
-    f1, f2, a3, b3 = ref.allocation_solve(p, np.array([T, *tau]))
-    # delta on the branch the controller uses, a3 = f3 cos(delta) > 0 (the tail rotor pushes up)
-    return u, tau, np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3), nu_dot, b3
+    return u, tau, ref.allocation_solve(p, np.array([T, *tau])), nu_dot
+
+
+# enum tri_status and enum tri_saturation of the generated header.
+OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERIC = 0, 5, 6, 7, 8, 9, 10
+SAT_MOTOR, SAT_SERVO, SAT_THRUST, SAT_ROLL_PITCH, SAT_YAW = 1, 2, 4, 8, 16
+DT_MAX, PITCH_LIMIT = 0.1, math.radians(85.0)
+
+
+def fixed_servo_solve(p, delta, w3):
+    """(f1, f2, f3) with (T, tau_phi, tau_theta) = w3 at servo angle delta: a numerical solve of the
+    first three rows of Eq. (3), whose columns are the wrenches of unit thrusts."""
+    B = np.column_stack([ref.wrench(p, e, delta)[:3] for e in np.eye(3)])
+    return np.linalg.solve(B, np.asarray(w3, float))
+
+
+def saturate(p, T, tau, alloc, delta_range):
+    """The saturating allocation of tri_controller_step: roll and pitch first, then thrust, then yaw.
+    alloc = (f1, f2, a3, b3) of the exact inverse, delta_range = (lo, hi) of the servo this step.
+    Returns f, delta, the side force f3 sin(delta), and the TRI_SAT_* bits."""
+    f_min, f_max, _, _ = ref.limits(p)
+    f1, f2, a3, b3 = alloc
+    f, delta = np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3) if a3 > 0 else math.nan
+    lo, hi = delta_range
+    d = float(np.clip(delta, lo, hi)) if a3 > 0 else (hi if b3 >= 0 else lo)
+    flags = SAT_SERVO if d != delta else 0
+    if not flags and np.all((f >= f_min) & (f <= f_max)):
+        return f, delta, b3, 0
+    flags |= SAT_YAW
+    direction = fixed_servo_solve(p, d, [1.0, 0.0, 0.0])
+    rp = fixed_servo_solve(p, d, [0.0, tau[0], tau[1]])
+    # the largest lambda in [0, 1] for which max_i (f_min - lambda rp_i) / dir_i <= min_j (f_max - ...) / dir_j
+    lam = 1.0
+    for i in range(3):
+        for j in range(3):
+            slope = rp[j] / direction[j] - rp[i] / direction[i]
+            room = f_max / direction[j] - f_min / direction[i]
+            if slope * lam > room:
+                lam = room / slope if room > 0 else 0.0
+    if lam < 1:
+        flags |= SAT_ROLL_PITCH
+    t_lo = np.max((f_min - lam * rp) / direction)
+    t_hi = np.min((f_max - lam * rp) / direction)
+    t = min(max(T, t_lo), t_hi)
+    if t != T:
+        flags |= SAT_THRUST
+    if flags & (SAT_THRUST | SAT_ROLL_PITCH):
+        flags |= SAT_MOTOR
+    f = np.clip(direction * t + lam * rp, f_min, f_max)
+    return f, d, f[2] * math.sin(d), flags
 
 
 @dataclass
 class Controller:
-    """tri_controller: parameters, gains, law, and the RISE state s0, nu."""
+    """tri_controller: parameters, gains, law, the RISE state s0, nu, and the last good command."""
 
     p: np.ndarray
     gains: np.ndarray
@@ -94,18 +141,56 @@ class Controller:
     s0: np.ndarray = field(default_factory=lambda: np.zeros(3))
     nu: np.ndarray = field(default_factory=lambda: np.zeros(3))
     side_force: float = 0.0
+    f_last: np.ndarray | None = None
+    delta_last: float = 0.0
+
+    def __post_init__(self):
+        if self.f_last is None:
+            self.f_last = np.full(3, ref.limits(self.p)[0])
+
+    def _input_status(self, y, r, dt) -> int:
+        if not 0 < dt <= DT_MAX:
+            return ERR_DT
+        if not np.all(np.isfinite(y)):
+            return ERR_MEASUREMENT
+        if not np.all(np.isfinite(r)):
+            return ERR_REFERENCE
+        return OK if abs(y[STATE["eta"]][1]) < PITCH_LIMIT else ERR_ATTITUDE
+
+    def _hold(self, status: int) -> dict:
+        out = {f: np.zeros(3) for f in ("tau", "eta_d", "eta_d_dot", "e", "s", "u")}
+        return out | {"f": self.f_last.copy(), "delta": self.delta_last, "T": 0.0, "status": status, "saturation": 0}
 
     def step(self, y, r, dt: float) -> dict[str, np.ndarray | float]:
-        """tri_controller_step: the command fields (derive.symbols.COMMAND_FIELDS) by name."""
-        T, eta_d, eta_d_dot = position_loop(self.p, self.gains, y, r, self.side_force)
-        e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
-        if not self.started:
-            if self.law == RISE:
-                self.s0 = s.copy()
-            self.started = True
-        u, tau, f, delta, nu_dot, b3 = attitude_loop(self.p, self.gains, y, s, self.s0, self.nu, T)
+        """tri_controller_step: the command fields (derive.symbols.COMMAND_FIELDS) by name, and
+        its status and saturation bits."""
+        y, r = np.asarray(y, float), np.asarray(r, float)
+        status = self._input_status(y, r, dt)
+        if status != OK:
+            return self._hold(status)
+        with np.errstate(all="ignore"):
+            T, eta_d, eta_d_dot = position_loop(self.p, self.gains, y, r, self.side_force)
+            lift = (-split_gains(self.gains)["K_xi"][2] @ np.concatenate(
+                [y[STATE["xi"]] - r[_REF["xi_d"]], y[STATE["xi_dot"]] - r[_REF["xi_d_dot"]]])
+                + r[_REF["xi_d_ddot"]][2] + self.p[1])
+            if not lift > 0:
+                return self._hold(ERR_THRUST)
+            e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
+            s0 = s.copy() if self.law == RISE and not self.started else self.s0
+            u, tau, alloc, nu_dot = attitude_loop(self.p, self.gains, y, s, s0, self.nu, T)
+        if not all(np.all(np.isfinite(v)) for v in (T, eta_d_dot, s, u, tau, alloc, nu_dot)):
+            return self._hold(ERR_NUMERIC)
+        _, _, delta_max, rate = ref.limits(self.p)
+        lo, hi = -delta_max, delta_max
+        if self.started:
+            lo, hi = max(lo, self.delta_last - rate * dt), min(hi, self.delta_last + rate * dt)
+        f, delta, side_force, flags = saturate(self.p, T, tau, alloc, (lo, hi))
         if self.law == RISE:
-            self.nu = self.nu + dt * nu_dot
-        self.side_force = float(b3)  # f3 sin(delta) of the command while a3 = f3 cos(delta) > 0
+            self.s0 = s0
+            # anti-windup: hold nu (so w) on the axes whose torque the allocation gave up
+            held = np.array([flags & SAT_ROLL_PITCH, flags & SAT_ROLL_PITCH, flags & SAT_YAW]) != 0
+            self.nu = np.where(held, self.nu, self.nu + dt * nu_dot)
+        self.started = True
+        self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
-                "e": e, "s": s, "u": u}
+                "e": e, "s": s, "u": u, "status": OK, "saturation": flags}

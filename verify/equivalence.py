@@ -5,12 +5,15 @@ Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-1
 velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
 file's (alpha capped at 89 deg so that it stays a valid geometry).  tri_controller_step: two
 steps of a fresh controller (RISE or PD at random) with random gains, references and measurements
-(Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared.
+(Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared,
+and the status and saturation bits must be equal.  The actuator limits are sampled with the other
+parameters, so most controller samples saturate (the positions lie up to 20 m from the reference).
 Error metric per sample: max over outputs of |c - ref| / (1 + |ref|); the check passes when
 the worst over all samples is <= TOLERANCE.
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -123,8 +126,10 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         worst = 0.0
         for _ in range(2):
             y, r, dt = s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))
-            got = from_struct(lib.controller_step(c, y, r, dt))
-            want = py.step(y, r, dt)
+            cmd = lib.controller_step(c, y, r, dt)
+            got, want = from_struct(cmd), py.step(y, r, dt)
+            if (cmd.status, cmd.saturation) != (want["status"], want["saturation"]):
+                return math.inf  # a different status or saturation is a disagreement of any size
             worst = max(worst, *(relative_error(got[f.name], want[f.name]) for f in COMMAND_FIELDS))
         return worst
 

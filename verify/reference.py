@@ -17,8 +17,13 @@ SPIN = np.array([1.0, 1.0, -1.0])  # propeller spin along each thrust axis (+1: 
 
 
 def unpack(p):
-    m, g, jx, jy, jz, l, l3, alpha, k = p
+    m, g, jx, jy, jz, l, l3, alpha, k = p[:9]
     return m, g, np.diag([jx, jy, jz]), l, l3, alpha, k
+
+
+def limits(p):
+    """f_min [N], f_max [N], delta_max [rad], delta_rate_max [rad/s]."""
+    return tuple(float(x) for x in p[9:13])
 
 
 def skew(a):

@@ -42,8 +42,10 @@ def test_a_long_sequence_of_steps_agrees_with_the_reference(lib, paper):
     worst = 0.0
     for _ in range(2000):
         y = y0 + rng.normal(0, 0.05, 12)
-        got, want = from_struct(lib.controller_step(c, y, r, 1e-3)), py.step(y, r, 1e-3)
-        worst = max(worst, max(np.max(np.abs(got[k] - np.ravel(v)) / (1 + np.abs(np.ravel(v)))) for k, v in want.items()))
+        cmd = lib.controller_step(c, y, r, 1e-3)
+        got, want = from_struct(cmd), py.step(y, r, 1e-3)
+        assert (cmd.status, cmd.saturation) == (want["status"], want["saturation"])
+        worst = max(worst, max(equivalence.relative_error(got[k], want[k]) for k in got))
     assert worst < 1e-12, worst
     # The C keeps w = (k_s + 1) s0 - nu, the reference s0 and nu.
     assert np.allclose(np.array(c.w[:]), (paper.k_s + 1) * py.s0 - py.nu, rtol=1e-12, atol=1e-15)
@@ -65,35 +67,44 @@ def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
 
 @pytest.mark.parametrize("field, index, value", [("alpha", 0, 0.0), ("beta", 2, -1.0), ("k_s", 1, float("nan")),
                                                 ("h", 0, -1e-9), ("K_xi", 7, float("inf"))])
-def test_init_rejects_bad_gains_and_leaves_the_controller_alone(lib, paper, field, index, value):
+def test_init_rejects_bad_gains_and_disarms_the_controller(lib, paper, field, index, value):
     gains = to_struct(TriGains, paper.gains_vector())
     getattr(gains, field)[index] = value
     c = _init(lib, paper)
-    c.law = 1
-    before = bytes(c)
     status = lib.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(params_struct(paper.controller.vector())),
                                          ctypes.byref(gains), 0)
-    assert status == 2 and bytes(c) == before
+    assert status == lib.status["ERR_GAINS"] == c.status
+    y, r = _hover(paper)
+    cmd = lib.controller_step(c, y, r, 1e-3)
+    assert cmd.status == status and list(cmd.f) == [0.0] * 3 and cmd.delta == 0.0
 
 
-def test_init_rejects_bad_parameters_and_unknown_laws(lib, paper):
+@pytest.mark.parametrize("field, value", [("alpha", np.pi / 2), ("J", 0.0), ("f_max", 0.0), ("f_min", -0.1),
+                                          ("delta_max", 1.5607), ("delta_rate_max", 0.0)])
+def test_init_rejects_bad_parameters(lib, paper, field, value):
+    """delta_max = 1.5607 rad (89.4 deg) is below pi/2 but k tan(delta_max) > l3: no positive thrust direction."""
     p = params_struct(paper.controller.vector())
-    p.alpha = np.pi / 2
-    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == 2
-    p = params_struct(paper.controller.vector())
-    p.J[1] = 0.0
-    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == 2
-    assert lib.controller_init(params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector()), 7)[0] == 2
+    if field == "J":
+        p.J[1] = value
+    else:
+        setattr(p, field, value)
+    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == lib.status["ERR_PARAMS"]
 
 
-@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan")])
-def test_step_rejects_a_bad_period_without_touching_the_state(lib, paper, dt):
+def test_init_rejects_an_unknown_law(lib, paper):
+    p, g = params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector())
+    assert lib.controller_init(p, g, 7)[0] == lib.status["ERR_ARG"]
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan"), 0.1000001, float("inf")])
+def test_step_rejects_a_bad_period_and_holds_the_last_command(lib, paper, dt):
     y, r = _hover(paper)
     c = _init(lib, paper)
-    lib.controller_step(c, y, r, 1e-3)
+    good = lib.controller_step(c, y, r, 1e-3)
     before = bytes(c)
     cmd = lib.controller_step(c, y, r, dt)
-    assert cmd.status == 2 and bytes(c) == before and list(cmd.f) == [0.0] * 3
+    assert cmd.status == lib.status["ERR_DT"] and bytes(c) == before
+    assert list(cmd.f) == list(good.f) and cmd.delta == good.delta and list(cmd.tau) == [0.0] * 3
 
 
 def test_null_pointers_are_refused(lib, paper):

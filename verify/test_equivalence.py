@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from tririse.verify import equivalence, reference
-from tririse.verify.clib import Library, params_struct
+from tririse.verify.clib import Library, from_struct, params_struct
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,7 @@ def test_a_wrong_sign_in_the_generated_c_is_caught(mutated_generated, paper_vehi
 
 def test_params_default_is_the_parameter_file(lib, paper_vehicle):
     p = lib.params_default()
-    got = [p.m, p.g, *p.J, p.l, p.l3, p.alpha, p.k]
+    got = np.concatenate(list(from_struct(p).values())).tolist()
     assert got == paper_vehicle.vector()
 
 

@@ -2,6 +2,7 @@
 #include "tricopter.h"
 
 #include <math.h>
+{% macro all_finite(terms) %}(TRI_C(0.0) * {{ terms|join(" + TRI_C(0.0) * ") }} == TRI_C(0.0)){% endmacro %}
 
 /* Literals and maths in the precision of tri_real, so float builds do no double arithmetic. */
 #ifdef TRI_SINGLE_PRECISION
@@ -15,6 +16,9 @@
 #define TRI_{{ fn|upper }} {{ fn }}
 {% endfor %}
 #endif
+
+/* 0 x is 0 for every finite x and NaN for NaN and +-Inf, so one comparison of the sum tests a
+ * whole struct for finiteness (all_finite below), at two flops a member. */
 
 void tri_params_default(tri_params *p) {
   if (!p) return;
@@ -32,44 +36,163 @@ int {{ fn.name }}({{ fn.c_params }}) {
   {{ line }}
 {% endfor %}
   }
+{% if fn.output_check %}
+  if (!{{ all_finite(fn.output_check) }}) return TRI_ERR_NUMERIC;
+{% endif %}
   return TRI_OK;
 }
 {% endfor %}
 
-int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law) {
+/* Disarm *c: every step returns status and holds f = 0, delta = 0. */
+static int tri_disarm(tri_controller *c, int status) {
   int i;
-  if (!c || !p || !g) return TRI_ERR_NULL;
-  if (law != TRI_LAW_RISE && law != TRI_LAW_PD) return TRI_ERR_ARG;
-{% for check in invalid_params + invalid_gains %}
+  c->status = status;
+  c->started = 0;
+  c->side_force = TRI_C(0.0);
+  c->delta_last = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->f_last[i] = TRI_C(0.0);
+  return status;
+}
+
+static int tri_check_params(const tri_params *p) {
+  int i;
+{% for check in invalid_params %}
   {{ check }}
 {% endfor %}
+  (void)i;
+  return TRI_OK;
+}
+
+static int tri_check_gains(const tri_gains *g) {
+  int i;
+{% for check in invalid_gains %}
+  {{ check }}
+{% endfor %}
+  return TRI_OK;
+}
+
+int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law) {
+  int i, status;
+  if (!c || !p || !g) return TRI_ERR_NULL;
+  if (law != TRI_LAW_RISE && law != TRI_LAW_PD) return tri_disarm(c, TRI_ERR_ARG);
+  status = tri_check_params(p);
+  if (status == TRI_OK) status = tri_check_gains(g);
+  if (status != TRI_OK) return tri_disarm(c, status);
+  (void)tri_disarm(c, TRI_OK);
   c->params = *p;
   c->gains = *g;
   c->law = law;
-  c->started = 0;
-  c->side_force = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse(p, c->A_inv);
   return TRI_OK;
 }
 
+/* The saturating allocation of tri_controller_step (documented there).  In: f and *delta of the
+ * exact inverse, tail_a = f3 cos(delta) and *side_force = f3 sin(delta) of it.  Out: the command
+ * and its side force.  Returns the TRI_SAT_* bits. */
+static int tri_saturate(const tri_controller *c, tri_real dt, tri_real T, const tri_real tau[3], tri_real tail_a,
+                        tri_real f[3], tri_real *delta, tri_real *side_force) {
+  const tri_params *p = &c->params;
+  tri_real lo = -p->delta_max, hi = p->delta_max, d = *delta, F[9], dir[3], rp[3], lambda = TRI_C(1.0), t_lo, t_hi,
+           t = T;
+  int i, j, flags = 0;
+  if (c->started) {
+    const tri_real slew = p->delta_rate_max * dt;
+    if (c->delta_last - slew > lo) lo = c->delta_last - slew;
+    if (c->delta_last + slew < hi) hi = c->delta_last + slew;
+  }
+  /* a3 <= 0: the tail would have to push down; tilt as far as allowed towards the side force. */
+  if (!(tail_a > TRI_C(0.0))) d = *side_force >= TRI_C(0.0) ? hi : lo;
+  if (d < lo) d = lo;
+  if (d > hi) d = hi;
+  if (d != *delta) flags = TRI_SAT_SERVO;
+  if (!flags && f[0] >= p->f_min && f[0] <= p->f_max && f[1] >= p->f_min && f[1] <= p->f_max &&
+      f[2] >= p->f_min && f[2] <= p->f_max)
+    return 0;
+  flags |= TRI_SAT_YAW;
+  (void)tri_allocation_fixed_servo(p, d, F);
+  for (i = 0; i < 3; ++i) {
+    dir[i] = F[3 * i];
+    rp[i] = F[3 * i + 1] * tau[0] + F[3 * i + 2] * tau[1];
+  }
+  /* Largest lambda with max_i (f_min - lambda rp_i) / dir_i <= min_j (f_max - lambda rp_j) / dir_j. */
+  for (i = 0; i < 3; ++i) {
+    for (j = 0; j < 3; ++j) {
+      const tri_real slope = rp[j] / dir[j] - rp[i] / dir[i], room = p->f_max / dir[j] - p->f_min / dir[i];
+      if (slope * lambda > room) lambda = room > TRI_C(0.0) ? room / slope : TRI_C(0.0);
+    }
+  }
+  if (lambda < TRI_C(1.0)) flags |= TRI_SAT_ROLL_PITCH;
+  t_lo = (p->f_min - lambda * rp[0]) / dir[0];
+  t_hi = (p->f_max - lambda * rp[0]) / dir[0];
+  for (i = 1; i < 3; ++i) {
+    const tri_real a = (p->f_min - lambda * rp[i]) / dir[i], b = (p->f_max - lambda * rp[i]) / dir[i];
+    if (a > t_lo) t_lo = a;
+    if (b < t_hi) t_hi = b;
+  }
+  if (t < t_lo) t = t_lo;
+  if (t > t_hi) t = t_hi;
+  if (t != T) flags |= TRI_SAT_THRUST;
+  /* Moving the thrust or scaling roll-pitch is what puts a motor on a limit. */
+  if (flags & (TRI_SAT_THRUST | TRI_SAT_ROLL_PITCH)) flags |= TRI_SAT_MOTOR;
+  for (i = 0; i < 3; ++i) {
+    f[i] = dir[i] * t + lambda * rp[i];
+    if (f[i] < p->f_min) f[i] = p->f_min; /* rounding, or a thrust range no direction fits */
+    if (f[i] > p->f_max) f[i] = p->f_max;
+  }
+  *delta = d;
+  *side_force = f[2] * TRI_SIN(d);
+  return flags;
+}
+
+/* The first reason the step cannot run, or TRI_OK. */
+static int tri_step_inputs(const tri_controller *c, const tri_measurement *y, const tri_reference *r, tri_real dt) {
+  if (c->status != TRI_OK) return c->status;
+  if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return TRI_ERR_DT;
+  if (!{{ all_finite(measurement_terms) }}) return TRI_ERR_MEASUREMENT;
+  if (!{{ all_finite(reference_terms) }}) return TRI_ERR_REFERENCE;
+  if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return TRI_ERR_ATTITUDE;
+  return TRI_OK;
+}
+
+/* A failed step: hold the last good actuator command, zero the rest. */
+static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
+  int i;
+{% for term in command_terms %}
+  {{ term }} = TRI_C(0.0);
+{% endfor %}
+  for (i = 0; i < 3; ++i) cmd->f[i] = c->f_last[i];
+  cmd->delta = c->delta_last;
+  cmd->saturation = 0;
+  cmd->status = status;
+  return status;
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
-  tri_real w_next[3], side_force_next;
-  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
-  const tri_real first = (c && c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
+  tri_real w_now[3], w_next[3], tail_a, side_force, lift;
+  int i, status;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
-  if (!(dt > TRI_C(0.0))) {
-    cmd->status = TRI_ERR_ARG;
-    return TRI_ERR_ARG;
-  }
-  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w, first, dt, &cmd->T,
-                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f,
-                              &cmd->delta, w_next, &side_force_next);
+  status = tri_step_inputs(c, y, r, dt);
+  if (status != TRI_OK) return tri_hold(c, cmd, status);
+  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
+  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
+                              (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0), dt, &cmd->T,
+                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f, &cmd->delta,
+                              &tail_a, &side_force, w_now, w_next, &lift);
+  if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+  if (!({{ all_finite(command_terms) }} &&
+        {{ all_finite(["w_next[0]", "w_next[1]", "w_next[2]", "w_now[0]", "w_now[1]", "w_now[2]", "tail_a", "side_force"]) }}))
+    return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+  cmd->saturation = tri_saturate(c, dt, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta, &side_force);
   if (c->law == TRI_LAW_RISE) {
-    for (int i = 0; i < 3; ++i) c->w[i] = w_next[i];
+    const int held[3] = {cmd->saturation & TRI_SAT_ROLL_PITCH, cmd->saturation & TRI_SAT_ROLL_PITCH,
+                         cmd->saturation & TRI_SAT_YAW};
+    for (i = 0; i < 3; ++i) c->w[i] = held[i] ? w_now[i] : w_next[i];
   }
-  c->side_force = side_force_next;
+  for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
+  c->delta_last = cmd->delta;
+  c->side_force = side_force;
   c->started = 1;
   cmd->status = TRI_OK;
   return TRI_OK;

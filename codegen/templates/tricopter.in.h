@@ -26,12 +26,38 @@ typedef float tri_real;
 typedef double tri_real;
 #endif
 
-/* Status returned by every function. */
+/* Status returned by every function.  The model functions return TRI_OK or TRI_ERR_NULL, and
+ * tri_wrench_inverse also TRI_ERR_NUMERIC; the controller's codes are below, each for one cause. */
 enum tri_status {
-  TRI_OK = 0,          /* success */
-  TRI_ERR_NULL = 1,    /* a pointer argument was NULL; nothing was written */
-  TRI_ERR_ARG = 2      /* an argument is out of range (see the function); nothing was written */
+  TRI_OK = 0,              /* success */
+  TRI_ERR_NULL = 1,        /* a pointer argument was NULL; nothing was written */
+  TRI_ERR_ARG = 2,         /* tri_controller_init: the law is not an enum tri_law */
+  TRI_ERR_PARAMS = 3,      /* a tri_params field is NaN, +-Inf or out of range (see tri_controller_init) */
+  TRI_ERR_GAINS = 4,       /* a tri_gains field is NaN, +-Inf or out of range */
+  TRI_ERR_DT = 5,          /* dt is not in (0, TRI_DT_MAX], or is NaN */
+  TRI_ERR_MEASUREMENT = 6, /* a tri_measurement field is NaN or +-Inf */
+  TRI_ERR_REFERENCE = 7,   /* a tri_reference field is NaN or +-Inf */
+  TRI_ERR_ATTITUDE = 8,    /* |pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular */
+  TRI_ERR_THRUST = 9,      /* the position loop demands g + v_z <= 0: zero or downward thrust */
+  TRI_ERR_NUMERIC = 10     /* a finite input overflowed inside the step (a result is not finite) */
 };
+
+/* Bits of tri_command.saturation: which limit the step's allocation met, and what it gave up.
+ * Priority: roll and pitch torque first, then collective thrust, then yaw torque. */
+enum tri_saturation {
+  TRI_SAT_MOTOR = 1,      /* a motor thrust is at f_min or f_max (so thrust or roll-pitch gave way) */
+  TRI_SAT_SERVO = 2,      /* the servo is at +-delta_max or at its slew-rate limit */
+  TRI_SAT_THRUST = 4,     /* the collective thrust differs from the demand T */
+  TRI_SAT_ROLL_PITCH = 8, /* the roll and pitch torques are scaled down (RISE roll, pitch integrators held) */
+  TRI_SAT_YAW = 16        /* the yaw torque differs from the demand (RISE yaw integrator held) */
+};
+
+/* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
+#ifndef TRI_DT_MAX
+#define TRI_DT_MAX 0.1
+#endif
+/* |pitch| [rad] ({{ pitch_limit_deg }} deg) from which tri_controller_step refuses a measurement. */
+#define TRI_PITCH_LIMIT {{ pitch_limit }}
 
 /* Vehicle parameters, read at run time: changing them needs no regeneration. */
 typedef struct tri_params {
@@ -64,9 +90,11 @@ typedef struct tri_measurement {
 typedef struct tri_reference {
 {{ members(reference_fields) }}} tri_reference;
 
-/* Output of one controller step. */
+/* Output of one controller step.  f and delta are the actuator command, within the limits of
+ * tri_params; the other members are the step's demands and errors (all 0 when status != TRI_OK). */
 typedef struct tri_command {
-{{ members(command_fields) }}  int status; /* enum tri_status of the step */
+{{ members(command_fields) }}  int status;     /* enum tri_status of the step */
+  int saturation; /* enum tri_saturation bits; 0 when no limit was met */
 } tri_command;
 
 /* Inner-loop law. */
@@ -81,10 +109,13 @@ typedef struct tri_controller {
   tri_params params;
   tri_gains gains;
   int law;          /* enum tri_law */
-  int started;      /* 0 until the first step */
+  int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
+  int started;      /* 0 until the first good step */
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
   tri_real A_inv[16];  /* tri_allocation_inverse of params, computed once */
+  tri_real f_last[3];  /* [N] the last good command, held when a step fails */
+  tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
 } tri_controller;
 
 /* Fill *p with the default vehicle ({{ "%.6g"|format(vehicle.m) }} kg, the paper's unless regenerated from another file). */
@@ -98,20 +129,37 @@ void tri_params_default(tri_params *p);
 {% for a in fn.outputs %}
  *   out {{ a.name }}{% if not a.scalar %}[{{ a.size }}]{% endif %} [{{ a.unit }}] {{ a.doc }}
 {% endfor %}
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL{% if fn.output_check %}, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
+ * infinite input, or one so large that it overflows){% endif %}. */
 int {{ fn.name }}({{ fn.c_params }});
 
 {% endfor %}
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
- * Returns TRI_ERR_NULL if a pointer is NULL, TRI_ERR_ARG (leaving *c unchanged) if a parameter
- * is not positive, alpha is not in (0, pi/2), a gain alpha, beta or k_s is not positive, h is
- * negative, K_xi is not finite, or law is unknown; else TRI_OK. */
+ * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
+ * c->status: TRI_ERR_ARG if law is unknown; TRI_ERR_PARAMS if a parameter is NaN, infinite, not
+ * positive (f_min: negative), alpha or delta_max is not in (0, pi/2), f_max <= f_min, or
+ * k tan(delta_max) >= l3 (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
+ * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
+ * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
-/* One control step of period dt [s] > 0: tri_controller_update with the controller's state, then
- * the state it returns (the RISE integrator, by forward Euler, and the side force).  Writes *cmd (status
- * included) and returns the status: TRI_ERR_NULL if a pointer is NULL (nothing written),
- * TRI_ERR_ARG if dt is not positive (only cmd->status written, *c unchanged), else TRI_OK. */
+/* One control step of period dt [s]: tri_controller_update with the controller's state, then
+ * the saturating allocation, then the state update.
+ *
+ * Saturation.  The servo angle is clamped to +-delta_max and to delta_rate_max dt from the last
+ * command (no slew limit on the first step).  If the servo or a motor meets a limit, the motors
+ * are solved again at the clamped servo angle for (T, tau_phi, tau_theta) (tri_allocation_fixed_servo):
+ * the roll-pitch torque keeps its direction and is scaled by the largest factor in [0, 1] that
+ * some collective thrust can carry within [f_min, f_max]; the thrust is then the demand T moved
+ * into the range that allows; the yaw torque is what remains.  cmd->saturation says what was given
+ * up.  Anti-windup: the RISE roll and pitch integrators are held while TRI_SAT_ROLL_PITCH is set,
+ * the yaw integrator while TRI_SAT_YAW is set.
+ *
+ * Returns TRI_ERR_NULL if a pointer is NULL (nothing written).  Otherwise writes *cmd, status
+ * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,
+ * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST, TRI_ERR_NUMERIC, checked in that order; else
+ * TRI_OK.  On any failure *c is unchanged and the command holds the last good (f, delta) (f_min and
+ * 0 before the first), so f and delta are always finite and within the limits. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd);
 
