@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
-# Input hash: sha256:51d554371be175a2a0c8ab9dfdf580c6b70b8e4145d73a3366f1be3beb85233a
+# Input hash: sha256:432c472d29dc05594a877e281ae24d8af7cdb514d51a847a1c4bef5e5ab3510c
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
 cmake_minimum_required(VERSION 3.13)

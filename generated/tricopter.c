@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:51d554371be175a2a0c8ab9dfdf580c6b70b8e4145d73a3366f1be3beb85233a
+ * Input hash: sha256:432c472d29dc05594a877e281ae24d8af7cdb514d51a847a1c4bef5e5ab3510c
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -1331,20 +1331,13 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   return TRI_OK;
 }
 
-/* The saturating allocation of tri_controller_step (documented there).  In: f and *delta of the
- * exact inverse, tail_a = f3 cos(delta) and *side_force = f3 sin(delta) of it.  Out: the command
- * and its side force.  Returns the TRI_SAT_* bits. */
-static int tri_saturate(const tri_controller *c, tri_real dt, tri_real T, const tri_real tau[3], tri_real tail_a,
-                        tri_real f[3], tri_real *delta, tri_real *side_force) {
-  const tri_params *p = &c->params;
-  tri_real lo = -p->delta_max, hi = p->delta_max, d = *delta, F[9], dir[3], rp[3], lambda = TRI_C(1.0), t_lo, t_hi,
-           t = T;
+/* The saturating allocation (documented at tri_controller_step), for servo angles in [lo, hi].
+ * In: f and *delta of the exact inverse, tail_a = f3 cos(delta) and *side_force = f3 sin(delta) of
+ * it.  Out: the command and its side force.  Returns the TRI_SAT_* bits. */
+static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real T, const tri_real tau[3],
+                        tri_real tail_a, tri_real f[3], tri_real *delta, tri_real *side_force) {
+  tri_real d = *delta, F[9], dir[3], rp[3], lambda = TRI_C(1.0), t_lo, t_hi, t = T;
   int i, j, flags = 0;
-  if (c->started) {
-    const tri_real slew = p->delta_rate_max * dt;
-    if (c->delta_last - slew > lo) lo = c->delta_last - slew;
-    if (c->delta_last + slew < hi) hi = c->delta_last + slew;
-  }
   /* a3 <= 0: the tail would have to push down; tilt as far as allowed towards the side force. */
   if (!(tail_a > TRI_C(0.0))) d = *side_force >= TRI_C(0.0) ? hi : lo;
   if (d < lo) d = lo;
@@ -1387,6 +1380,32 @@ static int tri_saturate(const tri_controller *c, tri_real dt, tri_real T, const 
   *delta = d;
   *side_force = f[2] * TRI_SIN(d);
   return flags;
+}
+
+int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+                 tri_real *delta, int *saturation) {
+  tri_real A_inv[16], x[4], side_force;
+  int i, j, status;
+  if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
+  status = tri_check_params(p);
+  if (status != TRI_OK) return status;
+  if (!((TRI_C(0.0) * w[0] + TRI_C(0.0) * w[1] + TRI_C(0.0) * w[2] + TRI_C(0.0) * w[3] == TRI_C(0.0)) && delta_lo <= delta_hi)) return TRI_ERR_ARG;
+  if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
+  if (delta_hi > p->delta_max) delta_hi = p->delta_max;
+  if (delta_lo > delta_hi) return TRI_ERR_ARG;
+  (void)tri_allocation_inverse(p, A_inv);
+  for (i = 0; i < 4; ++i) {
+    x[i] = TRI_C(0.0);
+    for (j = 0; j < 4; ++j) x[i] += A_inv[4 * i + j] * w[j];
+  }
+  f[0] = x[0];
+  f[1] = x[1];
+  f[2] = TRI_SQRT(x[2] * x[2] + x[3] * x[3]);
+  *delta = x[2] > TRI_C(0.0) ? TRI_ATAN(x[3] / x[2]) : TRI_C(0.0);
+  side_force = x[3];
+  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, x[2], f, delta, &side_force);
+  if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
+  return TRI_OK;
 }
 
 /* The first reason the step cannot run, or TRI_OK. */
@@ -1448,7 +1467,14 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
   if (!((TRI_C(0.0) * cmd->f[0] + TRI_C(0.0) * cmd->f[1] + TRI_C(0.0) * cmd->f[2] + TRI_C(0.0) * cmd->delta + TRI_C(0.0) * cmd->T + TRI_C(0.0) * cmd->tau[0] + TRI_C(0.0) * cmd->tau[1] + TRI_C(0.0) * cmd->tau[2] + TRI_C(0.0) * cmd->eta_d[0] + TRI_C(0.0) * cmd->eta_d[1] + TRI_C(0.0) * cmd->eta_d[2] + TRI_C(0.0) * cmd->eta_d_dot[0] + TRI_C(0.0) * cmd->eta_d_dot[1] + TRI_C(0.0) * cmd->eta_d_dot[2] + TRI_C(0.0) * cmd->e[0] + TRI_C(0.0) * cmd->e[1] + TRI_C(0.0) * cmd->e[2] + TRI_C(0.0) * cmd->s[0] + TRI_C(0.0) * cmd->s[1] + TRI_C(0.0) * cmd->s[2] + TRI_C(0.0) * cmd->u[0] + TRI_C(0.0) * cmd->u[1] + TRI_C(0.0) * cmd->u[2] == TRI_C(0.0)) &&
         (TRI_C(0.0) * w_next[0] + TRI_C(0.0) * w_next[1] + TRI_C(0.0) * w_next[2] + TRI_C(0.0) * w_now[0] + TRI_C(0.0) * w_now[1] + TRI_C(0.0) * w_now[2] + TRI_C(0.0) * tail_a + TRI_C(0.0) * side_force == TRI_C(0.0))))
     return tri_hold(c, cmd, TRI_ERR_NUMERIC);
-  cmd->saturation = tri_saturate(c, dt, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta, &side_force);
+  {
+    /* the servo's travel, and from the second step its slew from the last command */
+    const tri_real slew = c->params.delta_rate_max * dt;
+    tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
+    if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
+    if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
+    cmd->saturation = tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta, &side_force);
+  }
   if (c->law == TRI_LAW_RISE) {
     const int held[3] = {cmd->saturation & TRI_SAT_ROLL_PITCH, cmd->saturation & TRI_SAT_ROLL_PITCH,
                          cmd->saturation & TRI_SAT_YAW};

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:51d554371be175a2a0c8ab9dfdf580c6b70b8e4145d73a3366f1be3beb85233a
+ * Input hash: sha256:432c472d29dc05594a877e281ae24d8af7cdb514d51a847a1c4bef5e5ab3510c
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -262,6 +262,15 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
  * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
+
+/* The saturating allocation of tri_controller_step on its own: the wrench w = [T, tau_phi,
+ * tau_theta, tau_psi] [N, N m] to rotor thrusts f[3] [N] within [f_min, f_max] and a servo angle
+ * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max), with the priority described at
+ * tri_controller_step; *saturation gets the TRI_SAT_* bits.  Returns TRI_ERR_NULL, TRI_ERR_PARAMS
+ * (the checks of tri_controller_init), TRI_ERR_ARG if w is not finite or the servo range is empty,
+ * TRI_ERR_NUMERIC if w is so large that a result overflows, else TRI_OK. */
+int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+                 tri_real *delta, int *saturation);
 
 /* One control step of period dt [s]: tri_controller_update with the controller's state, then
  * the saturating allocation, then the state update.

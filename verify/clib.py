@@ -151,6 +151,8 @@ class Library:
             "tri_rotor_forces": (ctypes.c_int, [P, _D, ctypes.c_double, _D, _D]),
             "tri_rigid_body": (ctypes.c_int, [P, _D, _D, _D, _D]),
             "tri_allocation_fixed_servo": (ctypes.c_int, [P, ctypes.c_double, _D]),
+            "tri_allocate": (ctypes.c_int, [P, _D, ctypes.c_double, ctypes.c_double, _D, _D,
+                                            ctypes.POINTER(ctypes.c_int)]),
             "tri_controller_init": (ctypes.c_int, [ctypes.POINTER(TriController), P,
                                                    ctypes.POINTER(TriGains), ctypes.c_int]),
             "tri_controller_step": (ctypes.c_int, [ctypes.POINTER(TriController),
@@ -200,6 +202,13 @@ class Library:
 
     def rigid_body(self, p, x, force, torque):
         return self._call("tri_rigid_body", p, x, force, torque, out_sizes=[12])[0]
+
+    def allocate(self, p, w, delta_lo: float, delta_hi: float) -> tuple[int, np.ndarray, float, int]:
+        """tri_allocate: status, f, delta, saturation bits."""
+        f, delta, flags = np.zeros(3), np.zeros(1), ctypes.c_int(0)
+        status = self.lib.tri_allocate(ctypes.byref(p), _ptr(np.ascontiguousarray(w, dtype=float)), delta_lo, delta_hi,
+                                       _ptr(f), _ptr(delta), ctypes.byref(flags))
+        return status, f, float(delta[0]), flags.value
 
     def controller_init(self, p: TriParams, gains: TriGains, law: int) -> tuple[int, TriController]:
         c = TriController()
