@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import shutil
 import sys
 import tempfile
@@ -155,6 +157,54 @@ def _simulate(args) -> int:
     return 1 if failures and args.strict else 0
 
 
+def _montecarlo(args) -> int:
+    from tririse.codegen.writer import write_tree
+    from tririse.verify import metrics, montecarlo, simulate
+    from tririse.verify.scenario import load_scenario
+
+    s = load_scenario(args.scenario)
+    how = montecarlo.Perturbation(spread=args.spread)
+    if args.run is not None:  # replay one run of a campaign, with the figures of `simulate`
+        one = montecarlo.perturbed(s, args.seed, args.run, how)
+        _say(f"run {args.run} of campaign seed {args.seed}: plant m = {one.plant.m:.4g} kg, J = "
+             f"{', '.join(f'{j:.4g}' for j in one.plant.J)} kg m^2, l = {one.plant.l:.4g} m, l3 = {one.plant.l3:.4g} m, "
+             f"k = {one.plant.k:.4g} m")
+        m, files = simulate.simulate(one, _harness(args), _say)
+        write_tree(files, args.out)
+        _print_metrics(m)
+        return 0
+    from tqdm import tqdm
+
+    where = f"the Dask scheduler at {args.scheduler}" if args.scheduler else \
+        f"a local Dask cluster of {args.workers or os.cpu_count()} worker processes"
+    _say(f"{args.n} closed-loop runs of {s.name} ({s.duration:g} s each) on {where}, seed {args.seed} ...")
+    t0 = time.perf_counter()
+    with tqdm(total=args.n, unit="run", file=sys.stdout, mininterval=1.0, dynamic_ncols=True) as bar:
+        results = montecarlo.campaign(args.generated, s, args.n, args.seed, how, args.scheduler, args.workers,
+                                      progress=lambda done, n: bar.update(1))
+    wall = time.perf_counter() - t0
+    out = montecarlo.summary(results, s.name, how)
+    out["wall_s"] = wall
+    with tempfile.TemporaryDirectory(prefix="tririse-mc-") as tmp:
+        montecarlo.histogram(out, Path(tmp) / "histogram.png")
+        files = {"montecarlo.json": json.dumps(out, indent=1, allow_nan=True) + "\n",
+                 "histogram.png": (Path(tmp) / "histogram.png").read_bytes()}
+    write_tree(files, args.out)
+    a = out["attitude_error_max_deg_after_5s"]
+    _say(f"{out['fraction_meeting_bound']:.1%} of {args.n} runs keep the attitude within "
+         f"+-{metrics.ATTITUDE_BAND_DEG:g} deg after {metrics.ATTITUDE_FROM_S:g} s "
+         f"(max error: median {a['median']:.3g} deg, 95th percentile {a['p95']:.3g}, worst {a['max']:.3g}); "
+         f"{wall:.1f} s wall")
+    if out["failed_statuses"]:
+        _say(f"runs stopped by a controller status: {out['failed_statuses']}")
+    _say("worst runs (replay one with --seed S --run I --out DIR):")
+    for w in out["worst"]:
+        _say(f"  run {w['index']:>5}  seed {w['seed']}  status {w['status']}  "
+             f"max error {w['attitude_error_max_deg_after_5s']:.4g} deg")
+    _say(f"wrote montecarlo.json and histogram.png to {args.out}")
+    return 0
+
+
 def _compare(args) -> int:
     from tririse.codegen.writer import write_tree
     from tririse.verify import simulate
@@ -248,6 +298,26 @@ def _bench(args) -> int:
     return 0
 
 
+def _fuzz(args) -> int:
+    from tririse.verify import fuzzing
+
+    if args.write_seeds:
+        fuzzing.write_seeds()
+        _say(f"wrote the hand-made seeds into {fuzzing.HERE / 'corpus'}")
+    failed = []
+    for target in args.target or fuzzing.TARGETS:
+        _say(f"fuzzing {target} for {args.seconds:g} s (libFuzzer, ASan + UBSan) ...")
+        run = fuzzing.run(target, args.generated, args.seconds, merge=args.merge)
+        _say(f"  {run.executions:,} executions, corpus {run.corpus_before} -> {run.corpus_after} inputs: "
+             f"{'no findings' if run.ok else 'FINDING'}")
+        if not run.ok:
+            failed.append(target)
+            sys.stdout.write(run.log[-4000:])
+    if args.merge and not failed:
+        _say(f"merged the inputs that add coverage into {fuzzing.HERE / 'corpus'}")
+    return 1 if failed else 0
+
+
 def _all(args) -> int:
     args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
@@ -307,6 +377,24 @@ def parser() -> argparse.ArgumentParser:
     p = add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)")
     p.add_argument("--generated", type=Path, default=paths.GENERATED)
     p.add_argument("--out", type=Path, default=paths.RESULTS / "bench", help="folder for bench.json")
+    p = add("montecarlo", _montecarlo, "closed-loop runs with the plant, disturbance and start perturbed, on Dask",
+            False)
+    p.add_argument("scenario", type=Path)
+    p.add_argument("-n", type=int, default=1000, help="number of runs (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="campaign seed: run i draws from default_rng([seed, i])")
+    p.add_argument("--spread", type=float, default=0.2, help="relative perturbation of m, J, l, l3, k (default 0.2)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
+    p.add_argument("--workers", type=int, help="local cluster size (default: one process per core)")
+    p.add_argument("--run", type=int, help="replay only run RUN of the campaign, with figures")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
+    p = add("fuzz", _fuzz, "run the libFuzzer harnesses of verify/fuzz/ for a bounded time", False)
+    p.add_argument("--seconds", type=float, default=60.0, help="per target (default 60)")
+    p.add_argument("--target", action="append", choices=("controller_step", "wrench_inverse"),
+                   help="fuzz only this target (repeatable)")
+    p.add_argument("--merge", action="store_true", help="add the new coverage to the committed corpus")
+    p.add_argument("--write-seeds", action="store_true", help="rewrite the corpus's hand-made seeds first")
+    p.add_argument("--generated", type=Path, default=paths.GENERATED)
     p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors", False)
     p.add_argument("scenario", type=Path)
     p.add_argument("--out", type=Path, required=True)

@@ -40,7 +40,7 @@ TOLERANCE = 1e-4
 QEMU = ("qemu-system-arm", "-M", "mps2-an386", "-nographic", "-monitor", "none", "-serial", "none",
         "-semihosting-config", "enable=on,target=native")
 PUBLIC = ("tri_rotation", "tri_mass_matrix", "tri_coriolis", "tri_wrench", "tri_wrench_inverse", "tri_dynamics",
-          "tri_rotor_forces", "tri_rigid_body", "tri_controller_init", "tri_controller_step")
+          "tri_rotor_forces", "tri_rigid_body", "tri_allocate", "tri_controller_init", "tri_controller_step")
 
 
 def _run(cmd, **kw) -> str:

@@ -136,8 +136,9 @@ static void measure_stack(void) {
   tri_real out[12], f[3], delta;
   tri_controller c;
   tri_command cmd;
+  int saturation;
   const tri_params *p = &MODEL_P[0];
-  (void)out; (void)f; (void)delta; (void)c; (void)cmd; (void)p;
+  (void)out; (void)f; (void)delta; (void)c; (void)cmd; (void)p; (void)saturation;
   MEASURE("tri_rotation", tri_rotation(p, MODEL_ETA[0], out));
   MEASURE("tri_mass_matrix", tri_mass_matrix(p, MODEL_ETA[0], out));
   MEASURE("tri_coriolis", tri_coriolis(p, MODEL_ETA[0], MODEL_ETA_DOT[0], out));
@@ -146,6 +147,8 @@ static void measure_stack(void) {
   MEASURE("tri_dynamics", tri_dynamics(p, MODEL_X[0], MODEL_F[0], MODEL_DELTA[0], MODEL_TAU_D[0], out));
   MEASURE("tri_rotor_forces", tri_rotor_forces(p, MODEL_F[0], MODEL_DELTA[0], out, out + 3));
   MEASURE("tri_rigid_body", tri_rigid_body(p, MODEL_X[0], MODEL_F[0], MODEL_TAU_D[0], out));
+  MEASURE("tri_allocate", tri_allocate(&CTRL_P, MODEL_W[0], -CTRL_P.delta_max, CTRL_P.delta_max, f, &delta,
+                                       &saturation));
   MEASURE("tri_controller_init", tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW));
   MEASURE("tri_controller_step", tri_controller_step(&c, &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd));
 }
