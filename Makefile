@@ -1,6 +1,7 @@
 # make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
-# make figures: the paper scenario with RISE and PD, into docs/figures/paper (the README's figures)
+# make figures: the paper scenario with RISE and PD, into docs/figures/paper, and the 1000-run Monte Carlo
+#               campaign into docs/figures/montecarlo (the README's figures)
 # make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv first)
 PYTHON ?= python3
 VENV   := .venv
@@ -15,6 +16,7 @@ test: $(STAMP) system-deps
 
 figures: $(STAMP)
 	$(VENV)/bin/tririse compare scenarios/paper.toml --out docs/figures/paper
+	$(VENV)/bin/tririse montecarlo scenarios/paper.toml -n 1000 --out docs/figures/montecarlo
 
 bench: $(STAMP)
 	$(VENV)/bin/pip install --quiet -e '.[bench]'

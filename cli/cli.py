@@ -187,7 +187,8 @@ def _montecarlo(args) -> int:
     out["wall_s"] = wall
     with tempfile.TemporaryDirectory(prefix="tririse-mc-") as tmp:
         montecarlo.histogram(out, Path(tmp) / "histogram.png")
-        files = {"montecarlo.json": json.dumps(out, indent=1, allow_nan=True) + "\n",
+        head = {k: v for k, v in out.items() if k != "results"}
+        files = {"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
                  "histogram.png": (Path(tmp) / "histogram.png").read_bytes()}
     write_tree(files, args.out)
     a = out["attitude_error_max_deg_after_5s"]
@@ -201,7 +202,7 @@ def _montecarlo(args) -> int:
     for w in out["worst"]:
         _say(f"  run {w['index']:>5}  seed {w['seed']}  status {w['status']}  "
              f"max error {w['attitude_error_max_deg_after_5s']:.4g} deg")
-    _say(f"wrote montecarlo.json and histogram.png to {args.out}")
+    _say(f"wrote montecarlo.json (every run), summary.json and histogram.png to {args.out}")
     return 0
 
 
