@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
-# Input hash: sha256:432c472d29dc05594a877e281ae24d8af7cdb514d51a847a1c4bef5e5ab3510c
+# Input hash: sha256:c782cf9ea961c5bfbbd83d7c313545b7ae26ba2671d5666ecfcde2431f31861b
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
 cmake_minimum_required(VERSION 3.13)

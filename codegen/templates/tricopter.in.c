@@ -164,14 +164,11 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   return TRI_OK;
 }
 
-/* The first reason the step cannot run, or TRI_OK. */
-static int tri_step_inputs(const tri_controller *c, const tri_measurement *y, const tri_reference *r, tri_real dt) {
-  if (c->status != TRI_OK) return c->status;
-  if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return TRI_ERR_DT;
+/* Why a step whose results are not all finite failed: a NaN or Inf in its inputs, or an overflow. */
+static int tri_nonfinite_cause(const tri_measurement *y, const tri_reference *r) {
   if (!{{ all_finite(measurement_terms) }}) return TRI_ERR_MEASUREMENT;
   if (!{{ all_finite(reference_terms) }}) return TRI_ERR_REFERENCE;
-  if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return TRI_ERR_ATTITUDE;
-  return TRI_OK;
+  return TRI_ERR_NUMERIC;
 }
 
 /* A failed step: hold the last good actuator command, zero the rest. */
@@ -192,17 +189,24 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
   tri_real w_now[3], w_next[3], tail_a, side_force, lift;
   int i, status;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
-  status = tri_step_inputs(c, y, r, dt);
-  if (status != TRI_OK) return tri_hold(c, cmd, status);
+  if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
+  if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
   /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
   (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
                               (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0), dt, &cmd->T,
                               cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f, &cmd->delta,
                               &tail_a, &side_force, w_now, w_next, &lift);
-  if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
-  if (!({{ all_finite(command_terms) }} &&
-        {{ all_finite(["w_next[0]", "w_next[1]", "w_next[2]", "w_now[0]", "w_now[1]", "w_now[2]", "tail_a", "side_force"]) }}))
-    return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+  {
+    /* Every input reaches these results, and NaN or Inf propagates: one sum tests them all (a sum
+       beyond the range, of results near 1e306, counts as an overflow).  Only then are the inputs
+       searched for the cause. */
+    const tri_real sum = {{ (command_terms + ["w_next[0]", "w_next[1]", "w_next[2]", "w_now[0]", "w_now[1]", "w_now[2]", "tail_a", "side_force", "lift"])|join(" + ") }};
+    const int finite = sum - sum == TRI_C(0.0);
+    if (!finite && (status = tri_nonfinite_cause(y, r)) != TRI_ERR_NUMERIC) return tri_hold(c, cmd, status);
+    if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
+    if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+    if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+  }
   {
     /* the servo's travel, and from the second step its slew from the last command */
     const tri_real slew = c->params.delta_rate_max * dt;
