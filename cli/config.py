@@ -100,6 +100,9 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
         raise ConfigError(f"{where}: field 'delta_rate_max_deg_s' must be positive, got {values['delta_rate_max']}")
     for key in _DEGREES:
         values[key] = math.radians(values[key])
+    if values["k"] * math.tan(values["delta_max"]) >= values["l3"]:
+        raise ConfigError(f"{where}: field 'delta_max_deg' = {math.degrees(values['delta_max'])}: k tan(delta_max) must "
+                          f"stay below l3, or the tilted tail rotor no longer lifts (derive.allocation.fixed_servo_inverse)")
     return Vehicle(**values)
 
 
