@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:c782cf9ea961c5bfbbd83d7c313545b7ae26ba2671d5666ecfcde2431f31861b
+ * Input hash: sha256:273e25d5146773b2d6f70d4eca1f580cd61bca90b01cb99da80767252f0b5552
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -1451,7 +1451,7 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_real w_now[3], w_next[3], tail_a, side_force, lift;
-  int i, status;
+  int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
@@ -1466,7 +1466,8 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        searched for the cause. */
     const tri_real sum = cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + cmd->T + cmd->tau[0] + cmd->tau[1] + cmd->tau[2] + cmd->eta_d[0] + cmd->eta_d[1] + cmd->eta_d[2] + cmd->eta_d_dot[0] + cmd->eta_d_dot[1] + cmd->eta_d_dot[2] + cmd->e[0] + cmd->e[1] + cmd->e[2] + cmd->s[0] + cmd->s[1] + cmd->s[2] + cmd->u[0] + cmd->u[1] + cmd->u[2] + w_next[0] + w_next[1] + w_next[2] + w_now[0] + w_now[1] + w_now[2] + tail_a + side_force + lift;
     const int finite = sum - sum == TRI_C(0.0);
-    if (!finite && (status = tri_nonfinite_cause(y, r)) != TRI_ERR_NUMERIC) return tri_hold(c, cmd, status);
+    const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
+    if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
     if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
     if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:c782cf9ea961c5bfbbd83d7c313545b7ae26ba2671d5666ecfcde2431f31861b
+ * Input hash: sha256:273e25d5146773b2d6f70d4eca1f580cd61bca90b01cb99da80767252f0b5552
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*

@@ -187,7 +187,7 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_real w_now[3], w_next[3], tail_a, side_force, lift;
-  int i, status;
+  int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
@@ -202,7 +202,8 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        searched for the cause. */
     const tri_real sum = {{ (command_terms + ["w_next[0]", "w_next[1]", "w_next[2]", "w_now[0]", "w_now[1]", "w_now[2]", "tail_a", "side_force", "lift"])|join(" + ") }};
     const int finite = sum - sum == TRI_C(0.0);
-    if (!finite && (status = tri_nonfinite_cause(y, r)) != TRI_ERR_NUMERIC) return tri_hold(c, cmd, status);
+    const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
+    if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
     if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
     if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
