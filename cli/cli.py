@@ -159,7 +159,7 @@ def _simulate(args) -> int:
 
 def _montecarlo(args) -> int:
     from tririse.codegen.writer import write_tree
-    from tririse.verify import metrics, montecarlo, simulate
+    from tririse.verify import metrics, montecarlo, plots, simulate
     from tririse.verify.scenario import load_scenario
 
     s = load_scenario(args.scenario)
@@ -185,12 +185,9 @@ def _montecarlo(args) -> int:
     wall = time.perf_counter() - t0
     out = montecarlo.summary(results, s.name, how)
     out["wall_s"] = wall
-    with tempfile.TemporaryDirectory(prefix="tririse-mc-") as tmp:
-        montecarlo.histogram(out, Path(tmp) / "histogram.png")
-        head = {k: v for k, v in out.items() if k != "results"}
-        files = {"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
-                 "histogram.png": (Path(tmp) / "histogram.png").read_bytes()}
-    write_tree(files, args.out)
+    head = {k: v for k, v in out.items() if k != "results"}
+    write_tree({"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
+                "histogram.png": plots.montecarlo_histogram(out)}, args.out)
     a = out["attitude_error_max_deg_after_5s"]
     _say(f"{out['fraction_meeting_bound']:.1%} of {args.n} runs keep the attitude within "
          f"+-{metrics.ATTITUDE_BAND_DEG:g} deg after {metrics.ATTITUDE_FROM_S:g} s "

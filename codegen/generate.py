@@ -73,11 +73,12 @@ class Generated:
     input_hash: str
 
 
-def _param_access() -> list[str]:
-    """C expression of each entry of the parameter vector, read from ``const tri_params *p``."""
+def _members(ptr: str, fields) -> list[str]:
+    """``ptr->member`` (or ``ptr->member[i]``) of every tri_real of a struct layout, in layout order."""
     out = []
-    for f in PARAM_FIELDS:
-        out += [f"p->{f.name}"] if f.size == 1 else [f"p->{f.name}[{i}]" for i in range(f.size)]
+    for f in fields:
+        member = f"{ptr}->{f.name}"
+        out += [member] if f.size == 1 else [f"{member}[{i}]" for i in range(f.size)]
     return out
 
 
@@ -85,11 +86,7 @@ def _ports(args, output: bool) -> list[Port]:
     ports = []
     for a in args:
         if a.struct:
-            access = []
-            for f in a.fields:
-                member = f"{a.name}->{f.name}"
-                access += [member] if f.size == 1 else [f"{member}[{i}]" for i in range(f.size)]
-            ports.append(Port(access))
+            ports.append(Port(_members(a.name, a.fields)))
         elif a.scalar:
             ports.append(Port([f"*{a.name}" if output else a.name]))
         else:
@@ -133,15 +130,6 @@ def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list
             out.append(f"for (i = 0; i < {f.size}; ++i) if (!({cond.format(x=f'{ptr}->{f.name}[i]')})) "
                        f"return {status};")
     return out + [f"if (!({cond})) return {status};" for cond in relations]
-
-
-def _finite_terms(fields, ptr: str) -> list[str]:
-    """``ptr->member`` for every tri_real of a struct layout, for the finiteness checks."""
-    out = []
-    for f in fields:
-        member = f"{ptr}->{f.name}"
-        out += [member] if f.size == 1 else [f"{member}[{i}]" for i in range(f.size)]
-    return out
 
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
@@ -188,7 +176,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle)
-    params = _param_access()
+    params = _members("p", PARAM_FIELDS)
     functions, stats = [], []
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
@@ -202,13 +190,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
                           "output_check": _ports_access(_ports(spec.outputs, True)) if spec.checked else []})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
-    defaults = []
-    for f in PARAM_FIELDS:
-        value = getattr(vehicle, f.name)
-        if f.size == 1:
-            defaults.append((f"p->{f.name}", c_literal(value)))
-        else:
-            defaults += [(f"p->{f.name}[{i}]", c_literal(x)) for i, x in enumerate(value)]
+    defaults = [(member, c_literal(value)) for member, value in zip(params, vehicle.vector(), strict=True)]
     state, offset = [], 0
     for f in STATE_FIELDS:
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
@@ -225,9 +207,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID, "TRI_ERR_PARAMS",
                                                   _PARAM_RELATIONS),
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS"),
-               "measurement_terms": _finite_terms(STATE_FIELDS, "y"),
-               "reference_terms": _finite_terms(REFERENCE_FIELDS, "r"),
-               "command_terms": _finite_terms(COMMAND_FIELDS, "cmd"),
+               "measurement_terms": _members("y", STATE_FIELDS),
+               "reference_terms": _members("r", REFERENCE_FIELDS),
+               "command_terms": _members("cmd", COMMAND_FIELDS),
                "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
                "report": report.sections(), "errata": errata.table()}
     env = _environment()

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:273e25d5146773b2d6f70d4eca1f580cd61bca90b01cb99da80767252f0b5552
+ * Input hash: sha256:bace66adc7a73580f6630f15089182d2dbdc093d3b945893c02098c6cafd5466
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -1286,6 +1286,7 @@ static int tri_disarm(tri_controller *c, int status) {
   return status;
 }
 
+/* The first field of *p out of range (documented at tri_controller_init), or TRI_OK. */
 static int tri_check_params(const tri_params *p) {
   int i;
   if (!(p->m > TRI_C(0.0) && isfinite(p->m))) return TRI_ERR_PARAMS;
@@ -1301,10 +1302,10 @@ static int tri_check_params(const tri_params *p) {
   if (!(p->delta_rate_max > TRI_C(0.0) && isfinite(p->delta_rate_max))) return TRI_ERR_PARAMS;
   if (!(p->f_max > p->f_min)) return TRI_ERR_PARAMS;
   if (!(p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max))) return TRI_ERR_PARAMS;
-  (void)i;
   return TRI_OK;
 }
 
+/* The first field of *g out of range (documented at tri_controller_init), or TRI_OK. */
 static int tri_check_gains(const tri_gains *g) {
   int i;
   for (i = 0; i < 18; ++i) if (!(isfinite(g->K_xi[i]))) return TRI_ERR_GAINS;
@@ -1384,8 +1385,8 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
 
 int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
-  tri_real A_inv[16], x[4], side_force;
-  int i, j, status;
+  tri_real side_force;
+  int status;
   if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
   if (status != TRI_OK) return status;
@@ -1393,17 +1394,9 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  (void)tri_allocation_inverse(p, A_inv);
-  for (i = 0; i < 4; ++i) {
-    x[i] = TRI_C(0.0);
-    for (j = 0; j < 4; ++j) x[i] += A_inv[4 * i + j] * w[j];
-  }
-  f[0] = x[0];
-  f[1] = x[1];
-  f[2] = TRI_SQRT(x[2] * x[2] + x[3] * x[3]);
-  *delta = x[2] > TRI_C(0.0) ? TRI_ATAN(x[3] / x[2]) : TRI_C(0.0);
-  side_force = x[3];
-  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, x[2], f, delta, &side_force);
+  if (tri_wrench_inverse(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  side_force = f[2] * TRI_SIN(*delta);
+  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, f[2] * TRI_COS(*delta), f, delta, &side_force);
   if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:273e25d5146773b2d6f70d4eca1f580cd61bca90b01cb99da80767252f0b5552
+ * Input hash: sha256:bace66adc7a73580f6630f15089182d2dbdc093d3b945893c02098c6cafd5466
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*

@@ -31,8 +31,9 @@ def split_gains(gains) -> dict[str, np.ndarray]:
 
 
 def position_loop(p, gains, y, r, side_force):
-    """Eqs. (29), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s];
-    side_force [N] is f3 sin(delta) of the previous command."""
+    """Eqs. (29), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and
+    c = v_z + g [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the previous
+    command."""
     m, g = p[0], p[1]
     K = split_gains(gains)["K_xi"]
     y, r = np.asarray(y, float), np.asarray(r, float)
@@ -56,7 +57,7 @@ def position_loop(p, gains, y, r, side_force):
     rho_dot = (b * b_dot + c * c_dot) / rho
     phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho)
     theta_d_dot = (c * b_dot - b * c_dot) / (b * b + c * c)
-    return T, np.array([phi_d, theta_d, psi_d]), np.array([phi_d_dot, theta_d_dot, psi_d_dot])
+    return T, np.array([phi_d, theta_d, psi_d]), np.array([phi_d_dot, theta_d_dot, psi_d_dot]), c
 
 
 def attitude_error(gains, y, eta_d, eta_d_dot):
@@ -169,10 +170,7 @@ class Controller:
         if status != OK:
             return self._hold(status)
         with np.errstate(all="ignore"):
-            T, eta_d, eta_d_dot = position_loop(self.p, self.gains, y, r, self.side_force)
-            lift = (-split_gains(self.gains)["K_xi"][2] @ np.concatenate(
-                [y[STATE["xi"]] - r[_REF["xi_d"]], y[STATE["xi_dot"]] - r[_REF["xi_d_dot"]]])
-                + r[_REF["xi_d_ddot"]][2] + self.p[1])
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, y, r, self.side_force)
             if not lift > 0:
                 return self._hold(ERR_THRUST)
             e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)

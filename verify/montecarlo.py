@@ -29,7 +29,7 @@ import numpy as np
 from tririse.derive.symbols import STATE
 
 from .closed_loop import Harness
-from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S
+from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error
 from .scenario import Scenario, Sine
 
 SOURCES = ("tricopter.h", "tricopter.c")
@@ -88,8 +88,8 @@ def run_one(sources: dict[str, str], base: Scenario, seed: int, index: int, how:
     worst = float(np.max(np.abs(e_deg))) if run.status == 0 and finite and e_deg.size else math.inf
     return {"index": index, "seed": seed, "status": run.status, "finite": finite,
             "attitude_error_max_deg_after_5s": worst, "meets_bound": worst <= ATTITUDE_BAND_DEG,
-            "position_error_rms_m": float(np.sqrt(np.mean(np.sum(
-                (run.x[:-1, STATE["xi"]] - run.reference[:, 0:3]) ** 2, axis=1)))) if run.status == 0 else math.inf,
+            "position_error_rms_m": float(np.sqrt(np.mean(np.sum(position_error(run) ** 2, axis=1))))
+            if run.status == 0 else math.inf,
             "plant": {"m": s.plant.m, "J": list(s.plant.J), "l": s.plant.l, "l3": s.plant.l3, "k": s.plant.k}}
 
 
@@ -135,27 +135,3 @@ def summary(results: list[dict], scenario: str, how: Perturbation) -> dict:
             "worst": [{"index": r["index"], "seed": r["seed"], "status": r["status"],
                        "attitude_error_max_deg_after_5s": r["attitude_error_max_deg_after_5s"]} for r in worst],
             "results": results}
-
-
-def histogram(summary_: dict, path: Path) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    errors = np.array([r["attitude_error_max_deg_after_5s"] for r in summary_["results"]])
-    finite = errors[np.isfinite(errors)]
-    fig, ax = plt.subplots(figsize=(7, 4))
-    if finite.size:
-        lo, hi = max(finite.min(), 1e-4), max(finite.max(), 2 * ATTITUDE_BAND_DEG)
-        ax.hist(finite, bins=np.geomspace(lo, hi * 1.01, 40), color="#4477aa")
-        ax.set_xscale("log")
-    ax.axvline(ATTITUDE_BAND_DEG, color="#cc3311", linestyle="--", label=f"±{ATTITUDE_BAND_DEG:g}° bound")
-    failed = int(np.sum(~np.isfinite(errors)))
-    ax.set_xlabel(f"max |attitude error| after {ATTITUDE_FROM_S:g} s [deg]")
-    ax.set_ylabel("runs")
-    ax.set_title(f"{summary_['scenario']}: {summary_['runs']} runs, ±{summary_['perturbation']['spread']:.0%} plant, "
-                 f"{summary_['fraction_meeting_bound']:.1%} within the bound" + (f", {failed} failed" if failed else ""))
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)

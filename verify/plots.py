@@ -99,3 +99,24 @@ def comparison(runs: dict[str, Run], title: str) -> bytes:
     t = runs[names[0]].t
     series = [[(np.degrees(runs[n].field("e")[:, i]), n, "-") for n in names] for i in range(3)]
     return _stack(t, series, _ATTITUDE_LABELS, title, band=ATTITUDE_BAND_DEG, zoom_from=ATTITUDE_FROM_S)
+
+
+def montecarlo_histogram(summary: dict) -> bytes:
+    """Histogram of each run's max |attitude error| after 5 s [deg] (verify.montecarlo.summary),
+    log-scaled, with the paper's bound."""
+    errors = np.array([r["attitude_error_max_deg_after_5s"] for r in summary["results"]])
+    finite = errors[np.isfinite(errors)]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    if finite.size:
+        lo, hi = max(finite.min(), 1e-4), max(finite.max(), 2 * ATTITUDE_BAND_DEG)
+        ax.hist(finite, bins=np.geomspace(lo, hi * 1.01, 40), color="#4477aa")
+        ax.set_xscale("log")
+    ax.axvline(ATTITUDE_BAND_DEG, color="#cc3311", linestyle="--", label=f"±{ATTITUDE_BAND_DEG:g}° bound")
+    failed = int(np.sum(~np.isfinite(errors)))
+    ax.set_xlabel(f"max |attitude error| after {ATTITUDE_FROM_S:g} s [deg]")
+    ax.set_ylabel("runs")
+    ax.set_title(f"{summary['scenario']}: {summary['runs']} runs, ±{summary['perturbation']['spread']:.0%} plant, "
+                 f"{summary['fraction_meeting_bound']:.1%} within the bound" + (f", {failed} failed" if failed else ""))
+    ax.legend()
+    fig.tight_layout()
+    return _png(fig)

@@ -79,7 +79,8 @@ def test_random_demands_respect_the_limits_and_the_priority(lib, p):
         lo = rng.uniform(-0.5, 0.3)
         hi = lo + rng.uniform(0, 0.2)
         status, f, delta, flags = lib.allocate(params_struct(p), w, lo, hi)
-        assert status == 0 and _within(p, f, delta, max(lo, -_limits(p)[2]), min(hi, _limits(p)[2]))
+        servo = (max(lo, -_limits(p)[2]), min(hi, _limits(p)[2]))  # the range cut to +-delta_max
+        assert status == 0 and _within(p, f, delta, *servo)
         achieved = ref.wrench(p, f, delta)
         if not flags & sat["SAT_ROLL_PITCH"]:
             assert np.allclose(achieved[1:3], w[1:3], atol=1e-9), (w, flags)
@@ -87,7 +88,7 @@ def test_random_demands_respect_the_limits_and_the_priority(lib, p):
             assert abs(achieved[0] - w[0]) < 1e-9, (w, flags)
         if not flags:
             assert np.allclose(achieved, w, atol=1e-9)
-        want = cr.saturate(p, w[0], w[1:], ref.allocation_solve(p, w), (max(lo, -_limits(p)[2]), min(hi, _limits(p)[2])))
+        want = cr.saturate(p, w[0], w[1:], ref.allocation_solve(p, w), servo)
         assert want[3] == flags and np.allclose(want[0], f, atol=1e-12) and abs(want[1] - delta) < 1e-12
 
 

@@ -54,23 +54,18 @@ static int tri_disarm(tri_controller *c, int status) {
   return status;
 }
 
-static int tri_check_params(const tri_params *p) {
+{% macro checker(name, ctype, ptr, checks) %}
+/* The first field of *{{ ptr }} out of range (documented at tri_controller_init), or TRI_OK. */
+static int {{ name }}(const {{ ctype }} *{{ ptr }}) {
   int i;
-{% for check in invalid_params %}
-  {{ check }}
-{% endfor %}
-  (void)i;
-  return TRI_OK;
-}
-
-static int tri_check_gains(const tri_gains *g) {
-  int i;
-{% for check in invalid_gains %}
+{% for check in checks %}
   {{ check }}
 {% endfor %}
   return TRI_OK;
 }
-
+{% endmacro %}
+{{ checker("tri_check_params", "tri_params", "p", invalid_params) }}
+{{ checker("tri_check_gains", "tri_gains", "g", invalid_gains) }}
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law) {
   int i, status;
   if (!c || !p || !g) return TRI_ERR_NULL;
@@ -140,8 +135,8 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
 
 int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
-  tri_real A_inv[16], x[4], side_force;
-  int i, j, status;
+  tri_real side_force;
+  int status;
   if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
   if (status != TRI_OK) return status;
@@ -149,17 +144,9 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  (void)tri_allocation_inverse(p, A_inv);
-  for (i = 0; i < 4; ++i) {
-    x[i] = TRI_C(0.0);
-    for (j = 0; j < 4; ++j) x[i] += A_inv[4 * i + j] * w[j];
-  }
-  f[0] = x[0];
-  f[1] = x[1];
-  f[2] = TRI_SQRT(x[2] * x[2] + x[3] * x[3]);
-  *delta = x[2] > TRI_C(0.0) ? TRI_ATAN(x[3] / x[2]) : TRI_C(0.0);
-  side_force = x[3];
-  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, x[2], f, delta, &side_force);
+  if (tri_wrench_inverse(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  side_force = f[2] * TRI_SIN(*delta);
+  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, f[2] * TRI_COS(*delta), f, delta, &side_force);
   if (!{{ all_finite(["f[0]", "f[1]", "f[2]", "*delta"]) }}) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }
