@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:bace66adc7a73580f6630f15089182d2dbdc093d3b945893c02098c6cafd5466
+ * Input hash: sha256:b7ee35faccfb1864cf9856589bedbe5f46dc65f88402b6f4406002a8863b2dab
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -1332,22 +1332,28 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   return TRI_OK;
 }
 
-/* The saturating allocation (documented at tri_controller_step), for servo angles in [lo, hi].
- * In: f and *delta of the exact inverse, tail_a = f3 cos(delta) and *side_force = f3 sin(delta) of
- * it.  Out: the command and its side force.  Returns the TRI_SAT_* bits. */
+/* Whether the exact inverse (f, delta, tail_a = f3 cos(delta)) is within every limit, the servo
+ * within [lo, hi]; then it is the command.  Inline, so that an unsaturated step pays a few compares
+ * and no call. */
+static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_real tail_a, const tri_real f[3],
+                             tri_real delta) {
+  return tail_a > TRI_C(0.0) && delta >= lo && delta <= hi && f[0] >= p->f_min && f[0] <= p->f_max &&
+         f[1] >= p->f_min && f[1] <= p->f_max && f[2] >= p->f_min && f[2] <= p->f_max;
+}
+
+/* The saturating allocation (documented at tri_controller_step) of an exact inverse that is not
+ * tri_within_limits, for servo angles in [lo, hi].  In: f and *delta of the exact inverse, tail_a =
+ * f3 cos(delta) and *side_force = f3 sin(delta) of it.  Out: the command and its side force.
+ * Returns the TRI_SAT_* bits. */
 static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real T, const tri_real tau[3],
                         tri_real tail_a, tri_real f[3], tri_real *delta, tri_real *side_force) {
   tri_real d = *delta, F[9], dir[3], rp[3], lambda = TRI_C(1.0), t_lo, t_hi, t = T;
-  int i, j, flags = 0;
+  int i, j, flags = TRI_SAT_YAW;
   /* a3 <= 0: the tail would have to push down; tilt as far as allowed towards the side force. */
   if (!(tail_a > TRI_C(0.0))) d = *side_force >= TRI_C(0.0) ? hi : lo;
   if (d < lo) d = lo;
   if (d > hi) d = hi;
-  if (d != *delta) flags = TRI_SAT_SERVO;
-  if (!flags && f[0] >= p->f_min && f[0] <= p->f_max && f[1] >= p->f_min && f[1] <= p->f_max &&
-      f[2] >= p->f_min && f[2] <= p->f_max)
-    return 0;
-  flags |= TRI_SAT_YAW;
+  if (d != *delta) flags |= TRI_SAT_SERVO;
   (void)tri_allocation_fixed_servo(p, d, F);
   for (i = 0; i < 3; ++i) {
     dir[i] = F[3 * i];
@@ -1385,7 +1391,7 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
 
 int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
-  tri_real side_force;
+  tri_real side_force, tail_a;
   int status;
   if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
@@ -1396,7 +1402,10 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
   if (tri_wrench_inverse(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
   side_force = f[2] * TRI_SIN(*delta);
-  *saturation = tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, f[2] * TRI_COS(*delta), f, delta, &side_force);
+  tail_a = f[2] * TRI_COS(*delta);
+  *saturation = tri_within_limits(p, delta_lo, delta_hi, tail_a, f, *delta)
+                    ? 0
+                    : tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, tail_a, f, delta, &side_force);
   if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }
@@ -1471,12 +1480,16 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    cmd->saturation = tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta, &side_force);
+    cmd->saturation = tri_within_limits(&c->params, lo, hi, tail_a, cmd->f, cmd->delta)
+                          ? 0
+                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta,
+                                         &side_force);
   }
   if (c->law == TRI_LAW_RISE) {
-    const int held[3] = {cmd->saturation & TRI_SAT_ROLL_PITCH, cmd->saturation & TRI_SAT_ROLL_PITCH,
-                         cmd->saturation & TRI_SAT_YAW};
-    for (i = 0; i < 3; ++i) c->w[i] = held[i] ? w_now[i] : w_next[i];
+    const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;
+    c->w[0] = roll_pitch ? w_now[0] : w_next[0];
+    c->w[1] = roll_pitch ? w_now[1] : w_next[1];
+    c->w[2] = yaw ? w_now[2] : w_next[2];
   }
   for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
   c->delta_last = cmd->delta;

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:bace66adc7a73580f6630f15089182d2dbdc093d3b945893c02098c6cafd5466
+ * Input hash: sha256:b7ee35faccfb1864cf9856589bedbe5f46dc65f88402b6f4406002a8863b2dab
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*

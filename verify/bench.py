@@ -173,15 +173,22 @@ def step_inputs(generated_dir: Path) -> dict[str, np.ndarray]:
 
 
 def _step_block(step) -> list[str]:
-    """bench_c_controller_step: tri_controller_step on a controller set up with the paper's gains."""
+    """bench_c_controller_step: tri_controller_step on a controller set up with the paper's gains.
+
+    The measurement is held, so the RISE integrator would integrate a constant error and, after
+    thousands of calls, wind up into saturation: each call first restores w (three stores) to its
+    value after the first step, so that every call is the same unsaturated step."""
     return [_c_array("step_p", step["p"]), _c_array("step_g", step["gains"]), _c_array("step_y", step["y"]),
             _c_array("step_r", step["r"]),
-            "static tri_controller CTL; static tri_command CMD; static tri_measurement Y; static tri_reference R;",
+            "static tri_controller CTL; static tri_command CMD; static tri_measurement Y; static tri_reference R; "
+            "static tri_real W0[3];",
             "static void step_setup(void) { tri_params p; tri_gains g; memcpy(&p, step_p, sizeof p); "
             "memcpy(&g, step_g, sizeof g); memcpy(&Y, step_y, sizeof Y); memcpy(&R, step_r, sizeof R); "
-            "tri_controller_init(&CTL, &p, &g, TRI_LAW_RISE); }",
+            "tri_controller_init(&CTL, &p, &g, TRI_LAW_RISE); tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); "
+            "memcpy(W0, CTL.w, sizeof W0); }",
             "__attribute__((noinline)) static void bench_c_controller_step(long n) { long i; "
-            "for (i = 0; i < n; ++i) { Y.eta[0] += 1e-12; tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); "
+            "for (i = 0; i < n; ++i) { Y.eta[0] += 1e-12; CTL.w[0] = W0[0]; CTL.w[1] = W0[1]; CTL.w[2] = W0[2]; "
+            "tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); "
             "sink += CMD.f[0]; } }",
             "static void dump_controller_step(void) { printf(\" %.17g\\n\", CMD.f[0]); }"]
 
