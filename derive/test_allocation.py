@@ -46,3 +46,17 @@ def test_simplified_wrench_misses_the_yaw_torque_of_the_tilted_tail():
     lost = (a.wrench() - a.wrench_simplified()).subs(at)
     assert abs(float(lost[3]) - 1.5 * float(PAPER[s.l3]) * np.sin(np.radians(20))) < 1e-12
     assert abs(float(lost[2]) + float(PAPER[s.k]) * 1.5 * np.sin(np.radians(20))) < 1e-12
+
+
+def test_fixed_servo_inverse_solves_the_first_three_rows_of_eq3():
+    B = a.wrench()[0:3, 0].jacobian(s.f_rotor)
+    assert (a.fixed_servo_inverse() * B).applyfunc(sp.simplify) == sp.eye(3)
+
+
+def test_thrust_direction_at_a_fixed_servo_is_positive_within_the_travel():
+    assert a.thrust_direction_is_positive()
+    # numerically: positive up to atan(l3 / k) = 86.3 deg for the paper's vehicle, negative beyond
+    column = a.fixed_servo_inverse()[:, 0].subs(PAPER)
+    limit = np.degrees(np.arctan(float(PAPER[s.l3] / PAPER[s.k])))
+    assert all(float(x.subs(s.delta, sp.rad(limit - 0.5))) > 0 for x in column)
+    assert float(column[0].subs(s.delta, sp.rad(limit + 0.5))) < 0
