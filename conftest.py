@@ -39,7 +39,8 @@ def generated_dir(generated, tmp_path_factory):
 @pytest.fixture
 def mutated_generated(generated_dir, tmp_path):
     """mutate(function, pattern, text): a copy of generated/ whose C has the first match of the
-    regex ``pattern`` inside ``function`` (its group 1) replaced by ``text``; returns the folder."""
+    regex ``pattern`` inside ``function``'s computation, ``<function>_body`` (its group 1),
+    replaced by ``text``; returns the folder."""
     import re
 
     def mutate(function: str, pattern: str, text: str):
@@ -48,7 +49,7 @@ def mutated_generated(generated_dir, tmp_path):
         for f in generated_dir.iterdir():
             (broken / f.name).write_bytes(f.read_bytes())
         src = (broken / "tricopter.c").read_text()
-        hit = re.compile(pattern).search(src, src.index(f"int {function}("))
+        hit = re.compile(pattern).search(src, src.index(f"int {function}_body("))
         (broken / "tricopter.c").write_text(src[:hit.start(1)] + text + src[hit.end(1):])
         return broken
 

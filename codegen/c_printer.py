@@ -10,7 +10,7 @@ walks the same instruction list and writes each operation through a macro (``TRI
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
@@ -69,11 +69,16 @@ class PrintedBody:
 
 
 def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
-               indent: str = "  ") -> PrintedBody:
-    """The statements of ``fn``'s algorithm, reading and writing through the given ports."""
+               indent: str = "  ", sum_into: str = "", summed: Collection[tuple[int, int]] = ()) -> PrintedBody:
+    """The statements of ``fn``'s algorithm, reading and writing through the given ports.
+
+    ``summed`` (output index, element) are also added up into the caller's variable ``sum_into``
+    as they are written, while they are still in registers (for a finiteness test)."""
     if fn.n_in() != len(inputs) or fn.n_out() != len(outputs):
         raise ValueError(f"{fn.name()}: ports do not match the function's inputs and outputs")
-    statements, used, n_ops = [], set(), 0
+    if summed and not sum_into:
+        raise ValueError(f"{fn.name()}: summed outputs need a variable to sum into")
+    statements, used, n_ops, first_term = [], set(), 0, True
     for k in range(fn.n_instructions()):
         op = fn.instruction_id(k)
         args, res = fn.instruction_input(k), fn.instruction_output(k)
@@ -82,6 +87,9 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
             used.add(res[0])
         elif op == ca.OP_OUTPUT:
             statements.append(f"{outputs[res[0]].access[res[1]]} = a{args[0]};")
+            if (res[0], res[1]) in summed:
+                statements.append(f"{sum_into} {'=' if first_term else '+='} a{args[0]};")
+                first_term = False
         elif op == ca.OP_CONST:
             statements.append(f"a{res[0]} = {c_literal(fn.instruction_constant(k))};")
             used.add(res[0])

@@ -10,6 +10,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,9 +25,10 @@ from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, PARAMS, REFERENCE_FIELDS,
-                                    STATE_FIELDS, layout_size)
+                                    STATE_FIELDS, UPDATE_FIELDS, layout_size)
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
+from .nonfinite import outputs_to_test
 from .sympy_casadi import to_casadi
 
 TEMPLATE_DIR = Path(__file__).parent / "templates"
@@ -94,15 +96,12 @@ def _ports(args, output: bool) -> list[Port]:
     return ports
 
 
-def _ports_access(ports: list[Port]) -> list[str]:
-    return [x for port in ports for x in port.access]
-
-
 def _c_params(spec: FunctionSpec) -> str:
     parts = ["const tri_params *p"]
     parts += [f"const {a.struct} *{a.name}" if a.struct else
               f"tri_real {a.name}" if a.scalar else f"const tri_real {a.name}[{a.size}]" for a in spec.inputs]
-    parts += [f"tri_real *{a.name}" if a.scalar else f"tri_real {a.name}[{a.size}]" for a in spec.outputs]
+    parts += [f"{a.struct} *{a.name}" if a.struct else
+              f"tri_real *{a.name}" if a.scalar else f"tri_real {a.name}[{a.size}]" for a in spec.outputs]
     return ", ".join(parts)
 
 
@@ -181,14 +180,17 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
         fn = casadi_function(spec)
-        body = print_body(fn, [Port(params), *_ports(spec.inputs, False)],
-                          _ports(spec.outputs, True))
+        body = print_body(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
+                          sum_into="probe", summed=outputs_to_test(fn) if spec.checked else ())
         pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
+        names = ["p", *(a.name for a in spec.inputs + spec.outputs)]
         functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,
                           "c_params": _c_params(spec), "inputs": spec.inputs, "outputs": spec.outputs,
                           "null_check": " || ".join(f"!{n}" for n in pointers), "body": body.lines,
+                          "arg_names": ", ".join(names),
+                          "unused": [n for n in names if not re.search(rf"\b{n}\b", "\n".join(body.lines))],
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
-                          "output_check": _ports_access(_ports(spec.outputs, True)) if spec.checked else []})
+                          "checked": spec.checked})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
     defaults = [(member, c_literal(value)) for member, value in zip(params, vehicle.vector(), strict=True)]
     state, offset = [], 0
@@ -204,6 +206,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                    ("COMMAND", COMMAND_FIELDS))],
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
+               "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID, "TRI_ERR_PARAMS",
                                                   _PARAM_RELATIONS),
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS"),

@@ -74,11 +74,12 @@ def rise_law() -> tuple[sp.Matrix, sp.Matrix]:
 
 @cache
 def rise_state_now() -> sp.Matrix:
-    """The state this step uses: w, or on the first step (first = 1) its initial value (k_s + 1) s,
-    which gives u(0) = 0."""
+    """The state this step uses, w + first (k_s + 1) s [rad/s^2]: w on later steps (first = 0), and
+    on the first step (first = 1, w = 0) the initial value (k_s + 1) s, which gives u(0) = 0.
+    Exact in floating point: w + 0 x = w and 0 + x = x; a product, where a branch would cost a
+    compare and two selects per axis."""
     gain = s.k_s + sp.ones(3, 1)
-    return sp.Matrix([sp.Piecewise((g * si, s.first_step > 0), (wi, True))
-                      for g, si, wi in zip(gain, s.s_eta, s.w_rise)])
+    return sp.Matrix([wi + s.first_step * g * si for g, si, wi in zip(gain, s.s_eta, s.w_rise)])
 
 
 @cache

@@ -17,6 +17,11 @@ from .model import Arg, FunctionSpec, struct_arg
 GAINS = struct_arg("gains", "tri_gains", s.GAIN_FIELDS, "controller gains")
 MEASUREMENT = struct_arg("y", "tri_measurement", s.STATE_FIELDS, "measured state (xi, xi_dot, eta, omega_body)")
 REFERENCE = struct_arg("r", "tri_reference", s.REFERENCE_FIELDS, "position and yaw reference with derivatives")
+COMMAND = struct_arg("cmd", "tri_command", s.COMMAND_FIELDS,
+                     "the command before saturation: its tri_real members (status and saturation are not written); "
+                     "delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps "
+                     "atan2)")
+UPDATE = struct_arg("next", "tri_update", s.UPDATE_FIELDS, "what the step needs to saturate, check and advance")
 
 
 def _vec(name: str, unit: str, doc: str, size: int = 3) -> Arg:
@@ -25,6 +30,16 @@ def _vec(name: str, unit: str, doc: str, size: int = 3) -> Arg:
 
 def _scalar(name: str, unit: str, doc: str) -> Arg:
     return Arg(name, 1, unit, doc, scalar=True)
+
+
+def _layout(fields, exprs: dict[str, sp.Matrix]) -> sp.Matrix:
+    """The expressions of a struct output stacked in its layout order, one per field."""
+    if set(exprs) != {f.name for f in fields}:
+        raise ValueError(f"struct output: fields {sorted(exprs)} do not match the layout")
+    for f in fields:
+        if len(exprs[f.name]) != f.size:
+            raise ValueError(f"struct output: field {f.name} has {len(exprs[f.name])} entries, not {f.size}")
+    return sp.Matrix.vstack(*(sp.Matrix(list(exprs[f.name])) for f in fields))
 
 
 def controller_functions() -> tuple[FunctionSpec, ...]:
@@ -53,32 +68,21 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (GAINS, MEASUREMENT, REFERENCE, Arg("A_inv", 16, "1, 1/m", "tri_allocation_inverse of the parameters"),
              _scalar("side_force", "N", f"{side}, of the previous step (0 at the first)"),
              _vec("w", "rad/s^2", "RISE integrator state (0 for the PD law)"),
-             _scalar("first", "-", "1 on the first step of the RISE law, which sets w to (k_s + 1) s; else 0"),
+             _scalar("first", "-", "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; "
+                     "else 0"),
              _scalar("dt", "s", "step period")),
-            (_scalar("T", "N", "thrust demand along +z_B"),
-             _vec("eta_d", "rad", "reference attitude (phi_d, theta_d, psi_d)"),
-             _vec("eta_d_dot", "rad/s", "reference attitude rates"),
-             _vec("e", "rad", "attitude error e_eta = eta - eta_d"),
-             _vec("s", "rad/s", "filtered attitude error s_eta, Eq. (30)"),
-             _vec("u", "rad/s^2", "eta_ddot demand u of Eq. (16)"),
-             _vec("tau", "N m", "body torque demand"), _vec("f", "N", "rotor thrusts f1, f2, f3"),
-             _scalar("delta", "rad", "tail servo angle, arctan(b3 / a3): the branch a3 = f3 cos(delta) > 0, "
-                     "the tail rotor pushing up (tri_wrench_inverse keeps atan2)"),
-             _scalar("tail_a", "N", "a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0"),
-             _scalar("side_force_next", "N", f"{side}, of this step's command"),
-             _vec("w_now", "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
-             _vec("w_next", "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
-             _scalar("lift", "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; "
-                     "(24) holds for lift > 0")),
+            (COMMAND, UPDATE),
             (s.gains, s.x_state, s.reference, sp.Matrix(list(s.A_inv)), sp.Matrix([s.side_force]), s.w_rise,
              sp.Matrix([s.first_step]), sp.Matrix([s.dt])),
-            (sp.Matrix([s.T]), s.eta_d, s.eta_d_dot,
-             attitude_loop.attitude_error(), s.s_eta, s.u_ctrl, s.tau,
-             sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
-             sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
-             sp.Matrix([allocation.tail_a]), sp.Matrix([allocation.tail_b]),
-             attitude_loop.rise_state_now(), attitude_loop.rise_state_update(),
-             position_loop.STAGE[2:3, 0]),
+            (_layout(s.COMMAND_FIELDS, {
+                "f": sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
+                "delta": sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
+                "T": sp.Matrix([s.T]), "tau": s.tau, "eta_d": s.eta_d, "eta_d_dot": s.eta_d_dot,
+                "e": attitude_loop.attitude_error(), "s": s.s_eta, "u": s.u_ctrl}),
+             _layout(s.UPDATE_FIELDS, {
+                 "tail_a": sp.Matrix([allocation.tail_a]), "side_force": sp.Matrix([allocation.tail_b]),
+                 "w_now": attitude_loop.rise_state_now(), "w_next": attitude_loop.rise_state_update(),
+                 "lift": position_loop.STAGE[2:3, 0]})),
             bindings=((s.v_ctrl, position_loop.outer_loop()),
                       *position_loop.attitude_stages()[0:1],
                       *position_loop.attitude_stages()[2:3],
@@ -90,5 +94,6 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                       (s.s_eta, attitude_loop.filtered_error()),
                       (s.u_ctrl, u.subs(dict(zip(s.w_rise, attitude_loop.rise_state_now())))),
                       (s.tau, attitude_loop.torque_map()),
-                      (sp.Matrix([allocation.tail_a, allocation.tail_b]), sp.Matrix([a3, b3])))),
+                      (sp.Matrix([allocation.tail_a, allocation.tail_b]), sp.Matrix([a3, b3]))),
+            checked=True),
     )

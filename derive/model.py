@@ -26,7 +26,8 @@ class Arg:
 
 
 def struct_arg(name: str, ctype: str, fields: tuple[s.Field, ...], doc: str) -> Arg:
-    """An input passed as ``const <ctype> *name``, read member by member in layout order."""
+    """A struct argument: an input passed as ``const <ctype> *name`` and read member by member in
+    layout order, or an output passed as ``<ctype> *name`` whose tri_real members are written."""
     return Arg(name, s.layout_size(fields), "SI", doc, struct=ctype, fields=fields)
 
 

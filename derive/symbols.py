@@ -91,6 +91,15 @@ COMMAND_FIELDS: tuple[Field, ...] = (
     Field("s", 3, "rad/s", "filtered attitude error, Eq. (30)"),
     Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
 )
+#: What tri_controller_update returns besides the command (struct tri_update): what
+#: tri_controller_step needs to saturate, check and advance the step.
+UPDATE_FIELDS: tuple[Field, ...] = (
+    Field("tail_a", 1, "N", "a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0"),
+    Field("side_force", 1, "N", "b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command"),
+    Field("w_now", 3, "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
+    Field("w_next", 3, "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
+    Field("lift", 1, "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0"),
+)
 
 STATE = layout_slices(STATE_FIELDS)
 N_STATE = layout_size(STATE_FIELDS)

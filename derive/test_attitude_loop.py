@@ -17,7 +17,7 @@ def test_integral_form_differentiates_to_eq39():
 
 def test_rise_law_starts_at_zero_and_integrates_sign_of_s():
     u, w_dot = al.rise_law()
-    first = dict(zip(s.w_rise, al.rise_state_now().subs(s.first_step, 1)))
+    first = dict(zip(s.w_rise, al.rise_state_now().subs({s.first_step: 1, **dict.fromkeys(s.w_rise, 0)})))
     assert u.subs(first) == sp.zeros(3, 1)  # bumpless: u(0) = 0
     assert al.rise_state_now().subs(s.first_step, 0) == s.w_rise  # later steps keep their state
     assert w_dot.diff(s.h_eta[0]) == sp.Matrix([-sp.sign(s.s_eta[0]), 0, 0])

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:b7ee35faccfb1864cf9856589bedbe5f46dc65f88402b6f4406002a8863b2dab
+ * Input hash: sha256:1ebca3ba015db88404fec48373c4976d3ac9af8155b5b6f1b3deee001064b6a4
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -69,9 +69,10 @@ void tri_params_default(tri_params *p) {
   p->delta_rate_max = TRI_C(10.471975511965978);
 }
 
-/* Eq. (1): R_inertial_body(eta): maps body vectors to {I}.  CasADi: 35 instructions, 23 operations. */
-int tri_rotation(const tri_params *p, const tri_real eta[3], tri_real R[9]) {
-  if (!p || !eta || !R) return TRI_ERR_NULL;
+/* Eq. (1): R_inertial_body(eta): maps body vectors to {I}.  CasADi: 35 instructions, 23 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_rotation_body(const tri_params *p, const tri_real eta[3], tri_real R[9]) {
+  (void)p;
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
     a0 = eta[2];
@@ -113,9 +114,14 @@ int tri_rotation(const tri_params *p, const tri_real eta[3], tri_real R[9]) {
   return TRI_OK;
 }
 
-/* Eq. (12): M(eta) = Psi^T J Psi.  CasADi: 39 instructions, 24 operations. */
-int tri_mass_matrix(const tri_params *p, const tri_real eta[3], tri_real M[9]) {
-  if (!p || !eta || !M) return TRI_ERR_NULL;
+int tri_rotation(const tri_params *p, const tri_real eta[3], tri_real R[9]) {
+  if (!p || !eta || !R) return TRI_ERR_NULL;
+  return tri_rotation_body(p, eta, R);
+}
+
+/* Eq. (12): M(eta) = Psi^T J Psi.  CasADi: 39 instructions, 24 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_mass_matrix_body(const tri_params *p, const tri_real eta[3], tri_real M[9]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11;
     a0 = p->J[0];
@@ -161,9 +167,14 @@ int tri_mass_matrix(const tri_params *p, const tri_real eta[3], tri_real M[9]) {
   return TRI_OK;
 }
 
-/* Eq. (13): C(eta, eta_dot) = Psi^T J Psi_dot + Psi^T S(Psi eta_dot) J Psi.  CasADi: 117 instructions, 99 operations. */
-int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_dot[3], tri_real C[9]) {
-  if (!p || !eta || !eta_dot || !C) return TRI_ERR_NULL;
+int tri_mass_matrix(const tri_params *p, const tri_real eta[3], tri_real M[9]) {
+  if (!p || !eta || !M) return TRI_ERR_NULL;
+  return tri_mass_matrix_body(p, eta, M);
+}
+
+/* Eq. (13): C(eta, eta_dot) = Psi^T J Psi_dot + Psi^T S(Psi eta_dot) J Psi.  CasADi: 117 instructions, 99 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_coriolis_body(const tri_params *p, const tri_real eta[3], const tri_real eta_dot[3], tri_real C[9]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21;
     a0 = TRI_C(0.0);
@@ -287,9 +298,14 @@ int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_
   return TRI_OK;
 }
 
-/* Eq. (3): rotor thrusts and servo angle -> w = [T, tau_phi, tau_theta, tau_psi].  CasADi: 38 instructions, 26 operations. */
-int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]) {
-  if (!p || !f || !w) return TRI_ERR_NULL;
+int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_dot[3], tri_real C[9]) {
+  if (!p || !eta || !eta_dot || !C) return TRI_ERR_NULL;
+  return tri_coriolis_body(p, eta, eta_dot, C);
+}
+
+/* Eq. (3): rotor thrusts and servo angle -> w = [T, tau_phi, tau_theta, tau_psi].  CasADi: 38 instructions, 26 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8;
     a0 = f[0];
@@ -334,9 +350,15 @@ int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_rea
   return TRI_OK;
 }
 
-/* Eq. (3), inverted exactly: w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle.  CasADi: 76 instructions, 64 operations. */
-int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta) {
-  if (!p || !w || !f || !delta) return TRI_ERR_NULL;
+int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]) {
+  if (!p || !f || !w) return TRI_ERR_NULL;
+  return tri_wrench_body(p, f, delta, w);
+}
+
+/* Eq. (3), inverted exactly: w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle.  CasADi: 76 instructions, 64 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_wrench_inverse_body(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta) {
+  tri_real probe; /* the sum of the results the others reach (codegen/nonfinite.py): finite if they all are */
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19;
     a0 = p->l;
@@ -380,6 +402,7 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
     a14 = a14-a13;
     a14 = a10*a14;
     f[0] = a14;
+    probe = a14;
     a8 = a8*a1;
     a8 = a8*a9;
     a8 = a8*a0;
@@ -392,6 +415,7 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
     a8 = a8-a13;
     a10 = a10*a8;
     f[1] = a10;
+    probe += a10;
     a11 = a11+a16;
     a11 = a11+a19;
     a4 = a4*a9;
@@ -413,16 +437,23 @@ int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], 
     a4 = TRI_SQRT(a4);
     a4 = a4/a6;
     f[2] = a4;
+    probe += a4;
     a19 = TRI_ATAN2(a19,a11);
     *delta = a19;
+    probe += a19;
   }
-  if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
+  if (!(probe - probe == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }
 
-/* Eqs. (1), (3), (8): 6-DOF plant x_dot = f(x, f, delta, tau_d).  CasADi: 130 instructions, 93 operations. */
-int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, const tri_real tau_d[3], tri_real xdot[12]) {
-  if (!p || !x || !f || !tau_d || !xdot) return TRI_ERR_NULL;
+int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta) {
+  if (!p || !w || !f || !delta) return TRI_ERR_NULL;
+  return tri_wrench_inverse_body(p, w, f, delta);
+}
+
+/* Eqs. (1), (3), (8): 6-DOF plant x_dot = f(x, f, delta, tau_d).  CasADi: 130 instructions, 93 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_dynamics_body(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, const tri_real tau_d[3], tri_real xdot[12]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15;
     a0 = x[3];
@@ -559,9 +590,14 @@ int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3],
   return TRI_OK;
 }
 
-/* Eq. (3), as vectors: rotor thrusts and servo angle -> body force F_B (with the tail's side force) and torque.  CasADi: 42 instructions, 27 operations. */
-int tri_rotor_forces(const tri_params *p, const tri_real f[3], tri_real delta, tri_real F_B[3], tri_real tau_B[3]) {
-  if (!p || !f || !F_B || !tau_B) return TRI_ERR_NULL;
+int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, const tri_real tau_d[3], tri_real xdot[12]) {
+  if (!p || !x || !f || !tau_d || !xdot) return TRI_ERR_NULL;
+  return tri_dynamics_body(p, x, f, delta, tau_d, xdot);
+}
+
+/* Eq. (3), as vectors: rotor thrusts and servo angle -> body force F_B (with the tail's side force) and torque.  CasADi: 42 instructions, 27 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_rotor_forces_body(const tri_params *p, const tri_real f[3], tri_real delta, tri_real F_B[3], tri_real tau_B[3]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
     a0 = TRI_C(0.0);
@@ -610,9 +646,14 @@ int tri_rotor_forces(const tri_params *p, const tri_real f[3], tri_real delta, t
   return TRI_OK;
 }
 
-/* Eqs. (1), (8): rigid body x_dot = f(x, F_B, tau_B) under a body wrench.  CasADi: 102 instructions, 70 operations. */
-int tri_rigid_body(const tri_params *p, const tri_real x[12], const tri_real F_B[3], const tri_real tau_B[3], tri_real xdot[12]) {
-  if (!p || !x || !F_B || !tau_B || !xdot) return TRI_ERR_NULL;
+int tri_rotor_forces(const tri_params *p, const tri_real f[3], tri_real delta, tri_real F_B[3], tri_real tau_B[3]) {
+  if (!p || !f || !F_B || !tau_B) return TRI_ERR_NULL;
+  return tri_rotor_forces_body(p, f, delta, F_B, tau_B);
+}
+
+/* Eqs. (1), (8): rigid body x_dot = f(x, F_B, tau_B) under a body wrench.  CasADi: 102 instructions, 70 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_rigid_body_body(const tri_params *p, const tri_real x[12], const tri_real F_B[3], const tri_real tau_B[3], tri_real xdot[12]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14;
     a0 = x[3];
@@ -721,9 +762,14 @@ int tri_rigid_body(const tri_params *p, const tri_real x[12], const tri_real F_B
   return TRI_OK;
 }
 
-/* Eq. (3) inverted, linear part: the matrix A^-1 with (f1, f2, f3 cos(delta), f3 sin(delta)) = A^-1 (T, tau); tri_controller_init computes it once.  CasADi: 52 instructions, 28 operations. */
-int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]) {
-  if (!p || !A_inv) return TRI_ERR_NULL;
+int tri_rigid_body(const tri_params *p, const tri_real x[12], const tri_real F_B[3], const tri_real tau_B[3], tri_real xdot[12]) {
+  if (!p || !x || !F_B || !tau_B || !xdot) return TRI_ERR_NULL;
+  return tri_rigid_body_body(p, x, F_B, tau_B, xdot);
+}
+
+/* Eq. (3) inverted, linear part: the matrix A^-1 with (f1, f2, f3 cos(delta), f3 sin(delta)) = A^-1 (T, tau); tri_controller_init computes it once.  CasADi: 52 instructions, 28 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_allocation_inverse_body(const tri_params *p, tri_real A_inv[16]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10;
     a0 = p->l3;
@@ -782,9 +828,14 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]) {
   return TRI_OK;
 }
 
-/* Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle: the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of tri_controller_step uses it once delta is at a limit.  CasADi: 37 instructions, 21 operations. */
-int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]) {
-  if (!p || !F) return TRI_ERR_NULL;
+int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]) {
+  if (!p || !A_inv) return TRI_ERR_NULL;
+  return tri_allocation_inverse_body(p, A_inv);
+}
+
+/* Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle: the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of tri_controller_step uses it once delta is at a limit.  CasADi: 37 instructions, 21 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_allocation_fixed_servo_body(const tri_params *p, tri_real delta, tri_real F[9]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7;
     a0 = delta;
@@ -828,451 +879,464 @@ int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9
   return TRI_OK;
 }
 
-/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.  CasADi: 438 instructions, 321 operations. */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real *tail_a, tri_real *side_force_next, tri_real w_now[3], tri_real w_next[3], tri_real *lift) {
-  if (!p || !gains || !y || !r || !A_inv || !w || !T || !eta_d || !eta_d_dot || !e || !s || !u || !tau || !f || !delta || !tail_a || !side_force_next || !w_now || !w_next || !lift) return TRI_ERR_NULL;
+int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]) {
+  if (!p || !F) return TRI_ERR_NULL;
+  return tri_allocation_fixed_servo_body(p, delta, F);
+}
+
+/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.  CasADi: 432 instructions, 316 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_controller_update_body(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_command *cmd, tri_update *next) {
+  tri_real probe; /* the sum of the results the others reach (codegen/nonfinite.py): finite if they all are */
   {
-    tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23, a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35, a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47, a48, a49, a50, a51, a52, a53, a54, a55, a56;
-    a0 = p->m;
-    a1 = r->psi_d;
-    a2 = TRI_SIN(a1);
-    a3 = r->xi_d_ddot[0];
-    a4 = y->xi[0];
-    a5 = r->xi_d[0];
-    a4 = a4-a5;
-    a5 = gains->K_xi[0];
-    a6 = a4*a5;
-    a6 = a3-a6;
-    a7 = y->xi[1];
-    a8 = r->xi_d[1];
-    a7 = a7-a8;
-    a8 = gains->K_xi[1];
-    a9 = a7*a8;
-    a6 = a6-a9;
-    a9 = y->xi[2];
-    a10 = r->xi_d[2];
-    a9 = a9-a10;
-    a10 = gains->K_xi[2];
-    a11 = a9*a10;
-    a6 = a6-a11;
-    a11 = y->xi_dot[0];
-    a12 = r->xi_d_dot[0];
-    a11 = a11-a12;
-    a12 = gains->K_xi[3];
-    a13 = a11*a12;
-    a6 = a6-a13;
-    a13 = y->xi_dot[1];
-    a14 = r->xi_d_dot[1];
-    a13 = a13-a14;
-    a14 = gains->K_xi[4];
-    a15 = a13*a14;
-    a6 = a6-a15;
-    a15 = y->xi_dot[2];
-    a16 = r->xi_d_dot[2];
-    a15 = a15-a16;
-    a16 = gains->K_xi[5];
-    a17 = a15*a16;
-    a6 = a6-a17;
-    a17 = a2*a6;
-    a18 = TRI_COS(a1);
-    a19 = r->xi_d_ddot[1];
-    a20 = gains->K_xi[6];
-    a21 = a4*a20;
-    a21 = a19-a21;
-    a22 = gains->K_xi[7];
-    a23 = a7*a22;
-    a21 = a21-a23;
-    a23 = gains->K_xi[8];
-    a24 = a9*a23;
-    a21 = a21-a24;
-    a24 = gains->K_xi[9];
-    a25 = a11*a24;
-    a21 = a21-a25;
-    a25 = gains->K_xi[10];
-    a26 = a13*a25;
-    a21 = a21-a26;
-    a26 = gains->K_xi[11];
-    a27 = a15*a26;
-    a21 = a21-a27;
-    a27 = a18*a21;
-    a28 = a17-a27;
-    a29 = a28*a28;
-    a21 = a2*a21;
-    a6 = a18*a6;
-    a30 = a21+a6;
-    a31 = a30*a30;
-    a32 = r->xi_d_ddot[2];
-    a33 = gains->K_xi[12];
-    a4 = a4*a33;
-    a4 = a32-a4;
-    a34 = gains->K_xi[13];
-    a7 = a7*a34;
-    a4 = a4-a7;
-    a7 = gains->K_xi[14];
-    a9 = a9*a7;
-    a4 = a4-a9;
-    a9 = gains->K_xi[15];
-    a35 = a11*a9;
-    a4 = a4-a35;
-    a35 = gains->K_xi[16];
-    a36 = a13*a35;
-    a4 = a4-a36;
-    a36 = gains->K_xi[17];
-    a37 = a15*a36;
-    a4 = a4-a37;
-    a37 = p->g;
-    a4 = a4+a37;
-    a38 = a4*a4;
-    a39 = a31+a38;
-    a40 = a29+a39;
-    a40 = TRI_SQRT(a40);
-    a40 = a0*a40;
-    *T = a40;
-    a41 = TRI_SQRT(a39);
-    a42 = a28/a41;
-    a42 = TRI_ATAN(a42);
-    eta_d[0] = a42;
-    a43 = a30/a4;
-    a43 = TRI_ATAN(a43);
-    eta_d[1] = a43;
-    eta_d[2] = a1;
-    a44 = r->xi_d_dddot[0];
-    a5 = a11*a5;
-    a44 = a44-a5;
-    a8 = a13*a8;
-    a44 = a44-a8;
-    a8 = y->eta[0];
-    a5 = TRI_SIN(a8);
-    a45 = y->eta[2];
-    a46 = TRI_SIN(a45);
-    a47 = a5*a46;
-    a48 = TRI_COS(a8);
-    a49 = TRI_COS(a45);
-    a50 = a48*a49;
+    tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23, a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35, a36, a37, a38, a39, a40, a41, a42, a43, a44, a45, a46, a47, a48, a49, a50, a51, a52, a53, a54, a55, a56, a57, a58, a59, a60, a61, a62, a63, a64, a65, a66, a67, a68, a69;
+    a0 = A_inv[0];
+    a1 = p->m;
+    a2 = r->psi_d;
+    a3 = TRI_SIN(a2);
+    a4 = r->xi_d_ddot[0];
+    a5 = y->xi[0];
+    a6 = r->xi_d[0];
+    a5 = a5-a6;
+    a6 = gains->K_xi[0];
+    a7 = a5*a6;
+    a7 = a4-a7;
+    a8 = y->xi[1];
+    a9 = r->xi_d[1];
+    a8 = a8-a9;
+    a9 = gains->K_xi[1];
+    a10 = a8*a9;
+    a7 = a7-a10;
+    a10 = y->xi[2];
+    a11 = r->xi_d[2];
+    a10 = a10-a11;
+    a11 = gains->K_xi[2];
+    a12 = a10*a11;
+    a7 = a7-a12;
+    a12 = y->xi_dot[0];
+    a13 = r->xi_d_dot[0];
+    a12 = a12-a13;
+    a13 = gains->K_xi[3];
+    a14 = a12*a13;
+    a7 = a7-a14;
+    a14 = y->xi_dot[1];
+    a15 = r->xi_d_dot[1];
+    a14 = a14-a15;
+    a15 = gains->K_xi[4];
+    a16 = a14*a15;
+    a7 = a7-a16;
+    a16 = y->xi_dot[2];
+    a17 = r->xi_d_dot[2];
+    a16 = a16-a17;
+    a17 = gains->K_xi[5];
+    a18 = a16*a17;
+    a7 = a7-a18;
+    a18 = a3*a7;
+    a19 = TRI_COS(a2);
+    a20 = r->xi_d_ddot[1];
+    a21 = gains->K_xi[6];
+    a22 = a5*a21;
+    a22 = a20-a22;
+    a23 = gains->K_xi[7];
+    a24 = a8*a23;
+    a22 = a22-a24;
+    a24 = gains->K_xi[8];
+    a25 = a10*a24;
+    a22 = a22-a25;
+    a25 = gains->K_xi[9];
+    a26 = a12*a25;
+    a22 = a22-a26;
+    a26 = gains->K_xi[10];
+    a27 = a14*a26;
+    a22 = a22-a27;
+    a27 = gains->K_xi[11];
+    a28 = a16*a27;
+    a22 = a22-a28;
+    a28 = a19*a22;
+    a29 = a18-a28;
+    a30 = a29*a29;
+    a22 = a3*a22;
+    a7 = a19*a7;
+    a31 = a22+a7;
+    a32 = a31*a31;
+    a33 = r->xi_d_ddot[2];
+    a34 = gains->K_xi[12];
+    a5 = a5*a34;
+    a5 = a33-a5;
+    a35 = gains->K_xi[13];
+    a8 = a8*a35;
+    a5 = a5-a8;
+    a8 = gains->K_xi[14];
+    a10 = a10*a8;
+    a5 = a5-a10;
+    a10 = gains->K_xi[15];
+    a36 = a12*a10;
+    a5 = a5-a36;
+    a36 = gains->K_xi[16];
+    a37 = a14*a36;
+    a5 = a5-a37;
+    a37 = gains->K_xi[17];
+    a38 = a16*a37;
+    a5 = a5-a38;
+    a38 = p->g;
+    a5 = a5+a38;
+    a39 = a5*a5;
+    a40 = a32+a39;
+    a41 = a30+a40;
+    a41 = TRI_SQRT(a41);
+    a41 = a1*a41;
+    a0 = a0*a41;
+    a42 = A_inv[1];
+    a43 = y->omega_body[1];
+    a44 = y->omega_body[2];
+    a45 = a43*a44;
+    a46 = p->J[2];
+    a47 = a45*a46;
+    a48 = p->J[0];
+    a49 = w[0];
+    a50 = y->omega_body[0];
     a51 = y->eta[1];
     a52 = TRI_SIN(a51);
-    a53 = a50*a52;
-    a53 = a47+a53;
-    a53 = a40*a53;
-    a54 = side_force;
-    a49 = a5*a49;
-    a55 = a49*a52;
-    a56 = a46*a48;
-    a55 = a55-a56;
-    a55 = a54*a55;
-    a53 = a53-a55;
-    a53 = a53/a0;
-    a53 = a53-a3;
-    a12 = a53*a12;
-    a44 = a44-a12;
-    a46 = a46*a52;
-    a46 = a46*a48;
-    a46 = a46-a49;
-    a46 = a40*a46;
-    a47 = a47*a52;
-    a50 = a50+a47;
-    a50 = a54*a50;
-    a46 = a46-a50;
-    a46 = a46/a0;
-    a46 = a46-a19;
-    a14 = a46*a14;
-    a44 = a44-a14;
-    a14 = a48*a40;
-    a54 = a5*a54;
-    a14 = a14-a54;
-    a14 = a14/a0;
-    a0 = TRI_COS(a51);
-    a14 = a14*a0;
-    a14 = a14-a32;
-    a14 = a14-a37;
-    a16 = a14*a16;
-    a44 = a44-a16;
-    a10 = a15*a10;
-    a44 = a44-a10;
-    a10 = a2*a44;
-    a16 = r->psi_d_dot;
-    a6 = a6+a21;
-    a6 = a16*a6;
-    a10 = a10+a6;
-    a6 = r->xi_d_dddot[1];
-    a20 = a11*a20;
+    a53 = y->eta[0];
+    a54 = TRI_SIN(a53);
+    a55 = TRI_COS(a51);
+    a56 = a54/a55;
+    a56 = a56*a43;
+    a57 = a52*a56;
+    a57 = a50+a57;
+    a58 = TRI_COS(a53);
+    a59 = a58/a55;
+    a59 = a59*a44;
+    a60 = a52*a59;
+    a57 = a57+a60;
+    a60 = gains->alpha[0];
+    a61 = TRI_SQRT(a40);
+    a62 = a29/a61;
+    a62 = TRI_ATAN(a62);
+    a53 = a53-a62;
+    a60 = a60*a53;
+    a57 = a57+a60;
+    a60 = r->xi_d_dddot[0];
+    a6 = a12*a6;
+    a60 = a60-a6;
+    a9 = a14*a9;
+    a60 = a60-a9;
+    a9 = y->eta[2];
+    a6 = TRI_SIN(a9);
+    a63 = a54*a6;
+    a64 = TRI_COS(a9);
+    a65 = a58*a64;
+    a66 = a65*a52;
+    a66 = a63+a66;
+    a66 = a41*a66;
+    a67 = side_force;
+    a64 = a54*a64;
+    a68 = a64*a52;
+    a69 = a6*a58;
+    a68 = a68-a69;
+    a68 = a67*a68;
+    a66 = a66-a68;
+    a66 = a66/a1;
+    a66 = a66-a4;
+    a13 = a66*a13;
+    a60 = a60-a13;
+    a6 = a6*a52;
+    a6 = a6*a58;
+    a6 = a6-a64;
+    a6 = a41*a6;
+    a63 = a63*a52;
+    a65 = a65+a63;
+    a65 = a67*a65;
+    a6 = a6-a65;
+    a6 = a6/a1;
     a6 = a6-a20;
-    a22 = a13*a22;
-    a6 = a6-a22;
-    a24 = a53*a24;
-    a6 = a6-a24;
-    a25 = a46*a25;
-    a6 = a6-a25;
-    a26 = a14*a26;
-    a6 = a6-a26;
-    a23 = a15*a23;
-    a6 = a6-a23;
-    a23 = a18*a6;
-    a10 = a10-a23;
-    a18 = a18*a44;
-    a2 = a2*a6;
-    a18 = a18+a2;
-    a27 = a27-a17;
-    a27 = a16*a27;
-    a18 = a18+a27;
-    a27 = a18*a30;
-    a17 = r->xi_d_dddot[2];
-    a11 = a11*a33;
-    a17 = a17-a11;
-    a13 = a13*a34;
-    a17 = a17-a13;
-    a53 = a53*a9;
-    a17 = a17-a53;
-    a46 = a46*a35;
-    a17 = a17-a46;
-    a14 = a14*a36;
-    a17 = a17-a14;
-    a15 = a15*a7;
-    a17 = a17-a15;
-    a15 = a17*a4;
-    a27 = a27+a15;
-    a27 = a27/a41;
-    a27 = a27/a41;
-    a27 = a27*a28;
-    a10 = a10-a27;
-    a10 = a10/a41;
-    a41 = TRI_C(1.0);
-    a29 = a29/a39;
-    a29 = a41+a29;
-    a10 = a10/a29;
-    eta_d_dot[0] = a10;
-    a17 = a17/a4;
-    a17 = a17*a30;
-    a18 = a18-a17;
-    a18 = a18/a4;
-    a31 = a31/a38;
-    a31 = a41+a31;
-    a18 = a18/a31;
-    eta_d_dot[1] = a18;
-    eta_d_dot[2] = a16;
-    a8 = a8-a42;
-    e[0] = a8;
-    a51 = a51-a43;
-    e[1] = a51;
-    a43 = a45-a1;
-    a42 = TRI_C(6.283185307179586);
-    a31 = TRI_C(3.141592653589793);
-    a31 = a31+a45;
-    a31 = a31-a1;
-    a31 = a31/a42;
-    a31 = TRI_FLOOR(a31);
-    a42 = a42*a31;
-    a43 = a43-a42;
-    e[2] = a43;
-    a42 = y->omega_body[0];
-    a31 = a5/a0;
-    a1 = y->omega_body[1];
-    a31 = a31*a1;
-    a45 = a52*a31;
-    a45 = a42+a45;
-    a38 = a48/a0;
-    a17 = y->omega_body[2];
-    a38 = a38*a17;
-    a30 = a52*a38;
-    a45 = a45+a30;
-    a30 = gains->alpha[0];
-    a30 = a30*a8;
-    a45 = a45+a30;
-    a45 = a45-a10;
-    s[0] = a45;
-    a10 = a48*a1;
-    a30 = gains->alpha[1];
-    a30 = a30*a51;
-    a30 = a10+a30;
-    a30 = a30-a18;
-    a18 = a5*a17;
-    a30 = a30-a18;
-    s[1] = a30;
-    a31 = a31+a38;
-    a38 = gains->alpha[2];
-    a38 = a38*a43;
-    a31 = a31+a38;
-    a31 = a31-a16;
-    s[2] = a31;
-    a16 = TRI_C(0.0);
-    a38 = first;
-    a16 = (tri_real)(a16<a38);
-    a38 = gains->k_s[0];
-    a38 = a41+a38;
-    a38 = a45*a38;
-    a43 = (a16!=TRI_C(0.0)?a38:TRI_C(0.0));
-    a51 = (tri_real)(!(a16!=TRI_C(0.0)));
-    a8 = w[0];
-    a8 = (a51!=TRI_C(0.0)?a8:TRI_C(0.0));
-    a43 = a43+a8;
-    a8 = a43-a38;
-    u[0] = a8;
-    a29 = gains->k_s[1];
-    a29 = a41+a29;
-    a29 = a30*a29;
-    a39 = (a16!=TRI_C(0.0)?a29:TRI_C(0.0));
-    a27 = w[1];
-    a27 = (a51!=TRI_C(0.0)?a27:TRI_C(0.0));
-    a39 = a39+a27;
-    a27 = a39-a29;
-    u[1] = a27;
-    a28 = gains->k_s[2];
-    a41 = a41+a28;
-    a41 = a31*a41;
-    a16 = (a16!=TRI_C(0.0)?a41:TRI_C(0.0));
-    a28 = w[2];
-    a51 = (a51!=TRI_C(0.0)?a28:TRI_C(0.0));
-    a16 = a16+a51;
-    a51 = a16-a41;
-    u[2] = a51;
-    a28 = a1*a17;
-    a15 = p->J[2];
-    a7 = a28*a15;
-    a14 = p->J[0];
-    a36 = a52*a51;
-    a8 = a8-a36;
-    a10 = a10-a18;
-    a18 = a5*a1;
-    a36 = a48*a17;
-    a46 = a18+a36;
-    a35 = a10*a46;
-    a8 = a8-a35;
-    a8 = a14*a8;
-    a7 = a7+a8;
-    a8 = p->J[1];
-    a28 = a28*a8;
-    a7 = a7-a28;
-    tau[0] = a7;
-    a17 = a42*a17;
-    a28 = a17*a14;
-    a35 = a48*a27;
-    a46 = a46/a0;
-    a53 = a52/a0;
-    a18 = a53*a18;
-    a18 = a42+a18;
-    a53 = a53*a36;
-    a18 = a18+a53;
-    a53 = a48*a18;
-    a53 = a53*a0;
-    a36 = a5*a10;
-    a9 = a52*a36;
-    a53 = a53-a9;
-    a53 = a46*a53;
-    a35 = a35+a53;
-    a53 = a5*a0;
-    a53 = a53*a51;
-    a35 = a35+a53;
-    a36 = a18*a36;
-    a35 = a35-a36;
-    a35 = a8*a35;
-    a28 = a28+a35;
-    a17 = a17*a15;
-    a28 = a28-a17;
-    tau[1] = a28;
-    a42 = a42*a1;
-    a8 = a42*a8;
-    a1 = a48*a0;
-    a1 = a1*a51;
-    a48 = a48*a10;
-    a10 = a18*a48;
-    a1 = a1-a10;
-    a52 = a52*a48;
-    a18 = a18*a5;
-    a18 = a18*a0;
-    a52 = a52+a18;
-    a46 = a46*a52;
-    a1 = a1-a46;
-    a5 = a5*a27;
-    a1 = a1-a5;
-    a15 = a15*a1;
-    a8 = a8+a15;
-    a42 = a42*a14;
-    a8 = a8-a42;
-    tau[2] = a8;
-    a42 = A_inv[0];
-    a42 = a42*a40;
-    a14 = A_inv[1];
-    a14 = a14*a7;
-    a42 = a42+a14;
-    a14 = A_inv[2];
-    a14 = a14*a28;
-    a42 = a42+a14;
-    a14 = A_inv[3];
-    a14 = a14*a8;
-    a42 = a42+a14;
-    f[0] = a42;
-    a42 = A_inv[4];
-    a42 = a42*a40;
-    a14 = A_inv[5];
-    a14 = a14*a7;
-    a42 = a42+a14;
-    a14 = A_inv[6];
-    a14 = a14*a28;
-    a42 = a42+a14;
-    a14 = A_inv[7];
-    a14 = a14*a8;
-    a42 = a42+a14;
-    f[1] = a42;
-    a42 = A_inv[10];
-    a42 = a42*a28;
-    a14 = A_inv[11];
-    a14 = a14*a8;
-    a42 = a42+a14;
-    a14 = A_inv[8];
-    a14 = a14*a40;
-    a42 = a42+a14;
-    a14 = a42*a42;
-    a7 = A_inv[12];
-    a7 = a7*a40;
-    a40 = A_inv[14];
-    a40 = a40*a28;
-    a7 = a7+a40;
-    a40 = A_inv[15];
-    a40 = a40*a8;
-    a7 = a7+a40;
-    a40 = a7*a7;
+    a15 = a6*a15;
+    a60 = a60-a15;
+    a15 = a58*a41;
+    a67 = a54*a67;
+    a15 = a15-a67;
+    a15 = a15/a1;
+    a15 = a15*a55;
+    a15 = a15-a33;
+    a15 = a15-a38;
+    a17 = a15*a17;
+    a60 = a60-a17;
+    a11 = a16*a11;
+    a60 = a60-a11;
+    a11 = a3*a60;
+    a17 = r->psi_d_dot;
+    a7 = a7+a22;
+    a7 = a17*a7;
+    a11 = a11+a7;
+    a7 = r->xi_d_dddot[1];
+    a21 = a12*a21;
+    a7 = a7-a21;
+    a23 = a14*a23;
+    a7 = a7-a23;
+    a25 = a66*a25;
+    a7 = a7-a25;
+    a26 = a6*a26;
+    a7 = a7-a26;
+    a27 = a15*a27;
+    a7 = a7-a27;
+    a24 = a16*a24;
+    a7 = a7-a24;
+    a24 = a19*a7;
+    a11 = a11-a24;
+    a19 = a19*a60;
+    a3 = a3*a7;
+    a19 = a19+a3;
+    a28 = a28-a18;
+    a28 = a17*a28;
+    a19 = a19+a28;
+    a28 = a19*a31;
+    a18 = r->xi_d_dddot[2];
+    a12 = a12*a34;
+    a18 = a18-a12;
+    a14 = a14*a35;
+    a18 = a18-a14;
+    a66 = a66*a10;
+    a18 = a18-a66;
+    a6 = a6*a36;
+    a18 = a18-a6;
+    a15 = a15*a37;
+    a18 = a18-a15;
+    a16 = a16*a8;
+    a18 = a18-a16;
+    a16 = a18*a5;
+    a28 = a28+a16;
+    a28 = a28/a61;
+    a28 = a28/a61;
+    a28 = a28*a29;
+    a11 = a11-a28;
+    a11 = a11/a61;
+    a61 = TRI_C(1.0);
+    a30 = a30/a40;
+    a30 = a61+a30;
+    a11 = a11/a30;
+    a57 = a57-a11;
+    a30 = gains->k_s[0];
+    a30 = a61+a30;
+    a30 = a57*a30;
+    a40 = first;
+    a28 = a30*a40;
+    a49 = a49+a28;
+    a28 = a49-a30;
+    a29 = w[2];
+    a56 = a56+a59;
+    a59 = gains->alpha[2];
+    a16 = a9-a2;
+    a8 = TRI_C(6.283185307179586);
+    a15 = TRI_C(3.141592653589793);
+    a15 = a15+a9;
+    a15 = a15-a2;
+    a15 = a15/a8;
+    a15 = TRI_FLOOR(a15);
+    a8 = a8*a15;
+    a16 = a16-a8;
+    a59 = a59*a16;
+    a56 = a56+a59;
+    a56 = a56-a17;
+    a59 = gains->k_s[2];
+    a59 = a61+a59;
+    a59 = a56*a59;
+    a8 = a59*a40;
+    a29 = a29+a8;
+    a8 = a29-a59;
+    a15 = a52*a8;
+    a15 = a28-a15;
+    a9 = a58*a43;
+    a37 = a54*a44;
+    a6 = a9-a37;
+    a36 = a54*a43;
+    a66 = a58*a44;
+    a10 = a36+a66;
+    a14 = a6*a10;
+    a15 = a15-a14;
+    a15 = a48*a15;
+    a47 = a47+a15;
+    a15 = p->J[1];
+    a45 = a45*a15;
+    a47 = a47-a45;
+    a42 = a42*a47;
+    a0 = a0+a42;
+    a42 = A_inv[2];
+    a44 = a50*a44;
+    a45 = a44*a48;
+    a14 = w[1];
+    a35 = gains->alpha[1];
+    a12 = a31/a5;
+    a12 = TRI_ATAN(a12);
+    a51 = a51-a12;
+    a35 = a35*a51;
+    a9 = a9+a35;
+    a18 = a18/a5;
+    a18 = a18*a31;
+    a19 = a19-a18;
+    a19 = a19/a5;
+    a32 = a32/a39;
+    a32 = a61+a32;
+    a19 = a19/a32;
+    a9 = a9-a19;
+    a9 = a9-a37;
+    a37 = gains->k_s[1];
+    a61 = a61+a37;
+    a61 = a9*a61;
+    a40 = a61*a40;
     a14 = a14+a40;
-    a14 = TRI_SQRT(a14);
-    f[2] = a14;
-    a14 = a7/a42;
-    a14 = TRI_ATAN(a14);
-    *delta = a14;
-    *tail_a = a42;
-    *side_force_next = a7;
-    w_now[0] = a43;
-    w_now[1] = a39;
-    w_now[2] = a16;
-    a7 = dt;
-    a42 = gains->beta[0];
-    a38 = a38*a42;
-    a42 = gains->h[0];
-    a45 = (a45>TRI_C(0.0)?TRI_C(1.0):(a45<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
+    a40 = a14-a61;
+    a37 = a58*a40;
+    a10 = a10/a55;
+    a32 = a52/a55;
+    a36 = a32*a36;
+    a36 = a50+a36;
+    a32 = a32*a66;
+    a36 = a36+a32;
+    a32 = a58*a36;
+    a32 = a32*a55;
+    a66 = a54*a6;
+    a39 = a52*a66;
+    a32 = a32-a39;
+    a32 = a10*a32;
+    a37 = a37+a32;
+    a32 = a54*a55;
+    a32 = a32*a8;
+    a37 = a37+a32;
+    a66 = a36*a66;
+    a37 = a37-a66;
+    a37 = a15*a37;
+    a45 = a45+a37;
+    a44 = a44*a46;
+    a45 = a45-a44;
     a42 = a42*a45;
-    a38 = a38+a42;
-    a38 = a7*a38;
-    a43 = a43-a38;
-    w_next[0] = a43;
-    a43 = gains->beta[1];
-    a29 = a29*a43;
-    a43 = gains->h[1];
-    a30 = (a30>TRI_C(0.0)?TRI_C(1.0):(a30<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
-    a43 = a43*a30;
-    a29 = a29+a43;
-    a29 = a7*a29;
-    a39 = a39-a29;
-    w_next[1] = a39;
-    a39 = gains->beta[2];
-    a41 = a41*a39;
-    a39 = gains->h[2];
-    a31 = (a31>TRI_C(0.0)?TRI_C(1.0):(a31<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
-    a39 = a39*a31;
-    a41 = a41+a39;
-    a7 = a7*a41;
-    a16 = a16-a7;
-    w_next[2] = a16;
-    *lift = a4;
+    a0 = a0+a42;
+    a42 = A_inv[3];
+    a50 = a50*a43;
+    a15 = a50*a15;
+    a43 = a58*a55;
+    a43 = a43*a8;
+    a58 = a58*a6;
+    a6 = a36*a58;
+    a43 = a43-a6;
+    a52 = a52*a58;
+    a36 = a36*a54;
+    a36 = a36*a55;
+    a52 = a52+a36;
+    a10 = a10*a52;
+    a43 = a43-a10;
+    a54 = a54*a40;
+    a43 = a43-a54;
+    a46 = a46*a43;
+    a15 = a15+a46;
+    a50 = a50*a48;
+    a15 = a15-a50;
+    a42 = a42*a15;
+    a0 = a0+a42;
+    cmd->f[0] = a0;
+    probe = a0;
+    a0 = A_inv[4];
+    a0 = a0*a41;
+    a42 = A_inv[5];
+    a42 = a42*a47;
+    a0 = a0+a42;
+    a42 = A_inv[6];
+    a42 = a42*a45;
+    a0 = a0+a42;
+    a42 = A_inv[7];
+    a42 = a42*a15;
+    a0 = a0+a42;
+    cmd->f[1] = a0;
+    probe += a0;
+    a0 = A_inv[10];
+    a0 = a0*a45;
+    a42 = A_inv[11];
+    a42 = a42*a15;
+    a0 = a0+a42;
+    a42 = A_inv[8];
+    a42 = a42*a41;
+    a0 = a0+a42;
+    a42 = a0*a0;
+    a50 = A_inv[12];
+    a50 = a50*a41;
+    a48 = A_inv[14];
+    a48 = a48*a45;
+    a50 = a50+a48;
+    a48 = A_inv[15];
+    a48 = a48*a15;
+    a50 = a50+a48;
+    a48 = a50*a50;
+    a42 = a42+a48;
+    a42 = TRI_SQRT(a42);
+    cmd->f[2] = a42;
+    probe += a42;
+    a42 = a50/a0;
+    a42 = TRI_ATAN(a42);
+    cmd->delta = a42;
+    probe += a42;
+    cmd->T = a41;
+    cmd->tau[0] = a47;
+    cmd->tau[1] = a45;
+    cmd->tau[2] = a15;
+    cmd->eta_d[0] = a62;
+    cmd->eta_d[1] = a12;
+    cmd->eta_d[2] = a2;
+    cmd->eta_d_dot[0] = a11;
+    cmd->eta_d_dot[1] = a19;
+    cmd->eta_d_dot[2] = a17;
+    cmd->e[0] = a53;
+    cmd->e[1] = a51;
+    cmd->e[2] = a16;
+    cmd->s[0] = a57;
+    cmd->s[1] = a9;
+    cmd->s[2] = a56;
+    cmd->u[0] = a28;
+    cmd->u[1] = a40;
+    cmd->u[2] = a8;
+    next->tail_a = a0;
+    next->side_force = a50;
+    next->w_now[0] = a49;
+    next->w_now[1] = a14;
+    next->w_now[2] = a29;
+    a50 = dt;
+    a0 = gains->beta[0];
+    a30 = a30*a0;
+    a0 = gains->h[0];
+    a57 = (a57>TRI_C(0.0)?TRI_C(1.0):(a57<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
+    a0 = a0*a57;
+    a30 = a30+a0;
+    a30 = a50*a30;
+    a49 = a49-a30;
+    next->w_next[0] = a49;
+    probe += a49;
+    a49 = gains->beta[1];
+    a61 = a61*a49;
+    a49 = gains->h[1];
+    a9 = (a9>TRI_C(0.0)?TRI_C(1.0):(a9<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
+    a49 = a49*a9;
+    a61 = a61+a49;
+    a61 = a50*a61;
+    a14 = a14-a61;
+    next->w_next[1] = a14;
+    probe += a14;
+    a14 = gains->beta[2];
+    a59 = a59*a14;
+    a14 = gains->h[2];
+    a56 = (a56>TRI_C(0.0)?TRI_C(1.0):(a56<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
+    a14 = a14*a56;
+    a59 = a59+a14;
+    a50 = a50*a59;
+    a29 = a29-a50;
+    next->w_next[2] = a29;
+    probe += a29;
+    next->lift = a5;
   }
+  if (!(probe - probe == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
+}
+
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_command *cmd, tri_update *next) {
+  if (!p || !gains || !y || !r || !A_inv || !w || !cmd || !next) return TRI_ERR_NULL;
+  return tri_controller_update_body(p, gains, y, r, A_inv, side_force, w, first, dt, cmd, next);
 }
 
 /* Disarm *c: every step returns status and holds f = 0, delta = 0. */
@@ -1328,7 +1392,7 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   c->gains = *g;
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
-  (void)tri_allocation_inverse(p, c->A_inv);
+  (void)tri_allocation_inverse_body(p, c->A_inv);
   return TRI_OK;
 }
 
@@ -1354,7 +1418,7 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
   if (d < lo) d = lo;
   if (d > hi) d = hi;
   if (d != *delta) flags |= TRI_SAT_SERVO;
-  (void)tri_allocation_fixed_servo(p, d, F);
+  (void)tri_allocation_fixed_servo_body(p, d, F);
   for (i = 0; i < 3; ++i) {
     dir[i] = F[3 * i];
     rp[i] = F[3 * i + 1] * tau[0] + F[3 * i + 2] * tau[1];
@@ -1400,7 +1464,7 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  if (tri_wrench_inverse(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  if (tri_wrench_inverse_body(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
   side_force = f[2] * TRI_SIN(*delta);
   tail_a = f[2] * TRI_COS(*delta);
   *saturation = tri_within_limits(p, delta_lo, delta_hi, tail_a, f, *delta)
@@ -1452,26 +1516,24 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
 
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
-  tri_real w_now[3], w_next[3], tail_a, side_force, lift;
+  tri_update upd;
   int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
-  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
-  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
-                              (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0), dt, &cmd->T,
-                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f, &cmd->delta,
-                              &tail_a, &side_force, w_now, w_next, &lift);
   {
-    /* Every input reaches these results, and NaN or Inf propagates: one sum tests them all (a sum
-       beyond the range, of results near 1e306, counts as an overflow).  Only then are the inputs
-       searched for the cause. */
-    const tri_real sum = cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + cmd->T + cmd->tau[0] + cmd->tau[1] + cmd->tau[2] + cmd->eta_d[0] + cmd->eta_d[1] + cmd->eta_d[2] + cmd->eta_d_dot[0] + cmd->eta_d_dot[1] + cmd->eta_d_dot[2] + cmd->e[0] + cmd->e[1] + cmd->e[2] + cmd->s[0] + cmd->s[1] + cmd->s[2] + cmd->u[0] + cmd->u[1] + cmd->u[2] + w_next[0] + w_next[1] + w_next[2] + w_now[0] + w_now[1] + w_now[2] + tail_a + side_force + lift;
-    const int finite = sum - sum == TRI_C(0.0);
+    /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0.
+       The update tests its results for NaN and Inf (a sum of them beyond the range, of results
+       near 1e306, counts as an overflow); only when one is not finite are the inputs searched
+       for the cause. */
+    const int finite = tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
+                                                  (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0)
+                                                                                           : TRI_C(0.0),
+                                                  dt, cmd, &upd) == TRI_OK;
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
-    if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+    if (!(upd.lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
     if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
   }
   {
@@ -1480,20 +1542,20 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    cmd->saturation = tri_within_limits(&c->params, lo, hi, tail_a, cmd->f, cmd->delta)
+    cmd->saturation = tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)
                           ? 0
-                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta,
-                                         &side_force);
+                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
+                                         &upd.side_force);
   }
   if (c->law == TRI_LAW_RISE) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;
-    c->w[0] = roll_pitch ? w_now[0] : w_next[0];
-    c->w[1] = roll_pitch ? w_now[1] : w_next[1];
-    c->w[2] = yaw ? w_now[2] : w_next[2];
+    c->w[0] = roll_pitch ? upd.w_now[0] : upd.w_next[0];
+    c->w[1] = roll_pitch ? upd.w_now[1] : upd.w_next[1];
+    c->w[2] = yaw ? upd.w_now[2] : upd.w_next[2];
   }
   for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
   c->delta_last = cmd->delta;
-  c->side_force = side_force;
+  c->side_force = upd.side_force;
   c->started = 1;
   cmd->status = TRI_OK;
   return TRI_OK;

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:b7ee35faccfb1864cf9856589bedbe5f46dc65f88402b6f4406002a8863b2dab
+ * Input hash: sha256:1ebca3ba015db88404fec48373c4976d3ac9af8155b5b6f1b3deee001064b6a4
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 /*
@@ -134,6 +134,15 @@ typedef struct tri_command {
   int saturation; /* enum tri_saturation bits; 0 when no limit was met */
 } tri_command;
 
+/* What tri_controller_update returns besides the command. */
+typedef struct tri_update {
+  tri_real tail_a; /* [N] a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0 */
+  tri_real side_force; /* [N] b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command */
+  tri_real w_now[3]; /* [rad/s^2] RISE integrator state of this step (the initial one on the first step) */
+  tri_real w_next[3]; /* [rad/s^2] RISE integrator state for the next step, w_now + dt w_dot */
+  tri_real lift; /* [m/s^2] v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0 */
+} tri_update;
+
 /* Inner-loop law. */
 enum tri_law {
   TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
@@ -229,30 +238,19 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
 int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]);
 
 /* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.
- *   in  gains[30] [SI] controller gains
- *   in  y[12] [SI] measured state (xi, xi_dot, eta, omega_body)
- *   in  r[14] [SI] position and yaw reference with derivatives
+ *   in  *gains (tri_gains) controller gains
+ *   in  *y (tri_measurement) measured state (xi, xi_dot, eta, omega_body)
+ *   in  *r (tri_reference) position and yaw reference with derivatives
  *   in  A_inv[16] [1, 1/m] tri_allocation_inverse of the parameters
  *   in  side_force [N] the tail's lateral thrust b3 = f3 sin(delta) along -y_B, of the previous step (0 at the first)
  *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
- *   in  first [-] 1 on the first step of the RISE law, which sets w to (k_s + 1) s; else 0
+ *   in  first [-] 1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0
  *   in  dt [s] step period
- *   out T [N] thrust demand along +z_B
- *   out eta_d[3] [rad] reference attitude (phi_d, theta_d, psi_d)
- *   out eta_d_dot[3] [rad/s] reference attitude rates
- *   out e[3] [rad] attitude error e_eta = eta - eta_d
- *   out s[3] [rad/s] filtered attitude error s_eta, Eq. (30)
- *   out u[3] [rad/s^2] eta_ddot demand u of Eq. (16)
- *   out tau[3] [N m] body torque demand
- *   out f[3] [N] rotor thrusts f1, f2, f3
- *   out delta [rad] tail servo angle, arctan(b3 / a3): the branch a3 = f3 cos(delta) > 0, the tail rotor pushing up (tri_wrench_inverse keeps atan2)
- *   out tail_a [N] a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0
- *   out side_force_next [N] the tail's lateral thrust b3 = f3 sin(delta) along -y_B, of this step's command
- *   out w_now[3] [rad/s^2] RISE integrator state of this step (the initial one on the first step)
- *   out w_next[3] [rad/s^2] RISE integrator state for the next step, w_now + dt w_dot
- *   out lift [m/s^2] v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_real *T, tri_real eta_d[3], tri_real eta_d_dot[3], tri_real e[3], tri_real s[3], tri_real u[3], tri_real tau[3], tri_real f[3], tri_real *delta, tri_real *tail_a, tri_real *side_force_next, tri_real w_now[3], tri_real w_next[3], tri_real *lift);
+ *   out *cmd (tri_command) the command before saturation: its tri_real members (status and saturation are not written); delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps atan2)
+ *   out *next (tri_update) what the step needs to saturate, check and advance
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
+ * infinite input, or one so large that it overflows). */
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_command *cmd, tri_update *next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in

@@ -34,7 +34,7 @@ from tririse.derive.symbols import PARAMS
 
 from . import reference as ref
 from .clib import find_compiler
-from .controller_reference import Controller
+from .controller_reference import OK, Controller
 from .equivalence import Sampler
 
 REPEATS, CALLS = 15, 20_000
@@ -137,12 +137,16 @@ def symforce_sources(specs, build_dir: Path) -> tuple[str, dict[str, int]]:
 
 
 def _inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
-    """One fixed, valid input vector per input of each spec (the controller's from the hover trim)."""
+    """One fixed, valid input vector per input of each spec.  The controller's are the first random
+    draw on which the numpy reference completes its step (a lift v_z + g > 0, |theta| < 85 deg),
+    so that it is timed on the computation the C does and not on an early error return."""
     s = Sampler(vehicle, 1)
     p = np.array(vehicle.vector())
     f, delta = s.thrusts(), s.delta()
-    gains = s.gains()
-    y, r = s.measurement(), s.reference()
+    while True:
+        gains, y, r = s.gains(), s.measurement(), s.reference()
+        if Controller(p, gains).step(y, r, 1e-3)["status"] == OK:
+            break
     values = {
         "rotation": [s.eta()], "mass_matrix": [s.eta()], "coriolis": [s.eta(), s.rates()],
         "wrench": [f, np.array([delta])], "wrench_inverse": [ref.wrench(p, f, delta)],
@@ -203,7 +207,12 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
         for arg, val in zip(spec.inputs, inputs[spec.name]):
             out.append(_c_array(f"in_{spec.name}_{arg.name}", val))
         for arg in spec.outputs:
-            out.append(f"static double out_{spec.name}_{arg.name}[{arg.size}];")
+            # a struct output is the struct itself (its ints too); the alternatives write its tri_real
+            # members, which lead and are contiguous, as a flat array
+            out.append(f"static {arg.struct} out_{spec.name}_{arg.name}_s;" if arg.struct else
+                       f"static double out_{spec.name}_{arg.name}[{arg.size}];")
+            if arg.struct:
+                out.append(f"#define out_{spec.name}_{arg.name} ((double *)&out_{spec.name}_{arg.name}_s)")
     out.append(_c_array("p_vec", [0.0] * len(PARAMS)))
     for spec in specs:
         ins = [f"in_{spec.name}_{a.name}" for a in spec.inputs]
@@ -211,7 +220,7 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
         c_args = ["&P"]
         for a, name in zip(spec.inputs, ins):
             c_args.append(f"({a.struct} *){name}" if a.struct else (f"{name}[0]" if a.scalar else name))
-        c_args += outs
+        c_args += [f"&{name}_s" if a.struct else name for a, name in zip(spec.outputs, outs)]
         perturb = f"{ins[0]}[0] += 1e-12;" if ins else ""
         out.append(f"__attribute__((noinline)) static void bench_c_{spec.name}(long n) {{ long i; "
                    f"for (i = 0; i < n; ++i) {{ {perturb} tri_{spec.name}({', '.join(c_args)}); "

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.derive.symbols import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS
+from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS,
+                                    UPDATE_FIELDS)
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 #: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/test_sanitizers.py runs the C
@@ -82,6 +83,7 @@ TriGains = _layout_struct("TriGains", GAIN_FIELDS)
 TriMeasurement = _layout_struct("TriMeasurement", STATE_FIELDS)
 TriReference = _layout_struct("TriReference", REFERENCE_FIELDS)
 TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_int), ("saturation", ctypes.c_int)])
+TriUpdate = _layout_struct("TriUpdate", UPDATE_FIELDS)
 
 
 class TriController(ctypes.Structure):
@@ -214,6 +216,16 @@ class Library:
         c = TriController()
         status = self.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(p), ctypes.byref(gains), law)
         return status, c
+
+    def controller_update(self, c: TriController, y, r, dt: float, first: float) -> tuple[int, TriCommand, TriUpdate]:
+        """tri_controller_update on the parameters, gains and state of a controller: status, the
+        command before saturation (its status and saturation left 0) and the rest of the update."""
+        cmd, upd = TriCommand(), TriUpdate()
+        status = self.lib.tri_controller_update(
+            ctypes.byref(c.params), ctypes.byref(c.gains), ctypes.byref(to_struct(TriMeasurement, y)),
+            ctypes.byref(to_struct(TriReference, r)), c.A_inv, ctypes.c_double(c.side_force), c.w,
+            ctypes.c_double(first), ctypes.c_double(dt), ctypes.byref(cmd), ctypes.byref(upd))
+        return status, cmd, upd
 
     def controller_step(self, c: TriController, y, r, dt: float) -> TriCommand:
         """One step from flat measurement and reference vectors; the command carries the status."""

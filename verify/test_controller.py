@@ -51,6 +51,25 @@ def test_a_long_sequence_of_steps_agrees_with_the_reference(lib, paper):
     assert np.allclose(np.array(c.w[:]), (paper.k_s + 1) * py.s0 - py.nu, rtol=1e-12, atol=1e-15)
 
 
+def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(lib, paper):
+    """tri_controller_update on the controller's state gives the step's command and next RISE
+    state; a NaN or an overflowing measurement makes it return TRI_ERR_NUMERIC."""
+    y, r = _hover(paper)
+    c = _init(lib, paper, cr.RISE)
+    status, cmd, upd = lib.controller_update(c, y, r, 1e-3, first=1.0)
+    step = lib.controller_step(c, y, r, 1e-3)
+    assert status == 0 and step.status == 0 and step.saturation == 0
+    got, want = from_struct(cmd), from_struct(step)
+    assert all(np.array_equal(got[k], want[k]) for k in want), (got, want)
+    assert list(upd.w_next) == list(c.w) and upd.lift > 0
+    assert list(upd.w_now) == list((paper.k_s + 1) * np.array(step.s[:]))
+    numeric = lib.status["ERR_NUMERIC"]
+    for field, value in ((8, np.nan), (7, np.inf), (0, 1e300)):
+        bad = y.copy()
+        bad[field] = value
+        assert lib.controller_update(c, bad, r, 1e-3, first=0.0)[0] == numeric, (field, value)
+
+
 def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
     y, r = _hover(paper)
     c = _init(lib, paper, cr.RISE)

@@ -28,18 +28,29 @@ void tri_params_default(tri_params *p) {
 }
 {% for fn in functions %}
 
-/* {{ fn.eq }}: {{ fn.doc }}.  CasADi: {{ fn.n_instructions }} instructions, {{ fn.n_operations }} operations. */
-int {{ fn.name }}({{ fn.c_params }}) {
-  if ({{ fn.null_check }}) return TRI_ERR_NULL;
+/* {{ fn.eq }}: {{ fn.doc }}.  CasADi: {{ fn.n_instructions }} instructions, {{ fn.n_operations }} operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int {{ fn.name }}_body({{ fn.c_params }}) {
+{% if fn.checked %}
+  tri_real probe; /* the sum of the results the others reach (codegen/nonfinite.py): finite if they all are */
+{% endif %}
+{% for name in fn.unused %}
+  (void){{ name }};
+{% endfor %}
   {
 {% for line in fn.body %}
   {{ line }}
 {% endfor %}
   }
-{% if fn.output_check %}
-  if (!{{ all_finite(fn.output_check) }}) return TRI_ERR_NUMERIC;
+{% if fn.checked %}
+  if (!(probe - probe == TRI_C(0.0))) return TRI_ERR_NUMERIC;
 {% endif %}
   return TRI_OK;
+}
+
+int {{ fn.name }}({{ fn.c_params }}) {
+  if ({{ fn.null_check }}) return TRI_ERR_NULL;
+  return {{ fn.name }}_body({{ fn.arg_names }});
 }
 {% endfor %}
 
@@ -78,7 +89,7 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   c->gains = *g;
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
-  (void)tri_allocation_inverse(p, c->A_inv);
+  (void)tri_allocation_inverse_body(p, c->A_inv);
   return TRI_OK;
 }
 
@@ -104,7 +115,7 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
   if (d < lo) d = lo;
   if (d > hi) d = hi;
   if (d != *delta) flags |= TRI_SAT_SERVO;
-  (void)tri_allocation_fixed_servo(p, d, F);
+  (void)tri_allocation_fixed_servo_body(p, d, F);
   for (i = 0; i < 3; ++i) {
     dir[i] = F[3 * i];
     rp[i] = F[3 * i + 1] * tau[0] + F[3 * i + 2] * tau[1];
@@ -150,7 +161,7 @@ int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tr
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  if (tri_wrench_inverse(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  if (tri_wrench_inverse_body(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
   side_force = f[2] * TRI_SIN(*delta);
   tail_a = f[2] * TRI_COS(*delta);
   *saturation = tri_within_limits(p, delta_lo, delta_hi, tail_a, f, *delta)
@@ -182,26 +193,24 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
 
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
-  tri_real w_now[3], w_next[3], tail_a, side_force, lift;
+  tri_update upd;
   int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
-  /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0. */
-  (void)tri_controller_update(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
-                              (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0) : TRI_C(0.0), dt, &cmd->T,
-                              cmd->eta_d, cmd->eta_d_dot, cmd->e, cmd->s, cmd->u, cmd->tau, cmd->f, &cmd->delta,
-                              &tail_a, &side_force, w_now, w_next, &lift);
   {
-    /* Every input reaches these results, and NaN or Inf propagates: one sum tests them all (a sum
-       beyond the range, of results near 1e306, counts as an overflow).  Only then are the inputs
-       searched for the cause. */
-    const tri_real sum = {{ (command_terms + ["w_next[0]", "w_next[1]", "w_next[2]", "w_now[0]", "w_now[1]", "w_now[2]", "tail_a", "side_force", "lift"])|join(" + ") }};
-    const int finite = sum - sum == TRI_C(0.0);
+    /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0.
+       The update tests its results for NaN and Inf (a sum of them beyond the range, of results
+       near 1e306, counts as an overflow); only when one is not finite are the inputs searched
+       for the cause. */
+    const int finite = tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
+                                                  (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0)
+                                                                                           : TRI_C(0.0),
+                                                  dt, cmd, &upd) == TRI_OK;
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
-    if (!(lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+    if (!(upd.lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
     if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
   }
   {
@@ -210,20 +219,20 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    cmd->saturation = tri_within_limits(&c->params, lo, hi, tail_a, cmd->f, cmd->delta)
+    cmd->saturation = tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)
                           ? 0
-                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, tail_a, cmd->f, &cmd->delta,
-                                         &side_force);
+                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
+                                         &upd.side_force);
   }
   if (c->law == TRI_LAW_RISE) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;
-    c->w[0] = roll_pitch ? w_now[0] : w_next[0];
-    c->w[1] = roll_pitch ? w_now[1] : w_next[1];
-    c->w[2] = yaw ? w_now[2] : w_next[2];
+    c->w[0] = roll_pitch ? upd.w_now[0] : upd.w_next[0];
+    c->w[1] = roll_pitch ? upd.w_now[1] : upd.w_next[1];
+    c->w[2] = yaw ? upd.w_now[2] : upd.w_next[2];
   }
   for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
   c->delta_last = cmd->delta;
-  c->side_force = side_force;
+  c->side_force = upd.side_force;
   c->started = 1;
   cmd->status = TRI_OK;
   return TRI_OK;

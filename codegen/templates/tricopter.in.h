@@ -97,6 +97,10 @@ typedef struct tri_command {
   int saturation; /* enum tri_saturation bits; 0 when no limit was met */
 } tri_command;
 
+/* What tri_controller_update returns besides the command. */
+typedef struct tri_update {
+{{ members(update_fields) }}} tri_update;
+
 /* Inner-loop law. */
 enum tri_law {
   TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
@@ -123,13 +127,12 @@ void tri_params_default(tri_params *p);
 
 {% for fn in functions %}
 /* {{ fn.eq }}: {{ fn.doc }}.
-{% for a in fn.inputs %}
- *   in  {{ a.name }}{% if not a.scalar %}[{{ a.size }}]{% endif %} [{{ a.unit }}] {{ a.doc }}
+{% for kind, args in (("in ", fn.inputs), ("out", fn.outputs)) %}
+{% for a in args %}
+ *   {{ kind }} {% if a.struct %}*{{ a.name }} ({{ a.struct }}){% else %}{{ a.name }}{% if not a.scalar %}[{{ a.size }}]{% endif %} [{{ a.unit }}]{% endif %} {{ a.doc }}
 {% endfor %}
-{% for a in fn.outputs %}
- *   out {{ a.name }}{% if not a.scalar %}[{{ a.size }}]{% endif %} [{{ a.unit }}] {{ a.doc }}
 {% endfor %}
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL{% if fn.output_check %}, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL{% if fn.checked %}, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
  * infinite input, or one so large that it overflows){% endif %}. */
 int {{ fn.name }}({{ fn.c_params }});
 
