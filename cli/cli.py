@@ -233,7 +233,6 @@ def _embedded(args) -> int:
         sizes = embedded.section_sizes(obj)
         _say(f"  size: .text {sizes['text']} B, .data {sizes['data']} B, .bss {sizes['bss']} B")
         embedded.cppcheck(args.generated)
-        embedded.cppcheck(args.generated, ("-DTRI_SINGLE_PRECISION",))
         _say("  cppcheck (warning, style, performance, portability; double and float): clean")
         cases = embedded.make_cases(vehicle, scenario)
         _say(f"\nprocessor in the loop on qemu-system-arm -M mps2-an386 ({cases.y.shape[0]} controller steps, "

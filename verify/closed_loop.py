@@ -20,7 +20,7 @@ from tririse.derive.symbols import COMMAND_FIELDS, N_STATE, layout_size, layout_
 from . import reference as ref
 from .clib import Library, compile_object, public_functions
 from .controller_reference import Controller
-from .scenario import Scenario, disturbance
+from .scenario import Scenario
 
 HARNESS = Path(__file__).with_name("sim_harness.c")
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
@@ -75,14 +75,14 @@ class Harness:
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
         fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_long, ctypes.c_int,
-                       ctypes.c_double, D, D]
+                       ctypes.c_double, D, D, D]
 
     def run(self, s: Scenario) -> Run:
         n = s.n_steps
         refs = np.ascontiguousarray(s.reference_samples())
         sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
         steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
-        x_log, cmd_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
+        x_log, cmd_log, tau_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3))
 
         def ptr(a):
             return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
@@ -90,8 +90,8 @@ class Harness:
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
         status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
                                           len(sines), ptr(sines), len(steps), ptr(steps),
-                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log))
-        return Run(s.times(), x_log, cmd_log, refs, disturbance(s.sines, s.steps, s.times()), int(status))
+                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log))
+        return Run(s.times(), x_log, cmd_log, refs, tau_log, int(status))
 
 
 def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) -> Run:

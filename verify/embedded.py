@@ -118,9 +118,14 @@ CPPCHECK = ("cppcheck", "--enable=warning,style,performance,portability", "--std
             "--inline-suppr", "-q")
 
 
-def cppcheck(generated_dir: Path, extra=()) -> str:
-    """cppcheck on tricopter.c; raises with its findings unless it is clean."""
-    return _run([*CPPCHECK, *extra, Path(generated_dir) / "tricopter.c"])
+def cppcheck(generated_dir: Path) -> None:
+    """cppcheck on tricopter.c in double and in float; raises with its findings unless both are clean.
+
+    One configuration per run: left to check both in one run, cppcheck 2.10's cross-function
+    array check sizes a tri_real[3] argument as float and indexes it as double (a false
+    ctuArrayIndex)."""
+    for config in ("-UTRI_SINGLE_PRECISION", "-DTRI_SINGLE_PRECISION"):
+        _run([*CPPCHECK, config, Path(generated_dir) / "tricopter.c"])
 
 
 # --- processor in the loop ---------------------------------------------------------------------

@@ -9,7 +9,8 @@
  * in order.  Each sine advances by a fixed rotation per stage time instead of calling sin (the
  * recurrence drifts by about i * 1e-16 relative: 1e-10 over 10^6 stage times).
  * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, x_log n_steps + 1 rows
- * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order).
+ * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order), tau_log
+ * n_steps rows of 3 (the disturbance at each controller sample time).
  */
 #include <math.h>
 
@@ -29,7 +30,8 @@ int sim_controller_init(const double *params, const double *gains, int law);
 int sim_controller_step(const double *y, const double *r, double dt, double *command);
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log);
+                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
+                double *tau_log);
 
 static int start(disturbance *d) {
   int k;
@@ -91,7 +93,8 @@ static void rk4(const tri_params *p, double *x, const double F_B[3], const doubl
 /* Returns TRI_OK, or the first non-OK status of the controller's init or step. */
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log) {
+                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
+                double *tau_log) {
   disturbance d;
   tri_params p;
   double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], *pv = (double *)&p;
@@ -111,6 +114,7 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
     double *cmd = cmd_log + k * TRI_N_COMMAND;
     status = sim_controller_step(x, ref + k * TRI_N_REFERENCE, dt, cmd);
     if (status != TRI_OK) return status;
+    for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
     (void)tri_rotor_forces(&p, cmd, cmd[3], F_B, tau_B); /* the command is held over the step */
     for (j = 0; j < n_sub; ++j) rk4(&p, x, F_B, tau_B, &d, tau_d, dt / n_sub);
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];

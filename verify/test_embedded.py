@@ -76,8 +76,7 @@ def test_same_program_on_the_host_in_float_agrees(generated_dir, cases, tmp_path
 
 
 def test_cppcheck_is_clean(generated_dir):
-    for extra in ((), ("-DTRI_SINGLE_PRECISION",)):
-        embedded.cppcheck(generated_dir, extra)
+    embedded.cppcheck(generated_dir)
 
 
 def test_float_controller_in_closed_loop_meets_the_papers_bounds(generated_dir):
