@@ -66,6 +66,15 @@ class PrintedBody:
     lines: tuple[str, ...]
     n_instructions: int  # CasADi's n_instructions(), inputs and outputs included
     n_operations: int  # arithmetic instructions only
+    inputs_read: frozenset[int]  # the input ports the body reads
+
+
+_NOT_ARITHMETIC = (ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST)
+
+
+def n_operations(fn: ca.Function) -> int:
+    """Instructions of ``fn``'s algorithm that compute: not inputs, outputs or constants."""
+    return sum(fn.instruction_id(k) not in _NOT_ARITHMETIC for k in range(fn.n_instructions()))
 
 
 def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
@@ -78,13 +87,14 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
         raise ValueError(f"{fn.name()}: ports do not match the function's inputs and outputs")
     if summed and not sum_into:
         raise ValueError(f"{fn.name()}: summed outputs need a variable to sum into")
-    statements, used, n_ops, first_term = [], set(), 0, True
+    statements, used, read, first_term = [], set(), set(), True
     for k in range(fn.n_instructions()):
         op = fn.instruction_id(k)
         args, res = fn.instruction_input(k), fn.instruction_output(k)
         if op == ca.OP_INPUT:
             statements.append(f"a{res[0]} = {inputs[args[0]].access[args[1]]};")
             used.add(res[0])
+            read.add(args[0])
         elif op == ca.OP_OUTPUT:
             statements.append(f"{outputs[res[0]].access[res[1]]} = a{args[0]};")
             if (res[0], res[1]) in summed:
@@ -100,7 +110,6 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
                     f"{fn.name()}: no C form for CasADi operation {_OP_NAMES.get(op, op)}")
             statements.append(f"a{res[0]} = {template.format(*(f'a{a}' for a in args))};")
             used.add(res[0])
-            n_ops += 1
     decl = [f"tri_real {', '.join(f'a{i}' for i in sorted(used))};"] if used else []
     return PrintedBody(tuple(indent + line for line in decl + statements),
-                       fn.n_instructions(), n_ops)
+                       fn.n_instructions(), n_operations(fn), frozenset(read))

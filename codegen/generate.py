@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -183,12 +182,12 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         body = print_body(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
                           sum_into="probe", summed=outputs_to_test(fn) if spec.checked else ())
         pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
-        names = ["p", *(a.name for a in spec.inputs + spec.outputs)]
+        inputs = ["p", *(a.name for a in spec.inputs)]
         functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,
                           "c_params": _c_params(spec), "inputs": spec.inputs, "outputs": spec.outputs,
                           "null_check": " || ".join(f"!{n}" for n in pointers), "body": body.lines,
-                          "arg_names": ", ".join(names),
-                          "unused": [n for n in names if not re.search(rf"\b{n}\b", "\n".join(body.lines))],
+                          "arg_names": ", ".join([*inputs, *(a.name for a in spec.outputs)]),
+                          "unused": [n for i, n in enumerate(inputs) if i not in body.inputs_read],
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
                           "checked": spec.checked})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))

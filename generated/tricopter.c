@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:1ebca3ba015db88404fec48373c4976d3ac9af8155b5b6f1b3deee001064b6a4
+ * Input hash: sha256:e17d53a693c0df51d29dde6484a4f4aec9b664237ee0dc8ce630e314ba09d665
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  */
 #include "tricopter.h"
@@ -1522,7 +1522,8 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
   {
-    /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0.
+    /* RISE starts bumpless: its first step, from the w = 0 of init, sets w = (k_s + 1) s, so u(0) = 0;
+       PD keeps w = 0.
        The update tests its results for NaN and Inf (a sum of them beyond the range, of results
        near 1e306, counts as an overflow); only when one is not finite are the inputs searched
        for the cause. */

@@ -28,6 +28,7 @@ import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
+from tririse.codegen.c_printer import n_operations
 from tririse.codegen.generate import all_functions, casadi_function
 from tririse.config import Vehicle
 from tririse.derive.symbols import PARAMS
@@ -143,10 +144,12 @@ def _inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
     s = Sampler(vehicle, 1)
     p = np.array(vehicle.vector())
     f, delta = s.thrusts(), s.delta()
-    while True:
+    for _ in range(1000):
         gains, y, r = s.gains(), s.measurement(), s.reference()
         if Controller(p, gains).step(y, r, 1e-3)["status"] == OK:
             break
+    else:
+        raise RuntimeError("no controller input of 1000 random draws on which the numpy reference completes")
     values = {
         "rotation": [s.eta()], "mass_matrix": [s.eta()], "coriolis": [s.eta(), s.rates()],
         "wrench": [f, np.array([delta])], "wrench_inverse": [ref.wrench(p, f, delta)],
@@ -304,14 +307,6 @@ def build(generated_dir: Path, build_dir: Path, specs, inputs, step) -> tuple[Pa
     return exe, sf_ops
 
 
-def _operations(fn) -> int:
-    """CasADi instructions that compute: not inputs, outputs or constants (the printer's count)."""
-    import casadi as ca
-
-    skip = {ca.OP_INPUT, ca.OP_OUTPUT, ca.OP_CONST}
-    return sum(fn.instruction_id(k) not in skip for k in range(fn.n_instructions()))
-
-
 def agreement(exe: Path) -> dict[str, float]:
     """Worst |alt - generated| / (1 + |generated|) of each alternative's outputs on the bench inputs
     (each call nudges its first input by 1e-12, so up to ~1e-11 is the nudge, not a disagreement)."""
@@ -441,7 +436,7 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
             "generated_instructions_per_call": ir[f"c_{spec.name}"],
             "sympy_c_instructions_per_call": ir[f"sympy_{spec.name}"],
             "casadi_n_instructions": fn.n_instructions(),
-            "casadi_operations": _operations(fn),
+            "casadi_operations": n_operations(fn),
             "symforce_ns": c_ns.get(f"symforce_{spec.name}"),
             "speedup_vs_symforce": (c_ns[f"symforce_{spec.name}"] / c_ns[f"c_{spec.name}"]
                                     if f"symforce_{spec.name}" in c_ns else None),

@@ -199,7 +199,8 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
   {
-    /* RISE starts bumpless: its first step sets w = (k_s + 1) s, so u(0) = 0; PD keeps w = 0.
+    /* RISE starts bumpless: its first step, from the w = 0 of init, sets w = (k_s + 1) s, so u(0) = 0;
+       PD keeps w = 0.
        The update tests its results for NaN and Inf (a sum of them beyond the range, of results
        near 1e306, counts as an overflow); only when one is not finite are the inputs searched
        for the cause. */
