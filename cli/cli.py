@@ -10,39 +10,45 @@ import tempfile
 import time
 from pathlib import Path
 
+import tririse
 from tririse import paths
-from tririse.config import ConfigError, load_vehicle
+from tririse.codegen.writer import OutputError, write_file, write_tree
+from tririse.config import InputError, load_vehicle
 
 
 def _say(msg: str) -> None:
     print(msg, flush=True)
 
 
+def _warn(msg: str) -> None:
+    print(f"tririse: warning: {msg}", file=sys.stderr, flush=True)
+
+
+def _report(path: Path | None, report: dict) -> None:
+    """The machine-readable result of a command: into the file ``path`` ('-': standard output)."""
+    if path is None:
+        return
+    text = json.dumps(report, indent=1, sort_keys=True) + "\n"
+    if str(path) == "-":
+        sys.stdout.write(text)
+    else:
+        write_file(path, text)
+
+
 def _generate(args) -> int:
-    from tririse.codegen import cache
-    from tririse.codegen.writer import write_tree
+    from tririse.codegen.cache import generation
 
     vehicle = load_vehicle(args.params)
     t0 = time.perf_counter()
-    digest = cache.key(vehicle.vector())
-    hit = None if getattr(args, "no_cache", False) else cache.load(digest)
-    if hit:
-        files, stats = hit
-        write_tree(files, args.out)
-        _say(f"sources, parameters and versions unchanged: wrote the cached generation {digest[:12]} "
-             f"({len(files)} files) to {args.out} in {time.perf_counter() - t0:.2f} s")
-    else:
-        from tririse.codegen.generate import generate
-
-        _say(f"deriving and generating from {args.params} ...")
-        out = generate(vehicle, progress=lambda msg: _say(f"  {msg} ..."))
-        files, stats = out.files, [(s.name, s.n_instructions, s.n_operations) for s in out.stats]
-        write_tree(files, args.out)
-        write_tree(cache.encode(files, stats), cache.entry(digest))
-        _say(f"wrote {len(files)} files to {args.out} in {time.perf_counter() - t0:.1f} s "
-             f"(input hash {out.input_hash[:12]})")
+    g = generation(vehicle, use_cache=not args.no_cache, warn=_warn,
+                   progress=lambda msg: _say(f"  {msg} ..."))
+    write_tree(g.files, args.out, keep_other_files=args.keep_other_files)
+    how = "sources, parameters and versions unchanged: wrote the cached generation" if g.cached else \
+        f"derived from {args.params} and wrote"
+    _say(f"{how} ({len(g.files)} files, input hash {g.input_hash[:12]}) to {args.out} "
+         f"in {time.perf_counter() - t0:.2f} s")
     _say(f"  {'function':<24}{'instructions':>14}{'operations':>12}")
-    for name, n_instructions, n_operations in stats:
+    for name, n_instructions, n_operations in g.stats:
         _say(f"  {name:<24}{n_instructions:>14}{n_operations:>12}")
     return 0
 
@@ -50,17 +56,31 @@ def _generate(args) -> int:
 def _check(args) -> int:
     from tririse.verify.drift import check
 
-    drift = check(args.generated, load_vehicle(args.params))
+    drift = check(args.generated, load_vehicle(args.params), use_cache=not args.no_cache, warn=_warn)
+    _report(args.json, {"command": "check", "folder": str(args.generated), "params": str(args.params),
+                        "up_to_date": drift.clean, "stale": list(drift.stale), "missing": list(drift.missing),
+                        "no_longer_generated": list(drift.extra)})
+    out = sys.stderr if str(args.json) == "-" else sys.stdout  # keep a JSON report on stdout parseable
     if drift.clean:
-        _say(f"{args.generated} is up to date with the derivation.")
+        print(f"{args.generated} is up to date with the derivation.", file=out)
         return 0
     if drift.diff:
-        sys.stdout.write(drift.diff)
-    for label, names in (("stale", drift.stale), ("missing", drift.missing), ("not generated", drift.extra)):
+        out.write(drift.diff)
+    for label, names in (("stale", drift.stale), ("missing", drift.missing), ("no longer generated", drift.extra)):
         if names:
-            _say(f"{label}: {', '.join(names)}")
-    _say(f"\n{args.generated} is out of date. Update it with:\n  tririse generate --params {args.params} --out {args.generated}")
+            print(f"{label}: {', '.join(names)}", file=out)
+    print(f"\n{args.generated} is out of date. Update it with:\n  tririse generate --params {args.params} "
+          f"--out {args.generated}", file=out)
     return 1
+
+
+def _generated_c(folder: Path) -> Path:
+    """``folder`` if it holds generated C; otherwise an InputError that says how to make it."""
+    missing = [n for n in ("tricopter.h", "tricopter.c") if not (Path(folder) / n).is_file()]
+    if missing:
+        raise InputError(f"{folder}: no generated C ({', '.join(missing)} missing); make it with "
+                         f"`tririse generate --out {folder}`, or name the folder with --generated")
+    return Path(folder)
 
 
 def _verify(args) -> int:
@@ -68,6 +88,7 @@ def _verify(args) -> int:
     from tririse.verify.clib import Library, compile_object
 
     vehicle = load_vehicle(args.params)
+    _generated_c(args.generated)
     with tempfile.TemporaryDirectory() as tmp:
         for cc in ("gcc", "clang"):
             if cc == "clang" and shutil.which(cc) is None:
@@ -80,21 +101,31 @@ def _verify(args) -> int:
     _say(f"comparing generated C with the numpy reference, {args.n} random inputs per function ...")
     results = equivalence.run(lib, vehicle, n=args.n, seed=args.seed,
                               progress=lambda name, i, n: _say(f"  [{i}/{n}] {name}"))
-    _say(f"\n  {'function':<22}{'samples':>9}{'worst |c-ref|/(1+|ref|)':>26}  result")
+    _say(f"\n  {'function':<22}{'samples':>9}{'worst error':>14}{'tolerance':>11}  result")
     for r in results:
-        _say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>26.3e}  {'ok' if r.ok else 'FAIL'}")
+        _say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>14.3e}{r.tolerance:>11.0e}  {'ok' if r.ok else 'FAIL'}")
     failed = [r.function for r in results if not r.ok]
-    _say(f"tolerance {equivalence.TOLERANCE:g}: " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
-    if not _closed_loop_agrees(args.generated):
+    _say(f"error: {equivalence.ERROR_METRIC}; " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
+    gap, agreement = _closed_loop_gap(args.generated)
+    if gap > agreement:
         failed.append("closed loop")
+    _report(args.json, {"command": "verify", "folder": str(args.generated), "params": str(args.params),
+                        "seed": args.seed, "samples_per_function": args.n, "ok": not failed, "failed": failed,
+                        "error_metric": equivalence.ERROR_METRIC,
+                        "functions": [{"function": r.function, "samples": r.samples, "worst_error": r.worst_error,
+                                       "worst_sample": r.worst_index, "tolerance": r.tolerance, "ok": r.ok}
+                                      for r in results],
+                        "closed_loop": {"seconds": CLOSED_LOOP_SECONDS, "largest_difference": gap,
+                                        "tolerance": agreement, "ok": gap <= agreement}})
     return 1 if failed else 0
 
 
 CLOSED_LOOP_SECONDS = 2.0
 
 
-def _closed_loop_agrees(generated: Path) -> bool:
-    """The paper scenario's first seconds with the C in the loop and with the numpy loop."""
+def _closed_loop_gap(generated: Path) -> tuple[float, float]:
+    """The paper scenario's first seconds with the C in the loop and with the numpy loop: the
+    largest difference and its tolerance."""
     from dataclasses import replace
 
     from tririse.verify.closed_loop import AGREEMENT, Harness, run_python
@@ -106,7 +137,7 @@ def _closed_loop_agrees(generated: Path) -> bool:
     gap = c.largest_difference(py)
     _say(f"  max |C - numpy| over states and commands: {gap:.3e} (tolerance {AGREEMENT:g}): "
          + ("ok" if gap <= AGREEMENT else "FAIL"))
-    return gap <= AGREEMENT
+    return gap, AGREEMENT
 
 
 def _num(x, spec: str = ".4f") -> str:
@@ -135,11 +166,10 @@ def _harness(args):
     from tririse.verify.closed_loop import Harness
 
     _say(f"compiling {args.generated} with the closed-loop harness ...")
-    return Harness(args.generated)
+    return Harness(_generated_c(args.generated))
 
 
 def _simulate(args) -> int:
-    from tririse.codegen.writer import write_tree
     from tririse.verify import metrics, simulate
     from tririse.verify.scenario import LAWS, load_scenario
 
@@ -148,7 +178,7 @@ def _simulate(args) -> int:
         s = s.with_law(LAWS[args.law])
     _warn_gains(s)
     m, files = simulate.simulate(s, _harness(args), _say)
-    write_tree(files, args.out)
+    write_tree(files, args.out, keep_other_files=args.keep_other_files)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
     _print_metrics(m)
     failures = metrics.passes_paper_claims(m)
@@ -158,7 +188,6 @@ def _simulate(args) -> int:
 
 
 def _montecarlo(args) -> int:
-    from tririse.codegen.writer import write_tree
     from tririse.verify import metrics, montecarlo, plots, simulate
     from tririse.verify.scenario import load_scenario
 
@@ -170,24 +199,38 @@ def _montecarlo(args) -> int:
              f"{', '.join(f'{j:.4g}' for j in one.plant.J)} kg m^2, l = {one.plant.l:.4g} m, l3 = {one.plant.l3:.4g} m, "
              f"k = {one.plant.k:.4g} m")
         m, files = simulate.simulate(one, _harness(args), _say)
-        write_tree(files, args.out)
+        write_tree(files, args.out, keep_other_files=args.keep_other_files)
         _print_metrics(m)
         return 0
-    from tqdm import tqdm
+    _generated_c(args.generated)
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        raise InputError("tririse montecarlo needs its extra: pip install 'tririse[montecarlo]'") from None
 
     where = f"the Dask scheduler at {args.scheduler}" if args.scheduler else \
         f"a local Dask cluster of {args.workers or os.cpu_count()} worker processes"
     _say(f"{args.n} closed-loop runs of {s.name} ({s.duration:g} s each) on {where}, seed {args.seed} ...")
     t0 = time.perf_counter()
-    with tqdm(total=args.n, unit="run", file=sys.stdout, mininterval=1.0, dynamic_ncols=True) as bar:
+    bars = []  # the bar starts once the cluster answers, so that a connection error stands alone
+
+    def progress(done: int, n: int) -> None:
+        if not bars:
+            bars.append(tqdm(total=n, unit="run", file=sys.stderr, mininterval=1.0, dynamic_ncols=True))
+        bars[0].update(done - bars[0].n)
+
+    try:
         results = montecarlo.campaign(args.generated, s, args.n, args.seed, how, args.scheduler, args.workers,
-                                      progress=lambda done, n: bar.update(1))
+                                      progress=progress)
+    finally:
+        for bar in bars:
+            bar.close()
     wall = time.perf_counter() - t0
     out = montecarlo.summary(results, s.name, how)
     out["wall_s"] = wall
     head = {k: v for k, v in out.items() if k != "results"}
     write_tree({"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
-                "histogram.png": plots.montecarlo_histogram(out)}, args.out)
+                "histogram.png": plots.montecarlo_histogram(out)}, args.out, keep_other_files=args.keep_other_files)
     a = out["attitude_error_max_deg_after_5s"]
     _say(f"{out['fraction_meeting_bound']:.1%} of {args.n} runs keep the attitude within "
          f"+-{metrics.ATTITUDE_BAND_DEG:g} deg after {metrics.ATTITUDE_FROM_S:g} s "
@@ -204,14 +247,13 @@ def _montecarlo(args) -> int:
 
 
 def _compare(args) -> int:
-    from tririse.codegen.writer import write_tree
     from tririse.verify import simulate
     from tririse.verify.scenario import load_scenario
 
     s = load_scenario(args.scenario)
     _warn_gains(s)
     by_law, files = simulate.compare(s, _harness(args), _say)
-    write_tree(files, args.out)
+    write_tree(files, args.out, keep_other_files=args.keep_other_files)
     _say(f"wrote {len(files)} files to {args.out}\n")
     sys.stdout.write(simulate.comparison_table(by_law))
     return 0
@@ -226,7 +268,7 @@ def _embedded(args) -> int:
     with tempfile.TemporaryDirectory(prefix="tririse-arm-") as tmp:
         tmp = Path(tmp)
         _say(f"arm-none-eabi-gcc {' '.join(embedded.CROSS_FLAGS)}")
-        obj = embedded.cross_compile(args.generated, tmp / "lib")
+        obj = embedded.cross_compile(_generated_c(args.generated), tmp / "lib")
         helpers = embedded.double_helpers(obj)
         _say(f"  compiled clean; undefined symbols: {', '.join(sorted(embedded.undefined_symbols(obj)))}")
         _say("  double helpers: " + ("none" if not helpers else "FOUND " + ", ".join(sorted(helpers))))
@@ -259,9 +301,6 @@ def _embedded(args) -> int:
 
 
 def _bench(args) -> int:
-    import json
-
-    from tririse.codegen.writer import write_tree
     from tririse.verify import bench
 
     import importlib.util
@@ -272,12 +311,12 @@ def _bench(args) -> int:
               "(or run  make bench)", file=sys.stderr)
         return 2
     _say("benchmark (medians; ratios measured side by side in this run) ...")
-    result = bench.run(args.generated, load_vehicle(args.params), _say)
+    result = bench.run(_generated_c(args.generated), load_vehicle(args.params), _say)
     _say("  regeneration, cold and unchanged (new processes) ...")
     result["regeneration"] = bench.regeneration_seconds(args.params)
     _say("  closed-loop simulation speed ...")
     result["simulation"] = bench.simulation_speed(args.generated, paths.PAPER_SCENARIO)
-    write_tree({"bench.json": json.dumps(result, indent=2) + "\n"}, args.out)
+    write_tree({"bench.json": json.dumps(result, indent=2) + "\n"}, args.out, keep_other_files=args.keep_other_files)
     _say(f"\n  {'function':<24}{'C ns':>8}{'sympy-C':>9}{'SymForce':>9}{'numpy':>10}{'x numpy':>9}"
          f"{'Ir C':>7}{'Ir sympy':>9}{'Ir SymF':>8}{'ops C':>7}{'ops SymF':>9}")
     for r in result["functions"]:
@@ -298,6 +337,10 @@ def _bench(args) -> int:
 def _fuzz(args) -> int:
     from tririse.verify import fuzzing
 
+    _generated_c(args.generated)
+    if (args.merge or args.write_seeds) and paths.REPO is None:
+        raise InputError("--merge and --write-seeds add to the committed corpus of a source checkout; "
+                         "this tririse is installed from a wheel (fuzzing without them works)")
     if args.write_seeds:
         fuzzing.write_seeds()
         _say(f"wrote the hand-made seeds into {fuzzing.HERE / 'corpus'}")
@@ -319,7 +362,8 @@ def _all(args) -> int:
     args.out = args.generated  # generate into the folder that check and verify read
     t0 = time.perf_counter()
     sim = argparse.Namespace(scenario=paths.PAPER_SCENARIO, out=args.results, law=None, strict=True,
-                             generated=args.generated)
+                             generated=args.generated, keep_other_files=False)
+    args.no_cache, args.keep_other_files, args.json = False, False, None
     steps = [("generate", _generate), ("check", _check), ("verify", _verify),
              ("simulate the paper's experiment", lambda _: _simulate(sim))]
     missing = [t for t in ("arm-none-eabi-gcc", "qemu-system-arm", "cppcheck") if shutil.which(t) is None]
@@ -338,75 +382,102 @@ def _all(args) -> int:
     return 0
 
 
+def _count(minimum: int):
+    """argparse type: a whole number >= ``minimum``."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{value} is below {minimum}")
+        return value
+    return parse
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not 0 < value < 1e6:
+        raise argparse.ArgumentTypeError(f"{text} is not a positive number of seconds below 1e6")
+    return value
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="tririse", description=__doc__)
+    ap.add_argument("--version", action="version", version=f"tririse {tririse.__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
 
-    def add(name, fn, help_, params=True):
+    def add(name, fn, help_, params=True, generated=True, out=None):
         p = sub.add_parser(name, help=help_)
         if params:  # a scenario names its own parameter files
-            p.add_argument("--params", type=Path, default=paths.DEFAULT_PARAMS, help="vehicle parameter file (TOML)")
+            p.add_argument("--params", type=Path, default=paths.DEFAULT_PARAMS,
+                           help="vehicle parameter file (TOML; default: the paper's vehicle)")
+        if generated:
+            p.add_argument("--generated", type=Path, default=paths.GENERATED,
+                           help="folder of the generated C (default: ./generated)")
+        if out is not None:
+            p.add_argument("--out", type=Path, required=out is True, default=None if out is True else out,
+                           help="output folder; tririse replaces only the files it wrote there"
+                           + ("" if out is True else f" (default: ./{out})"))
+            p.add_argument("--keep-other-files", action="store_true",
+                           help="write beside files in --out that tririse did not write (never over them)")
         p.set_defaults(func=fn)
         return p
 
-    p = add("generate", _generate, "derive the model and write generated/ atomically")
-    p.add_argument("--out", type=Path, default=paths.GENERATED, help="output folder (default: generated/)")
-    p.add_argument("--no-cache", action="store_true", help="derive again even if nothing changed (.cache/)")
-    add("check", _check, "fail if generated/ differs from a fresh generation").add_argument(
-        "--generated", type=Path, default=paths.GENERATED)
-    for name, fn, help_ in (("verify", _verify, "compile generated/ and compare it with the numpy reference"),
-                            ("all", _all, "the main job: generate, check, verify, with a summary")):
+    p = add("generate", _generate, "derive the model and write the generated C", generated=False,
+            out=paths.GENERATED)
+    p.add_argument("--no-cache", action="store_true", help="derive again even if nothing changed")
+    p = add("check", _check, "fail if a folder of generated C differs from a fresh generation")
+    p.add_argument("--no-cache", action="store_true", help="derive again instead of using the cache")
+    p.add_argument("--json", type=Path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
+    for name, fn, help_ in (("verify", _verify, "compile the generated C and compare it with the numpy reference"),
+                            ("all", _all, "the main job: generate, check, verify, simulate, embedded, with a summary")):
         p = add(name, fn, help_)
-        p.add_argument("--generated", type=Path, default=paths.GENERATED)
-        p.add_argument("-n", type=int, default=10_000, help="random samples per function (default 10000)")
-        p.add_argument("--seed", type=int, default=0)
-    # the last parser of the loop is "all"
-    p.add_argument("--results", type=Path, default=paths.RESULTS / "paper",
-                   help="where the paper scenario's metrics and figures go (default results/paper)")
-    p = add("simulate", _simulate, "run a closed-loop scenario with the generated C controller in the loop", False)
+        p.add_argument("-n", type=_count(1), default=10_000, help="random samples per function (default 10000)")
+        p.add_argument("--seed", type=_count(0), default=0)
+        if name == "verify":
+            p.add_argument("--json", type=Path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
+        else:
+            p.add_argument("--results", type=Path, default=paths.RESULTS / "paper",
+                           help="where the paper scenario's metrics and figures go (default ./results/paper)")
+    p = add("simulate", _simulate, "run a closed-loop scenario with the generated C controller in the loop",
+            params=False, out=True)
     p.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
-    p.add_argument("--out", type=Path, required=True, help="output folder, replaced atomically")
     p.add_argument("--law", choices=("rise", "pd"), help="override the scenario's inner-loop law")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
-    p = add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
-    p = add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)")
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
-    p.add_argument("--out", type=Path, default=paths.RESULTS / "bench", help="folder for bench.json")
+    add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
+    add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
+        out=paths.RESULTS / "bench")
     p = add("montecarlo", _montecarlo, "closed-loop runs with the plant, disturbance and start perturbed, on Dask",
-            False)
+            params=False, out=True)
     p.add_argument("scenario", type=Path)
-    p.add_argument("-n", type=int, default=1000, help="number of runs (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="campaign seed: run i draws from default_rng([seed, i])")
-    p.add_argument("--spread", type=float, default=0.2, help="relative perturbation of m, J, l, l3, k (default 0.2)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler (default: a local cluster)")
-    p.add_argument("--workers", type=int, help="local cluster size (default: one process per core)")
-    p.add_argument("--run", type=int, help="replay only run RUN of the campaign, with figures")
-    p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
-    p = add("fuzz", _fuzz, "run the libFuzzer harnesses of verify/fuzz/ for a bounded time", False)
-    p.add_argument("--seconds", type=float, default=60.0, help="per target (default 60)")
+    p.add_argument("-n", type=_count(1), default=1000, help="number of runs (default 1000)")
+    p.add_argument("--seed", type=_count(0), default=0, help="campaign seed: run i draws from default_rng([seed, i])")
+    p.add_argument("--spread", type=float, default=0.2,
+                   help="relative perturbation of m, J, l, l3, k, in [0, 1) (default 0.2)")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler, tcp://host:port (default: a local cluster)")
+    p.add_argument("--workers", type=_count(1), help="local cluster size (default: one process per core)")
+    p.add_argument("--run", type=_count(0), help="replay only run RUN of the campaign, with figures")
+    p = add("fuzz", _fuzz, "run the libFuzzer harnesses of verify/fuzz/ for a bounded time", params=False)
+    p.add_argument("--seconds", type=_seconds, default=60.0, help="per target (default 60)")
     p.add_argument("--target", action="append", choices=("controller_step", "wrench_inverse"),
                    help="fuzz only this target (repeatable)")
-    p.add_argument("--merge", action="store_true", help="add the new coverage to the committed corpus")
+    p.add_argument("--merge", action="store_true", help="add the new coverage to the committed corpus (checkout only)")
     p.add_argument("--write-seeds", action="store_true", help="rewrite the corpus's hand-made seeds first")
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
-    p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors", False)
+    p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors",
+            params=False, out=True)
     p.add_argument("scenario", type=Path)
-    p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--generated", type=Path, default=paths.GENERATED)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
-    if getattr(args, "n", 1) < 1:
-        print("tririse: -n must be at least 1", file=sys.stderr)
-        return 2
     try:
         return args.func(args)
-    except ConfigError as exc:
+    except (InputError, OutputError) as exc:
         print(f"tririse: {exc}", file=sys.stderr)
         return 2
 

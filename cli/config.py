@@ -15,7 +15,12 @@ from pathlib import Path
 from tririse.derive.symbols import PARAM_FIELDS
 
 
-class ConfigError(ValueError):
+class InputError(ValueError):
+    """Input that tririse cannot use (a file, a field, an argument); the command exits 2 with the
+    message, which names what is wrong."""
+
+
+class ConfigError(InputError):
     """A parameter file that cannot be used; the message names the field."""
 
 
@@ -52,12 +57,33 @@ _DEGREES = {"alpha": "alpha_deg", "delta_max": "delta_max_deg", "delta_rate_max"
 _TOML_KEY = {f.name: _DEGREES.get(f.name, f.name) for f in PARAM_FIELDS}
 
 
+#: Every parameter's magnitude, if not zero, lies in [MAGNITUDE_MIN, MAGNITUDE_MAX]: well inside the
+#: normal range of float (1.2e-38 .. 3.4e38), so that both precisions of tri_params_default() compile
+#: and no product of two parameters overflows a float.
+MAGNITUDE_MIN, MAGNITUDE_MAX = 1e-15, 1e15
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+
+
 def _number(where: str, key: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {value!r}")
-    if not math.isfinite(value):
-        raise ConfigError(f"{where}: field '{key}' must be finite, got {value!r}")
-    return float(value)
+        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {_short(value)}")
+    try:
+        x = float(value)
+    except OverflowError:  # an integer too large for a float
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}") from None
+    if not math.isfinite(x):
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}")
+    return x
+
+
+def _in_range(where: str, key: str, x: float) -> None:
+    if x != 0.0 and not MAGNITUDE_MIN <= abs(x) <= MAGNITUDE_MAX:
+        raise ConfigError(f"{where}: field '{key}' = {x:g} is outside the magnitudes [{MAGNITUDE_MIN:g}, "
+                          f"{MAGNITUDE_MAX:g}] that float (TRI_SINGLE_PRECISION) can carry")
 
 
 def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
@@ -76,10 +102,13 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
         raw = table[key]
         if f.size == 1:
             values[f.name] = _number(where, key, raw)
+            _in_range(where, key, values[f.name])
         else:
             if not isinstance(raw, list) or len(raw) != f.size:
-                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {raw!r}")
+                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {_short(raw)}")
             values[f.name] = tuple(_number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
+            for i, x in enumerate(values[f.name]):
+                _in_range(where, f"{key}[{i}]", x)
     for key in ("m", "g", "l", "l3", "k"):
         if values[key] <= 0:
             raise ConfigError(f"{where}: field '{key}' must be positive, got {values[key]}")
@@ -107,11 +136,20 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
 
 
 def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
-    """The parsed file; ``error`` names the file when it is missing or not TOML."""
+    """The parsed file; ``error`` names the file when it cannot be read or is not TOML."""
+    path = Path(path)
+    if path.is_dir():
+        raise error(f"{path}: is a folder, not a TOML file")
     try:
-        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise error(f"{path}: no such file") from None
+    except PermissionError:
+        raise error(f"{path}: not readable (permission denied)") from None
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: not UTF-8 text (byte {exc.start}); TOML files are UTF-8") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot be read: {exc.strerror}") from None
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{path}: not valid TOML: {exc}") from None
 
@@ -119,7 +157,16 @@ def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
 def load_vehicle(path: Path | str) -> Vehicle:
     """Read and validate the ``[vehicle]`` table of a TOML file."""
     path = Path(path)
-    data = read_toml(path)
+    return vehicle_from_table(vehicle_table(path, read_toml(path)), where=f"{path} [vehicle]")
+
+
+def vehicle_table(path: Path, data: dict, error: type[ConfigError] = ConfigError) -> dict:
+    """The ``[vehicle]`` table of a parsed parameter file, which may hold no other table."""
+    unknown = sorted(set(data) - {"vehicle"})
+    if unknown:
+        raise error(f"{path}: unknown table or key '{unknown[0]}' (a parameter file has one table, [vehicle])")
     if "vehicle" not in data:
-        raise ConfigError(f"{path}: missing table [vehicle]")
-    return vehicle_from_table(data["vehicle"], where=f"{path} [vehicle]")
+        raise error(f"{path}: missing table [vehicle]")
+    if not isinstance(data["vehicle"], dict):
+        raise error(f"{path}: 'vehicle' must be the table [vehicle], got {_short(data['vehicle'])}")
+    return data["vehicle"]

@@ -49,7 +49,7 @@ def test_simulate_writes_metrics_csv_and_figures(tmp_path, generated_dir, capsys
                         .replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"'))
     out = tmp_path / "sim"
     assert main(["simulate", str(scenario), "--out", str(out), "--generated", str(generated_dir), "--strict"]) == 0
-    names = {p.name for p in out.iterdir()}
+    names = {p.name for p in out.iterdir()} - {".tririse-manifest.json"}
     assert names == {"metrics.json", "timeseries.csv", "attitude_errors.png", "position_errors.png",
                      "control_inputs.png", "trajectory_3d.png"}
     assert all((out / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names if n.endswith(".png"))

@@ -41,7 +41,10 @@ def test_paper_file_loads():
     (_replace("alpha_deg ", "alpha_deg = 0.0"), "field 'alpha_deg' must lie in"),
     (_replace("l3 ", "l3 = inf"), "field 'l3' must be finite"),
     (GOOD + "\nmass = 3\n", "unknown field 'mass'"),
-    ("[vehicel]\nm = 1\n", "missing table"),
+    ("[vehicel]\nm = 1\n", "unknown table or key 'vehicel'"),
+    ("m = 1\n", "unknown table or key 'm'"),
+    ("[other]\n", "unknown table or key 'other'"),
+    ("", "missing table .vehicle."),
     ("m = = 1", "not valid TOML"),
 ])
 def test_bad_file_names_the_field(tmp_path, text, field):

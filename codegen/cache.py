@@ -1,32 +1,58 @@
-"""A cache of generated/ keyed by everything the output is a function of, so that regenerating with
-nothing changed costs a hash of the sources instead of a derivation.
+"""A cache of generations keyed by everything the output is a function of, so that regenerating
+(or checking) with nothing changed costs a hash of the sources instead of a derivation.
 
-The key is sha256 over the derivation and generator sources (derive/*.py, codegen/*.py, the
-templates), the parameter vector, and the versions of tririse, casadi, sympy and jinja2 (read
-from the installed metadata, without importing them).  An entry holds the files of one
-generation; a hit returns them unchanged, so the output is byte-identical to a fresh run.
+The key is sha256 over the derivation and generator sources (the installed tririse.derive and
+tririse.codegen: *.py and the templates), the parameter vector, and the versions of tririse,
+casadi, sympy and jinja2 (from the installed metadata, without importing them).  An entry is one
+JSON file ``<key>.json`` in the user's cache directory (``$TRIRISE_CACHE``, else
+``$XDG_CACHE_HOME/tririse``, else ``~/.cache/tririse``), never in the installation.
+
+An entry cannot lie: it is used only when its schema, its key, its file names (exactly those
+generation makes) and the sha256 of every file check out; anything else is reported, ignored and
+replaced by a fresh generation.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
-from importlib import metadata
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import metadata, resources
 from pathlib import Path
 
-from tririse.paths import REPO
+from . import writer
+from .outputs import outputs
 
-SOURCES = (REPO / "derive", REPO / "codegen")
-CACHE_DIR = Path(os.environ.get("TRIRISE_CACHE", REPO / ".cache" / "generated"))
+SCHEMA = 1
 
 
-def key(vehicle_vector) -> str:
+@dataclass(frozen=True)
+class Generation:
+    files: dict[str, str]
+    stats: tuple[tuple[str, int, int], ...]  # (function, CasADi instructions, operations)
+    input_hash: str
+    cached: bool
+
+
+def cache_dir() -> Path:
+    if os.environ.get("TRIRISE_CACHE"):
+        return Path(os.environ["TRIRISE_CACHE"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "tririse"
+
+
+def _sources() -> list[Path]:
+    return [Path(str(resources.files(pkg))) for pkg in ("tririse.derive", "tririse.codegen")]
+
+
+def key(vehicle_vector, sources=None) -> str:
     h = hashlib.sha256()
-    for folder in SOURCES:
+    for folder in _sources() if sources is None else sources:
         for path in sorted(folder.rglob("*")):
             if path.is_file() and (path.suffix == ".py" or path.parent.name == "templates") \
                     and not path.name.startswith("test_"):
-                h.update(str(path.relative_to(folder.parent)).encode())
+                h.update(path.relative_to(folder.parent).as_posix().encode())
                 h.update(path.read_bytes())
     versions = {name: metadata.version(name) for name in ("tririse", "casadi", "sympy", "jinja2")}
     h.update(json.dumps({"vehicle": list(vehicle_vector), "versions": versions}, sort_keys=True).encode())
@@ -34,21 +60,72 @@ def key(vehicle_vector) -> str:
 
 
 def entry(digest: str) -> Path:
-    """The folder of one cached generation (codegen.writer writes it, atomically)."""
-    return CACHE_DIR / digest
+    return cache_dir() / f"{digest}.json"
 
 
-def encode(files: dict[str, str], stats) -> dict[str, str]:
-    return {ENTRY: json.dumps({"files": files, "stats": [list(s) for s in stats]}, sort_keys=True)}
+def store(digest: str, g: Generation) -> None:
+    body = {"schema": SCHEMA, "key": digest, "input_hash": g.input_hash, "files": g.files,
+            "sha256": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in g.files.items()},
+            "stats": [list(s) for s in g.stats]}
+    entry(digest).parent.mkdir(parents=True, exist_ok=True)
+    writer.write_file(entry(digest), json.dumps(body, sort_keys=True))
 
 
-def load(digest: str) -> tuple[dict[str, str], list[tuple]] | None:
-    """The files and statistics of a cached generation, or None."""
+class BadEntry(ValueError):
+    """A cache entry that fails its checks; the message says which."""
+
+
+def _verified(data, digest: str) -> Generation:
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA:
+        raise BadEntry("unknown schema")
+    if data.get("key") != digest:
+        raise BadEntry("stored under another key")
+    files, hashes, stats = data.get("files"), data.get("sha256"), data.get("stats")
+    expected = sorted(outputs())
+    if not isinstance(files, dict) or sorted(files) != expected:
+        raise BadEntry(f"files {sorted(files) if isinstance(files, dict) else files!r} are not {expected}")
+    if not isinstance(hashes, dict):
+        raise BadEntry("no sha256 table")
+    for name, text in files.items():
+        writer.check_name(name)
+        if not isinstance(text, str) or hashlib.sha256(text.encode()).hexdigest() != hashes.get(name):
+            raise BadEntry(f"{name} does not match its sha256")
+    if not isinstance(stats, list) or not all(
+            isinstance(s, list) and len(s) == 3 and isinstance(s[0], str) and all(type(x) is int for x in s[1:])
+            for s in stats):
+        raise BadEntry("malformed statistics")
+    if not isinstance(data.get("input_hash"), str):
+        raise BadEntry("no input hash")
+    return Generation(files, tuple(tuple(s) for s in stats), data["input_hash"], cached=True)
+
+
+def load(digest: str, warn: Callable[[str], None] = lambda msg: None) -> Generation | None:
+    """The verified cached generation, or None (``warn`` hears why an existing entry was ignored)."""
+    path = entry(digest)
     try:
-        data = json.loads((entry(digest) / ENTRY).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        data = json.loads(path.read_text(encoding="utf-8"))
+        return _verified(data, digest)
+    except FileNotFoundError:
         return None
-    return data["files"], [tuple(s) for s in data["stats"]]
+    except (OSError, ValueError, writer.OutputError) as exc:
+        warn(f"ignoring the cache entry {path}: {exc}; generating afresh")
+        return None
 
 
-ENTRY = "generation.json"
+def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] = lambda msg: None,
+               warn: Callable[[str], None] = lambda msg: None) -> Generation:
+    """Every generated file for ``vehicle``: from a verified cache entry, or derived (and cached)."""
+    digest = key(vehicle.vector())
+    hit = load(digest, warn) if use_cache else None
+    if hit:
+        return hit
+    from .generate import generate
+
+    out = generate(vehicle, progress=progress)
+    g = Generation(out.files, tuple((s.name, s.n_instructions, s.n_operations) for s in out.stats),
+                   out.input_hash, cached=False)
+    try:
+        store(digest, g)
+    except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
+        warn(f"could not store the generation in the cache: {exc}")
+    return g

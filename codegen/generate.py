@@ -28,21 +28,18 @@ from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, P
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .nonfinite import outputs_to_test
+from .outputs import TEMPLATE_DIR, outputs
 from .sympy_casadi import to_casadi
 
-TEMPLATE_DIR = Path(__file__).parent / "templates"
 #: |theta| from which tri_controller_step refuses the measurement: Phi(eta) of Eq. (8) has
 #: 1/cos(theta), singular at 90 deg (1/cos = 11.5 here).
 PITCH_LIMIT_DEG = 85.0
-#: Output file -> template.
-OUTPUTS = {
-    "tricopter.h": "tricopter.in.h",
-    "tricopter.c": "tricopter.in.c",
-    "CMakeLists.txt": "CMakeLists.in.txt",
-    "derivation.md": "derivation.in.md",
-}
 _COMMENT = {".h": ("/*", " *", " */"), ".c": ("/*", " *", " */"), ".txt": ("#", "#", "#"),
             ".md": ("<!--", "", "-->")}
+
+
+#: The license of tririse and of the code it generates (LICENSE).
+LICENSE = "MIT"
 
 
 def banner(filename: str, input_hash: str) -> str:
@@ -50,10 +47,13 @@ def banner(filename: str, input_hash: str) -> str:
     first, mid, last = _COMMENT[Path(filename).suffix]
     lines = [
         f"{filename}: generated — do not edit.",
-        f"Generator: tririse {tririse.__version__} (codegen/generate.py); "
-        f"casadi {ca.__version__}, sympy {sp.__version__}, jinja2 {jinja2.__version__}.",
+        # jinja2 is not stamped: its rendering of these templates does not change between releases
+        # (the golden test verify/test_drift.py would show it), and a stamp would make every patch
+        # release report the files stale.
+        f"Generator: tririse {tririse.__version__} (codegen/generate.py); casadi {ca.__version__}, sympy {sp.__version__}.",
         f"Input hash: sha256:{input_hash}",
         "Regenerate with `tririse generate`; `tririse check` fails when this file is stale.",
+        f"SPDX-License-Identifier: {LICENSE} (the generated code may be embedded in any firmware)",
     ]
     if first == "#":
         return "\n".join(f"# {line}" for line in lines)
@@ -152,7 +152,7 @@ def input_hash(specs, vehicle: Vehicle) -> str:
                        [[sp.srepr(k), sp.srepr(v)] for k, v in s.bindings]] for s in specs],
         "vehicle": vehicle.vector(),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
-                      for name in sorted(OUTPUTS.values())},
+                      for name in sorted(outputs().values())},
     }
     h.update(json.dumps(payload, sort_keys=True).encode())
     return h.hexdigest()
@@ -216,5 +216,5 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "report": report.sections(), "errata": errata.table()}
     env = _environment()
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
-             for out, tpl in OUTPUTS.items()}
+             for out, tpl in outputs().items()}
     return Generated(files, tuple(stats), digest)

@@ -1,28 +1,105 @@
-"""Regeneration with nothing changed reuses the cached generation, byte for byte."""
+"""Regeneration with nothing changed reuses the cached generation, byte for byte; a bad entry never
+reaches the output."""
+import json
+
+import pytest
+
 from tririse.cli import main
 from tririse.codegen import cache
 
 
-def test_unchanged_regeneration_reuses_the_cache_and_is_identical(tmp_path, monkeypatch, capsys, paper_vehicle):
-    monkeypatch.setattr(cache, "CACHE_DIR", tmp_path / "cache")
+@pytest.fixture
+def cache_home(tmp_path, monkeypatch):
+    monkeypatch.setenv("TRIRISE_CACHE", str(tmp_path / "cache"))
+    return tmp_path / "cache"
+
+
+@pytest.fixture
+def stored(cache_home, generated, paper_vehicle):
+    """The paper generation stored in an empty cache; returns its entry's path."""
+    digest = cache.key(paper_vehicle.vector())
+    cache.store(digest, cache.Generation(generated.files, tuple((s.name, s.n_instructions, s.n_operations)
+                                                                for s in generated.stats),
+                                         generated.input_hash, cached=False))
+    return cache.entry(digest)
+
+
+def test_unchanged_regeneration_reuses_the_cache_and_is_identical(tmp_path, cache_home, capsys):
     a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
     assert main(["generate", "--out", str(a)]) == 0
-    assert "deriving and generating" in capsys.readouterr().out
+    assert "derived from" in capsys.readouterr().out
     assert main(["generate", "--out", str(b)]) == 0
     assert "unchanged: wrote the cached generation" in capsys.readouterr().out
     assert main(["generate", "--out", str(c), "--no-cache"]) == 0
-    assert "deriving and generating" in capsys.readouterr().out
+    assert "derived from" in capsys.readouterr().out
     for name in ("tricopter.h", "tricopter.c", "CMakeLists.txt", "derivation.md"):
         assert (a / name).read_bytes() == (b / name).read_bytes() == (c / name).read_bytes()
+    assert [p.suffix for p in cache_home.iterdir()] == [".json"]
 
 
-def test_the_key_follows_parameters_and_sources(tmp_path, monkeypatch, paper_vehicle):
+def test_the_cache_lives_in_the_users_cache_directory(tmp_path, monkeypatch):
+    monkeypatch.delenv("TRIRISE_CACHE", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache.cache_dir() == tmp_path / "xdg" / "tririse"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert cache.cache_dir() == tmp_path / "home" / ".cache" / "tririse"
+
+
+def test_the_key_follows_parameters_and_sources(tmp_path, paper_vehicle):
     base = cache.key(paper_vehicle.vector())
     assert cache.key([*paper_vehicle.vector()[:-1], 0.02]) != base
     src = tmp_path / "derive"
     src.mkdir()
     (src / "extra.py").write_text("x = 1\n")
-    monkeypatch.setattr(cache, "SOURCES", (*cache.SOURCES, src))
-    with_extra = cache.key(paper_vehicle.vector())
+    with_extra = cache.key(paper_vehicle.vector(), sources=[*cache._sources(), src])
     (src / "extra.py").write_text("x = 2\n")
-    assert len({base, with_extra, cache.key(paper_vehicle.vector())}) == 3
+    assert len({base, with_extra, cache.key(paper_vehicle.vector(), sources=[*cache._sources(), src])}) == 3
+
+
+def _edit_one_byte(data):
+    data["files"]["tricopter.c"] = data["files"]["tricopter.c"].replace("p->m = TRI_C(0.5)", "p->m = TRI_C(0.6)")
+
+
+def _escape(data):
+    data["files"]["../x.c"] = data["files"].pop("tricopter.c")
+    data["sha256"]["../x.c"] = data["sha256"].pop("tricopter.c")
+
+
+@pytest.mark.parametrize("corrupt, reason", [
+    (_edit_one_byte, "tricopter.c does not match its sha256"),
+    (lambda d: d.update(files={}), "are not"),
+    (lambda d: d.clear(), "unknown schema"),
+    (_escape, "are not"),
+    (lambda d: d.update(key="0" * 64), "another key"),
+    (lambda d: d.update(stats=[["tri_x", "many", 1]]), "malformed statistics"),
+])
+def test_a_bad_entry_is_ignored_with_a_warning_and_regenerated(tmp_path, stored, corrupt, reason, capsys, generated):
+    data = json.loads(stored.read_text())
+    corrupt(data)
+    stored.write_text(json.dumps(data))
+    out = tmp_path / "out"
+    assert main(["generate", "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert "ignoring the cache entry" in captured.err and reason in captured.err
+    assert "derived from" in captured.out
+    assert {p.name for p in out.iterdir()} == {*generated.files, ".tririse-manifest.json"}
+    assert all((out / n).read_text() == t for n, t in generated.files.items())
+    assert not (tmp_path / "x.c").exists()
+    assert cache.load(stored.stem) is not None  # the entry was replaced by a good one
+
+
+def test_an_entry_that_is_not_json_is_ignored(tmp_path, stored, capsys):
+    stored.write_text("{not json")
+    assert cache.load(stored.stem, warn=lambda m: print(m)) is None
+    assert "ignoring the cache entry" in capsys.readouterr().out
+
+
+def test_check_uses_the_cache(tmp_path, stored, capsys, monkeypatch):
+    from tririse.codegen import generate
+
+    out = tmp_path / "out"
+    assert main(["generate", "--out", str(out)]) == 0
+    monkeypatch.setattr(generate, "generate", lambda *a, **k: pytest.fail("check derived although cached"))
+    assert main(["check", "--generated", str(out)]) == 0
+    assert "up to date" in capsys.readouterr().out

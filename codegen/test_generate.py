@@ -3,15 +3,17 @@ import re
 import subprocess
 import sys
 
-from tririse.codegen.generate import OUTPUTS
+from tririse.codegen.outputs import outputs
 
 
 def test_every_file_carries_the_banner(generated):
-    assert set(generated.files) == set(OUTPUTS)
+    assert set(generated.files) == set(outputs())
     for name, text in generated.files.items():
         head = text[:600]
         assert "generated — do not edit" in head, name
         assert "casadi 3.8.2" in head and "sympy 1.14.0" in head, name
+        assert "jinja2" not in head, name  # not a version the text depends on
+        assert "SPDX-License-Identifier: MIT" in head, name
         assert f"sha256:{generated.input_hash}" in head, name
 
 
@@ -67,3 +69,13 @@ def test_input_hash_follows_the_parameter_defaults(generated, paper_vehicle):
     specs = all_functions()
     assert input_hash(specs, paper_vehicle) == generated.input_hash
     assert input_hash(specs, replace(paper_vehicle, m=0.6)) != generated.input_hash
+
+
+def test_the_license_is_stated_once_and_matches_the_banner():
+    import tomllib
+
+    from tririse.codegen.generate import LICENSE
+    from tririse.paths import REPO
+
+    assert tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["license"] == LICENSE
+    assert (REPO / "LICENSE").read_text().startswith(f"{LICENSE} License")

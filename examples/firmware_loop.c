@@ -2,6 +2,7 @@
  * (scenarios/paper.toml).  The five extern functions are the board's; everything else is
  * generated/.  Build with -DTRI_SINGLE_PRECISION on an FPU-single MCU such as the STM32F4. */
 #include "tricopter.h"
+#include "paper_gains.h"
 
 void wait_for_1khz_tick(void);                            /* timer interrupt or RTOS delay */
 void read_state(tri_measurement *y);                      /* estimator: xi, xi_dot, eta, omega_body */
@@ -10,22 +11,12 @@ void write_actuators(const tri_real f[3], tri_real delta); /* ESC thrusts [N], s
 void fail_safe(int status);                               /* enum tri_status */
 void control_task(void);
 
-/* K_xi is 3x6 row-major on [e_xi, e_xi_dot]: kp = 4 1/s^2 and kd = 4 1/s on each axis. */
-static const tri_gains gains = {
-    .K_xi = {4, 0, 0, 4, 0, 0,
-             0, 4, 0, 0, 4, 0,
-             0, 0, 4, 0, 0, 4},
-    .alpha = {5, 5, 5},
-    .beta = {2, 2, 2},
-    .k_s = {19, 19, 19},
-    .h = {25, 3.5f, 2.5f},
-};
 
 void control_task(void) {
   static tri_controller controller; /* plain data: no heap, no hidden state */
   tri_params params;
   tri_params_default(&params); /* the vehicle of the parameter file; adjust at run time if needed */
-  if (tri_controller_init(&controller, &params, &gains, TRI_LAW_RISE) != TRI_OK) fail_safe(TRI_ERR_ARG);
+  if (tri_controller_init(&controller, &params, &paper_gains, TRI_LAW_RISE) != TRI_OK) fail_safe(TRI_ERR_ARG);
   for (;;) {
     tri_measurement y;
     tri_reference r;

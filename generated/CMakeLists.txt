@@ -1,7 +1,8 @@
 # CMakeLists.txt: generated — do not edit.
-# Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
-# Input hash: sha256:e17d53a693c0df51d29dde6484a4f4aec9b664237ee0dc8ce630e314ba09d665
+# Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
+# Input hash: sha256:fc94441054cd9825a2dd71d4df91f5e038a722ae3e056676ebf2163f870af53f
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
+# SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
 cmake_minimum_required(VERSION 3.13)
 project(tricopter LANGUAGES C)
@@ -14,7 +15,8 @@ set_target_properties(tricopter PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON 
 if(TRI_SINGLE_PRECISION)
   target_compile_definitions(tricopter PUBLIC TRI_SINGLE_PRECISION)
 endif()
-find_library(TRI_LIBM m)
-if(TRI_LIBM)
-  target_link_libraries(tricopter PUBLIC ${TRI_LIBM})
+# libm by name, not by find_library: a cross toolchain's search (arm-none-eabi's newlib) does not find it on
+# the host's paths, while the linker finds its own.  MSVC has no separate libm.
+if(NOT MSVC)
+  target_link_libraries(tricopter PUBLIC m)
 endif()

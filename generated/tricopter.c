@@ -1,16 +1,17 @@
 /*
  * tricopter.c: generated — do not edit.
- * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:e17d53a693c0df51d29dde6484a4f4aec9b664237ee0dc8ce630e314ba09d665
+ * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
+ * Input hash: sha256:fc94441054cd9825a2dd71d4df91f5e038a722ae3e056676ebf2163f870af53f
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
+ * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
 #include "tricopter.h"
 
 #include <math.h>
 
-/* Literals and maths in the precision of tri_real, so float builds do no double arithmetic. */
+/* Maths in the precision of tri_real (and TRI_C literals, tricopter.h), so float builds do no
+ * double arithmetic. */
 #ifdef TRI_SINGLE_PRECISION
-#define TRI_C(x) x##f
 #define TRI_SQRT sqrtf
 #define TRI_SIN sinf
 #define TRI_COS cosf
@@ -29,7 +30,6 @@
 #define TRI_CEIL ceilf
 #define TRI_TANH tanhf
 #else
-#define TRI_C(x) x
 #define TRI_SQRT sqrt
 #define TRI_SIN sin
 #define TRI_COS cos

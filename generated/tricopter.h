@@ -1,8 +1,9 @@
 /*
  * tricopter.h: generated — do not edit.
- * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0, jinja2 3.1.6.
- * Input hash: sha256:e17d53a693c0df51d29dde6484a4f4aec9b664237ee0dc8ce630e314ba09d665
+ * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
+ * Input hash: sha256:fc94441054cd9825a2dd71d4df91f5e038a722ae3e056676ebf2163f870af53f
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
+ * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
 /*
  * Three-rotor UAV model (Hao et al., "Modeling and Nonlinear Robust Tracking Control of a
@@ -19,11 +20,14 @@
 extern "C" {
 #endif
 
-/* Define TRI_SINGLE_PRECISION to build the whole library in float. */
+/* Define TRI_SINGLE_PRECISION to build the whole library in float.  TRI_C(x) is the literal x in
+ * the precision of tri_real (TRI_C(0.5) is 0.5f in float), so that the limits below need no cast. */
 #ifdef TRI_SINGLE_PRECISION
 typedef float tri_real;
+#define TRI_C(x) x##f
 #else
 typedef double tri_real;
+#define TRI_C(x) x
 #endif
 
 /* Status returned by every function.  The model functions return TRI_OK or TRI_ERR_NULL, and
@@ -54,7 +58,7 @@ enum tri_saturation {
 
 /* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
 #ifndef TRI_DT_MAX
-#define TRI_DT_MAX 0.1
+#define TRI_DT_MAX TRI_C(0.1)
 #endif
 /* |pitch| [rad] (85.0 deg) from which tri_controller_step refuses a measurement. */
 #define TRI_PITCH_LIMIT TRI_C(1.4835298641951802)

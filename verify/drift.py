@@ -1,19 +1,22 @@
-"""Drift check: regenerate into a temporary folder and compare byte for byte with generated/."""
+"""Drift check: compare a generation (the verified cache's, or a fresh one) byte for byte with a
+folder tririse wrote.  Files in that folder that tririse did not write are not its business."""
 from __future__ import annotations
 
 import difflib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from tririse.codegen.generate import generate
+from tririse.codegen import writer
+from tririse.codegen.cache import generation
 from tririse.config import Vehicle
 
 
 @dataclass(frozen=True)
 class Drift:
     stale: tuple[str, ...]  # files whose committed text differs
-    missing: tuple[str, ...]  # files generation makes that generated/ lacks
-    extra: tuple[str, ...]  # files in generated/ that generation does not make
+    missing: tuple[str, ...]  # files generation makes that the folder lacks
+    extra: tuple[str, ...]  # files tririse wrote into the folder that generation no longer makes
     diff: str
 
     @property
@@ -21,16 +24,21 @@ class Drift:
         return not (self.stale or self.missing or self.extra)
 
 
-def check(committed: Path, vehicle: Vehicle) -> Drift:
-    """Compare a fresh generation for ``vehicle`` with the folder ``committed``."""
+def check(committed: Path, vehicle: Vehicle, use_cache: bool = True,
+          warn: Callable[[str], None] = lambda msg: None) -> Drift:
+    """Compare the generation for ``vehicle`` with the folder ``committed``."""
     committed = Path(committed)
     # codegen.writer writes each text as UTF-8 with "\n" line ends, so these are the bytes it would write.
-    fresh = {name: text.encode("utf-8") for name, text in generate(vehicle).files.items()}
-    have = ({p.relative_to(committed).as_posix(): p.read_bytes() for p in committed.rglob("*") if p.is_file()}
-            if committed.is_dir() else {})
+    fresh = {name: text.encode("utf-8") for name, text in generation(vehicle, use_cache, warn=warn).files.items()}
+    if committed.is_dir():
+        writer.recover(committed)  # a write interrupted by a kill is finished first
+        owned = writer.owned_files(committed)
+        have = {n: (committed / n).read_bytes() for n in sorted(owned | set(fresh)) if (committed / n).is_file()}
+    else:
+        owned, have = set(), {}
     stale = tuple(sorted(n for n in fresh if n in have and have[n] != fresh[n]))
     missing = tuple(sorted(set(fresh) - set(have)))
-    extra = tuple(sorted(set(have) - set(fresh)))
+    extra = tuple(sorted(owned - set(fresh)))
     chunks = []
     for name in stale:
         chunks += difflib.unified_diff(have[name].decode("utf-8", "replace").splitlines(True),

@@ -19,6 +19,7 @@ import hashlib
 import json
 import math
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
@@ -26,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tririse.config import InputError
 from tririse.derive.symbols import STATE
 
 from .closed_loop import Harness
@@ -45,6 +47,11 @@ class Perturbation:
     tilt_deg: float = 10.0
     yaw_deg: float = 30.0
     rate_rad_s: float = 0.5
+
+    def __post_init__(self):
+        if not 0.0 <= self.spread < 1.0:
+            raise InputError(f"--spread {self.spread:g}: the relative perturbation must lie in [0, 1), so that every "
+                             "perturbed m, J, l, l3 and k stays positive")
 
 
 def perturbed(s: Scenario, seed: int, index: int, how: Perturbation = Perturbation()) -> Scenario:
@@ -93,12 +100,25 @@ def run_one(sources: dict[str, str], base: Scenario, seed: int, index: int, how:
             "plant": {"m": s.plant.m, "J": list(s.plant.J), "l": s.plant.l, "l3": s.plant.l3, "k": s.plant.k}}
 
 
+#: How long a --scheduler address may take to answer [s].
+CONNECT_TIMEOUT_S = 10.0
+_ADDRESS = re.compile(r"(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d{1,5})?/?")
+
+
 def client(scheduler: str | None, workers: int | None = None):
     """A Dask client: of the given scheduler, or of a new local cluster (one process per core)."""
-    from dask.distributed import Client, LocalCluster
-
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("tririse montecarlo needs Dask: pip install 'tririse[montecarlo]'") from None
     if scheduler:
-        return Client(scheduler)
+        if not _ADDRESS.fullmatch(scheduler):
+            raise InputError(f"--scheduler {scheduler!r}: not a Dask scheduler address such as tcp://host:8786")
+        try:
+            return Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"--scheduler {scheduler}: no Dask scheduler answered within "
+                             f"{CONNECT_TIMEOUT_S:g} s ({type(exc).__name__})") from None
     n = workers or os.cpu_count() or 1
     return Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"))
 
@@ -113,6 +133,8 @@ def campaign(generated_dir: Path, base: Scenario, n: int, seed: int = 0, how: Pe
     with client(scheduler, workers) as c:
         sources_f, base_f = c.scatter(sources, broadcast=True), c.scatter(base, broadcast=True)
         futures = [c.submit(run_one, sources_f, base_f, seed, i, how, pure=False) for i in range(n)]
+        if progress:
+            progress(0, n)  # connected and submitted
         results = []
         for done, future in enumerate(as_completed(futures), 1):
             results.append(future.result())

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.config import ConfigError, Vehicle, read_toml, vehicle_from_table
+from tririse.config import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
 from tririse.derive.symbols import GAIN_FIELDS, REFERENCE_FIELDS, layout_size
 
 from .controller_reference import PD, RISE
@@ -23,6 +23,11 @@ LAWS = {"rise": RISE, "pd": PD}
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
 REFERENCE_KINDS = ("circle", "hover", "step")
 N_REF = layout_size(REFERENCE_FIELDS)
+#: A run's size is bounded, so that a typo cannot hang the simulator or exhaust memory: at most
+#: MAX_STEPS controller steps (1,000 s at 1 kHz, about 0.5 GB of logged state and commands) and
+#: MAX_RK4_STEPS plant steps in all.
+MAX_STEPS = 1_000_000
+MAX_RK4_STEPS = 10_000_000
 
 
 class ScenarioError(ConfigError):
@@ -207,9 +212,12 @@ def _vehicle(path: Path, data: dict, key: str) -> Vehicle:
     table = dict(table)
     base = {}
     if "from" in table:
-        source = (path.parent / str(table.pop("from"))).resolve()
+        name = table.pop("from")
+        if not isinstance(name, str):
+            raise ScenarioError(f"{where}: field 'from' must be the path of a parameter file, got {name!r}")
+        source = (path.parent / name).resolve()
         try:
-            base = read_toml(source, ScenarioError).get("vehicle", {})
+            base = vehicle_table(source, read_toml(source, ScenarioError), ScenarioError)
         except ScenarioError as exc:
             raise ScenarioError(f"{where}: field 'from': {exc}") from None
     return vehicle_from_table({**base, **table}, where=where)
@@ -246,7 +254,11 @@ def _disturbances(path: Path, data: dict) -> tuple[tuple[Sine, ...], tuple[Step,
     sines, steps = [], []
     for kind, allowed in (("sine", ("axis", "amplitude_Nm", "frequency_hz", "phase_deg")),
                           ("step", ("axis", "amplitude_Nm", "at_s"))):
-        for i, entry in enumerate(table.get(kind, [])):
+        entries = table.get(kind, [])
+        if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+            raise ScenarioError(f"{path} [disturbance]: '{kind}' must be an array of tables [[disturbance.{kind}]], "
+                                f"got {entries!r}")
+        for i, entry in enumerate(entries):
             where = f"{path} [[disturbance.{kind}]] #{i + 1}"
             unknown = sorted(set(entry) - set(allowed))
             if unknown:
@@ -283,6 +295,15 @@ def load_scenario(path: Path | str) -> Scenario:
     log_rate = _num(where, "log_rate_hz", sim.get("log_rate_hz", 100.0), positive=True)
     if log_rate > rate:
         raise ScenarioError(f"{where}: field 'log_rate_hz' ({log_rate}) exceeds controller_rate_hz ({rate})")
+    n_steps = round(duration * rate)
+    if n_steps > MAX_STEPS:
+        raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make {n_steps:.3g} controller steps; "
+                            f"at most {MAX_STEPS:,} are simulated")
+    if n_steps * substeps > MAX_RK4_STEPS:
+        raise ScenarioError(f"{where}: field 'plant_substeps' = {substeps} makes {n_steps * substeps:.3g} RK4 steps; "
+                            f"at most {MAX_RK4_STEPS:,} are simulated")
+    if n_steps < 1:
+        raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make no controller step")
 
     gains = _table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h"))
     where = f"{path} [gains]"

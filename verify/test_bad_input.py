@@ -176,7 +176,7 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
     from tririse.verify import controller_reference as cr
     st, sat = lib.status, lib.saturation
     header = (generated_dir / "tricopter.h").read_text()
-    assert float(re.search(r"#define TRI_DT_MAX (\S+)", header).group(1)) == cr.DT_MAX
+    assert float(re.search(r"#define TRI_DT_MAX TRI_C\((\S+)\)", header).group(1)) == cr.DT_MAX
     assert float(re.search(r"#define TRI_PITCH_LIMIT TRI_C\((\S+)\)", header).group(1)) == pytest.approx(cr.PITCH_LIMIT, abs=1e-15)
     assert (cr.OK, cr.ERR_DT, cr.ERR_MEASUREMENT, cr.ERR_REFERENCE, cr.ERR_ATTITUDE, cr.ERR_THRUST, cr.ERR_NUMERIC) == (
         st["OK"], st["ERR_DT"], st["ERR_MEASUREMENT"], st["ERR_REFERENCE"], st["ERR_ATTITUDE"], st["ERR_THRUST"],

@@ -32,9 +32,10 @@ def test_cross_build_references_no_double_helpers(cross_object):
 def test_the_double_helper_check_can_fail(generated_dir, tmp_path):
     """A double literal slipped into the float build is caught by the compile (-Wdouble-promotion)
     or by nm (__aeabi_d*)."""
-    src = (generated_dir / "tricopter.c").read_text()
-    (tmp_path / "tricopter.h").write_text((generated_dir / "tricopter.h").read_text())
-    (tmp_path / "tricopter.c").write_text(src.replace("#define TRI_C(x) x##f", "#define TRI_C(x) x", 1))
+    header = (generated_dir / "tricopter.h").read_text()
+    assert "#define TRI_C(x) x##f" in header
+    (tmp_path / "tricopter.h").write_text(header.replace("#define TRI_C(x) x##f", "#define TRI_C(x) x", 1))
+    (tmp_path / "tricopter.c").write_text((generated_dir / "tricopter.c").read_text())
     with pytest.raises(RuntimeError, match="double-promotion|float-conversion|conversion"):
         embedded.cross_compile(tmp_path, tmp_path / "build")
 

@@ -45,3 +45,23 @@ def test_reference_is_consistent_with_itself(paper_vehicle):
     f, delta = np.array([1.0, 2.0, 1.5]), 0.3
     f2, d2 = reference.wrench_inverse(p, reference.wrench(p, f, delta))
     assert np.allclose(f2, f, rtol=1e-14) and abs(d2 - delta) < 1e-14
+
+
+def test_the_inverse_is_judged_by_its_conditioning_at_any_sample_count(lib, paper_vehicle, mutated_generated):
+    # seed 0 with n = 1000 draws a tail thrust of 1.7e-5 N, where the raw error of delta is 2.4e-12 in
+    # both implementations alike; divided by the condition number it is rounding (below 2e-16)
+    results = {r.function: r for r in equivalence.run(lib, paper_vehicle, n=1000, seed=0)}
+    assert results["tri_wrench_inverse"].ok and results["tri_wrench_inverse"].worst_error < 1e-15
+    assert results["tri_wrench_inverse"].tolerance == equivalence.INVERSE_TOLERANCE
+    # ... while a relative error of 1e-7 in one coefficient is still caught
+    broken = mutated_generated("tri_wrench_inverse", r"a5 = a3\*a3(;)", "*TRI_C(1.0000001);")
+    results = {r.function: r for r in equivalence.run(Library(broken), paper_vehicle, n=50)}
+    assert not results["tri_wrench_inverse"].ok and results["tri_wrench"].ok
+
+
+def test_the_controller_is_judged_by_its_conditioning(lib, paper_vehicle):
+    # seed 1 draws, at its 8,136th controller sample, a demanded roll of 89.8 deg, where (24) is singular:
+    # the raw error of u reaches 1.8e-12 there, and divided by the condition number it is rounding
+    case = equivalence._cases(lib, equivalence.Sampler(paper_vehicle, 1))["tri_controller_step"]
+    worst = max(case() for _ in range(8136))
+    assert worst <= 1e-13

@@ -4,14 +4,13 @@
 #include <math.h>
 {% macro all_finite(terms) %}(TRI_C(0.0) * {{ terms|join(" + TRI_C(0.0) * ") }} == TRI_C(0.0)){% endmacro %}
 
-/* Literals and maths in the precision of tri_real, so float builds do no double arithmetic. */
+/* Maths in the precision of tri_real (and TRI_C literals, tricopter.h), so float builds do no
+ * double arithmetic. */
 #ifdef TRI_SINGLE_PRECISION
-#define TRI_C(x) x##f
 {% for fn in math_functions %}
 #define TRI_{{ fn|upper }} {{ fn }}f
 {% endfor %}
 #else
-#define TRI_C(x) x
 {% for fn in math_functions %}
 #define TRI_{{ fn|upper }} {{ fn }}
 {% endfor %}

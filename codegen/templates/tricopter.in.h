@@ -19,11 +19,14 @@
 extern "C" {
 #endif
 
-/* Define TRI_SINGLE_PRECISION to build the whole library in float. */
+/* Define TRI_SINGLE_PRECISION to build the whole library in float.  TRI_C(x) is the literal x in
+ * the precision of tri_real (TRI_C(0.5) is 0.5f in float), so that the limits below need no cast. */
 #ifdef TRI_SINGLE_PRECISION
 typedef float tri_real;
+#define TRI_C(x) x##f
 #else
 typedef double tri_real;
+#define TRI_C(x) x
 #endif
 
 /* Status returned by every function.  The model functions return TRI_OK or TRI_ERR_NULL, and
@@ -54,7 +57,7 @@ enum tri_saturation {
 
 /* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
 #ifndef TRI_DT_MAX
-#define TRI_DT_MAX 0.1
+#define TRI_DT_MAX TRI_C(0.1)
 #endif
 /* |pitch| [rad] ({{ pitch_limit_deg }} deg) from which tri_controller_step refuses a measurement. */
 #define TRI_PITCH_LIMIT {{ pitch_limit }}

@@ -1,0 +1,151 @@
+"""Every bad input a user can give ends in exit 2 with a message naming the field or argument, no
+traceback, and nothing written: one row per case."""
+import subprocess
+import sys
+
+import pytest
+
+from tririse.cli import main
+from tririse.codegen.generate import casadi_function  # noqa: F401  (warm import: rows time nothing)
+from tririse.paths import DEFAULT_PARAMS, PAPER_SCENARIO
+
+PARAMS = DEFAULT_PARAMS.read_text()
+SCENARIO = PAPER_SCENARIO.read_text().replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"')
+
+
+def _params(text):
+    def make(d):
+        (d / "v.toml").write_bytes(text if isinstance(text, bytes) else text.encode())
+        return d / "v.toml"
+    return make
+
+
+def _user_files(d):
+    (d / "o").mkdir()
+    (d / "o" / "NOTES.md").write_text("mine")
+    return d
+
+
+def _scenario(old, new):
+    def make(d):
+        assert old in SCENARIO, old
+        (d / "s.toml").write_text(SCENARIO.replace(old, new, 1))
+        return d / "s.toml"
+    return make
+
+
+def _sine_is_5(d):
+    (d / "s.toml").write_text(SCENARIO[:SCENARIO.index("[[disturbance")] + "[disturbance]\nsine = 5\n")
+    return d / "s.toml"
+
+
+def _folder(d):
+    (d / "folder.toml").mkdir()
+    return d / "folder.toml"
+
+
+def _vehicle_is_5(d):
+    (d / "five.toml").write_text("vehicle = 5\n")
+    return _scenario('from = "' + str(DEFAULT_PARAMS) + '"', f'from = "{d / "five.toml"}"')(d)
+
+
+def _from_folder(d):
+    _folder(d)
+    return _scenario('from = "' + str(DEFAULT_PARAMS) + '"', f'from = "{d / "folder.toml"}"')(d)
+
+
+# (id, make the input file in folder d -> path, argv with {f} for it and {o} for the output, message)
+GENERATE = ["generate", "--params", "{f}", "--out", "{o}"]
+SIMULATE = ["simulate", "{f}", "--out", "{o}"]
+ROWS = [
+    ("params is a folder", _folder, GENERATE, r"folder.toml: is a folder, not a TOML file"),
+    ("params not UTF-8", _params(b"m = 0.5 # \xff\xfe\n"), GENERATE, r"not UTF-8 text \(byte 10\)"),
+    ("params a 400-digit integer", _params(PARAMS.replace("m = 0.5 ", "m = " + "9" * 400 + " ")), GENERATE,
+     r"field 'm' must be finite, got 9999.*\(400 characters\)"),
+    ("params an unknown table", _params(PARAMS + "\n[vehicel]\nm = 1\n"), GENERATE, r"unknown table or key 'vehicel'"),
+    ("params overflow float", _params(PARAMS.replace("m = 0.5 ", "m = 1e308 ")), GENERATE,
+     r"field 'm' = 1e\+308 is outside the magnitudes \[1e-15, 1e\+15\] that float"),
+    ("params underflow float", _params(PARAMS.replace("k = 0.016 ", "k = 1e-300 ")), GENERATE,
+     r"field 'k' = 1e-300 is outside the magnitudes"),
+    ("scenario sine = 5", _sine_is_5, SIMULATE,
+     r"\[disturbance\]: 'sine' must be an array of tables"),
+    ("scenario vehicle = 5", _vehicle_is_5, SIMULATE, r"\[plant\]: field 'from': .*'vehicle' must be the table"),
+    ("scenario from a folder", _from_folder, SIMULATE, r"\[plant\]: field 'from': .*is a folder"),
+    ("scenario from a number", _scenario('from = "' + str(DEFAULT_PARAMS) + '"', "from = 5"), SIMULATE,
+     r"field 'from' must be the path of a parameter file, got 5"),
+    ("scenario unbounded substeps", _scenario("plant_substeps = 1", "plant_substeps = 1000000000"), SIMULATE,
+     r"field 'plant_substeps' = 1000000000 makes 1e\+14 RK4 steps"),
+    ("scenario unbounded duration", _scenario("duration_s = 100.0", "duration_s = 1e9"), SIMULATE,
+     r"make 1e\+12 controller steps"),
+    ("montecarlo no address", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}",
+                                                  "--scheduler", "notanaddress"],
+     r"--scheduler 'notanaddress': not a Dask scheduler address"),
+    ("montecarlo negative masses", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}", "--spread", "5"],
+     r"--spread 5: the relative perturbation must lie in \[0, 1\)"),
+    ("verify without generated C", _folder, ["verify", "--generated", "{f}"], r"no generated C \(tricopter.h, tricopter.c"),
+    ("generate over user files", _user_files,
+     ["generate", "--out", "{o}"], r"holds files tririse did not write \(NOTES.md\)"),
+]
+
+
+@pytest.mark.parametrize("make, argv, message", [r[1:] for r in ROWS], ids=[r[0] for r in ROWS])
+def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, make, argv, message):
+    import re
+
+    before = {p for p in tmp_path.rglob("*")}
+    f = make(tmp_path)
+    made = {p for p in tmp_path.rglob("*")}
+    assert main([a.format(f=f, o=tmp_path / "o") for a in argv]) == 2
+    err = capsys.readouterr().err
+    assert re.search(message, err), err
+    assert err.startswith("tririse: ") and "Traceback" not in err
+    assert {p for p in tmp_path.rglob("*")} == made | before  # nothing written
+
+
+def test_an_unreadable_parameter_file_is_named(tmp_path, capsys, monkeypatch):
+    from pathlib import Path
+
+    f = tmp_path / "v.toml"
+    f.write_text(PARAMS)
+    real = Path.read_text
+    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: (_ for _ in ()).throw(PermissionError(13, "denied"))
+                        if self == f else real(self, *a, **k))
+    assert main(["generate", "--params", str(f), "--out", str(tmp_path / "o")]) == 2
+    assert "v.toml: not readable (permission denied)" in capsys.readouterr().err
+
+
+def test_a_scheduler_that_does_not_answer_is_named_quickly(tmp_path, capsys, monkeypatch):
+    from tririse.verify import montecarlo
+
+    monkeypatch.setattr(montecarlo, "CONNECT_TIMEOUT_S", 1.0)
+    f = tmp_path / "s.toml"
+    f.write_text(SCENARIO)
+    assert main(["montecarlo", str(f), "-n", "2", "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert "--scheduler tcp://127.0.0.1:1: no Dask scheduler answered within 1 s" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["montecarlo", "s.toml", "--out", "o", "--run", "-1"], "argument --run: -1 is below 0"),
+    (["verify", "-n", "0"], "argument -n: 0 is below 1"),
+    (["fuzz", "--seconds", "-3"], "argument --seconds: -3 is not a positive number"),
+    (["generate", "--frobnicate"], "unrecognized arguments: --frobnicate"),
+])
+def test_bad_arguments_exit_2_with_usage(argv, message):
+    proc = subprocess.run([sys.executable, "-m", "tririse", *argv], capture_output=True, text=True)
+    assert proc.returncode == 2 and message in proc.stderr and "Traceback" not in proc.stderr, proc.stderr
+
+
+def test_the_extreme_parameters_allowed_compile_in_float(generated_dir, tmp_path):
+    """m = 1e15 and k = 1e-15 pass the loader; tri_params_default() then holds them as float literals."""
+    from tririse.codegen.c_printer import c_literal
+    from tririse.verify.clib import compile_object
+
+    src = (generated_dir / "tricopter.c").read_text()
+    for member, value in (("m", 1e15), ("k", 1e-15), ("l3", 1e15)):
+        line = next(l for l in src.splitlines() if l.startswith(f"  p->{member} = "))
+        src = src.replace(line, f"  p->{member} = {c_literal(value)};")
+    (tmp_path / "tricopter.c").write_text(src)
+    (tmp_path / "tricopter.h").write_bytes((generated_dir / "tricopter.h").read_bytes())
+    for extra in ((), ("-DTRI_SINGLE_PRECISION", "-Wdouble-promotion", "-Wfloat-conversion", "-Wconversion")):
+        compile_object(tmp_path, tmp_path / "t.o", "gcc", extra)

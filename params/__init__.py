@@ -1,0 +1,1 @@
+"""Vehicle parameter files (data; read through tririse.paths)."""

@@ -1,0 +1,1 @@
+"""Closed-loop scenario files (data; read through tririse.paths, docs/scenarios.md)."""
