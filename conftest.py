@@ -1,8 +1,12 @@
-"""Fixtures shared by the test folders: one generation per session, the paper's vehicle."""
+"""Fixtures shared by the test folders: one generation per session, the paper's vehicle, and the
+package laid out as installed."""
+import shutil
+import tomllib
+
 import pytest
 
-from tririse.config import load_vehicle
-from tririse.paths import DEFAULT_PARAMS
+from tririse.core.params import load_vehicle
+from tririse.core.paths import DEFAULT_PARAMS
 
 
 @pytest.fixture(scope="session")
@@ -13,8 +17,8 @@ def paper_vehicle():
 @pytest.fixture(scope="session")
 def paper():
     """scenarios/paper.toml, loaded."""
-    from tririse.paths import PAPER_SCENARIO
-    from tririse.verify.scenario import load_scenario
+    from tririse.core.paths import PAPER_SCENARIO
+    from tririse.sim.scenario import load_scenario
 
     return load_scenario(PAPER_SCENARIO)
 
@@ -54,3 +58,16 @@ def mutated_generated(generated_dir, tmp_path):
         return broken
 
     return mutate
+
+
+def installed_layout(root):
+    """A copy of the tririse package as a wheel installs it (pyproject's package-dir map, tests left
+    out) under ``root``, to put on PYTHONPATH ahead of the editable install; returns root / "tririse"."""
+    from tririse.core.paths import REPO
+
+    mapping = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]["package-dir"]
+    for package, folder in sorted(mapping.items()):  # parents first, so that children land inside them
+        target = root.joinpath(*package.split("."))
+        shutil.copytree(REPO / folder, target, dirs_exist_ok=True,
+                        ignore=shutil.ignore_patterns("test_*", "__pycache__", "corpus"))
+    return root / "tririse"

@@ -6,14 +6,13 @@ import json
 import os
 import shutil
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import tririse
-from tririse import paths
+from tririse.core import paths
 from tririse.codegen.writer import OutputError, write_file, write_tree
-from tririse.config import InputError, load_vehicle
+from tririse.core.params import InputError, load_vehicle
 
 
 def _say(msg: str) -> None:
@@ -54,7 +53,7 @@ def _generate(args) -> int:
 
 
 def _check(args) -> int:
-    from tririse.verify.drift import check
+    from tririse.codegen.drift import check
 
     drift = check(args.generated, load_vehicle(args.params), use_cache=not args.no_cache, warn=_warn)
     _report(args.json, {"command": "check", "folder": str(args.generated), "params": str(args.params),
@@ -84,19 +83,11 @@ def _generated_c(folder: Path) -> Path:
 
 
 def _verify(args) -> int:
-    from tririse.verify import equivalence
-    from tririse.verify.clib import Library, compile_object
+    from tririse.verify.bindings.clib import Library, strict_builds
+    from tririse.verify.checks import equivalence
 
     vehicle = load_vehicle(args.params)
-    _generated_c(args.generated)
-    with tempfile.TemporaryDirectory() as tmp:
-        for cc in ("gcc", "clang"):
-            if cc == "clang" and shutil.which(cc) is None:
-                _say("clang is not installed: not compiled with clang here (the tests require it)")
-                continue
-            for label, extra in (("double", ()), ("float", ("-DTRI_SINGLE_PRECISION",))):
-                compile_object(args.generated, Path(tmp) / f"{cc}-{label}.o", cc, extra)
-                _say(f"compiled with {cc} -std=c99 -Wall -Wextra -Werror -pedantic ({label}): ok")
+    strict_builds(_generated_c(args.generated), progress=_say)
     lib = Library(args.generated)
     _say(f"comparing generated C with the numpy reference, {args.n} random inputs per function ...")
     results = equivalence.run(lib, vehicle, n=args.n, seed=args.seed,
@@ -126,15 +117,12 @@ CLOSED_LOOP_SECONDS = 2.0
 def _closed_loop_gap(generated: Path) -> tuple[float, float]:
     """The paper scenario's first seconds with the C in the loop and with the numpy loop: the
     largest difference and its tolerance."""
-    from dataclasses import replace
+    from tririse.sim.scenario import load_scenario
+    from tririse.verify.checks.closed_loop import AGREEMENT, agreement
 
-    from tririse.verify.closed_loop import AGREEMENT, Harness, run_python
-    from tririse.verify.scenario import load_scenario
-
-    s = replace(load_scenario(paths.PAPER_SCENARIO), duration=CLOSED_LOOP_SECONDS)
-    _say(f"\nclosed loop, C against numpy: {s.name} scenario, first {s.duration:g} s ({s.n_steps} steps) ...")
-    c, py = Harness(generated).run(s), run_python(s)
-    gap = c.largest_difference(py)
+    s = load_scenario(paths.PAPER_SCENARIO)
+    _say(f"\nclosed loop, C against numpy: {s.name} scenario, first {CLOSED_LOOP_SECONDS:g} s ...")
+    gap = agreement(generated, s, CLOSED_LOOP_SECONDS)
     _say(f"  max |C - numpy| over states and commands: {gap:.3e} (tolerance {AGREEMENT:g}): "
          + ("ok" if gap <= AGREEMENT else "FAIL"))
     return gap, AGREEMENT
@@ -156,22 +144,23 @@ def _print_metrics(m: dict) -> None:
 
 
 def _warn_gains(s) -> None:
-    from tririse.verify.scenario import gain_warnings
+    from tririse.sim.scenario import gain_warnings
 
     for line in gain_warnings(s):
         print(f"tririse: warning: {s.name}: {line}", file=sys.stderr)
 
 
 def _harness(args):
-    from tririse.verify.closed_loop import Harness
+    from tririse.sim.closed_loop import Harness
 
     _say(f"compiling {args.generated} with the closed-loop harness ...")
     return Harness(_generated_c(args.generated))
 
 
 def _simulate(args) -> int:
-    from tririse.verify import metrics, simulate
-    from tririse.verify.scenario import LAWS, load_scenario
+    from tririse.sim import metrics
+    from tririse.sim import simulate
+    from tririse.sim.scenario import LAWS, load_scenario
 
     s = load_scenario(args.scenario)
     if args.law:
@@ -188,8 +177,11 @@ def _simulate(args) -> int:
 
 
 def _montecarlo(args) -> int:
-    from tririse.verify import metrics, montecarlo, plots, simulate
-    from tririse.verify.scenario import load_scenario
+    from tririse.sim import metrics
+    from tririse.sim import montecarlo
+    from tririse.sim import plots
+    from tririse.sim import simulate
+    from tririse.sim.scenario import load_scenario
 
     s = load_scenario(args.scenario)
     how = montecarlo.Perturbation(spread=args.spread)
@@ -247,8 +239,8 @@ def _montecarlo(args) -> int:
 
 
 def _compare(args) -> int:
-    from tririse.verify import simulate
-    from tririse.verify.scenario import load_scenario
+    from tririse.sim import simulate
+    from tririse.sim.scenario import load_scenario
 
     s = load_scenario(args.scenario)
     _warn_gains(s)
@@ -260,48 +252,32 @@ def _compare(args) -> int:
 
 
 def _embedded(args) -> int:
-    from tririse.verify import embedded, metrics
-    from tririse.verify.closed_loop import Harness
-    from tririse.verify.scenario import load_scenario
+    from tririse.sim.scenario import load_scenario
+    from tririse.verify.checks import embedded
 
-    vehicle, scenario = load_vehicle(args.params), load_scenario(paths.PAPER_SCENARIO)
-    with tempfile.TemporaryDirectory(prefix="tririse-arm-") as tmp:
-        tmp = Path(tmp)
-        _say(f"arm-none-eabi-gcc {' '.join(embedded.CROSS_FLAGS)}")
-        obj = embedded.cross_compile(_generated_c(args.generated), tmp / "lib")
-        helpers = embedded.double_helpers(obj)
-        _say(f"  compiled clean; undefined symbols: {', '.join(sorted(embedded.undefined_symbols(obj)))}")
-        _say("  double helpers: " + ("none" if not helpers else "FOUND " + ", ".join(sorted(helpers))))
-        sizes = embedded.section_sizes(obj)
-        _say(f"  size: .text {sizes['text']} B, .data {sizes['data']} B, .bss {sizes['bss']} B")
-        embedded.cppcheck(args.generated)
-        _say("  cppcheck (warning, style, performance, portability; double and float): clean")
-        cases = embedded.make_cases(vehicle, scenario)
-        _say(f"\nprocessor in the loop on qemu-system-arm -M mps2-an386 ({cases.y.shape[0]} controller steps, "
-             f"{len(cases.model['p'])} cases per model function) ...")
-        target = embedded.parse(embedded.run_qemu(embedded.build_target(args.generated, tmp / "pil", cases)), cases)
-        exe = embedded.build_host(args.generated, tmp / "host", cases)
-        host = embedded.parse(embedded.run_host(exe), cases)
-        stack = embedded.static_stack(obj)
-        _say(f"\n  {'function':<22}{'float vs double (M4)':>22}{'(host float)':>14}{'stack static':>14}{'measured':>10}")
-        for fn in embedded.PUBLIC:
-            err = target.worst.get(fn)
-            _say(f"  {fn:<22}{'' if err is None else f'{err:.2e}':>22}"
-                 f"{'' if err is None else f'{host.worst[fn]:.2e}':>14}"
-                 f"{stack[fn]['worst_in_library']:>12} B{target.stack[fn]:>8} B")
-        _say(f"  error |c - ref| / (1 + |ref|) against the double numpy reference, tolerance {embedded.TOLERANCE:g}; "
-             "static stack excludes libm, measured includes it")
-    _say(f"\nfloat controller, double plant, closed loop of {scenario.name} ...")
-    m = metrics.compute(scenario, Harness(args.generated, controller="float").run(scenario))
-    _print_metrics(m)
-    failures = metrics.passes_paper_claims(m)
-    ok = not helpers and target.ok and host.ok and not failures
-    _say("embedded target: " + ("all checks pass" if ok else "FAILED " + "; ".join(failures)))
-    return 0 if ok else 1
+    _say(f"arm-none-eabi-gcc {' '.join(embedded.CROSS_FLAGS)}")
+    r = embedded.run(_generated_c(args.generated), load_vehicle(args.params), load_scenario(paths.PAPER_SCENARIO),
+                     progress=_say)
+    _say(f"  compiled clean; undefined symbols: {', '.join(sorted(r.undefined))}")
+    _say("  double helpers: " + ("none" if not r.double_helpers else "FOUND " + ", ".join(sorted(r.double_helpers))))
+    _say(f"  size: .text {r.sizes['text']} B, .data {r.sizes['data']} B, .bss {r.sizes['bss']} B")
+    _say("  cppcheck (warning, style, performance, portability; double and float): clean")
+    _say(f"\n  {'function':<22}{'float vs double (M4)':>22}{'(host float)':>14}{'stack static':>14}{'measured':>10}")
+    for fn in embedded.measured_functions():
+        err = r.target.worst.get(fn)
+        _say(f"  {fn:<22}{'' if err is None else f'{err:.2e}':>22}"
+             f"{'' if err is None else f'{r.host.worst[fn]:.2e}':>14}"
+             f"{r.stack[fn]['worst_in_library']:>12} B{r.target.stack[fn]:>8} B")
+    _say(f"  error |c - ref| / (1 + |ref|) against the double numpy reference, tolerance {embedded.TOLERANCE:g}; "
+         "static stack excludes libm, measured includes it")
+    _say("\nfloat controller, double plant, closed loop of the paper scenario:")
+    _print_metrics(r.closed_loop)
+    _say("embedded target: " + ("all checks pass" if r.ok else "FAILED " + "; ".join(r.failures)))
+    return 0 if r.ok else 1
 
 
 def _bench(args) -> int:
-    from tririse.verify import bench
+    from tririse.bench import bench
 
     import importlib.util
 
@@ -335,7 +311,7 @@ def _bench(args) -> int:
 
 
 def _fuzz(args) -> int:
-    from tririse.verify import fuzzing
+    from tririse.verify.checks import fuzzing
 
     _generated_c(args.generated)
     if (args.merge or args.write_seeds) and paths.REPO is None:
@@ -359,22 +335,26 @@ def _fuzz(args) -> int:
 
 
 def _all(args) -> int:
-    args.out = args.generated  # generate into the folder that check and verify read
+    """generate, check, verify, simulate (and embedded): each step is its own command line, parsed as
+    the user would type it."""
     t0 = time.perf_counter()
-    sim = argparse.Namespace(scenario=paths.PAPER_SCENARIO, out=args.results, law=None, strict=True,
-                             generated=args.generated, keep_other_files=False)
-    args.no_cache, args.keep_other_files, args.json = False, False, None
-    steps = [("generate", _generate), ("check", _check), ("verify", _verify),
-             ("simulate the paper's experiment", lambda _: _simulate(sim))]
+    common = ["--params", str(args.params)]
+    folder = ["--generated", str(args.generated)]
+    steps = [("generate", ["generate", *common, "--out", str(args.generated)]),
+             ("check", ["check", *common, *folder]),
+             ("verify", ["verify", *common, *folder, "-n", str(args.n), "--seed", str(args.seed)]),
+             ("simulate the paper's experiment", ["simulate", str(paths.PAPER_SCENARIO), "--out", str(args.results),
+                                                  "--strict", *folder])]
     missing = [t for t in ("arm-none-eabi-gcc", "qemu-system-arm", "cppcheck") if shutil.which(t) is None]
     if missing:
         _say(f"note: the embedded checks need {', '.join(missing)}, which are not installed; "
              "`make test` installs them (Debian, as root). They are left out of this run.")
     else:
-        steps.append(("embedded target (Cortex-M4F)", _embedded))
-    for step, fn in steps:
+        steps.append(("embedded target (Cortex-M4F)", ["embedded", *common, *folder]))
+    for step, argv in steps:
         _say(f"\n== {step} ==")
-        if fn(args):
+        step_args = parser().parse_args(argv)
+        if step_args.func(step_args):
             _say(f"\nstopped: '{step}' failed")
             return 1
     _say(f"\nsummary: {' -> '.join(['derive', *(name.split()[0] for name, _ in steps)])} passed in "

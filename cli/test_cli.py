@@ -1,5 +1,5 @@
 from tririse.cli import main
-from tririse.paths import DEFAULT_PARAMS, PAPER_SCENARIO
+from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 
 
 def test_bad_parameter_file_fails_and_writes_nothing(tmp_path, capsys):

@@ -7,7 +7,7 @@ import pytest
 
 from tririse.cli import main
 from tririse.codegen.generate import casadi_function  # noqa: F401  (warm import: rows time nothing)
-from tririse.paths import DEFAULT_PARAMS, PAPER_SCENARIO
+from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 
 PARAMS = DEFAULT_PARAMS.read_text()
 SCENARIO = PAPER_SCENARIO.read_text().replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"')
@@ -115,7 +115,7 @@ def test_an_unreadable_parameter_file_is_named(tmp_path, capsys, monkeypatch):
 
 
 def test_a_scheduler_that_does_not_answer_is_named_quickly(tmp_path, capsys, monkeypatch):
-    from tririse.verify import montecarlo
+    from tririse.sim import montecarlo
 
     monkeypatch.setattr(montecarlo, "CONNECT_TIMEOUT_S", 1.0)
     f = tmp_path / "s.toml"
@@ -139,7 +139,7 @@ def test_bad_arguments_exit_2_with_usage(argv, message):
 def test_the_extreme_parameters_allowed_compile_in_float(generated_dir, tmp_path):
     """m = 1e15 and k = 1e-15 pass the loader; tri_params_default() then holds them as float literals."""
     from tririse.codegen.c_printer import c_literal
-    from tririse.verify.clib import compile_object
+    from tririse.verify.bindings.clib import compile_object
 
     src = (generated_dir / "tricopter.c").read_text()
     for member, value in (("m", 1e15), ("k", 1e-15), ("l3", 1e15)):

@@ -12,7 +12,7 @@ import textwrap
 import pytest
 import yaml
 
-from tririse.paths import REPO
+from tririse.core.paths import REPO
 
 SCENARIO = textwrap.dedent("""
     [simulation]
@@ -84,7 +84,7 @@ def downstream(tmp_path):
 def test_the_wheel_ships_data_and_no_tests(installed):
     _, pkg, _, _ = installed
     files = set(_snapshot(pkg))
-    assert {"params/paper.toml", "scenarios/paper.toml", "verify/sim_harness.c", "verify/pil/pil_main.c",
+    assert {"params/paper.toml", "scenarios/paper.toml", "sim/sim_harness.c", "verify/pil/pil_main.c",
             "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c"} <= files
     assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_")]
     assert (pkg.parent / "tririse-0.1.0.dist-info" / "licenses" / "LICENSE").is_file()

@@ -10,30 +10,29 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import casadi as ca
-import jinja2
 import sympy as sp
 
 import tririse
-from tririse.config import Vehicle
+from tririse.core.layout import (COMMAND_FIELDS, DT_MAX, GAIN_FIELDS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
+                                 PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
+                                 SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
+from tririse.core.params import Vehicle
 from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
-from tririse.derive.symbols import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, PARAMS, REFERENCE_FIELDS,
-                                    STATE_FIELDS, UPDATE_FIELDS, layout_size)
+from tririse.derive.symbols import PARAMS
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
 from .nonfinite import outputs_to_test
-from .outputs import TEMPLATE_DIR, outputs
+from .outputs import TEMPLATE_DIR, environment, outputs
 from .sympy_casadi import to_casadi
 
-#: |theta| from which tri_controller_step refuses the measurement: Phi(eta) of Eq. (8) has
-#: 1/cos(theta), singular at 90 deg (1/cos = 11.5 here).
-PITCH_LIMIT_DEG = 85.0
 _COMMENT = {".h": ("/*", " *", " */"), ".c": ("/*", " *", " */"), ".txt": ("#", "#", "#"),
             ".md": ("<!--", "", "-->")}
 
@@ -48,7 +47,7 @@ def banner(filename: str, input_hash: str) -> str:
     lines = [
         f"{filename}: generated — do not edit.",
         # jinja2 is not stamped: its rendering of these templates does not change between releases
-        # (the golden test verify/test_drift.py would show it), and a stamp would make every patch
+        # (the golden test codegen/test_drift.py would show it), and a stamp would make every patch
         # release report the files stale.
         f"Generator: tririse {tririse.__version__} (codegen/generate.py); casadi {ca.__version__}, sympy {sp.__version__}.",
         f"Input hash: sha256:{input_hash}",
@@ -72,6 +71,14 @@ class Generated:
     files: dict[str, str]
     stats: tuple[FunctionStats, ...]
     input_hash: str
+
+
+def _enum_lines(codes) -> list[str]:
+    """``TRI_<name> = <value>,`` and its comment for each code, comments aligned one column past
+    the widest entry (the last entry has no comma)."""
+    entries = [f"TRI_{c.name} = {c.value}" + ("," if i < len(codes) - 1 else "") for i, c in enumerate(codes)]
+    width = max(len(f"TRI_{c.name} = {c.value},") for c in codes) + 1
+    return [f"{e:<{width}}/* {c.doc} */" for e, c in zip(entries, codes)]
 
 
 def _members(ptr: str, fields) -> list[str]:
@@ -105,16 +112,26 @@ def _c_params(spec: FunctionSpec) -> str:
 
 
 #: Valid range of each run-time input tri_controller_init checks: C condition on member {x}, which
-#: is also false for NaN and +-Inf.
+#: is also false for NaN and +-Inf.  The parameters' come from core.layout (the loader checks the same).
 _FINITE = "isfinite({x})"
-_PARAM_VALID = {"alpha": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2),
-                "delta_max": "{x} > TRI_C(0.0) && {x} < " + c_literal(math.pi / 2),
-                "f_min": "{x} >= TRI_C(0.0) && " + _FINITE}
 _GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE}
 _POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
-#: Conditions across fields: f_max above f_min, and a servo travel within which the thrust
-#: direction of derive.allocation.fixed_servo_inverse stays positive (k tan(delta_max) < l3).
-_PARAM_RELATIONS = ("p->f_max > p->f_min", "p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max)")
+
+
+def _param_condition(name: str) -> str:
+    """C condition on member {x}: core.layout.param_in_range for parameter field ``name``."""
+    r = PARAM_RANGES.get(name, POSITIVE)
+    assert r.lower == 0.0, "every range starts at 0, where the magnitude bound makes it strict"
+    upper = f"{{x}} < {c_literal(r.upper)}" if math.isfinite(r.upper) else f"{{x}} <= {c_literal(MAGNITUDE_MAX)}"
+    inside = f"{{x}} >= {c_literal(MAGNITUDE_MIN)} && {upper}"
+    return f"{{x}} == TRI_C(0.0) || ({inside})" if r.closed else inside
+
+
+def _c_relation(expr: str) -> str:
+    """A core.layout.Relation in C: p-> before each field, TRI_SIN / TRI_COS, &&."""
+    names = {f.name for f in PARAM_FIELDS}
+    c = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: f"p->{m.group(0)}" if m.group(0) in names else m.group(0), expr)
+    return c.replace("sin(", "TRI_SIN(").replace("cos(", "TRI_COS(").replace(" and ", " && ")
 
 
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
@@ -156,12 +173,6 @@ def input_hash(specs, vehicle: Vehicle) -> str:
     }
     h.update(json.dumps(payload, sort_keys=True).encode())
     return h.hexdigest()
-
-
-def _environment() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(TEMPLATE_DIR),
-                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-                              trim_blocks=True, lstrip_blocks=True)
 
 
 def all_functions() -> tuple[FunctionSpec, ...]:
@@ -206,15 +217,18 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, _PARAM_VALID, "TRI_ERR_PARAMS",
-                                                  _PARAM_RELATIONS),
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
+                                                  "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
+               "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS"),
                "measurement_terms": _members("y", STATE_FIELDS),
                "reference_terms": _members("r", REFERENCE_FIELDS),
                "command_terms": _members("cmd", COMMAND_FIELDS),
                "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
+               "dt_max": c_literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
+               "saturation_enum": _enum_lines(SATURATION_BITS), "law_enum": _enum_lines(LAW_CODES),
                "report": report.sections(), "errata": errata.table()}
-    env = _environment()
+    env = environment(TEMPLATE_DIR)
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
              for out, tpl in outputs().items()}
     return Generated(files, tuple(stats), digest)

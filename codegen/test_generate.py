@@ -24,7 +24,7 @@ def test_no_timestamps_or_machine_paths(generated):
 
 
 def test_output_is_identical_under_different_hash_seeds(tmp_path):
-    script = ("import hashlib,sys;from tririse.config import load_vehicle;from tririse.paths import DEFAULT_PARAMS;"
+    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;from tririse.core.paths import DEFAULT_PARAMS;"
               "from tririse.codegen.generate import generate;g=generate(load_vehicle(DEFAULT_PARAMS));"
               "print(hashlib.sha256(repr(sorted(g.files.items())).encode()).hexdigest())")
     digests = set()
@@ -75,7 +75,7 @@ def test_the_license_is_stated_once_and_matches_the_banner():
     import tomllib
 
     from tririse.codegen.generate import LICENSE
-    from tririse.paths import REPO
+    from tririse.core.paths import REPO
 
     assert tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["license"] == LICENSE
     assert (REPO / "LICENSE").read_text().startswith(f"{LICENSE} License")

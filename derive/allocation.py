@@ -15,7 +15,7 @@ from functools import cache
 
 import sympy as sp
 
-from . import symbols as s
+from . import symbols as sym
 from .rotations import elementary_rotation
 
 #: Spin direction of each propeller along its thrust axis (+1: anticlockwise seen from above).
@@ -26,14 +26,14 @@ tail_a, tail_b = sp.symbols("a_3 b_3", real=True)
 
 
 def rotor_positions() -> list[sp.Matrix]:
-    """Positions r_i [m] of the three rotors in {B}."""
-    return [sp.Matrix([s.l * sp.sin(s.alpha), s.l * sp.cos(s.alpha), 0]),
-            sp.Matrix([s.l * sp.sin(s.alpha), -s.l * sp.cos(s.alpha), 0]),
-            sp.Matrix([-s.l3, 0, 0])]
+    """Eq. (3), its geometry: positions r_i [m] of the three rotors in {B}."""
+    return [sp.Matrix([sym.l * sp.sin(sym.alpha), sym.l * sp.cos(sym.alpha), 0]),
+            sp.Matrix([sym.l * sp.sin(sym.alpha), -sym.l * sp.cos(sym.alpha), 0]),
+            sp.Matrix([-sym.l3, 0, 0])]
 
 
 def rotor_axes(delta: sp.Expr) -> list[sp.Matrix]:
-    """Unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle ``delta`` [rad]."""
+    """Eq. (3), its geometry: unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle ``delta`` [rad]."""
     e3 = sp.Matrix([0, 0, 1])
     return [e3, e3, elementary_rotation(0, delta) * e3]
 
@@ -48,15 +48,15 @@ def _wrench_from_rotor_forces(forces: list[sp.Matrix]) -> tuple[sp.Matrix, sp.Ma
     torque = sp.zeros(3, 1)
     for r, F, sigma in zip(rotor_positions(), forces, SPIN):
         force += F
-        torque += r.cross(F) - sigma * s.k * F
+        torque += r.cross(F) - sigma * sym.k * F
     return force, torque
 
 
 @cache
 def force_torque_body() -> tuple[sp.Matrix, sp.Matrix]:
-    """Total rotor force F_B [N] and torque tau [N m] in {B} for thrusts f_i [N] and servo
+    """Eq. (3) as vectors: total rotor force F_B [N] and torque tau [N m] in {B} for thrusts f_i [N] and servo
     angle delta [rad].  F_B = (0, -f_3 sin(delta), T), including the tail's side force."""
-    forces = [fi * n for fi, n in zip(s.f_rotor, rotor_axes(s.delta))]
+    forces = [fi * n for fi, n in zip(sym.f_rotor, rotor_axes(sym.delta))]
     force, torque = _wrench_from_rotor_forces(forces)
     return force.applyfunc(sp.expand), torque.applyfunc(sp.expand)
 
@@ -78,29 +78,29 @@ def wrench_simplified() -> sp.Matrix:
     It depends on f_3 and delta only through f_3 cos(delta), so it has rank 3 and no inverse:
     the yaw torque f_3 sin(delta) l_3 of the tilted tail is what it loses.
     """
-    return wrench().subs(sp.sin(s.delta), 0)
+    return wrench().subs(sp.sin(sym.delta), 0)
 
 
 @cache
 def _tail_linear_wrench() -> sp.Matrix:
     """The wrench as a linear function of (f_1, f_2, a_3, b_3), the tail thrust split into its
     z_B component a_3 = f_3 cos(delta) and its -y_B component b_3 = f_3 sin(delta)."""
-    n1, n2, _ = rotor_axes(s.delta)
-    forces = [s.f_rotor[0] * n1, s.f_rotor[1] * n2, sp.Matrix([0, -tail_b, tail_a])]
+    n1, n2, _ = rotor_axes(sym.delta)
+    forces = [sym.f_rotor[0] * n1, sym.f_rotor[1] * n2, sp.Matrix([0, -tail_b, tail_a])]
     force, torque = _wrench_from_rotor_forces(forces)
     return sp.Matrix([force[2], *torque]).applyfunc(sp.expand)
 
 
 @cache
 def linear_inverse() -> sp.Matrix:
-    """(f_1, f_2, a_3, b_3) [N] of the wrench (T, tau): the solution of w = A (f_1, f_2, a_3, b_3),
+    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) [N] of the wrench (T, tau): the solution of w = A (f_1, f_2, a_3, b_3),
     a_3 = f_3 cos(delta), b_3 = f_3 sin(delta) (the tail's side force along -y_B)."""
-    return allocation_matrix().LUsolve(sp.Matrix([s.T, *s.tau])).applyfunc(sp.factor)
+    return allocation_matrix().LUsolve(sp.Matrix([sym.T, *sym.tau])).applyfunc(sp.factor)
 
 
 @cache
 def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
-    """Exact inverse of Eq. (3): (T, tau) -> (f_1, f_2, f_3, delta), without Assumption 3.
+    """Eq. (3) inverted exactly: (T, tau) -> (f_1, f_2, f_3, delta), without Assumption 3.
 
     The wrench is linear in (f_1, f_2, a_3, b_3); solving that 4x4 system and taking
     f_3 = sqrt(a_3^2 + b_3^2), delta = atan2(b_3, a_3) inverts it exactly.  The system's
@@ -118,17 +118,17 @@ def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
 
 @cache
 def inverse_matrix() -> sp.Matrix:
-    """A^-1 [1/m, 1/N...]: (f_1, f_2, a_3, b_3) = A^-1 (T, tau).  It depends on the parameters only,
+    """Eq. (3) inverted, linear part: A^-1 [1/m, 1/N...]: (f_1, f_2, a_3, b_3) = A^-1 (T, tau).  It depends on the parameters only,
     so the controller computes it once (tri_controller_init); two entries are structurally zero."""
     return allocation_matrix().inv().applyfunc(sp.factor)
 
 
 def linear_inverse_with(A_inv: sp.Matrix) -> sp.Matrix:
-    """(f_1, f_2, a_3, b_3) = A_inv (T, tau) for a run-time matrix A_inv, keeping the structural zeros
+    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) = A_inv (T, tau) for a run-time matrix A_inv, keeping the structural zeros
     of ``inverse_matrix``."""
     zeros = inverse_matrix()
     structured = sp.Matrix(4, 4, lambda i, j: 0 if zeros[i, j] == 0 else A_inv[i, j])
-    return structured * sp.Matrix([s.T, *s.tau])
+    return structured * sp.Matrix([sym.T, *sym.tau])
 
 
 @cache
@@ -142,20 +142,20 @@ def fixed_servo_inverse() -> sp.Matrix:
     tri_controller_init requires of delta_max (86.3 deg for the paper's vehicle).
     """
     rows = wrench()[0:3, 0]
-    B = rows.jacobian(s.f_rotor)
+    B = rows.jacobian(sym.f_rotor)
     return B.inv(method="ADJ").applyfunc(sp.factor)  # the adjugate: a third faster here than elimination
 
 
 def thrust_direction_is_positive() -> bool:
-    """With D = (l sin(alpha) + l3) cos(delta) - k sin(delta), the thrust column of
+    """Not in the paper: with D = (l sin(alpha) + l3) cos(delta) - k sin(delta), the thrust column of
     ``fixed_servo_inverse`` is ((l3 cos(delta) - k sin(delta)) / 2D, the same, l sin(alpha) / D):
     positive for 0 <= delta < atan(l3 / k), and for negative delta since sin(delta) < 0 there."""
-    D = (s.l * sp.sin(s.alpha) + s.l3) * sp.cos(s.delta) - s.k * sp.sin(s.delta)
-    expected = sp.Matrix([(s.l3 * sp.cos(s.delta) - s.k * sp.sin(s.delta)) / (2 * D)] * 2
-                         + [s.l * sp.sin(s.alpha) / D])
+    D = (sym.l * sp.sin(sym.alpha) + sym.l3) * sp.cos(sym.delta) - sym.k * sp.sin(sym.delta)
+    expected = sp.Matrix([(sym.l3 * sp.cos(sym.delta) - sym.k * sp.sin(sym.delta)) / (2 * D)] * 2
+                         + [sym.l * sp.sin(sym.alpha) / D])
     return all(sp.simplify(x - y) == 0 for x, y in zip(fixed_servo_inverse()[:, 0], expected))
 
 
 def allocation_matrix() -> sp.Matrix:
-    """The 4x4 matrix A of w = A (f_1, f_2, a_3, b_3)."""
-    return _tail_linear_wrench().jacobian([s.f_rotor[0], s.f_rotor[1], tail_a, tail_b])
+    """Eq. (3): the 4x4 matrix A of w = A (f_1, f_2, a_3, b_3)."""
+    return _tail_linear_wrench().jacobian([sym.f_rotor[0], sym.f_rotor[1], tail_a, tail_b])

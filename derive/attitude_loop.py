@@ -27,7 +27,7 @@ from functools import cache
 
 import sympy as sp
 
-from . import symbols as s
+from . import symbols as sym
 from .dynamics import coriolis_matrix
 from .rotations import Phi, Psi, Psi_dot
 from .trig import matrix_is_identically_zero
@@ -40,11 +40,11 @@ def _elementwise(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
 @cache
 def measured_euler_rates() -> sp.Matrix:
     """Eq. (8): eta_dot = Phi(eta) Omega [rad/s] from the measured body rate Omega [rad/s]."""
-    return Phi() * s.omega_body
+    return Phi() * sym.omega_body
 
 
 def wrap_angle(a: sp.Expr) -> sp.Expr:
-    """a - 2 pi floor((a + pi) / (2 pi)) [rad]: a wrapped to [-pi, pi), one floor and no trigonometry."""
+    """Eq. (18), its yaw wrap: a - 2 pi floor((a + pi) / (2 pi)) [rad]: a wrapped to [-pi, pi), one floor and no trigonometry."""
     return a - 2 * sp.pi * sp.floor((a + sp.pi) / (2 * sp.pi))
 
 
@@ -52,59 +52,59 @@ def wrap_angle(a: sp.Expr) -> sp.Expr:
 def attitude_error() -> sp.Matrix:
     """Eq. (18): e_eta = eta - eta_d [rad], with the yaw error wrapped to [-pi, pi) so that a yaw
     estimate reported in (-pi, pi] does not jump by 2 pi across the branch cut."""
-    return sp.Matrix([s.phi - s.phi_d, s.theta - s.theta_d, wrap_angle(s.psi - s.psi_d)])
+    return sp.Matrix([sym.phi - sym.phi_d, sym.theta - sym.theta_d, wrap_angle(sym.psi - sym.psi_d)])
 
 
 @cache
 def filtered_error() -> sp.Matrix:
     """Eq. (30): s_eta = e_eta_dot + alpha_eta e_eta [rad/s], e_eta_dot = Phi(eta) Omega - eta_d_dot."""
-    return measured_euler_rates() - s.eta_d_dot + _elementwise(s.alpha_eta, attitude_error())
+    return measured_euler_rates() - sym.eta_d_dot + _elementwise(sym.alpha_eta, attitude_error())
 
 
 @cache
 def rise_law() -> tuple[sp.Matrix, sp.Matrix]:
     """Eq. (39), integrated: u = -(k_s + 1) s + w [rad/s^2] and w_dot = -(k_s + 1) beta s -
     h sign(s) [rad/s^3], w the integrator state [rad/s^2]."""
-    gain = s.k_s + sp.ones(3, 1)
-    u = -_elementwise(gain, s.s_eta) + s.w_rise
-    w_dot = -(_elementwise(_elementwise(gain, s.beta_eta), s.s_eta)
-              + _elementwise(s.h_eta, s.s_eta.applyfunc(sp.sign)))
+    gain = sym.k_s + sp.ones(3, 1)
+    u = -_elementwise(gain, sym.s_eta) + sym.w_rise
+    w_dot = -(_elementwise(_elementwise(gain, sym.beta_eta), sym.s_eta)
+              + _elementwise(sym.h_eta, sym.s_eta.applyfunc(sp.sign)))
     return u, w_dot
 
 
 @cache
 def rise_state_now() -> sp.Matrix:
-    """The state this step uses, w + first (k_s + 1) s [rad/s^2]: w on later steps (first = 0), and
+    """Eq. (39), integrated: the state this step uses, w + first (k_s + 1) s [rad/s^2]: w on later steps (first = 0), and
     on the first step (first = 1, w = 0) the initial value (k_s + 1) s, which gives u(0) = 0.
     Exact in floating point: w + 0 x = w and 0 + x = x; a product, where a branch would cost a
     compare and two selects per axis."""
-    gain = s.k_s + sp.ones(3, 1)
-    return sp.Matrix([wi + s.first_step * g * si for g, si, wi in zip(gain, s.s_eta, s.w_rise)])
+    gain = sym.k_s + sp.ones(3, 1)
+    return sp.Matrix([wi + sym.first_step * g * si for g, si, wi in zip(gain, sym.s_eta, sym.w_rise)])
 
 
 @cache
 def rise_state_update() -> sp.Matrix:
-    """Forward Euler of w over dt [s]: w_now + dt w_dot (w_dot does not depend on w)."""
+    """Eq. (39), integrated: forward Euler of w over dt [s]: w_now + dt w_dot (w_dot does not depend on w)."""
     _, w_dot = rise_law()
-    return rise_state_now() + s.dt * w_dot
+    return rise_state_now() + sym.dt * w_dot
 
 
 @cache
 def torque_map() -> sp.Matrix:
     """Eq. (15): tau = J (Psi u + Psi_dot eta_dot) + Omega x J Omega [N m], the body torque that
     makes Eq. (11) read eta_ddot = u + T_d with tau_d = J Psi T_d; eta_dot = Phi Omega."""
-    omega = s.omega_body
-    psi_dot_eta_dot = (Psi_dot() * s.eta_dot).subs(dict(zip(s.eta_dot, measured_euler_rates())))
-    return s.J * (Psi() * s.u_ctrl + psi_dot_eta_dot) + omega.cross(s.J * omega)
+    omega = sym.omega_body
+    psi_dot_eta_dot = (Psi_dot() * sym.eta_dot).subs(dict(zip(sym.eta_dot, measured_euler_rates())))
+    return sym.J * (Psi() * sym.u_ctrl + psi_dot_eta_dot) + omega.cross(sym.J * omega)
 
 
 def check_torque_map_equals_eq15() -> bool:
     """Psi^T (J Psi_dot eta_dot + Omega x J Omega) = C eta_dot with Omega = Psi eta_dot, so the map
     above equals the printed J Psi u + Phi^T C eta_dot (Psi^T is invertible for |theta| < pi/2)."""
     P = Psi()
-    omega = P * s.eta_dot
-    ours = s.J * Psi_dot() * s.eta_dot + omega.cross(s.J * omega)
-    return matrix_is_identically_zero(P.T * ours - coriolis_matrix() * s.eta_dot, s.eta)
+    omega = P * sym.eta_dot
+    ours = sym.J * Psi_dot() * sym.eta_dot + omega.cross(sym.J * omega)
+    return matrix_is_identically_zero(P.T * ours - coriolis_matrix() * sym.eta_dot, sym.eta)
 
 
 def check_integral_form_is_eq39() -> bool:
@@ -113,10 +113,10 @@ def check_integral_form_is_eq39() -> bool:
     initial w gives u(0) = 0."""
     t = sp.Symbol("t", real=True)
     u, w_dot = (x[0] for x in rise_law())
-    k, b, h = s.k_s[0], s.beta_eta[0], s.h_eta[0]
+    k, b, h = sym.k_s[0], sym.beta_eta[0], sym.h_eta[0]
     sig, w = sp.Function("s")(t), sp.Function("w")(t)
-    u_t = u.subs({s.s_eta[0]: sig, s.w_rise[0]: w})
-    u_dot = u_t.diff(t).subs(w.diff(t), w_dot.subs(s.s_eta[0], sig))
+    u_t = u.subs({sym.s_eta[0]: sig, sym.w_rise[0]: w})
+    u_dot = u_t.diff(t).subs(w.diff(t), w_dot.subs(sym.s_eta[0], sig))
     r = sig.diff(t) + b * sig
-    starts_at_zero = sp.simplify(u.subs(s.w_rise[0], (k + 1) * s.s_eta[0])) == 0
+    starts_at_zero = sp.simplify(u.subs(sym.w_rise[0], (k + 1) * sym.s_eta[0])) == 0
     return starts_at_zero and sp.simplify(u_dot - (-(k + 1) * r - h * sp.sign(sig))) == 0

@@ -10,18 +10,19 @@ from __future__ import annotations
 
 import sympy as sp
 
+from tririse.core import layout
 from . import allocation, attitude_loop, position_loop
-from . import symbols as s
+from . import symbols as sym
 from .model import Arg, FunctionSpec, struct_arg
 
-GAINS = struct_arg("gains", "tri_gains", s.GAIN_FIELDS, "controller gains")
-MEASUREMENT = struct_arg("y", "tri_measurement", s.STATE_FIELDS, "measured state (xi, xi_dot, eta, omega_body)")
-REFERENCE = struct_arg("r", "tri_reference", s.REFERENCE_FIELDS, "position and yaw reference with derivatives")
-COMMAND = struct_arg("cmd", "tri_command", s.COMMAND_FIELDS,
+GAINS = struct_arg("gains", "tri_gains", layout.GAIN_FIELDS, "controller gains")
+MEASUREMENT = struct_arg("y", "tri_measurement", layout.STATE_FIELDS, "measured state (xi, xi_dot, eta, omega_body)")
+REFERENCE = struct_arg("r", "tri_reference", layout.REFERENCE_FIELDS, "position and yaw reference with derivatives")
+COMMAND = struct_arg("cmd", "tri_command", layout.COMMAND_FIELDS,
                      "the command before saturation: its tri_real members (status and saturation are not written); "
                      "delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps "
                      "atan2)")
-UPDATE = struct_arg("next", "tri_update", s.UPDATE_FIELDS, "what the step needs to saturate, check and advance")
+UPDATE = struct_arg("next", "tri_update", layout.UPDATE_FIELDS, "what the step needs to saturate, check and advance")
 
 
 def _vec(name: str, unit: str, doc: str, size: int = 3) -> Arg:
@@ -43,9 +44,9 @@ def _layout(fields, exprs: dict[str, sp.Matrix]) -> sp.Matrix:
 
 
 def controller_functions() -> tuple[FunctionSpec, ...]:
-    T, phi_d, theta_d, rates = position_loop.staged_attitude()
+    attitude, stages = position_loop.staged_attitude(), position_loop.attitude_stages()
     u, _ = attitude_loop.rise_law()
-    f1, f2, a3, b3 = allocation.linear_inverse_with(s.A_inv)
+    f1, f2, a3, b3 = allocation.linear_inverse_with(sym.A_inv)
     side = "the tail's lateral thrust b3 = f3 sin(delta) along -y_B"
     return (
         FunctionSpec(
@@ -60,7 +61,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             "tri_controller_step uses it once delta is at a limit",
             (Arg("delta", 1, "rad", "tail servo angle, k tan|delta| < l3", scalar=True),),
             (Arg("F", 9, "1, 1/m", "row-major 3x3; column 0, the thrust direction, is positive"),),
-            (sp.Matrix([s.delta]),), (sp.Matrix(list(allocation.fixed_servo_inverse())),)),
+            (sp.Matrix([sym.delta]),), (sp.Matrix(list(allocation.fixed_servo_inverse())),)),
         FunctionSpec(
             "controller_update", "Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted",
             "one controller step before saturation: outer loop, reference attitude and rates, filtered error, "
@@ -72,28 +73,26 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                      "else 0"),
              _scalar("dt", "s", "step period")),
             (COMMAND, UPDATE),
-            (s.gains, s.x_state, s.reference, sp.Matrix(list(s.A_inv)), sp.Matrix([s.side_force]), s.w_rise,
-             sp.Matrix([s.first_step]), sp.Matrix([s.dt])),
-            (_layout(s.COMMAND_FIELDS, {
+            (sym.gains, sym.x_state, sym.reference, sp.Matrix(list(sym.A_inv)), sp.Matrix([sym.side_force]), sym.w_rise,
+             sp.Matrix([sym.first_step]), sp.Matrix([sym.dt])),
+            (_layout(layout.COMMAND_FIELDS, {
                 "f": sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
                 "delta": sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
-                "T": sp.Matrix([s.T]), "tau": s.tau, "eta_d": s.eta_d, "eta_d_dot": s.eta_d_dot,
-                "e": attitude_loop.attitude_error(), "s": s.s_eta, "u": s.u_ctrl}),
-             _layout(s.UPDATE_FIELDS, {
+                "T": sp.Matrix([sym.T]), "tau": sym.tau, "eta_d": sym.eta_d, "eta_d_dot": sym.eta_d_dot,
+                "e": attitude_loop.attitude_error(), "s": sym.s_eta, "u": sym.u_ctrl}),
+             _layout(layout.UPDATE_FIELDS, {
                  "tail_a": sp.Matrix([allocation.tail_a]), "side_force": sp.Matrix([allocation.tail_b]),
                  "w_now": attitude_loop.rise_state_now(), "w_next": attitude_loop.rise_state_update(),
                  "lift": position_loop.STAGE[2:3, 0]})),
-            bindings=((s.v_ctrl, position_loop.outer_loop()),
-                      *position_loop.attitude_stages()[0:1],
-                      *position_loop.attitude_stages()[2:3],
-                      (sp.Matrix([s.T, s.phi_d, s.theta_d]), sp.Matrix([T, phi_d, theta_d])),
-                      (s.v_ctrl_dot, position_loop.virtual_control_rate()),
-                      *position_loop.attitude_stages()[1:2],
-                      *position_loop.attitude_stages()[3:4],
-                      (s.eta_d_dot[0:2, 0], rates[0:2, 0]),
-                      (s.s_eta, attitude_loop.filtered_error()),
-                      (s.u_ctrl, u.subs(dict(zip(s.w_rise, attitude_loop.rise_state_now())))),
-                      (s.tau, attitude_loop.torque_map()),
+            bindings=((sym.v_ctrl, position_loop.outer_loop()),
+                      stages.components, stages.rho,
+                      (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]), sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),
+                      (sym.v_ctrl_dot, position_loop.virtual_control_rate()),
+                      stages.components_rate, stages.rho_rate,
+                      (sym.eta_d_dot[0:2, 0], attitude.eta_d_dot[0:2, 0]),
+                      (sym.s_eta, attitude_loop.filtered_error()),
+                      (sym.u_ctrl, u.subs(dict(zip(sym.w_rise, attitude_loop.rise_state_now())))),
+                      (sym.tau, attitude_loop.torque_map()),
                       (sp.Matrix([allocation.tail_a, allocation.tail_b]), sp.Matrix([a3, b3]))),
             checked=True),
     )

@@ -12,12 +12,13 @@ from functools import cache
 
 import sympy as sp
 
+from tririse.core import layout
 from . import allocation, attitude_loop, dynamics, paper, position_loop, rotations
-from . import symbols as s
+from . import symbols as sym
 from .trig import matrix_is_identically_zero
 
-ANGLES = (*s.eta, s.delta, s.alpha)
-REF_ANGLES = (*s.eta_d,)
+ANGLES = (*sym.eta, sym.delta, sym.alpha)
+REF_ANGLES = (*sym.eta_d,)
 
 
 @dataclass(frozen=True)
@@ -42,14 +43,14 @@ def _zero(mat, angles=ANGLES) -> bool:
 
 
 def check_eq1() -> bool:
-    derived = dynamics.plant()[s.STATE["xi_dot"], :].subs(
-        dict(zip(s.omega_body, sp.zeros(3, 1))))
+    derived = dynamics.plant()[layout.STATE["xi_dot"], :].subs(
+        dict(zip(sym.omega_body, sp.zeros(3, 1))))
     return _zero(paper.eq1_translational_acceleration() - derived)
 
 
 def check_eq1_rotational() -> bool:
-    omega = s.omega_body
-    return _zero(rotations.skew(omega) * s.J * omega - omega.cross(s.J * omega))
+    omega = sym.omega_body
+    return _zero(rotations.skew(omega) * sym.J * omega - omega.cross(sym.J * omega))
 
 
 def check_eq2() -> bool:
@@ -69,7 +70,7 @@ def check_eq6() -> bool:
 
 
 def check_eq7() -> bool:
-    printed = paper.eq7().subs(paper.k3, s.k)  # Assumption 2: k_3 = k
+    printed = paper.eq7().subs(paper.k3, sym.k)  # Assumption 2: k_3 = k
     return _zero(sp.Matrix([-printed[0], *printed[1:]]) - allocation.wrench_simplified())
 
 
@@ -107,7 +108,7 @@ def check_eq15() -> bool:
     P, M = rotations.Psi(), dynamics.mass_matrix()
     C = sp.Matrix(3, 3, sp.symbols("c_1:10"))
     tau = paper.eq15_torque(P, rotations.Phi(), C, u)
-    residual = M * (u + Td) + C * s.eta_dot - P.T * (tau + s.J * P * Td)
+    residual = M * (u + Td) + C * sym.eta_dot - P.T * (tau + sym.J * P * Td)
     return _zero(residual)
 
 
@@ -121,16 +122,16 @@ def check_eq21() -> bool:
 
 
 def check_eq22() -> bool:
-    return _zero(paper.eq22(-s.T) - position_loop.virtual_control(), REF_ANGLES)
+    return _zero(paper.eq22(-sym.T) - position_loop.virtual_control(), REF_ANGLES)
 
 
 def check_eq23() -> bool:
-    return _zero(paper.eq23(-s.T) - position_loop.virtual_control(), REF_ANGLES)
+    return _zero(paper.eq23(-sym.T) - position_loop.virtual_control(), REF_ANGLES)
 
 
 def check_eq24() -> bool:
     positive = sp.Symbol("X", positive=True)  # v_z + g > 0, where arctan and atan2 agree
-    at = {s.v_ctrl[2]: positive - s.g}
+    at = {sym.v_ctrl[2]: positive - sym.g}
     (T_p, _, theta_p), (T, _, theta) = ([e.subs(at) for e in f()] for f in (paper.eq24, position_loop.thrust_and_attitude))
     same = sp.simplify(T_p - T) == 0 and sp.simplify(theta_p - theta) == 0
     return (same and position_loop.check_phi_d_equals_printed_asin()
@@ -139,8 +140,8 @@ def check_eq24() -> bool:
 
 def check_eq26() -> bool:
     """The printed coupling, plus v, against the plant's acceleration."""
-    xi_ddot = dynamics.plant()[s.STATE["xi_dot"], :]
-    return _zero(paper.eq26(-s.T) + s.v_ctrl - xi_ddot.subs(allocation.wrench()[0], s.T))
+    xi_ddot = dynamics.plant()[layout.STATE["xi_dot"], :]
+    return _zero(paper.eq26(-sym.T) + sym.v_ctrl - xi_ddot.subs(allocation.wrench()[0], sym.T))
 
 
 def check_eq29() -> bool:
@@ -360,7 +361,7 @@ def rows() -> tuple[Row, ...]:
         Row("44", "Gain condition on h", _always_consistent, "",
             "Condition. With the derived N_d it needs ‖T̈_d‖∞ and φ⁗_d bounded, i.e. Assumption 5's "
             "T_d ∈ L∞ up to second derivatives (it prints L²). scenarios/paper.toml checks it for its "
-            "disturbance (verify/scenario.py::condition_44_bound).",
+            "disturbance (sim/scenario.py::condition_44_bound).",
             "test_eq39_integral_form_differentiates_to_eq39", definition=True),
     )
 

@@ -8,42 +8,42 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import symbols as s
+from . import symbols as sym
 from .rotations import R_inertial_body, skew
 
 E3 = sp.Matrix([0, 0, 1])
 c, sn = sp.cos, sp.sin
-phi, theta, psi = s.eta
-f1, f2, f3 = s.f_rotor
+phi, theta, psi = sym.eta
+f1, f2, f3 = sym.f_rotor
 k3 = sp.Symbol("k_3", positive=True)  # Eq. (7) prints k_3 although Assumption 2 sets k_i = k
 
 
 def eq3() -> sp.Matrix:
     """Eq. (3) as printed, with Assumptions 1-2 (l1 = l2 = l) and Eq. (6) (mu_i = k f_i):
     [F, tau_phi, tau_theta, tau_psi]."""
-    mu1, mu2, mu3 = (s.k * f for f in s.f_rotor)
+    mu1, mu2, mu3 = (sym.k * f for f in sym.f_rotor)
     return sp.Matrix([
-        -f1 - f2 - f3 * c(s.delta),
-        f1 * s.l * c(s.alpha) - f2 * s.l * c(s.alpha),
-        -(f1 * s.l + f2 * s.l) * sn(s.alpha) + f3 * c(s.delta) * s.l3 - mu3 * sn(s.delta),
-        -mu1 - mu2 + mu3 * c(s.delta) + f3 * sn(s.delta) * s.l3,
+        -f1 - f2 - f3 * c(sym.delta),
+        f1 * sym.l * c(sym.alpha) - f2 * sym.l * c(sym.alpha),
+        -(f1 * sym.l + f2 * sym.l) * sn(sym.alpha) + f3 * c(sym.delta) * sym.l3 - mu3 * sn(sym.delta),
+        -mu1 - mu2 + mu3 * c(sym.delta) + f3 * sn(sym.delta) * sym.l3,
     ])
 
 
 def eq7() -> sp.Matrix:
     """Eq. (7) as printed, k_3 included."""
     return sp.Matrix([
-        -f1 - f2 - f3 * c(s.delta),
-        (f1 - f2) * s.l * c(s.alpha),
-        -(f1 + f2) * s.l * sn(s.alpha) + f3 * c(s.delta) * s.l3,
-        -s.k * (f1 + f2) + k3 * f3 * c(s.delta),
+        -f1 - f2 - f3 * c(sym.delta),
+        (f1 - f2) * sym.l * c(sym.alpha),
+        -(f1 + f2) * sym.l * sn(sym.alpha) + f3 * c(sym.delta) * sym.l3,
+        -sym.k * (f1 + f2) + k3 * f3 * c(sym.delta),
     ])
 
 
 def eq1_translational_acceleration() -> sp.Matrix:
     """Eq. (1), second line, solved for xi_ddot: (-F R e3 + m g e3) / m, with F from Eq. (3)."""
     F = eq3()[0]
-    return (-F * R_inertial_body() * E3 + s.m * s.g * E3) / s.m
+    return (-F * R_inertial_body() * E3 + sym.m * sym.g * E3) / sym.m
 
 
 def eq2(a: sp.Matrix) -> sp.Matrix:
@@ -67,46 +67,46 @@ def eq10() -> sp.Matrix:
 
 def eq12(P: sp.Matrix) -> sp.Matrix:
     """Eq. (12) as printed: M = Psi^T J Psi."""
-    return P.T * s.J * P
+    return P.T * sym.J * P
 
 
 def eq13(P: sp.Matrix, P_dot: sp.Matrix) -> sp.Matrix:
     """Eq. (13) as printed: C = Psi J Psi_dot + Psi S(Psi eta_dot) J Psi (no transposes)."""
-    return P * s.J * P_dot + P * skew(P * s.eta_dot) * s.J * P
+    return P * sym.J * P_dot + P * skew(P * sym.eta_dot) * sym.J * P
 
 
 def eq15_torque(P: sp.Matrix, Phi: sp.Matrix, C: sp.Matrix, u: sp.Matrix) -> sp.Matrix:
     """Eq. (15), first line, as printed: tau = J Psi u + Phi^T C eta_dot."""
-    return s.J * P * u + Phi.T * C * s.eta_dot
+    return sym.J * P * u + Phi.T * C * sym.eta_dot
 
 
 def eq22(F: sp.Expr) -> sp.Matrix:
     """Eq. (22) as printed: v = -(1/m) F R(eta_d) e3 + g e3."""
-    R_d = R_inertial_body().subs(dict(zip(s.eta, s.eta_d)), simultaneous=True)
-    return -F / s.m * R_d * E3 + s.g * E3
+    R_d = R_inertial_body().subs(dict(zip(sym.eta, sym.eta_d)), simultaneous=True)
+    return -F / sym.m * R_d * E3 + sym.g * E3
 
 
 def eq23(F: sp.Expr) -> sp.Matrix:
     """Eq. (23) as printed, componentwise."""
-    pd, td, yd = s.eta_d
+    pd, td, yd = sym.eta_d
     return sp.Matrix([
-        -F / s.m * (c(pd) * sn(td) * c(yd) + sn(pd) * sn(yd)),
-        -F / s.m * (c(pd) * sn(td) * sn(yd) - sn(pd) * c(yd)),
-        -F / s.m * c(td) * c(pd) + s.g,
+        -F / sym.m * (c(pd) * sn(td) * c(yd) + sn(pd) * sn(yd)),
+        -F / sym.m * (c(pd) * sn(td) * sn(yd) - sn(pd) * c(yd)),
+        -F / sym.m * c(td) * c(pd) + sym.g,
     ])
 
 
 def eq24() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """Eq. (24) as printed (v1, v2, v3 read as v_x, v_y, v_z): F, phi_d, theta_d."""
-    vx, vy, vz = s.v_ctrl
-    F = s.m * sp.sqrt(vx**2 + vy**2 + (s.g + vz) ** 2)
-    return (F, sp.asin(s.m / F * (vx * sn(s.psi_d) - vy * c(s.psi_d))),
-            sp.atan(1 / (vz + s.g) * (vx * c(s.psi_d) + vy * sn(s.psi_d))))
+    vx, vy, vz = sym.v_ctrl
+    F = sym.m * sp.sqrt(vx**2 + vy**2 + (sym.g + vz) ** 2)
+    return (F, sp.asin(sym.m / F * (vx * sn(sym.psi_d) - vy * c(sym.psi_d))),
+            sp.atan(1 / (vz + sym.g) * (vx * c(sym.psi_d) + vy * sn(sym.psi_d))))
 
 
 def eq26(F: sp.Expr) -> sp.Matrix:
     """Eq. (26) as printed: delta(eta_d, e_eta) = -(1/m) F R e3 + g e3 - v."""
-    return -F / s.m * R_inertial_body() * E3 + s.g * E3 - s.v_ctrl
+    return -F / sym.m * R_inertial_body() * E3 + sym.g * E3 - sym.v_ctrl
 
 
 def roll_channel_terms(t, e, s_, phi_d, u, T_d, a, b) -> dict[str, sp.Expr]:

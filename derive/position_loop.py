@@ -18,18 +18,19 @@ The outer loop itself, (22)-(24) and (29), does not model the side force, as in 
 from __future__ import annotations
 
 from functools import cache
+from typing import NamedTuple
 
 import sympy as sp
 
-from . import symbols as s
+from . import symbols as sym
 from .dynamics import E3
 from .rotations import R_inertial_body
 from .trig import is_identically_zero
 
 
 def R_at(angles: sp.Matrix) -> sp.Matrix:
-    """R(eta) evaluated at other angles, e.g. the reference attitude eta_d."""
-    return R_inertial_body().subs(dict(zip(s.eta, angles)), simultaneous=True)
+    """Eq. (1): R(eta) evaluated at other angles, e.g. the reference attitude eta_d."""
+    return R_inertial_body().subs(dict(zip(sym.eta, angles)), simultaneous=True)
 
 
 @cache
@@ -38,53 +39,46 @@ def virtual_control() -> sp.Matrix:
 
     The paper prints + g e3 (gravity along +z_I although z_I points up); see derive.errata.
     """
-    return R_at(s.eta_d) * E3 * s.T / s.m - s.g * E3
+    return R_at(sym.eta_d) * E3 * sym.T / sym.m - sym.g * E3
 
 
 def _attitude_components() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """(a, b, c) = (v_x sin psi_d - v_y cos psi_d, v_x cos psi_d + v_y sin psi_d, v_z + g): v + g e3
     in the frame yawed by psi_d, with a^2 + b^2 + c^2 = (T/m)^2."""
-    vx, vy, vz = s.v_ctrl
-    return (vx * sp.sin(s.psi_d) - vy * sp.cos(s.psi_d),
-            vx * sp.cos(s.psi_d) + vy * sp.sin(s.psi_d), vz + s.g)
+    vx, vy, vz = sym.v_ctrl
+    return (vx * sp.sin(sym.psi_d) - vy * sp.cos(sym.psi_d),
+            vx * sp.cos(sym.psi_d) + vy * sp.sin(sym.psi_d), vz + sym.g)
 
 
 @cache
 def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Eq. (24): T [N], phi_d, theta_d [rad] from v [m/s^2] and psi_d [rad].
-
-    T = m |v + g e3|;  phi_d = arctan(a / sqrt(b^2 + c^2));  theta_d = arctan(b / c), with (a, b, c)
-    from ``_attitude_components``.  phi_d equals the printed asin(m a / T) (same sine, cosine
-    > 0) but cannot leave asin's domain by rounding; theta_d is the printed arctan.  Both are the
-    principal branches, valid while the thrust demand points up, c = v_z + g > 0; arctan costs
-    less than atan2 (59 against 149 instructions in glibc).  The staged form of
-    ``staged_attitude``, written out in v and psi_d.
-    """
-    T, phi_d, theta_d, _ = staged_attitude()
-    return unstage(T), unstage(phi_d), unstage(theta_d)
+    """Eq. (24) written out in v [m/s^2] and psi_d [rad]: T [N], phi_d, theta_d [rad] of
+    ``staged_attitude`` (the form generation uses), for the checks and the derivation record."""
+    a = staged_attitude()
+    return unstage(a.T), unstage(a.phi_d), unstage(a.theta_d)
 
 
 @cache
 def outer_loop() -> sp.Matrix:
     """Eq. (29): v = -K_xi E_xi + xi_ddot_d [m/s^2], E_xi = [xi - xi_d, xi_dot - xi_d_dot] (19)."""
-    E_xi = sp.Matrix.vstack(s.xi - s.xi_d, s.xi_dot - s.xi_d_dot)
-    return -s.K_xi * E_xi + s.xi_d_ddot
+    E_xi = sp.Matrix.vstack(sym.xi - sym.xi_d, sym.xi_dot - sym.xi_d_dot)
+    return -sym.K_xi * E_xi + sym.xi_d_ddot
 
 
 @cache
 def acceleration_estimate() -> sp.Matrix:
-    """Model acceleration (1/m) R(eta) (0, -b_3, T) - g e3 [m/s^2] at the measured attitude eta, for
+    """Eq. (1), with the previous command: model acceleration (1/m) R(eta) (0, -b_3, T) - g e3 [m/s^2] at the measured attitude eta, for
     the thrust T [N] of this step and the side force b_3 [N] of the previous one: Eq. (1) without
     disturbances."""
-    return R_inertial_body() * sp.Matrix([0, -s.side_force, s.T]) / s.m - s.g * E3
+    return R_inertial_body() * sp.Matrix([0, -sym.side_force, sym.T]) / sym.m - sym.g * E3
 
 
 @cache
 def virtual_control_rate() -> sp.Matrix:
-    """d/dt of Eq. (29): v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot [m/s^3], with the
+    """Eq. (29), differentiated: d/dt of Eq. (29): v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot [m/s^3], with the
     unmeasured xi_ddot replaced by ``acceleration_estimate``."""
-    E_xi_dot = sp.Matrix.vstack(s.xi_dot - s.xi_d_dot, acceleration_estimate() - s.xi_d_ddot)
-    return -s.K_xi * E_xi_dot + s.xi_d_dddot
+    E_xi_dot = sp.Matrix.vstack(sym.xi_dot - sym.xi_d_dot, acceleration_estimate() - sym.xi_d_ddot)
+    return -sym.K_xi * E_xi_dot + sym.xi_d_dddot
 
 
 #: Stage symbols of (24): (a, b, c) of ``_attitude_components``, rho = sqrt(b^2 + c^2), and their rates.
@@ -96,32 +90,55 @@ def _time_derivative(expr: sp.Expr, variables, rates) -> sp.Expr:
     return sum((sp.diff(expr, x) * xd for x, xd in zip(variables, rates)), sp.Integer(0))
 
 
+class AttitudeStages(NamedTuple):
+    """Each stage of (24) as (symbols, expressions); the symbols of one stage are the variables of the
+    next, so that CSE keeps them."""
+
+    components: tuple[sp.Matrix, sp.Matrix]  # (a, b, c) in (v, psi_d)
+    components_rate: tuple[sp.Matrix, sp.Matrix]  # their time derivatives in (v_dot, psi_d_dot)
+    rho: tuple[sp.Matrix, sp.Matrix]  # rho = sqrt(b^2 + c^2)
+    rho_rate: tuple[sp.Matrix, sp.Matrix]  # its time derivative
+
+
 @cache
-def attitude_stages() -> tuple[tuple[sp.Matrix, sp.Matrix], ...]:
-    """(symbols, expressions) in evaluation order: (a, b, c) in (v, psi_d), their time derivatives in
-    (v_dot, psi_d_dot), then rho and its time derivative.  Every derivative is sympy's chain rule."""
+def attitude_stages() -> AttitudeStages:
+    """Eq. (24), staged: the stages of ``staged_attitude``, in evaluation order.  Every derivative is sympy's chain rule."""
     a, b, c, rho = STAGE
     abc = sp.Matrix(_attitude_components())
-    inputs, rates = [*s.v_ctrl, s.psi_d], [*s.v_ctrl_dot, s.psi_d_dot]
+    inputs, rates = [*sym.v_ctrl, sym.psi_d], [*sym.v_ctrl_dot, sym.psi_d_dot]
     rho_expr = sp.sqrt(b**2 + c**2)
-    return ((STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], abc.applyfunc(lambda e: _time_derivative(e, inputs, rates))),
-            (STAGE[3:4, 0], sp.Matrix([rho_expr])),
-            (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, STAGE[1:3, 0], STAGE_DOT[1:3, 0])])))
+    return AttitudeStages(
+        (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], abc.applyfunc(lambda e: _time_derivative(e, inputs, rates))),
+        (STAGE[3:4, 0], sp.Matrix([rho_expr])),
+        (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, STAGE[1:3, 0], STAGE_DOT[1:3, 0])])))
 
 
-def staged_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Matrix]:
-    """T, phi_d, theta_d of (24) and eta_d_dot, over the stage symbols of ``attitude_stages``:
-    T = m sqrt(a^2 + rho^2), phi_d = arctan(a / rho), theta_d = arctan(b / c), and the rates by the
-    chain rule through the stages."""
+class Attitude(NamedTuple):
+    T: sp.Expr  # [N]
+    phi_d: sp.Expr  # [rad]
+    theta_d: sp.Expr  # [rad]
+    eta_d_dot: sp.Matrix  # [rad/s]
+
+
+def staged_attitude() -> Attitude:
+    """Eq. (24) and its time derivative, as generated: T [N], phi_d, theta_d [rad] and eta_d_dot
+    [rad/s] over the stage symbols of ``attitude_stages`` (v [m/s^2], psi_d [rad] and their rates).
+
+    T = m |v + g e3| = m sqrt(a^2 + rho^2);  phi_d = arctan(a / rho);  theta_d = arctan(b / c), with
+    (a, b, c) from ``_attitude_components``, and the rates by the chain rule through the stages.
+    phi_d equals the printed asin(m a / T) (same sine, cosine > 0) but cannot leave asin's domain by
+    rounding; theta_d is the printed arctan.  Both are the principal branches, valid while the thrust
+    demand points up, c = v_z + g > 0; arctan costs less than atan2 (59 against 149 instructions in
+    glibc)."""
     a, b, c, rho = STAGE
     phi_d, theta_d = sp.atan(a / rho), sp.atan(b / c)
     rates = [_time_derivative(phi_d, (a, rho), (STAGE_DOT[0], STAGE_DOT[3])),
              _time_derivative(theta_d, (b, c), (STAGE_DOT[1], STAGE_DOT[2]))]
-    return s.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, s.psi_d_dot])
+    return Attitude(sym.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, sym.psi_d_dot]))
 
 
 def unstage(expr):
-    """An expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot)."""
+    """Eq. (24), written out: an expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot)."""
     for symbols, values in reversed(attitude_stages()):
         expr = expr.subs(dict(zip(symbols, values)))
     return expr
@@ -129,10 +146,10 @@ def unstage(expr):
 
 @cache
 def reference_attitude_rates() -> sp.Matrix:
-    """eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d), d/dt (phi_d, theta_d) =
+    """Eq. (24), differentiated: eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d), d/dt (phi_d, theta_d) =
     d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself; the
     generated code evaluates the staged form of ``staged_attitude``."""
-    return unstage(staged_attitude()[3])
+    return unstage(staged_attitude().eta_d_dot)
 
 
 def check_thrust_and_attitude_invert_virtual_control() -> bool:
@@ -140,12 +157,12 @@ def check_thrust_and_attitude_invert_virtual_control() -> bool:
     (sin(phi_d), cos(phi_d) sin(theta_d), cos(phi_d) cos(theta_d)) T/m, so on the principal
     branches (T > 0, |phi_d| < pi/2, |theta_d| < pi/2) (24) returns (T, phi_d, theta_d).
     """
-    at_eta_d = dict(zip(s.v_ctrl, virtual_control()))
+    at_eta_d = dict(zip(sym.v_ctrl, virtual_control()))
     a, b, c = (x.subs(at_eta_d) for x in _attitude_components())
-    angles = (s.phi_d, s.theta_d, s.psi_d)
-    T_m = s.T / s.m
-    checks = [a**2 + b**2 + c**2 - T_m**2, a / T_m - sp.sin(s.phi_d),
-              b / T_m - sp.cos(s.phi_d) * sp.sin(s.theta_d), c / T_m - sp.cos(s.phi_d) * sp.cos(s.theta_d)]
+    angles = (sym.phi_d, sym.theta_d, sym.psi_d)
+    T_m = sym.T / sym.m
+    checks = [a**2 + b**2 + c**2 - T_m**2, a / T_m - sp.sin(sym.phi_d),
+              b / T_m - sp.cos(sym.phi_d) * sp.sin(sym.theta_d), c / T_m - sp.cos(sym.phi_d) * sp.cos(sym.theta_d)]
     return all(is_identically_zero(x, angles) for x in checks)
 
 
@@ -154,4 +171,4 @@ def check_phi_d_equals_printed_asin() -> bool:
     (-pi/2, pi/2), where the sine is one-to-one."""
     T, phi_d, _ = thrust_and_attitude()
     a, _, _ = _attitude_components()
-    return sp.simplify(sp.sin(phi_d) - s.m / T * a) == 0
+    return sp.simplify(sp.sin(phi_d) - sym.m / T * a) == 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import allocation, attitude_loop, dynamics, position_loop, rotations
-from . import symbols as s
+from . import symbols as sym
 
 
 def _tex(expr) -> str:
@@ -43,7 +43,7 @@ def sections() -> list[dict]:
          "note": "Coefficient of η̈ after substituting (8) into (1)."},
         {"eq": "(13)", "title": "C(η, η̇), derived",
          "latex": r"C = \Psi^T J \dot\Psi + \Psi^T S(\Psi\dot\eta) J \Psi,\quad C\dot\eta = "
-                  + _tex((C * s.eta_dot).applyfunc(sp.factor_terms)),
+                  + _tex((C * sym.eta_dot).applyfunc(sp.factor_terms)),
          "note": "Equal to the Euler–Lagrange Coriolis vector; η̇ᵀ(Ṁ − 2C)η̇ = 0."},
         {"eq": "(22)", "title": "Virtual control",
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},

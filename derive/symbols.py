@@ -1,109 +1,13 @@
-"""Symbols and layouts shared by every derivation, defined once.
+"""The sympy symbols shared by every derivation, defined once, in the orders of core.layout.
 
 Conventions (docs/conventions.md): inertial frame {I} with z up, body frame {B} with x forward
 and z up, ZYX Euler angles eta = (phi, theta, psi), R = Rz(psi) Ry(theta) Rx(phi) maps {B} to {I}.
 SI units throughout, angles in radians.
-
-The parameter layout below is the order of the run-time parameter vector that every generated
-function takes, and the field order of the C struct ``tri_params``.  The state layout is the
-order of the 12-state vector x = [xi, xi_dot, eta, Omega] of the plant.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
-
-@dataclass(frozen=True)
-class Field:
-    """One field of a layout: a C-struct member or a slice of a state vector."""
-
-    name: str
-    size: int
-    unit: str
-    doc: str
-
-
-# Vehicle parameters: the order of the run-time parameter vector and of struct tri_params.
-PARAM_FIELDS: tuple[Field, ...] = (
-    Field("m", 1, "kg", "vehicle mass"),
-    Field("g", 1, "m/s^2", "gravitational acceleration"),
-    Field("J", 3, "kg m^2", "principal moments of inertia (Jxx, Jyy, Jzz) about the body axes"),
-    Field("l", 1, "m", "distance of front motors 1 and 2 from the centre of mass"),
-    Field("l3", 1, "m", "distance of the tail motor 3 from the centre of mass"),
-    Field("alpha", 1, "rad", "angle between the line motor1-motor2 and the line motor1-origin"),
-    Field("k", 1, "m", "anti-torque ratio mu_i / f_i of every rotor (Eq. 6)"),
-    Field("f_min", 1, "N", "lowest thrust of each motor (tri_controller_step saturates to it)"),
-    Field("f_max", 1, "N", "highest thrust of each motor"),
-    Field("delta_max", 1, "rad", "servo travel: |delta| <= delta_max, in (0, pi/2)"),
-    Field("delta_rate_max", 1, "rad/s", "servo slew rate: |delta_k - delta_(k-1)| <= delta_rate_max dt"),
-)
-
-# Plant state x = [xi, xi_dot, eta, Omega].
-STATE_FIELDS: tuple[Field, ...] = (
-    Field("xi", 3, "m", "position of the centre of mass in {I}"),
-    Field("xi_dot", 3, "m/s", "velocity in {I}"),
-    Field("eta", 3, "rad", "ZYX Euler angles (phi, theta, psi)"),
-    Field("omega_body", 3, "rad/s", "angular velocity of {B} relative to {I}, in {B}"),
-)
-
-
-def layout_slices(fields: tuple[Field, ...]) -> dict[str, slice]:
-    """Slice of each field in the flat vector of a layout."""
-    out, start = {}, 0
-    for f in fields:
-        out[f.name] = slice(start, start + f.size)
-        start += f.size
-    return out
-
-
-def layout_size(fields: tuple[Field, ...]) -> int:
-    return sum(f.size for f in fields)
-
-
-# Controller interface (Eqs. 17-39).  The measurement is the plant state (STATE_FIELDS).
-REFERENCE_FIELDS: tuple[Field, ...] = (
-    Field("xi_d", 3, "m", "reference position in {I}"),
-    Field("xi_d_dot", 3, "m/s", "its first time derivative"),
-    Field("xi_d_ddot", 3, "m/s^2", "its second time derivative (feedforward of Eq. 29)"),
-    Field("xi_d_dddot", 3, "m/s^3", "its third time derivative (enters the reference attitude rates)"),
-    Field("psi_d", 1, "rad", "reference yaw"),
-    Field("psi_d_dot", 1, "rad/s", "reference yaw rate"),
-)
-GAIN_FIELDS: tuple[Field, ...] = (
-    Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]"),
-    Field("alpha", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
-    Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
-    Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
-    Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
-)
-#: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
-#: verify/sim_harness.c reads the command (f, delta) from the first four entries.
-COMMAND_FIELDS: tuple[Field, ...] = (
-    Field("f", 3, "N", "rotor thrusts f1, f2, f3"),
-    Field("delta", 1, "rad", "tail servo angle"),
-    Field("T", 1, "N", "thrust demand along +z_B, Eq. (24)"),
-    Field("tau", 3, "N m", "body torque demand, Eq. (15)"),
-    Field("eta_d", 3, "rad", "reference attitude (phi_d, theta_d from Eq. 24, psi_d)"),
-    Field("eta_d_dot", 3, "rad/s", "reference attitude rates"),
-    Field("e", 3, "rad", "attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18)"),
-    Field("s", 3, "rad/s", "filtered attitude error, Eq. (30)"),
-    Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
-)
-#: What tri_controller_update returns besides the command (struct tri_update): what
-#: tri_controller_step needs to saturate, check and advance the step.
-UPDATE_FIELDS: tuple[Field, ...] = (
-    Field("tail_a", 1, "N", "a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0"),
-    Field("side_force", 1, "N", "b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command"),
-    Field("w_now", 3, "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
-    Field("w_next", 3, "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
-    Field("lift", 1, "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0"),
-)
-
-STATE = layout_slices(STATE_FIELDS)
-N_STATE = layout_size(STATE_FIELDS)
-N_PARAM = layout_size(PARAM_FIELDS)
 
 # --- Symbols -------------------------------------------------------------------------------
 m, g = sp.symbols("m g", positive=True)

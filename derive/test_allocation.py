@@ -1,26 +1,26 @@
 import numpy as np
 import sympy as sp
 
-from tririse.config import load_vehicle
+from tririse.core.params import load_vehicle
 from tririse.derive import allocation as a
-from tririse.derive import symbols as s
-from tririse.paths import DEFAULT_PARAMS
+from tririse.derive import symbols as sym
+from tririse.core.paths import DEFAULT_PARAMS
 
-PAPER = dict(zip(s.PARAMS, load_vehicle(DEFAULT_PARAMS).vector()))
+PAPER = dict(zip(sym.PARAMS, load_vehicle(DEFAULT_PARAMS).vector()))
 
 
 def test_wrench_of_exact_inverse_is_identity_symbolically():
     f, delta = a.wrench_inverse()
-    back = a.wrench().subs({**dict(zip(s.f_rotor, f)), s.delta: delta}, simultaneous=True)
+    back = a.wrench().subs({**dict(zip(sym.f_rotor, f)), sym.delta: delta}, simultaneous=True)
     # cos(atan2(b, a)) sqrt(a^2 + b^2) = a and sin(...) sqrt(...) = b hold for all (a, b).
     back = back.applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
-    assert (back - sp.Matrix([s.T, *s.tau])).applyfunc(sp.simplify) == sp.zeros(4, 1)
+    assert (back - sp.Matrix([sym.T, *sym.tau])).applyfunc(sp.simplify) == sp.zeros(4, 1)
 
 
 def test_exact_inverse_recovers_thrusts_and_servo_angle():
     f_sym, d_sym = a.wrench_inverse()
-    fwd = sp.lambdify([*s.f_rotor, s.delta], a.wrench().subs(PAPER))
-    inv = sp.lambdify([s.T, *s.tau], [*f_sym.subs(PAPER), d_sym.subs(PAPER)])
+    fwd = sp.lambdify([*sym.f_rotor, sym.delta], a.wrench().subs(PAPER))
+    inv = sp.lambdify([sym.T, *sym.tau], [*f_sym.subs(PAPER), d_sym.subs(PAPER)])
     rng = np.random.default_rng(1)
     for _ in range(200):
         f, delta = rng.uniform(0.1, 5, 3), rng.uniform(-np.pi / 4, np.pi / 4)
@@ -30,26 +30,26 @@ def test_exact_inverse_recovers_thrusts_and_servo_angle():
 
 def test_allocation_system_is_never_singular():
     det = sp.factor(a.allocation_matrix().det())
-    assert det == -2 * s.l * sp.cos(s.alpha) * (2 * s.k**2 + s.l * s.l3 * sp.sin(s.alpha) + s.l3**2)
+    assert det == -2 * sym.l * sp.cos(sym.alpha) * (2 * sym.k**2 + sym.l * sym.l3 * sp.sin(sym.alpha) + sym.l3**2)
 
 
 def test_simplified_wrench_has_rank_three_where_exact_has_four():
-    args = [*s.f_rotor, s.delta]
-    at = {**PAPER, s.f_rotor[0]: 2, s.f_rotor[1]: 2, s.f_rotor[2]: 1.5, s.delta: 0.1}
+    args = [*sym.f_rotor, sym.delta]
+    at = {**PAPER, sym.f_rotor[0]: 2, sym.f_rotor[1]: 2, sym.f_rotor[2]: 1.5, sym.delta: 0.1}
     assert a.wrench().jacobian(args).subs(at).rank() == 4
     assert a.wrench_simplified().jacobian(args).rank() == 3
 
 
 def test_simplified_wrench_misses_the_yaw_torque_of_the_tilted_tail():
     # At delta = 20 deg (the paper's reported servo range), what Eq. (7) drops is f3 l3 sin(delta).
-    at = {**PAPER, s.f_rotor[0]: 2, s.f_rotor[1]: 2, s.f_rotor[2]: 1.5, s.delta: sp.rad(20)}
+    at = {**PAPER, sym.f_rotor[0]: 2, sym.f_rotor[1]: 2, sym.f_rotor[2]: 1.5, sym.delta: sp.rad(20)}
     lost = (a.wrench() - a.wrench_simplified()).subs(at)
-    assert abs(float(lost[3]) - 1.5 * float(PAPER[s.l3]) * np.sin(np.radians(20))) < 1e-12
-    assert abs(float(lost[2]) + float(PAPER[s.k]) * 1.5 * np.sin(np.radians(20))) < 1e-12
+    assert abs(float(lost[3]) - 1.5 * float(PAPER[sym.l3]) * np.sin(np.radians(20))) < 1e-12
+    assert abs(float(lost[2]) + float(PAPER[sym.k]) * 1.5 * np.sin(np.radians(20))) < 1e-12
 
 
 def test_fixed_servo_inverse_solves_the_first_three_rows_of_eq3():
-    B = a.wrench()[0:3, 0].jacobian(s.f_rotor)
+    B = a.wrench()[0:3, 0].jacobian(sym.f_rotor)
     assert (a.fixed_servo_inverse() * B).applyfunc(sp.simplify) == sp.eye(3)
 
 
@@ -57,6 +57,6 @@ def test_thrust_direction_at_a_fixed_servo_is_positive_within_the_travel():
     assert a.thrust_direction_is_positive()
     # numerically: positive up to atan(l3 / k) = 86.3 deg for the paper's vehicle, negative beyond
     column = a.fixed_servo_inverse()[:, 0].subs(PAPER)
-    limit = np.degrees(np.arctan(float(PAPER[s.l3] / PAPER[s.k])))
-    assert all(float(x.subs(s.delta, sp.rad(limit - 0.5))) > 0 for x in column)
-    assert float(column[0].subs(s.delta, sp.rad(limit + 0.5))) < 0
+    limit = np.degrees(np.arctan(float(PAPER[sym.l3] / PAPER[sym.k])))
+    assert all(float(x.subs(sym.delta, sp.rad(limit - 0.5))) > 0 for x in column)
+    assert float(column[0].subs(sym.delta, sp.rad(limit + 0.5))) < 0

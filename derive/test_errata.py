@@ -3,8 +3,9 @@ import sys
 
 import sympy as sp
 
+from tririse.core import layout
 from tririse.derive import allocation, dynamics, errata, paper, position_loop, rotations
-from tririse.derive import symbols as s
+from tririse.derive import symbols as sym
 from tririse.derive.trig import matrix_is_identically_zero
 
 
@@ -20,12 +21,12 @@ def test_eq1_printed_translation_has_gravity_upwards_and_no_side_force():
     assert errata.check_eq1_rotational()
     assert not errata.check_eq1()
     # At rest with no thrust the printed equation accelerates the vehicle upwards at g.
-    idle = {**dict(zip(s.f_rotor, [0, 0, 0])), **dict(zip(s.eta, [0, 0, 0]))}
-    assert paper.eq1_translational_acceleration().subs(idle) == sp.Matrix([0, 0, s.g])
+    idle = {**dict(zip(sym.f_rotor, [0, 0, 0])), **dict(zip(sym.eta, [0, 0, 0]))}
+    assert paper.eq1_translational_acceleration().subs(idle) == sp.Matrix([0, 0, sym.g])
     # Apart from gravity, the difference is exactly the tail's side force R (0, -f3 sin(delta), 0)/m.
-    side = rotations.R_inertial_body() * sp.Matrix([0, -s.f_rotor[2] * sp.sin(s.delta), 0]) / s.m
-    derived = dynamics.plant()[s.STATE["xi_dot"], :]
-    diff = paper.eq1_translational_acceleration() - derived - 2 * s.g * dynamics.E3 + side
+    side = rotations.R_inertial_body() * sp.Matrix([0, -sym.f_rotor[2] * sp.sin(sym.delta), 0]) / sym.m
+    derived = dynamics.plant()[layout.STATE["xi_dot"], :]
+    diff = paper.eq1_translational_acceleration() - derived - 2 * sym.g * dynamics.E3 + side
     assert matrix_is_identically_zero(diff, errata.ANGLES)
 
 
@@ -37,10 +38,10 @@ def test_eq3_geometry_reproduces_printed_wrench():
     assert errata.check_eq3()
     # With the spins the text states read from above, the yaw reaction torques flip sign.
     flipped = [-x for x in allocation.SPIN]
-    forces = [fi * n for fi, n in zip(s.f_rotor, allocation.rotor_axes(s.delta))]
+    forces = [fi * n for fi, n in zip(sym.f_rotor, allocation.rotor_axes(sym.delta))]
     torque = sp.zeros(3, 1)
     for r, F, sigma in zip(allocation.rotor_positions(), forces, flipped):
-        torque += r.cross(F) - sigma * s.k * F
+        torque += r.cross(F) - sigma * sym.k * F
     assert sp.expand(torque[2] - allocation.wrench()[3]) != 0
 
 
@@ -50,8 +51,8 @@ def test_eq6_follows_from_eq4_and_eq5():
 
 def test_eq7_loses_yaw_authority():
     assert errata.check_eq7()
-    assert not matrix_is_identically_zero(paper.eq7() - paper.eq7().subs(paper.k3, s.k), ())
-    assert allocation.wrench_simplified().jacobian([*s.f_rotor, s.delta]).rank() == 3
+    assert not matrix_is_identically_zero(paper.eq7() - paper.eq7().subs(paper.k3, sym.k), ())
+    assert allocation.wrench_simplified().jacobian([*sym.f_rotor, sym.delta]).rank() == 3
 
 
 def test_eq8_phi_inverts_psi():
@@ -74,10 +75,10 @@ def test_eq13_printed_without_transposes_is_not_the_coriolis_matrix():
     assert not errata.check_eq13()
     printed = paper.eq13(rotations.Psi(), rotations.Psi_dot())
     _, c_el = dynamics.euler_lagrange_terms()
-    assert not matrix_is_identically_zero(printed * s.eta_dot - c_el, s.eta)
+    assert not matrix_is_identically_zero(printed * sym.eta_dot - c_el, sym.eta)
     # At a concrete attitude the two differ numerically, e.g. phi = 0.3, theta = 0.2.
-    at = {s.phi: 0.3, s.theta: 0.2, s.psi: 0, **dict(zip(s.eta_dot, [1, 0.5, 0.2])),
-          s.Jxx: 2e-3, s.Jyy: 8.3e-3, s.Jzz: 8.2e-3}
+    at = {sym.phi: 0.3, sym.theta: 0.2, sym.psi: 0, **dict(zip(sym.eta_dot, [1, 0.5, 0.2])),
+          sym.Jxx: 2e-3, sym.Jyy: 8.3e-3, sym.Jzz: 8.2e-3}
     gap = (printed - dynamics.coriolis_matrix()).subs(at)
     assert max(abs(float(x)) for x in gap) > 1e-4
 
@@ -92,9 +93,9 @@ def test_eq21_error_dynamics():
 
 def test_eq22_and_eq23_printed_gravity_sign():
     assert not errata.check_eq22() and not errata.check_eq23()
-    gap = paper.eq22(-s.T) - position_loop.virtual_control()
-    assert gap.applyfunc(sp.simplify) == sp.Matrix([0, 0, 2 * s.g])
-    assert (paper.eq23(-s.T) - paper.eq22(-s.T)).applyfunc(sp.simplify) == sp.zeros(3, 1)
+    gap = paper.eq22(-sym.T) - position_loop.virtual_control()
+    assert gap.applyfunc(sp.simplify) == sp.Matrix([0, 0, 2 * sym.g])
+    assert (paper.eq23(-sym.T) - paper.eq22(-sym.T)).applyfunc(sp.simplify) == sp.zeros(3, 1)
 
 
 def test_eq24_inverts_derived_virtual_control():
@@ -113,9 +114,9 @@ def test_table_statuses_are_the_checks():
 
 def test_eq26_printed_coupling_has_gravity_sign_and_no_side_force():
     assert not errata.check_eq26()
-    xi_ddot = dynamics.plant()[s.STATE["xi_dot"], :].subs(allocation.wrench()[0], s.T)
-    side = rotations.R_inertial_body() * sp.Matrix([0, -s.f_rotor[2] * sp.sin(s.delta), 0]) / s.m
-    gap = paper.eq26(-s.T) + s.v_ctrl - xi_ddot - 2 * s.g * dynamics.E3 + side
+    xi_ddot = dynamics.plant()[layout.STATE["xi_dot"], :].subs(allocation.wrench()[0], sym.T)
+    side = rotations.R_inertial_body() * sp.Matrix([0, -sym.f_rotor[2] * sp.sin(sym.delta), 0]) / sym.m
+    gap = paper.eq26(-sym.T) + sym.v_ctrl - xi_ddot - 2 * sym.g * dynamics.E3 + side
     assert matrix_is_identically_zero(gap, errata.ANGLES)
 
 

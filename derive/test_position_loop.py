@@ -3,7 +3,7 @@ import numpy as np
 import sympy as sp
 
 from tririse.derive import position_loop as pl
-from tririse.derive import symbols as s
+from tririse.derive import symbols as sym
 
 
 def test_thrust_and_attitude_invert_the_virtual_control():
@@ -14,9 +14,9 @@ def test_thrust_and_attitude_invert_the_virtual_control():
 def test_reference_rates_are_the_time_derivative_of_eq24():
     """Along v(t), psi_d(t) polynomials, the derived eta_d_dot equals central differences of (24)."""
     T, phi_d, theta_d = pl.thrust_and_attitude()
-    args = (*s.v_ctrl, s.psi_d, s.g, s.m)
+    args = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m)
     angles = sp.lambdify(args, [phi_d, theta_d])
-    rates = sp.lambdify((*args, *s.v_ctrl_dot, s.psi_d_dot), list(pl.reference_attitude_rates()))
+    rates = sp.lambdify((*args, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.reference_attitude_rates()))
     rng = np.random.default_rng(3)
     for _ in range(50):
         c = rng.uniform(-3, 3, (4, 3))  # v(t) = c0 + c1 t + c2 t^2, psi_d(t) = c3 . (1, t, t^2)
@@ -34,15 +34,15 @@ def test_acceleration_estimate_vanishes_at_a_tilted_hover_only_with_the_side_for
     """Hover with roll phi balancing the side force b3: (0, -b3, T) rotated is m g e3.  The estimate
     without b3 would report b3/m of sideways acceleration, the bias docs/scenarios.md describes."""
     b3, T, phi = sp.symbols("b3 T phi0", positive=True)
-    at = {s.phi: -phi, s.theta: 0, s.psi: 0, s.side_force: b3, s.T: T}  # roll left against b3
+    at = {sym.phi: -phi, sym.theta: 0, sym.psi: 0, sym.side_force: b3, sym.T: T}  # roll left against b3
     est = pl.acceleration_estimate().subs(at)
-    balance = {b3: s.m * s.g * sp.sin(phi), T: s.m * s.g * sp.cos(phi)}  # R_x(phi)(0, -b3, T) = (0, 0, m g) at roll -phi0
+    balance = {b3: sym.m * sym.g * sp.sin(phi), T: sym.m * sym.g * sp.cos(phi)}  # R_x(phi)(0, -b3, T) = (0, 0, m g) at roll -phi0
     assert sp.simplify(est.subs(balance)) == sp.zeros(3, 1)
     without = est.subs(b3, 0).subs(balance)
-    assert sp.simplify(without.dot(without) - (s.g * sp.sin(phi)) ** 2) == 0  # |bias| = b3 / m
+    assert sp.simplify(without.dot(without) - (sym.g * sp.sin(phi)) ** 2) == 0  # |bias| = b3 / m
 
 
 def test_outer_loop_is_pd_on_position_with_acceleration_feedforward():
     v = pl.outer_loop()
-    assert v.jacobian(s.xi) == -s.K_xi[:, 0:3] and v.jacobian(s.xi_dot) == -s.K_xi[:, 3:6]
-    assert v.jacobian(s.xi_d_ddot) == sp.eye(3)
+    assert v.jacobian(sym.xi) == -sym.K_xi[:, 0:3] and v.jacobian(sym.xi_dot) == -sym.K_xi[:, 3:6]
+    assert v.jacobian(sym.xi_d_ddot) == sp.eye(3)

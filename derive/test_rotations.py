@@ -1,13 +1,13 @@
 import sympy as sp
 
 from tririse.derive import rotations as r
-from tririse.derive import symbols as s
+from tririse.derive import symbols as sym
 from tririse.derive.trig import matrix_is_identically_zero
 
 
 def test_rotation_is_orthonormal_with_unit_determinant():
     assert r.check_rotation_is_orthonormal()
-    assert matrix_is_identically_zero(sp.Matrix([r.R_inertial_body().det() - 1]), s.eta)
+    assert matrix_is_identically_zero(sp.Matrix([r.R_inertial_body().det() - 1]), sym.eta)
 
 
 def test_body_rate_matrix_is_skew():
@@ -16,15 +16,15 @@ def test_body_rate_matrix_is_skew():
 
 def test_psi_agrees_with_composed_angular_velocities():
     # Omega = phi_dot e1 + Rx^T theta_dot e2 + Rx^T Ry^T psi_dot e3, a second derivation.
-    Rx, Ry = r.elementary_rotation(0, s.phi), r.elementary_rotation(1, s.theta)
+    Rx, Ry = r.elementary_rotation(0, sym.phi), r.elementary_rotation(1, sym.theta)
     e1, e2, e3 = (sp.eye(3)[:, i] for i in range(3))
-    omega = s.phi_dot * e1 + s.theta_dot * Rx.T * e2 + s.psi_dot * Rx.T * Ry.T * e3
-    assert matrix_is_identically_zero(omega - r.Psi() * s.eta_dot, s.eta)
+    omega = sym.phi_dot * e1 + sym.theta_dot * Rx.T * e2 + sym.psi_dot * Rx.T * Ry.T * e3
+    assert matrix_is_identically_zero(omega - r.Psi() * sym.eta_dot, sym.eta)
 
 
 def test_phi_inverts_psi_and_is_singular_at_vertical_pitch():
-    assert matrix_is_identically_zero(r.Phi() * r.Psi() - sp.eye(3), s.eta)
-    assert matrix_is_identically_zero(sp.Matrix([r.Psi().det() - sp.cos(s.theta)]), s.eta)
+    assert matrix_is_identically_zero(r.Phi() * r.Psi() - sp.eye(3), sym.eta)
+    assert matrix_is_identically_zero(sp.Matrix([r.Psi().det() - sp.cos(sym.theta)]), sym.eta)
 
 
 def test_skew_is_the_cross_product_and_vee_inverts_it():

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:fc94441054cd9825a2dd71d4df91f5e038a722ae3e056676ebf2163f870af53f
+ * Input hash: sha256:afc006d99cf1f8910de4634059544f48f76c20a77214f83c4c71937398301f0b
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -1353,17 +1353,18 @@ static int tri_disarm(tri_controller *c, int status) {
 /* The first field of *p out of range (documented at tri_controller_init), or TRI_OK. */
 static int tri_check_params(const tri_params *p) {
   int i;
-  if (!(p->m > TRI_C(0.0) && isfinite(p->m))) return TRI_ERR_PARAMS;
-  if (!(p->g > TRI_C(0.0) && isfinite(p->g))) return TRI_ERR_PARAMS;
-  for (i = 0; i < 3; ++i) if (!(p->J[i] > TRI_C(0.0) && isfinite(p->J[i]))) return TRI_ERR_PARAMS;
-  if (!(p->l > TRI_C(0.0) && isfinite(p->l))) return TRI_ERR_PARAMS;
-  if (!(p->l3 > TRI_C(0.0) && isfinite(p->l3))) return TRI_ERR_PARAMS;
-  if (!(p->alpha > TRI_C(0.0) && p->alpha < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
-  if (!(p->k > TRI_C(0.0) && isfinite(p->k))) return TRI_ERR_PARAMS;
-  if (!(p->f_min >= TRI_C(0.0) && isfinite(p->f_min))) return TRI_ERR_PARAMS;
-  if (!(p->f_max > TRI_C(0.0) && isfinite(p->f_max))) return TRI_ERR_PARAMS;
-  if (!(p->delta_max > TRI_C(0.0) && p->delta_max < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
-  if (!(p->delta_rate_max > TRI_C(0.0) && isfinite(p->delta_rate_max))) return TRI_ERR_PARAMS;
+  if (!(p->m >= TRI_C(1e-15) && p->m <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->g >= TRI_C(1e-15) && p->g <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  for (i = 0; i < 3; ++i) if (!(p->J[i] >= TRI_C(1e-15) && p->J[i] <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->l >= TRI_C(1e-15) && p->l <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->l3 >= TRI_C(1e-15) && p->l3 <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->alpha >= TRI_C(1e-15) && p->alpha < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
+  if (!(p->k >= TRI_C(1e-15) && p->k <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->f_min == TRI_C(0.0) || (p->f_min >= TRI_C(1e-15) && p->f_min <= TRI_C(1000000000000000.0)))) return TRI_ERR_PARAMS;
+  if (!(p->f_max == TRI_C(0.0) || (p->f_max >= TRI_C(1e-15) && p->f_max <= TRI_C(1000000000000000.0)))) return TRI_ERR_PARAMS;
+  if (!(p->delta_max >= TRI_C(1e-15) && p->delta_max < TRI_C(1.5707963267948966))) return TRI_ERR_PARAMS;
+  if (!(p->delta_rate_max >= TRI_C(1e-15) && p->delta_rate_max <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
+  if (!(p->J[0] <= p->J[1] + p->J[2] && p->J[1] <= p->J[0] + p->J[2] && p->J[2] <= p->J[0] + p->J[1])) return TRI_ERR_PARAMS;
   if (!(p->f_max > p->f_min)) return TRI_ERR_PARAMS;
   if (!(p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max))) return TRI_ERR_PARAMS;
   return TRI_OK;
@@ -1543,10 +1544,17 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    cmd->saturation = tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)
-                          ? 0
-                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
-                                         &upd.side_force);
+    if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
+      cmd->saturation = 0;
+    } else {
+      cmd->saturation = tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
+                                     &upd.side_force);
+      /* the re-solve at a clamped servo angle divides by the geometry: with degenerate parameters
+         (l sin(alpha) underflowing, found by the fuzzer) it can overflow, and such a command is
+         never returned */
+      if (!(TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + upd.side_force) == TRI_C(0.0)))
+        return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+    }
   }
   if (c->law == TRI_LAW_RISE) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:fc94441054cd9825a2dd71d4df91f5e038a722ae3e056676ebf2163f870af53f
+ * Input hash: sha256:afc006d99cf1f8910de4634059544f48f76c20a77214f83c4c71937398301f0b
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -259,8 +259,9 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
  * c->status: TRI_ERR_ARG if law is unknown; TRI_ERR_PARAMS if a parameter is NaN, infinite, not
- * positive (f_min: negative), alpha or delta_max is not in (0, pi/2), f_max <= f_min, or
- * k tan(delta_max) >= l3 (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
+ * positive (f_min: negative), non-zero of a magnitude outside [1e-15, 1e+15], alpha or delta_max
+ * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
+ * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
  * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
  * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

@@ -219,10 +219,17 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    cmd->saturation = tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)
-                          ? 0
-                          : tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
-                                         &upd.side_force);
+    if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
+      cmd->saturation = 0;
+    } else {
+      cmd->saturation = tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
+                                     &upd.side_force);
+      /* the re-solve at a clamped servo angle divides by the geometry: with degenerate parameters
+         (l sin(alpha) underflowing, found by the fuzzer) it can overflow, and such a command is
+         never returned */
+      if (!(TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + upd.side_force) == TRI_C(0.0)))
+        return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+    }
   }
   if (c->law == TRI_LAW_RISE) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;

@@ -32,32 +32,22 @@ typedef double tri_real;
 /* Status returned by every function.  The model functions return TRI_OK or TRI_ERR_NULL, and
  * tri_wrench_inverse also TRI_ERR_NUMERIC; the controller's codes are below, each for one cause. */
 enum tri_status {
-  TRI_OK = 0,              /* success */
-  TRI_ERR_NULL = 1,        /* a pointer argument was NULL; nothing was written */
-  TRI_ERR_ARG = 2,         /* tri_controller_init: the law is not an enum tri_law */
-  TRI_ERR_PARAMS = 3,      /* a tri_params field is NaN, +-Inf or out of range (see tri_controller_init) */
-  TRI_ERR_GAINS = 4,       /* a tri_gains field is NaN, +-Inf or out of range */
-  TRI_ERR_DT = 5,          /* dt is not in (0, TRI_DT_MAX], or is NaN */
-  TRI_ERR_MEASUREMENT = 6, /* a tri_measurement field is NaN or +-Inf */
-  TRI_ERR_REFERENCE = 7,   /* a tri_reference field is NaN or +-Inf */
-  TRI_ERR_ATTITUDE = 8,    /* |pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular */
-  TRI_ERR_THRUST = 9,      /* the position loop demands g + v_z <= 0: zero or downward thrust */
-  TRI_ERR_NUMERIC = 10     /* a finite input overflowed inside the step (a result is not finite) */
+{% for line in status_enum %}
+  {{ line }}
+{% endfor %}
 };
 
 /* Bits of tri_command.saturation: which limit the step's allocation met, and what it gave up.
  * Priority: roll and pitch torque first, then collective thrust, then yaw torque. */
 enum tri_saturation {
-  TRI_SAT_MOTOR = 1,      /* a motor thrust is at f_min or f_max (so thrust or roll-pitch gave way) */
-  TRI_SAT_SERVO = 2,      /* the servo is at +-delta_max or at its slew-rate limit */
-  TRI_SAT_THRUST = 4,     /* the collective thrust differs from the demand T */
-  TRI_SAT_ROLL_PITCH = 8, /* the roll and pitch torques are scaled down (RISE roll, pitch integrators held) */
-  TRI_SAT_YAW = 16        /* the yaw torque differs from the demand (RISE yaw integrator held) */
+{% for line in saturation_enum %}
+  {{ line }}
+{% endfor %}
 };
 
 /* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
 #ifndef TRI_DT_MAX
-#define TRI_DT_MAX TRI_C(0.1)
+#define TRI_DT_MAX {{ dt_max }}
 #endif
 /* |pitch| [rad] ({{ pitch_limit_deg }} deg) from which tri_controller_step refuses a measurement. */
 #define TRI_PITCH_LIMIT {{ pitch_limit }}
@@ -106,8 +96,9 @@ typedef struct tri_update {
 
 /* Inner-loop law. */
 enum tri_law {
-  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
-  TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
+{% for line in law_enum %}
+  {{ line }}
+{% endfor %}
 };
 
 /* Controller: a copy of the parameters and gains, and the RISE state.  Set up with
@@ -143,8 +134,9 @@ int {{ fn.name }}({{ fn.c_params }});
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
  * c->status: TRI_ERR_ARG if law is unknown; TRI_ERR_PARAMS if a parameter is NaN, infinite, not
- * positive (f_min: negative), alpha or delta_max is not in (0, pi/2), f_max <= f_min, or
- * k tan(delta_max) >= l3 (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
+ * positive (f_min: negative), non-zero of a magnitude outside [{{ magnitude_min }}, {{ magnitude_max }}], alpha or delta_max
+ * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
+ * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
  * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
  * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

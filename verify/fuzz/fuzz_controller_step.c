@@ -1,4 +1,4 @@
-/* libFuzzer harness for tri_controller_init / tri_controller_step (verify/fuzz.py builds it with
+/* libFuzzer harness for tri_controller_init / tri_controller_step (verify/checks/fuzzing.py builds it with
  * clang -fsanitize=fuzzer,address,undefined).
  *
  * The input is a list of 9-byte records over one flat vector v = [tri_params | tri_gains |

@@ -1,4 +1,4 @@
-/* libFuzzer harness for tri_wrench_inverse (verify/fuzz.py builds it with
+/* libFuzzer harness for tri_wrench_inverse (verify/checks/fuzzing.py builds it with
  * clang -fsanitize=fuzzer,address,undefined).
  *
  * The input is the wrench w[4] as raw doubles (NaN, Inf, huge and subnormal included), then up to

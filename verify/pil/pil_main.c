@@ -1,5 +1,5 @@
 /* Processor-in-the-loop program: runs every public function of generated/ on the input vectors of
- * pil_cases.h (written by verify/embedded.py) and prints each output as the hex bits of its
+ * pil_cases.h (written by verify/checks/embedded.py) and prints each output as the hex bits of its
  * floats, one line per call: "<function> <case> <hex> <hex> ...".  On the Cortex-M4 it also
  * measures each function's stack depth by painting the stack below it ("stack <function> <bytes>").
  * Built in single precision only. */

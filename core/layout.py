@@ -1,0 +1,216 @@
+"""Layouts shared by every layer, defined once: the C structs, the state vector, and the codes and
+limits of the controller.  Plain data (no sympy), so that loaders and bindings need no derivation.
+
+The parameter layout is the order of the run-time parameter vector that every generated function
+takes, and the field order of the C struct ``tri_params``.  The state layout is the order of the
+12-state vector x = [xi, xi_dot, eta, Omega] of the plant.  codegen renders the header from these
+tables; verify's ctypes mirrors and the numpy oracle read them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Field:
+    """One field of a layout: a C-struct member or a slice of a state vector."""
+
+    name: str
+    size: int
+    unit: str
+    doc: str
+
+
+# Vehicle parameters: the order of the run-time parameter vector and of struct tri_params.
+PARAM_FIELDS: tuple[Field, ...] = (
+    Field("m", 1, "kg", "vehicle mass"),
+    Field("g", 1, "m/s^2", "gravitational acceleration"),
+    Field("J", 3, "kg m^2", "principal moments of inertia (Jxx, Jyy, Jzz) about the body axes"),
+    Field("l", 1, "m", "distance of front motors 1 and 2 from the centre of mass"),
+    Field("l3", 1, "m", "distance of the tail motor 3 from the centre of mass"),
+    Field("alpha", 1, "rad", "angle between the line motor1-motor2 and the line motor1-origin"),
+    Field("k", 1, "m", "anti-torque ratio mu_i / f_i of every rotor (Eq. 6)"),
+    Field("f_min", 1, "N", "lowest thrust of each motor (tri_controller_step saturates to it)"),
+    Field("f_max", 1, "N", "highest thrust of each motor"),
+    Field("delta_max", 1, "rad", "servo travel: |delta| <= delta_max, in (0, pi/2)"),
+    Field("delta_rate_max", 1, "rad/s", "servo slew rate: |delta_k - delta_(k-1)| <= delta_rate_max dt"),
+)
+
+# Plant state x = [xi, xi_dot, eta, Omega].
+STATE_FIELDS: tuple[Field, ...] = (
+    Field("xi", 3, "m", "position of the centre of mass in {I}"),
+    Field("xi_dot", 3, "m/s", "velocity in {I}"),
+    Field("eta", 3, "rad", "ZYX Euler angles (phi, theta, psi)"),
+    Field("omega_body", 3, "rad/s", "angular velocity of {B} relative to {I}, in {B}"),
+)
+
+
+def layout_slices(fields: tuple[Field, ...]) -> dict[str, slice]:
+    """Slice of each field in the flat vector of a layout."""
+    out, start = {}, 0
+    for f in fields:
+        out[f.name] = slice(start, start + f.size)
+        start += f.size
+    return out
+
+
+def layout_size(fields: tuple[Field, ...]) -> int:
+    return sum(f.size for f in fields)
+
+
+# Controller interface (Eqs. 17-39).  The measurement is the plant state (STATE_FIELDS).
+REFERENCE_FIELDS: tuple[Field, ...] = (
+    Field("xi_d", 3, "m", "reference position in {I}"),
+    Field("xi_d_dot", 3, "m/s", "its first time derivative"),
+    Field("xi_d_ddot", 3, "m/s^2", "its second time derivative (feedforward of Eq. 29)"),
+    Field("xi_d_dddot", 3, "m/s^3", "its third time derivative (enters the reference attitude rates)"),
+    Field("psi_d", 1, "rad", "reference yaw"),
+    Field("psi_d_dot", 1, "rad/s", "reference yaw rate"),
+)
+GAIN_FIELDS: tuple[Field, ...] = (
+    Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]"),
+    Field("alpha", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
+    Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
+    Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
+    Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
+)
+#: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
+#: sim/sim_harness.c reads the command (f, delta) from the first four entries.
+COMMAND_FIELDS: tuple[Field, ...] = (
+    Field("f", 3, "N", "rotor thrusts f1, f2, f3"),
+    Field("delta", 1, "rad", "tail servo angle"),
+    Field("T", 1, "N", "thrust demand along +z_B, Eq. (24)"),
+    Field("tau", 3, "N m", "body torque demand, Eq. (15)"),
+    Field("eta_d", 3, "rad", "reference attitude (phi_d, theta_d from Eq. 24, psi_d)"),
+    Field("eta_d_dot", 3, "rad/s", "reference attitude rates"),
+    Field("e", 3, "rad", "attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18)"),
+    Field("s", 3, "rad/s", "filtered attitude error, Eq. (30)"),
+    Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
+)
+#: What tri_controller_update returns besides the command (struct tri_update): what
+#: tri_controller_step needs to saturate, check and advance the step.
+UPDATE_FIELDS: tuple[Field, ...] = (
+    Field("tail_a", 1, "N", "a3 = f3 cos(delta), the tail thrust along +z_B; delta is valid if a3 > 0"),
+    Field("side_force", 1, "N", "b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command"),
+    Field("w_now", 3, "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
+    Field("w_next", 3, "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
+    Field("lift", 1, "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0"),
+)
+
+STATE = layout_slices(STATE_FIELDS)
+N_STATE = layout_size(STATE_FIELDS)
+
+
+@dataclass(frozen=True)
+class Code:
+    """One constant of a C enum, TRI_<name> = value, with its comment."""
+
+    name: str
+    value: int
+    doc: str
+
+
+#: enum tri_status: every function returns one of these.
+STATUS_CODES: tuple[Code, ...] = (
+    Code("OK", 0, "success"),
+    Code("ERR_NULL", 1, "a pointer argument was NULL; nothing was written"),
+    Code("ERR_ARG", 2, "tri_controller_init: the law is not an enum tri_law"),
+    Code("ERR_PARAMS", 3, "a tri_params field is NaN, +-Inf or out of range (see tri_controller_init)"),
+    Code("ERR_GAINS", 4, "a tri_gains field is NaN, +-Inf or out of range"),
+    Code("ERR_DT", 5, "dt is not in (0, TRI_DT_MAX], or is NaN"),
+    Code("ERR_MEASUREMENT", 6, "a tri_measurement field is NaN or +-Inf"),
+    Code("ERR_REFERENCE", 7, "a tri_reference field is NaN or +-Inf"),
+    Code("ERR_ATTITUDE", 8, "|pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular"),
+    Code("ERR_THRUST", 9, "the position loop demands g + v_z <= 0: zero or downward thrust"),
+    Code("ERR_NUMERIC", 10, "a finite input overflowed inside the step (a result is not finite)"),
+)
+#: enum tri_saturation: bits of tri_command.saturation.
+SATURATION_BITS: tuple[Code, ...] = (
+    Code("SAT_MOTOR", 1, "a motor thrust is at f_min or f_max (so thrust or roll-pitch gave way)"),
+    Code("SAT_SERVO", 2, "the servo is at +-delta_max or at its slew-rate limit"),
+    Code("SAT_THRUST", 4, "the collective thrust differs from the demand T"),
+    Code("SAT_ROLL_PITCH", 8, "the roll and pitch torques are scaled down (RISE roll, pitch integrators held)"),
+    Code("SAT_YAW", 16, "the yaw torque differs from the demand (RISE yaw integrator held)"),
+)
+#: enum tri_law: the inner-loop law of tri_controller_init.
+LAW_CODES: tuple[Code, ...] = (
+    Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s)"),
+    Code("LAW_PD", 1, "baseline without the integral: u = -(k_s+1) s"),
+)
+STATUS = {c.name: c.value for c in STATUS_CODES}
+SATURATION = {c.name: c.value for c in SATURATION_BITS}
+LAW = {c.name: c.value for c in LAW_CODES}
+
+#: Longest controller period tri_controller_step accepts [s] (TRI_DT_MAX); a longer one means a
+#: stalled loop.
+DT_MAX = 0.1
+#: |theta| [deg] from which tri_controller_step refuses the measurement (TRI_PITCH_LIMIT): Phi(eta)
+#: of Eq. (8) has 1/cos(theta), singular at 90 deg (1/cos = 11.5 here).
+PITCH_LIMIT_DEG = 85.0
+
+
+@dataclass(frozen=True)
+class Range:
+    """The valid values of one parameter field (each entry of J alike), in the struct's units:
+    ``lower`` < x (or <= x with ``closed``, which also admits 0), x < ``upper``, and a non-zero x has
+    a magnitude within [MAGNITUDE_MIN, MAGNITUDE_MAX]."""
+
+    lower: float = 0.0
+    closed: bool = False
+    upper: float = math.inf
+
+
+@dataclass(frozen=True)
+class Relation:
+    """A condition across parameter fields: ``expr`` is valid Python and, with p-> before each field
+    and TRI_ before sin/cos, valid C (codegen renders it into tri_controller_init)."""
+
+    field: str  # the field an error names
+    expr: str
+    why: str
+
+
+#: A non-zero parameter's magnitude lies in [MAGNITUDE_MIN, MAGNITUDE_MAX]: well inside the normal
+#: range of float (1.2e-38 .. 3.4e38), so that both precisions of tri_params_default() compile, no
+#: product of two parameters overflows a float, and no geometry underflows (l sin(alpha) = 0).
+MAGNITUDE_MIN, MAGNITUDE_MAX = 1e-15, 1e15
+#: Valid range of each parameter field; a field not named here must be positive.
+PARAM_RANGES: dict[str, Range] = {
+    "alpha": Range(upper=math.pi / 2),
+    "delta_max": Range(upper=math.pi / 2),
+    "f_min": Range(closed=True),
+    "f_max": Range(closed=True),  # positive through the relation f_max > f_min, which names the cause
+}
+POSITIVE = Range()
+PARAM_RELATIONS: tuple[Relation, ...] = (
+    Relation("J", "J[0] <= J[1] + J[2] and J[1] <= J[0] + J[2] and J[2] <= J[0] + J[1]",
+             "violates the triangle inequality of a rigid body"),
+    Relation("f_max", "f_max > f_min", "must exceed f_min"),
+    Relation("delta_max", "k * sin(delta_max) < l3 * cos(delta_max)",
+             "k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts "
+             "(derive.allocation.fixed_servo_inverse)"),
+)
+
+
+def param_in_range(name: str, x: float) -> bool:
+    """Whether x is a valid value of parameter field ``name`` (False for NaN and +-Inf)."""
+    r = PARAM_RANGES.get(name, POSITIVE)
+    if r.closed and x == 0.0:
+        return True
+    return (x > r.lower) and x < r.upper and MAGNITUDE_MIN <= abs(x) <= MAGNITUDE_MAX
+
+
+def relation_holds(rel: Relation, values: dict) -> bool:
+    """Whether ``rel`` holds for the parameter fields ``values`` (by name, in the struct's units)."""
+    return bool(eval(rel.expr, {"__builtins__": {}, "sin": math.sin, "cos": math.cos}, dict(values)))  # noqa: S307
+
+
+def params_valid(vector) -> bool:
+    """Whether a flat parameter vector passes what tri_controller_init checks."""
+    at = layout_slices(PARAM_FIELDS)
+    values = {f.name: [float(x) for x in vector[at[f.name]]] if f.size > 1 else float(vector[at[f.name]][0])
+              for f in PARAM_FIELDS}
+    in_range = all(param_in_range(f.name, x) for f in PARAM_FIELDS
+                   for x in (values[f.name] if f.size > 1 else [values[f.name]]))
+    return in_range and all(relation_holds(r, values) for r in PARAM_RELATIONS)

@@ -1,0 +1,162 @@
+"""Vehicle parameter files (TOML): loading and validation.
+
+Schema (docs/conventions.md#parameter-file): one table ``[vehicle]`` with every field of
+core.layout.PARAM_FIELDS, in SI units, except the angles ``alpha_deg``, ``delta_max_deg`` and
+``delta_rate_max_deg_s``, in degrees.  Every error names the
+file and the field.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, POSITIVE, \
+    param_in_range, relation_holds
+
+
+class InputError(ValueError):
+    """Input that tririse cannot use (a file, a field, an argument); the command exits 2 with the
+    message, which names what is wrong."""
+
+
+class ConfigError(InputError):
+    """A parameter file that cannot be used; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Vehicle parameters in the order of core.layout.PARAM_FIELDS (alpha in radians)."""
+
+    m: float
+    g: float
+    J: tuple[float, float, float]
+    l: float
+    l3: float
+    alpha: float
+    k: float
+    f_min: float
+    f_max: float
+    delta_max: float
+    delta_rate_max: float
+
+    def vector(self) -> list[float]:
+        """The flat run-time parameter vector (J expanded), in PARAM_FIELDS order."""
+        out = []
+        for f in PARAM_FIELDS:
+            value = getattr(self, f.name)
+            out += list(value) if f.size > 1 else [value]
+        return out
+
+
+# TOML key of each struct field: the angles are given in degrees, the rest as the struct stores them.
+_DEGREES = {"alpha": "alpha_deg", "delta_max": "delta_max_deg", "delta_rate_max": "delta_rate_max_deg_s"}
+_TOML_KEY = {f.name: _DEGREES.get(f.name, f.name) for f in PARAM_FIELDS}
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+
+
+def _number(where: str, key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {_short(value)}")
+    try:
+        x = float(value)
+    except OverflowError:  # an integer too large for a float
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}") from None
+    if not math.isfinite(x):
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}")
+    return x
+
+
+_AXES = ("Jxx", "Jyy", "Jzz")
+
+
+def _range_error(name: str, x: float) -> str:
+    """Why x (in the struct's units) is outside the range of parameter field ``name``."""
+    r = PARAM_RANGES.get(name, POSITIVE)
+    inside = (x > r.lower or (r.closed and x >= r.lower)) and x < r.upper
+    if not inside and math.isfinite(r.upper):
+        upper = math.degrees(r.upper) if name in _DEGREES else r.upper
+        return f"must lie in ({r.lower:g}, {upper:g})" + (" degrees" if name in _DEGREES else "")
+    if not inside:
+        return "must not be negative" if r.closed else "must be positive"
+    return (f"= {x:g} is outside the magnitudes [{MAGNITUDE_MIN:g}, {MAGNITUDE_MAX:g}] that float "
+            "(TRI_SINGLE_PRECISION) can carry")
+
+
+def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
+    """Validate one ``[vehicle]`` table; ``where`` prefixes every error message."""
+    if not isinstance(table, dict):
+        raise ConfigError(f"{where}: must be a table")
+    unknown = sorted(set(table) - set(_TOML_KEY.values()))
+    if unknown:
+        raise ConfigError(f"{where}: unknown field '{unknown[0]}' (expected {', '.join(_TOML_KEY.values())})")
+    values = {}
+    for f in PARAM_FIELDS:
+        key = _TOML_KEY[f.name]
+        if key not in table:
+            unit = f.unit.replace("rad", "deg") if f.name in _DEGREES else f.unit
+            raise ConfigError(f"{where}: missing field '{key}' ({f.doc} [{unit}])")
+        raw = table[key]
+        if f.size == 1:
+            values[f.name] = _number(where, key, raw)
+        else:
+            if not isinstance(raw, list) or len(raw) != f.size:
+                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {_short(raw)}")
+            values[f.name] = tuple(_number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
+    shown = dict(values)  # in the file's units, for the messages
+    for key in _DEGREES:
+        values[key] = math.radians(values[key])
+    # core.layout's ranges and relations, which tri_controller_init checks too
+    for f in PARAM_FIELDS:
+        entries = values[f.name] if f.size > 1 else (values[f.name],)
+        for i, x in enumerate(entries):
+            if not param_in_range(f.name, x):
+                label = f"'{_TOML_KEY[f.name]}'" if f.size == 1 else f"'{_TOML_KEY[f.name]}[{i}]' ({_AXES[i]})"
+                raise ConfigError(f"{where}: field {label} {_range_error(f.name, x)}, got "
+                                  f"{(shown[f.name] if f.size == 1 else shown[f.name][i]):g}")
+    for rel in PARAM_RELATIONS:
+        if not relation_holds(rel, values):
+            raise ConfigError(f"{where}: field '{_TOML_KEY[rel.field]}' {rel.why}, got {shown[rel.field]}")
+    return Vehicle(**values)
+
+
+def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
+    """The parsed file; ``error`` names the file when it cannot be read or is not TOML."""
+    path = Path(path)
+    if path.is_dir():
+        raise error(f"{path}: is a folder, not a TOML file")
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise error(f"{path}: no such file") from None
+    except PermissionError:
+        raise error(f"{path}: not readable (permission denied)") from None
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: not UTF-8 text (byte {exc.start}); TOML files are UTF-8") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot be read: {exc.strerror}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML: {exc}") from None
+
+
+def load_vehicle(path: Path | str) -> Vehicle:
+    """Read and validate the ``[vehicle]`` table of a TOML file."""
+    path = Path(path)
+    return vehicle_from_table(vehicle_table(path, read_toml(path)), where=f"{path} [vehicle]")
+
+
+def vehicle_table(path: Path, data: dict, error: type[ConfigError] = ConfigError) -> dict:
+    """The ``[vehicle]`` table of a parsed parameter file, which may hold no other table."""
+    unknown = sorted(set(data) - {"vehicle"})
+    if unknown:
+        raise error(f"{path}: unknown table or key '{unknown[0]}' (a parameter file has one table, [vehicle])")
+    if "vehicle" not in data:
+        raise error(f"{path}: missing table [vehicle]")
+    if not isinstance(data["vehicle"], dict):
+        raise error(f"{path}: 'vehicle' must be the table [vehicle], got {_short(data['vehicle'])}")
+    return data["vehicle"]

@@ -1,0 +1,57 @@
+import pytest
+
+from tririse.core.params import ConfigError, load_vehicle
+from tririse.core.paths import DEFAULT_PARAMS
+
+GOOD = DEFAULT_PARAMS.read_text()
+
+
+def _write(tmp_path, text):
+    p = tmp_path / "v.toml"
+    p.write_text(text)
+    return p
+
+
+def _replace(line_start, new_line):
+    lines = [new_line if l.startswith(line_start) else l for l in GOOD.splitlines()]
+    return "\n".join(l for l in lines if l is not None)
+
+
+def test_paper_file_loads():
+    v = load_vehicle(DEFAULT_PARAMS)
+    assert v.m == 0.5 and v.J == (2.0e-3, 8.3e-3, 8.2e-3)
+
+
+@pytest.mark.parametrize("text, field", [
+    ("\n".join(l for l in GOOD.splitlines() if not l.startswith("m ")), "missing field 'm'"),
+    (_replace("m ", 'm = "heavy"'), "field 'm' must be a number"),
+    (_replace("m ", "m = true"), "field 'm' must be a number"),
+    (_replace("m ", "m = 0.0"), "field 'm' must be positive"),
+    (_replace("m ", "m = -1.0"), "field 'm' must be positive"),
+    (_replace("f_min ", "f_min = -0.5"), "field 'f_min' must not be negative"),
+    (_replace("f_max ", "f_max = 0.0"), "field 'f_max' must exceed f_min"),
+    (_replace("delta_max_deg ", "delta_max_deg = 90.0"), "field 'delta_max_deg' must lie in"),
+    (_replace("delta_rate_max_deg_s ", "delta_rate_max_deg_s = 0"), "field 'delta_rate_max_deg_s' must be positive"),
+    (_replace("delta_max_deg ", "delta_max_deg = 89.0"), "k tan.delta_max. must stay below l3"),
+    ("\n".join(l for l in GOOD.splitlines() if not l.startswith("f_max ")), "missing field 'f_max'"),
+    (_replace("J ", "J = [2.0e-3, 0.0, 8.2e-3]"), r"field 'J\[1\]' \(Jyy\) must be positive"),
+    (_replace("J ", "J = [2.0e-3, 8.3e-3]"), "field 'J' must be a list of 3"),
+    (_replace("J ", "J = [1.0, 8.3e-3, 8.2e-3]"), "triangle inequality"),
+    (_replace("alpha_deg ", "alpha_deg = 90.0"), "field 'alpha_deg' must lie in"),
+    (_replace("alpha_deg ", "alpha_deg = 0.0"), "field 'alpha_deg' must lie in"),
+    (_replace("l3 ", "l3 = inf"), "field 'l3' must be finite"),
+    (GOOD + "\nmass = 3\n", "unknown field 'mass'"),
+    ("[vehicel]\nm = 1\n", "unknown table or key 'vehicel'"),
+    ("m = 1\n", "unknown table or key 'm'"),
+    ("[other]\n", "unknown table or key 'other'"),
+    ("", "missing table .vehicle."),
+    ("m = = 1", "not valid TOML"),
+])
+def test_bad_file_names_the_field(tmp_path, text, field):
+    with pytest.raises(ConfigError, match=field):
+        load_vehicle(_write(tmp_path, text))
+
+
+def test_missing_file_is_named(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        load_vehicle(tmp_path / "nope.toml")

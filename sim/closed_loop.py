@@ -1,0 +1,89 @@
+"""Closed-loop runs of a scenario: the generated C controller and plant (sim/sim_harness.c).
+
+The controller measures the plant state every dt, its (f, delta) is held over ``plant_substeps``
+classical RK4 steps, and the disturbance is sampled at the RK4 stage times
+(verify.checks.closed_loop runs the same schedule in numpy, to check this one against).
+"""
+from __future__ import annotations
+
+import ctypes
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_slices
+
+from tririse.verify.bindings.clib import Library, compile_object, public_functions
+
+from .scenario import Scenario
+
+HARNESS = Path(__file__).with_name("sim_harness.c")
+SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
+COMMAND = layout_slices(COMMAND_FIELDS)
+N_COMMAND = layout_size(COMMAND_FIELDS)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One closed-loop run: state x(t_k) for k = 0..n (n + 1 rows), the command of each step
+    (n rows, columns laid out as COMMAND_FIELDS), and the inputs it ran on."""
+
+    t: np.ndarray  # (n,) controller sample times [s]
+    x: np.ndarray  # (n + 1, 12)
+    command: np.ndarray  # (n, N_COMMAND)
+    reference: np.ndarray  # (n, 14)
+    tau_d: np.ndarray  # (n, 3) disturbance at the controller sample times [N m]
+    status: int
+
+    def field(self, name: str) -> np.ndarray:
+        return self.command[:, COMMAND[name]]
+
+    def largest_difference(self, other: "Run") -> float:
+        """max |self - other| over every state and command sample (compared with AGREEMENT)."""
+        return max(float(np.max(np.abs(self.x - other.x))), float(np.max(np.abs(self.command - other.command))))
+
+
+class Harness:
+    """The generated sources, sim_harness.c and sim_controller.c compiled into one library.
+
+    ``controller="float"`` builds the controller side in single precision (its tri_* symbols
+    renamed tri_f_* by the preprocessor) while the plant stays double."""
+
+    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double"):
+        if controller not in ("double", "float"):
+            raise ValueError(f"controller precision must be 'double' or 'float', not {controller!r}")
+        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-harness-")
+        sources = [HARNESS]
+        if controller == "double":
+            sources.append(SIM_CONTROLLER)
+        else:
+            renames = [f"-D{n}=tri_f_{n[4:]}" for n in public_functions(generated_dir)]
+            for src in (Path(generated_dir) / "tricopter.c", SIM_CONTROLLER):
+                obj = Path(self._tmp.name) / f"{src.stem}-float.o"
+                compile_object(generated_dir, obj, extra=(opt, "-fPIC", "-DTRI_SINGLE_PRECISION", *renames),
+                               source=src)
+                sources.append(obj)
+        self.lib = Library(generated_dir, opt=opt, sources=sources)
+        D = ctypes.POINTER(ctypes.c_double)
+        fn = self.lib.lib.tri_sim_run
+        fn.restype = ctypes.c_int
+        fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_long, ctypes.c_int,
+                       ctypes.c_double, D, D, D]
+
+    def run(self, s: Scenario) -> Run:
+        n = s.n_steps
+        refs = np.ascontiguousarray(s.reference_samples())
+        sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
+        steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
+        x_log, cmd_log, tau_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3))
+
+        def ptr(a):
+            return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+        vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
+        status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
+                                          len(sines), ptr(sines), len(steps), ptr(steps),
+                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log))
+        return Run(s.times(), x_log, cmd_log, refs, tau_log, int(status))

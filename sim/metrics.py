@@ -1,0 +1,84 @@
+"""Figures of merit of a closed-loop run (metrics.json), defined in docs/scenarios.md."""
+from __future__ import annotations
+
+import numpy as np
+
+from tririse.core.layout import STATE
+
+from .closed_loop import Run
+from .scenario import Scenario, condition_44_bound
+
+ATTITUDE_BAND_DEG = 1.0  # the paper's +-1 deg (Sec. IV)
+ATTITUDE_FROM_S = 5.0  # "converge ... within 5 seconds"
+POSITION_FROM_S = 10.0
+
+
+def position_error(run: Run) -> np.ndarray:
+    """xi(t_k) - xi_d(t_k) [m], (n, 3)."""
+    return run.x[:-1, STATE["xi"]] - run.reference[:, 0:3]
+
+
+def settle_time(t: np.ndarray, error: np.ndarray, band: float) -> float | None:
+    """First time from which |error| stays within band on every axis; None if it never does."""
+    outside = np.flatnonzero(np.max(np.abs(error), axis=1) > band)
+    if outside.size == 0:
+        return 0.0
+    last = outside[-1]
+    return None if last + 1 >= t.size else float(t[last + 1])
+
+
+def _rms(a: np.ndarray) -> float | None:
+    return float(np.sqrt(np.mean(np.square(a)))) if a.size else None
+
+
+def _max(a: np.ndarray) -> float | None:
+    return float(np.max(np.abs(a))) if a.size else None
+
+
+def _per_axis(fn, a: np.ndarray) -> dict[str, float | None]:
+    return {axis: fn(a[:, i]) for i, axis in enumerate(("roll", "pitch", "yaw"))}
+
+
+def compute(s: Scenario, run: Run) -> dict:
+    """metrics.json: attitude errors in deg, positions in m, thrusts in N, the servo in deg."""
+    t = run.t
+    e_deg = np.degrees(run.field("e"))
+    late = t >= ATTITUDE_FROM_S
+    e_pos = np.linalg.norm(position_error(run), axis=1)
+    f, delta = run.field("f"), run.field("delta")[:, 0]
+    finite = bool(np.all(np.isfinite(run.x)) and np.all(np.isfinite(run.command)))
+    axes = ("roll", "pitch", "yaw")
+    return {
+        "scenario": s.name,
+        "law": "rise" if s.law == 0 else "pd",
+        "status": run.status,
+        "all_finite": finite,
+        "attitude_error_max_deg_after_5s": _max(e_deg[late]),
+        "attitude_error_rms_deg_after_5s": _rms(e_deg[late]),
+        "attitude_error_max_deg_after_5s_per_axis": _per_axis(_max, e_deg[late]),
+        "attitude_error_rms_deg_after_5s_per_axis": _per_axis(_rms, e_deg[late]),
+        "attitude_settle_time_s": settle_time(t, e_deg, ATTITUDE_BAND_DEG),
+        "position_error_rms_m": _rms(e_pos),
+        "position_error_max_after_10s_m": _max(e_pos[t >= POSITION_FROM_S]),
+        "servo_delta_max_deg": float(np.degrees(np.max(np.abs(delta)))),
+        "motor_thrust_min_N": float(np.min(f)),
+        "motor_thrust_max_N": float(np.max(f)),
+        "condition_44_bound_rad_s3": dict(zip(axes, condition_44_bound(s).tolist())),
+        "h_rad_s3": dict(zip(axes, s.h.tolist())),
+    }
+
+
+def passes_paper_claims(m: dict) -> list[str]:
+    """What Sec. IV reports and the issue requires, as failures (empty when all hold)."""
+    failures = []
+    if not m["all_finite"] or m["status"] != 0:
+        failures.append("non-finite values or a non-OK status")
+    if m["attitude_error_max_deg_after_5s"] is None:
+        failures.append("the run is shorter than 5 s")
+    elif m["attitude_error_max_deg_after_5s"] > ATTITUDE_BAND_DEG:
+        failures.append(f"attitude error {m['attitude_error_max_deg_after_5s']:.3f} deg > 1 deg after 5 s")
+    if m["servo_delta_max_deg"] > 20.0:
+        failures.append(f"servo angle {m['servo_delta_max_deg']:.2f} deg outside +-20 deg")
+    if m["motor_thrust_min_N"] <= 0.0:
+        failures.append(f"motor thrust {m['motor_thrust_min_N']:.3f} N not positive")
+    return failures

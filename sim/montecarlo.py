@@ -1,0 +1,159 @@
+"""Monte Carlo robustness of the generated controller: ``tririse montecarlo SCENARIO -n N``.
+
+Run i perturbs the scenario's plant (not the controller's model, which stays nominal) and its
+disturbance and initial state, all drawn from ``numpy.random.default_rng([seed, i])``: a run is
+reproducible from (seed, i) alone, whatever cluster ran it and in whichever order.
+
+Perturbation (Perturbation's fields): mass, each principal inertia, l, l3 and k each scaled by
+U(1 - spread, 1 + spread), spread = 0.2; each disturbance sine's amplitude scaled by U(0, 2) and
+its frequency by U(0.5, 2), phases U(0, 2 pi); the initial position offset by U(+-0.5 m) per axis,
+velocity U(+-0.5 m/s), roll and pitch U(+-10 deg), yaw U(+-30 deg), body rates U(+-0.5 rad/s).
+
+The runs go to Dask: a LocalCluster with one single-threaded worker process per core, or the
+cluster whose scheduler address is given.  Each task carries the generated sources, so a remote
+worker needs only tririse installed and gcc; it compiles the closed-loop harness once.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import re
+import tempfile
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from tririse.core.params import InputError
+from tririse.core.layout import STATE
+
+from .closed_loop import Harness
+from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error
+from .scenario import Scenario, Sine
+
+SOURCES = ("tricopter.h", "tricopter.c")
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    spread: float = 0.2  # relative, of m, J, l, l3, k of the plant
+    amplitude: tuple[float, float] = (0.0, 2.0)  # scale of each disturbance sine's amplitude
+    frequency: tuple[float, float] = (0.5, 2.0)  # scale of its frequency
+    position_m: float = 0.5
+    velocity_m_s: float = 0.5
+    tilt_deg: float = 10.0
+    yaw_deg: float = 30.0
+    rate_rad_s: float = 0.5
+
+    def __post_init__(self):
+        if not 0.0 <= self.spread < 1.0:
+            raise InputError(f"--spread {self.spread:g}: the relative perturbation must lie in [0, 1), so that every "
+                             "perturbed m, J, l, l3 and k stays positive")
+
+
+def perturbed(s: Scenario, seed: int, index: int, how: Perturbation = Perturbation()) -> Scenario:
+    """The scenario of run ``index`` of the campaign ``seed``."""
+    rng = np.random.default_rng([seed, index])
+    lo, hi = 1 - how.spread, 1 + how.spread
+    plant = replace(s.plant, m=s.plant.m * rng.uniform(lo, hi), J=tuple(float(j) * rng.uniform(lo, hi) for j in s.plant.J),
+                    l=s.plant.l * rng.uniform(lo, hi), l3=s.plant.l3 * rng.uniform(lo, hi),
+                    k=s.plant.k * rng.uniform(lo, hi))
+    sines = tuple(Sine(d.axis, d.amplitude * rng.uniform(*how.amplitude), d.frequency * rng.uniform(*how.frequency),
+                       rng.uniform(0, 2 * math.pi)) for d in s.sines)
+    x0 = s.x0.copy()
+    x0[STATE["xi"]] += rng.uniform(-how.position_m, how.position_m, 3)
+    x0[STATE["xi_dot"]] += rng.uniform(-how.velocity_m_s, how.velocity_m_s, 3)
+    x0[STATE["eta"]] += np.radians([*rng.uniform(-how.tilt_deg, how.tilt_deg, 2), rng.uniform(-how.yaw_deg, how.yaw_deg)])
+    x0[STATE["omega_body"]] += rng.uniform(-how.rate_rad_s, how.rate_rad_s, 3)
+    return replace(s, plant=plant, sines=sines, x0=x0)
+
+
+_HARNESS: dict[str, tuple[tempfile.TemporaryDirectory, Harness]] = {}
+
+
+def _harness(sources: dict[str, str]) -> Harness:
+    """The closed-loop harness of these generated sources, compiled once per worker process."""
+    key = hashlib.sha256(json.dumps(sources, sort_keys=True).encode()).hexdigest()
+    if key not in _HARNESS:
+        folder = tempfile.TemporaryDirectory(prefix="tririse-mc-")
+        for name, text in sources.items():
+            (Path(folder.name) / name).write_text(text, encoding="utf-8")
+        _HARNESS[key] = folder, Harness(Path(folder.name))
+    return _HARNESS[key][1]
+
+
+def run_one(sources: dict[str, str], base: Scenario, seed: int, index: int, how: Perturbation) -> dict:
+    """One run: its seed, the perturbed plant, and what it achieved."""
+    s = perturbed(base, seed, index, how)
+    run = _harness(sources).run(s)
+    late = run.t >= ATTITUDE_FROM_S
+    e_deg = np.degrees(run.field("e")[late])
+    finite = bool(np.all(np.isfinite(run.x)) and np.all(np.isfinite(run.command)))
+    worst = float(np.max(np.abs(e_deg))) if run.status == 0 and finite and e_deg.size else math.inf
+    return {"index": index, "seed": seed, "status": run.status, "finite": finite,
+            "attitude_error_max_deg_after_5s": worst, "meets_bound": worst <= ATTITUDE_BAND_DEG,
+            "position_error_rms_m": float(np.sqrt(np.mean(np.sum(position_error(run) ** 2, axis=1))))
+            if run.status == 0 else math.inf,
+            "plant": {"m": s.plant.m, "J": list(s.plant.J), "l": s.plant.l, "l3": s.plant.l3, "k": s.plant.k}}
+
+
+#: How long a --scheduler address may take to answer [s].
+CONNECT_TIMEOUT_S = 10.0
+_ADDRESS = re.compile(r"(tcp|tls|ws|wss|ucx)://[^\s/:]+(:\d{1,5})?/?")
+
+
+def client(scheduler: str | None, workers: int | None = None):
+    """A Dask client: of the given scheduler, or of a new local cluster (one process per core)."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("tririse montecarlo needs Dask: pip install 'tririse[montecarlo]'") from None
+    if scheduler:
+        if not _ADDRESS.fullmatch(scheduler):
+            raise InputError(f"--scheduler {scheduler!r}: not a Dask scheduler address such as tcp://host:8786")
+        try:
+            return Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as exc:
+            raise InputError(f"--scheduler {scheduler}: no Dask scheduler answered within "
+                             f"{CONNECT_TIMEOUT_S:g} s ({type(exc).__name__})") from None
+    n = workers or os.cpu_count() or 1
+    return Client(LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"))
+
+
+def campaign(generated_dir: Path, base: Scenario, n: int, seed: int = 0, how: Perturbation = Perturbation(),
+             scheduler: str | None = None, workers: int | None = None,
+             progress: Callable[[int, int], None] | None = None) -> list[dict]:
+    """The n runs of campaign ``seed``, sorted by index."""
+    from dask.distributed import as_completed
+
+    sources = {name: (Path(generated_dir) / name).read_text(encoding="utf-8") for name in SOURCES}
+    with client(scheduler, workers) as c:
+        sources_f, base_f = c.scatter(sources, broadcast=True), c.scatter(base, broadcast=True)
+        futures = [c.submit(run_one, sources_f, base_f, seed, i, how, pure=False) for i in range(n)]
+        if progress:
+            progress(0, n)  # connected and submitted
+        results = []
+        for done, future in enumerate(as_completed(futures), 1):
+            results.append(future.result())
+            if progress:
+                progress(done, n)
+    return sorted(results, key=lambda r: r["index"])
+
+
+def summary(results: list[dict], scenario: str, how: Perturbation) -> dict:
+    errors = np.array([r["attitude_error_max_deg_after_5s"] for r in results])
+    ok = np.array([r["meets_bound"] for r in results])
+    worst = sorted(results, key=lambda r: -r["attitude_error_max_deg_after_5s"])[:5]
+    return {"scenario": scenario, "runs": len(results), "seed": results[0]["seed"] if results else None,
+            "bound_deg": ATTITUDE_BAND_DEG, "from_s": ATTITUDE_FROM_S, "perturbation": asdict(how),
+            "fraction_meeting_bound": float(ok.mean()) if results else None,
+            "failed_statuses": sorted({r["status"] for r in results if r["status"] != 0}),
+            "attitude_error_max_deg_after_5s": {
+                "median": float(np.median(errors)), "p95": float(np.percentile(errors, 95)),
+                "max": float(np.max(errors))} if results else None,
+            "worst": [{"index": r["index"], "seed": r["seed"], "status": r["status"],
+                       "attitude_error_max_deg_after_5s": r["attitude_error_max_deg_after_5s"]} for r in worst],
+            "results": results}

@@ -1,0 +1,346 @@
+"""Closed-loop scenarios (TOML): loading, validation, and the signals they define.
+
+Schema (docs/scenarios.md).  Tables: [simulation], [plant], [controller], [gains], [initial],
+[reference], and optional [[disturbance.sine]] / [[disturbance.step]] arrays.  [plant] and
+[controller] are vehicle tables (params/*.toml's [vehicle] schema); either may name a parameter
+file with ``from`` (relative to the scenario) and override any of its fields, so a model mismatch
+is one line.  Every error names the file, the table and the field.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from tririse.core.params import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
+from tririse.core.layout import GAIN_FIELDS, REFERENCE_FIELDS, layout_size
+
+from tririse.core.layout import LAW
+
+LAWS = {"rise": LAW["LAW_RISE"], "pd": LAW["LAW_PD"]}
+AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
+REFERENCE_KINDS = ("circle", "hover", "step")
+N_REF = layout_size(REFERENCE_FIELDS)
+#: A run's size is bounded, so that a typo cannot hang the simulator or exhaust memory: at most
+#: MAX_STEPS controller steps (1,000 s at 1 kHz, about 0.5 GB of logged state and commands) and
+#: MAX_RK4_STEPS plant steps in all.
+MAX_STEPS = 1_000_000
+MAX_RK4_STEPS = 10_000_000
+
+
+class ScenarioError(ConfigError):
+    """A scenario file that cannot be run; the message names the table and field."""
+
+
+@dataclass(frozen=True)
+class Sine:
+    axis: int
+    amplitude: float  # [N m]
+    frequency: float  # [Hz]
+    phase: float  # [rad]
+
+
+@dataclass(frozen=True)
+class Step:
+    axis: int
+    amplitude: float  # [N m]
+    at: float  # [s]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    duration: float  # [s]
+    controller_rate: float  # [Hz]
+    plant_substeps: int
+    log_rate: float  # [Hz] of the CSV
+    plant: Vehicle
+    controller: Vehicle
+    law: int
+    K_xi: np.ndarray  # (3, 6)
+    alpha: np.ndarray
+    beta: np.ndarray
+    k_s: np.ndarray
+    h: np.ndarray
+    x0: np.ndarray  # (12,) plant state
+    reference: dict
+    sines: tuple[Sine, ...]
+    steps: tuple[Step, ...]
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.controller_rate
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration * self.controller_rate))
+
+    def gains_vector(self) -> np.ndarray:
+        """The gains in the order of derive.symbols.GAIN_FIELDS (struct tri_gains)."""
+        parts = {"K_xi": self.K_xi.ravel(), "alpha": self.alpha, "beta": self.beta,
+                 "k_s": self.k_s, "h": self.h}
+        return np.concatenate([parts[f.name] for f in GAIN_FIELDS])
+
+    def with_law(self, law: int) -> "Scenario":
+        return replace(self, law=law)
+
+    def times(self) -> np.ndarray:
+        """Controller sample times t_k = k dt [s], k = 0 .. n_steps - 1."""
+        return np.arange(self.n_steps) * self.dt
+
+    def reference_samples(self) -> np.ndarray:
+        """(n_steps, N_REF): the reference at every controller step (REFERENCE_FIELDS order)."""
+        return reference_signal(self.reference, self.times())
+
+    def disturbance_samples(self) -> np.ndarray:
+        """(2 n_steps n_sub + 1, 3): tau_d [N m] at every RK4 stage time (sim_harness.c)."""
+        t = np.arange(2 * self.n_steps * self.plant_substeps + 1) * (self.dt / self.plant_substeps / 2)
+        return disturbance(self.sines, self.steps, t)
+
+
+def reference_signal(spec: dict, t: np.ndarray) -> np.ndarray:
+    """xi_d and its first three derivatives, psi_d and psi_d_dot at times t [s]."""
+    out = np.zeros((t.size, N_REF))
+    kind = spec["kind"]
+    if kind == "circle":
+        R, w = spec["radius_m"], spec["angular_rate_rad_s"]
+        cx, cy = spec["center_m"]
+        c, s = np.cos(w * t), np.sin(w * t)
+        # d^n/dt^n (cos, sin)(w t) = w^n (cos, sin)(w t + n pi / 2)
+        derivatives = [(c, s), (-s, c), (-c, -s), (s, -c)]
+        for n, (dx, dy) in enumerate(derivatives):
+            out[:, 3 * n] = R * w**n * dx + (cx if n == 0 else 0.0)
+            out[:, 3 * n + 1] = R * w**n * dy + (cy if n == 0 else 0.0)
+        out[:, 2] = spec["altitude_m"]
+    elif kind == "hover":
+        out[:, 0:3] = spec["position_m"]
+    else:  # step
+        out[:, 0:3] = spec["position_m"]
+        out[t >= spec["at_s"], 0:3] += spec["step_m"]
+    out[:, 12] = math.radians(spec["psi_deg"])
+    return out
+
+
+def disturbance(sines, steps, t: np.ndarray) -> np.ndarray:
+    """tau_d(t) [N m] in {B}: the sum of the sines and steps of each axis."""
+    out = np.zeros((t.size, 3))
+    for d in sines:
+        out[:, d.axis] += d.amplitude * np.sin(2 * math.pi * d.frequency * t + d.phase)
+    for d in steps:
+        out[t >= d.at, d.axis] += d.amplitude
+    return out
+
+
+def place_position_poles(poles) -> np.ndarray:
+    """K_xi = [diag(kp), diag(kd)] giving each axis of (27) with (29), e_ddot = -kd e_dot - kp e,
+    the closed-loop poles (p1, p2): kp = p1 p2, kd = -(p1 + p2)."""
+    poles = np.asarray(poles, float)
+    return np.hstack([np.diag(poles[:, 0] * poles[:, 1]), np.diag(-(poles[:, 0] + poles[:, 1]))])
+
+
+def outer_loop_eigenvalues(K_xi: np.ndarray) -> np.ndarray:
+    """Eigenvalues of A_xi = A1 - B1 K_xi, Eq. (29): Hurwitz when all real parts are negative."""
+    A1 = np.zeros((6, 6))
+    A1[0:3, 3:6] = np.eye(3)
+    B1 = np.vstack([np.zeros((3, 3)), np.eye(3)])
+    return np.linalg.eigvals(A1 - B1 @ K_xi)
+
+
+def condition_44_bound(s: Scenario) -> np.ndarray:
+    """Right-hand side of Eq. (44) per axis for the disturbance alone, near level flight
+    (Psi = I, so T_d = J^-1 tau_d): ||T_d_dot||_inf + ||T_d_ddot||_inf / beta, bounded by sums
+    of amplitudes over the sines.  The reference term -eta_d''' of N_d is left out (docs/scenarios.md);
+    steps are not differentiable, outside Assumption 5, and are not counted."""
+    J = np.array(s.plant.J)
+    rate, accel = np.zeros(3), np.zeros(3)
+    for d in s.sines:
+        w = 2 * math.pi * d.frequency
+        rate[d.axis] += d.amplitude * w / J[d.axis]
+        accel[d.axis] += d.amplitude * w * w / J[d.axis]
+    return rate + accel / s.beta
+
+
+def gain_warnings(s: Scenario) -> list[str]:
+    """Eq. (44) checked for the scenario's disturbance: one line per axis whose h is not above the
+    bound (a sufficient condition, so the run may still be fine; it is a warning, not an error)."""
+    bound = condition_44_bound(s)
+    return [f"[gains] h[{i}] = {s.h[i]:g} rad/s^3 does not exceed the {axis} bound {bound[i]:.3g} of Eq. (44) "
+            "for this disturbance (sufficient condition, sim/scenario.py::condition_44_bound)"
+            for i, axis in enumerate(AXES) if s.law == LAWS["rise"] and not s.h[i] > bound[i]]
+
+
+# --- loading ---------------------------------------------------------------------------------
+
+def _num(where, key, value, positive=False, nonneg=False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScenarioError(f"{where}: field '{key}' must be a finite number, got {value!r}")
+    if positive and value <= 0:
+        raise ScenarioError(f"{where}: field '{key}' must be positive, got {value}")
+    if nonneg and value < 0:
+        raise ScenarioError(f"{where}: field '{key}' must not be negative, got {value}")
+    return float(value)
+
+
+def _vec(where, table, key, n, default=None, **kw) -> np.ndarray:
+    if key not in table:
+        if default is None:
+            raise ScenarioError(f"{where}: missing field '{key}' (a list of {n} numbers)")
+        return np.array(default, float)
+    raw = table[key]
+    if not isinstance(raw, list) or len(raw) != n:
+        raise ScenarioError(f"{where}: field '{key}' must be a list of {n} numbers, got {raw!r}")
+    return np.array([_num(where, f"{key}[{i}]", x, **kw) for i, x in enumerate(raw)])
+
+
+def _table(where, data, key, allowed) -> dict:
+    table = data.get(key)
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{where}: missing table [{key}]")
+    unknown = sorted(set(table) - set(allowed)) if allowed is not None else []
+    if unknown:
+        raise ScenarioError(f"{where} [{key}]: unknown field '{unknown[0]}' (expected {', '.join(allowed)})")
+    return table
+
+
+def _vehicle(path: Path, data: dict, key: str) -> Vehicle:
+    where = f"{path} [{key}]"
+    table = data.get(key)
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{path}: missing table [{key}]")
+    table = dict(table)
+    base = {}
+    if "from" in table:
+        name = table.pop("from")
+        if not isinstance(name, str):
+            raise ScenarioError(f"{where}: field 'from' must be the path of a parameter file, got {name!r}")
+        source = (path.parent / name).resolve()
+        try:
+            base = vehicle_table(source, read_toml(source, ScenarioError), ScenarioError)
+        except ScenarioError as exc:
+            raise ScenarioError(f"{where}: field 'from': {exc}") from None
+    return vehicle_from_table({**base, **table}, where=where)
+
+
+def _reference(where: str, table: dict) -> dict:
+    kind = table.get("kind")
+    if kind not in REFERENCE_KINDS:
+        raise ScenarioError(f"{where}: field 'kind' must be one of {', '.join(REFERENCE_KINDS)}, got {kind!r}")
+    fields = {"circle": ("radius_m", "angular_rate_rad_s", "center_m", "altitude_m"),
+              "hover": ("position_m",), "step": ("position_m", "step_m", "at_s")}[kind]
+    allowed = ("kind", "psi_deg", *fields)
+    unknown = sorted(set(table) - set(allowed))
+    if unknown:
+        raise ScenarioError(f"{where}: unknown field '{unknown[0]}' for kind '{kind}' (expected {', '.join(allowed)})")
+    out = {"kind": kind, "psi_deg": _num(where, "psi_deg", table.get("psi_deg", 0.0))}
+    if kind == "circle":
+        out["radius_m"] = _num(where, "radius_m", table.get("radius_m"), positive=True)
+        out["angular_rate_rad_s"] = _num(where, "angular_rate_rad_s", table.get("angular_rate_rad_s"))
+        out["center_m"] = _vec(where, table, "center_m", 2, default=(0.0, 0.0))
+        out["altitude_m"] = _num(where, "altitude_m", table.get("altitude_m"))
+    else:
+        out["position_m"] = _vec(where, table, "position_m", 3)
+    if kind == "step":
+        out["step_m"] = _vec(where, table, "step_m", 3)
+        out["at_s"] = _num(where, "at_s", table.get("at_s"), nonneg=True)
+    return out
+
+
+def _disturbances(path: Path, data: dict) -> tuple[tuple[Sine, ...], tuple[Step, ...]]:
+    table = data.get("disturbance", {})
+    if not isinstance(table, dict) or set(table) - {"sine", "step"}:
+        raise ScenarioError(f"{path} [disturbance]: only [[disturbance.sine]] and [[disturbance.step]] are allowed")
+    sines, steps = [], []
+    for kind, allowed in (("sine", ("axis", "amplitude_Nm", "frequency_hz", "phase_deg")),
+                          ("step", ("axis", "amplitude_Nm", "at_s"))):
+        entries = table.get(kind, [])
+        if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+            raise ScenarioError(f"{path} [disturbance]: '{kind}' must be an array of tables [[disturbance.{kind}]], "
+                                f"got {entries!r}")
+        for i, entry in enumerate(entries):
+            where = f"{path} [[disturbance.{kind}]] #{i + 1}"
+            unknown = sorted(set(entry) - set(allowed))
+            if unknown:
+                raise ScenarioError(f"{where}: unknown field '{unknown[0]}' (expected {', '.join(allowed)})")
+            axis = entry.get("axis")
+            if axis not in AXES:
+                raise ScenarioError(f"{where}: field 'axis' must be one of {', '.join(AXES)}, got {axis!r}")
+            amplitude = _num(where, "amplitude_Nm", entry.get("amplitude_Nm"))
+            if kind == "sine":
+                sines.append(Sine(AXES[axis], amplitude,
+                                  _num(where, "frequency_hz", entry.get("frequency_hz"), nonneg=True),
+                                  math.radians(_num(where, "phase_deg", entry.get("phase_deg", 0.0)))))
+            else:
+                steps.append(Step(AXES[axis], amplitude, _num(where, "at_s", entry.get("at_s"), nonneg=True)))
+    return tuple(sines), tuple(steps)
+
+
+def load_scenario(path: Path | str) -> Scenario:
+    """Read and validate a scenario file."""
+    path = Path(path)
+    data = read_toml(path, ScenarioError)
+    known = {"simulation", "plant", "controller", "gains", "initial", "reference", "disturbance"}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        raise ScenarioError(f"{path}: unknown table [{unknown[0]}] (expected {', '.join(sorted(known))})")
+
+    sim = _table(str(path), data, "simulation", ("duration_s", "controller_rate_hz", "plant_substeps", "log_rate_hz"))
+    where = f"{path} [simulation]"
+    duration = _num(where, "duration_s", sim.get("duration_s"), positive=True)
+    rate = _num(where, "controller_rate_hz", sim.get("controller_rate_hz", 1000.0), positive=True)
+    substeps = sim.get("plant_substeps", 2)
+    if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+        raise ScenarioError(f"{where}: field 'plant_substeps' must be a positive integer, got {substeps!r}")
+    log_rate = _num(where, "log_rate_hz", sim.get("log_rate_hz", 100.0), positive=True)
+    if log_rate > rate:
+        raise ScenarioError(f"{where}: field 'log_rate_hz' ({log_rate}) exceeds controller_rate_hz ({rate})")
+    n_steps = round(duration * rate)
+    if n_steps > MAX_STEPS:
+        raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make {n_steps:.3g} controller steps; "
+                            f"at most {MAX_STEPS:,} are simulated")
+    if n_steps * substeps > MAX_RK4_STEPS:
+        raise ScenarioError(f"{where}: field 'plant_substeps' = {substeps} makes {n_steps * substeps:.3g} RK4 steps; "
+                            f"at most {MAX_RK4_STEPS:,} are simulated")
+    if n_steps < 1:
+        raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make no controller step")
+
+    gains = _table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h"))
+    where = f"{path} [gains]"
+    law = gains.get("law", "rise")
+    if law not in LAWS:
+        raise ScenarioError(f"{where}: field 'law' must be one of {', '.join(LAWS)}, got {law!r}")
+    if ("K_xi" in gains) == ("position_poles" in gains):
+        raise ScenarioError(f"{where}: give exactly one of 'K_xi' (3 rows of 6) or 'position_poles' (3 pairs)")
+    if "K_xi" in gains:
+        rows = gains["K_xi"]
+        if not isinstance(rows, list) or len(rows) != 3:
+            raise ScenarioError(f"{where}: field 'K_xi' must be 3 rows of 6 numbers")
+        K_xi = np.array([_vec(where, {f"K_xi[{i}]": r}, f"K_xi[{i}]", 6) for i, r in enumerate(rows)])
+    else:
+        pairs = gains["position_poles"]
+        if not isinstance(pairs, list) or len(pairs) != 3:
+            raise ScenarioError(f"{where}: field 'position_poles' must be 3 pairs [p1, p2] (x, y, z axes)")
+        K_xi = place_position_poles([_vec(where, {f"position_poles[{i}]": p}, f"position_poles[{i}]", 2)
+                                     for i, p in enumerate(pairs)])
+    eig = outer_loop_eigenvalues(K_xi)
+    if not np.all(eig.real < 0):
+        raise ScenarioError(f"{where}: A1 - B1 K_xi is not Hurwitz (Eq. 29): eigenvalues {np.round(eig, 4)}")
+
+    init = _table(str(path), data, "initial", ("xi_m", "xi_dot_m_s", "eta_deg", "omega_body_deg_s"))
+    where = f"{path} [initial]"
+    x0 = np.concatenate([_vec(where, init, "xi_m", 3), _vec(where, init, "xi_dot_m_s", 3, default=(0, 0, 0)),
+                         np.radians(_vec(where, init, "eta_deg", 3, default=(0, 0, 0))),
+                         np.radians(_vec(where, init, "omega_body_deg_s", 3, default=(0, 0, 0)))])
+    if abs(x0[7]) >= math.pi / 2 * 0.99:
+        raise ScenarioError(f"{where}: field 'eta_deg[1]' (pitch) must be inside +-89 deg, where Phi(eta) exists")
+
+    # the fields allowed depend on the kind: _reference checks them
+    reference = _reference(f"{path} [reference]", _table(str(path), data, "reference", None))
+    sines, steps = _disturbances(path, data)
+    return Scenario(
+        name=path.stem, duration=duration, controller_rate=rate, plant_substeps=substeps, log_rate=log_rate,
+        plant=_vehicle(path, data, "plant"), controller=_vehicle(path, data, "controller"), law=LAWS[law],
+        K_xi=K_xi, alpha=_vec(where := f"{path} [gains]", gains, "alpha", 3, positive=True),
+        beta=_vec(where, gains, "beta", 3, positive=True), k_s=_vec(where, gains, "k_s", 3, positive=True),
+        h=_vec(where, gains, "h", 3, nonneg=True), x0=x0, reference=reference, sines=sines, steps=steps)

@@ -1,0 +1,268 @@
+"""Compile generated/ into a shared library and call it from Python through ctypes."""
+from __future__ import annotations
+
+import ctypes
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
+
+STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
+#: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/test_sanitizers.py runs the C
+#: tests that way in a child process with the sanitizer runtimes preloaded into Python.
+SANITIZE_FLAGS = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g")
+
+
+def _sanitize() -> tuple[str, ...]:
+    return SANITIZE_FLAGS if os.environ.get("TRIRISE_SANITIZE") == "1" else ()
+
+
+class CompilerMissing(RuntimeError):
+    """The C compiler a check needs is not installed."""
+
+
+#: Debian packages of the tools whose package is not named like the tool.
+PACKAGES = {"arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi",
+            "arm-none-eabi-nm": "binutils-arm-none-eabi", "arm-none-eabi-size": "binutils-arm-none-eabi",
+            "nm": "binutils"}
+
+
+def find_compiler(name: str) -> str:
+    """The path of a tool the checks need; CompilerMissing names it and its Debian package."""
+    path = shutil.which(name)
+    if path is None:
+        raise CompilerMissing(f"'{name}' is not installed; the checks need it "
+                              f"(Debian: apt-get install {PACKAGES.get(name, name)})")
+    return path
+
+
+def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources=None) -> Path:
+    """Compile ``sources`` (default: generated tricopter.c) with generated/ on the include path
+    and the strict flags; raise with the compiler's output."""
+    sources = [Path(source_dir) / "tricopter.c"] if sources is None else sources
+    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, *_sanitize(), f"-I{source_dir}", *map(str, sources),
+           "-o", str(out), *libs]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+    return out
+
+
+def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=(), source: Path | None = None) -> Path:
+    """An object file of ``source`` (default tricopter.c), with ``extra`` flags after the strict ones."""
+    return _compile(compiler, source_dir, out, (*extra, "-c"), sources=None if source is None else [source])
+
+
+def strict_builds(source_dir: Path, progress=lambda msg: None) -> None:
+    """tricopter.c compiled with gcc and clang (when installed) under STRICT_FLAGS, in double and float;
+    RuntimeError with the compiler's output on the first warning."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for cc in ("gcc", "clang"):
+            if cc == "clang" and shutil.which(cc) is None:
+                progress("clang is not installed: not compiled with clang here (the tests require it)")
+                continue
+            for label, extra in (("double", ()), ("float", ("-DTRI_SINGLE_PRECISION",))):
+                compile_object(source_dir, Path(tmp) / f"{cc}-{label}.o", cc, extra)
+                progress(f"compiled with {cc} {' '.join(STRICT_FLAGS)} ({label}): ok")
+
+
+def compile_shared(source_dir: Path, out: Path, compiler: str = "gcc", opt: str = "-O2", sources=()) -> Path:
+    """A shared library of tricopter.c and ``sources``, for ctypes."""
+    return _compile(compiler, source_dir, out, (opt, "-fPIC", "-shared"), libs=("-lm",),
+                    sources=[Path(source_dir) / "tricopter.c", *sources])
+
+
+def public_functions(source_dir: Path) -> list[str]:
+    """Every function tricopter.h declares."""
+    header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+    return re.findall(r"^(?:int|void) (tri_\w+)\(", header, flags=re.MULTILINE)
+
+
+def _layout_struct(name: str, fields, extra=()) -> type[ctypes.Structure]:
+    """A ctypes mirror of the C struct the template renders from a layout (double precision)."""
+    members = [(f.name, ctypes.c_double * f.size if f.size > 1 else ctypes.c_double) for f in fields]
+    return type(name, (ctypes.Structure,), {"_fields_": members + list(extra), "layout": fields})
+
+
+TriParams = _layout_struct("TriParams", PARAM_FIELDS)
+TriGains = _layout_struct("TriGains", GAIN_FIELDS)
+TriMeasurement = _layout_struct("TriMeasurement", STATE_FIELDS)
+TriReference = _layout_struct("TriReference", REFERENCE_FIELDS)
+TriCommand = _layout_struct("TriCommand", COMMAND_FIELDS, [("status", ctypes.c_int), ("saturation", ctypes.c_int)])
+TriUpdate = _layout_struct("TriUpdate", UPDATE_FIELDS)
+
+
+#: The ctypes type of each C type the header uses (double precision).
+_STRUCTS = {"tri_params": TriParams, "tri_gains": TriGains, "tri_measurement": TriMeasurement,
+            "tri_reference": TriReference, "tri_command": TriCommand, "tri_update": TriUpdate}
+_SCALARS = {"tri_real": ctypes.c_double, "int": ctypes.c_int}
+
+
+def _c_type(name: str, structs: dict):
+    if name in structs:
+        return structs[name]
+    if name in _SCALARS:
+        return _SCALARS[name]
+    raise RuntimeError(f"tricopter.h uses the type {name}, which the bindings do not know")
+
+
+def header_struct(header: str, name: str, structs: dict) -> type[ctypes.Structure]:
+    """A ctypes mirror of ``typedef struct <name> {...} <name>;`` as the header declares it (one
+    member per line: ``type member;`` or ``type member[N];``)."""
+    body = re.search(rf"typedef struct {name} {{(.*?)}} {name};", header, flags=re.DOTALL)
+    if not body:
+        raise RuntimeError(f"tricopter.h declares no struct {name}")
+    fields = []
+    for ctype, member, count in re.findall(r"^\s*(\w+) (\w+)(?:\[(\d+)\])?;", body.group(1), flags=re.MULTILINE):
+        t = _c_type(ctype, structs)
+        fields.append((member, t * int(count) if count else t))
+    return type(name, (ctypes.Structure,), {"_fields_": fields})
+
+
+def header_signatures(header: str, structs: dict) -> dict[str, tuple]:
+    """(restype, argtypes) of every function the header declares, read from its declarations:
+    ``T *x`` and ``T x[N]`` are pointers to T, ``T x`` is T by value."""
+    out = {}
+    for res, name, params in re.findall(r"^(int|void) (tri_\w+)\((.*?)\);", header, flags=re.MULTILINE | re.DOTALL):
+        args = []
+        for param in " ".join(params.split()).split(", "):
+            m = re.fullmatch(r"(?:const )?(\w+) (\*)?(\w+)(\[\d+\])?", param)
+            if not m:
+                raise RuntimeError(f"{name}: cannot read the parameter {param!r}")
+            t = _c_type(m.group(1), structs)
+            args.append(ctypes.POINTER(t) if m.group(2) or m.group(4) else t)
+        out[name] = (ctypes.c_int if res == "int" else None, args)
+    return out
+
+
+def header_enum(source_dir: Path, enum: str) -> dict[str, int]:
+    """The members of ``enum <enum>`` of the generated header, without their TRI_ prefix."""
+    header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+    body = re.search(rf"enum {enum} {{(.*?)}};", header, flags=re.DOTALL)
+    if not body:
+        raise RuntimeError(f"tricopter.h has no enum {enum}")
+    return {name: int(value) for name, value in re.findall(r"TRI_(\w+) = (\d+)", body.group(1))}
+
+
+def to_struct(cls: type[ctypes.Structure], vector):
+    """A layout struct filled from its flat vector (layout order)."""
+    out, i = cls(), 0
+    for f in cls.layout:
+        if f.size == 1:
+            setattr(out, f.name, float(vector[i]))
+        else:
+            getattr(out, f.name)[:] = [float(v) for v in vector[i:i + f.size]]
+        i += f.size
+    return out
+
+
+def from_struct(value: ctypes.Structure) -> dict[str, np.ndarray]:
+    """Each layout field of a struct as an array."""
+    return {f.name: np.array(getattr(value, f.name)[:] if f.size > 1 else [getattr(value, f.name)])
+            for f in type(value).layout}
+
+
+def params_struct(vector) -> TriParams:
+    """struct tri_params from the flat parameter vector (derive.symbols.PARAMS order)."""
+    return to_struct(TriParams, vector)
+
+
+_D = ctypes.POINTER(ctypes.c_double)
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_D)
+
+
+class Library:
+    """The generated model compiled at -O2 (double precision) and loaded with ctypes."""
+
+    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=()):
+        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
+        so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
+        self.lib = ctypes.CDLL(str(so))
+        #: enum tri_status and enum tri_saturation, by name without the TRI_ prefix.
+        self.status = header_enum(source_dir, "tri_status")
+        self.saturation = header_enum(source_dir, "tri_saturation")
+        header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+        structs = dict(_STRUCTS)
+        #: struct tri_controller as this header declares it
+        self.TriController = structs["tri_controller"] = header_struct(header, "tri_controller", structs)
+        sig = header_signatures(header, structs)
+        for name, (res, args) in sig.items():
+            fn = getattr(self.lib, name)
+            fn.restype, fn.argtypes = res, args
+
+    def params_default(self) -> TriParams:
+        p = TriParams()
+        self.lib.tri_params_default(ctypes.byref(p))
+        return p
+
+    def _call(self, name, p, *args, out_sizes):
+        outs = [np.zeros(n) for n in out_sizes]
+        keep = [a if isinstance(a, float) else np.ascontiguousarray(a, dtype=float) for a in args]
+        c_args = [ctypes.byref(p), *(a if isinstance(a, float) else _ptr(a) for a in keep)]
+        status = getattr(self.lib, name)(*c_args, *(_ptr(o) for o in outs))
+        if status != 0:
+            raise RuntimeError(f"{name} returned status {status}")
+        return outs
+
+    def rotation(self, p, eta):
+        return self._call("tri_rotation", p, eta, out_sizes=[9])[0].reshape(3, 3)
+
+    def mass_matrix(self, p, eta):
+        return self._call("tri_mass_matrix", p, eta, out_sizes=[9])[0].reshape(3, 3)
+
+    def coriolis(self, p, eta, eta_dot):
+        return self._call("tri_coriolis", p, eta, eta_dot, out_sizes=[9])[0].reshape(3, 3)
+
+    def wrench(self, p, f, delta):
+        return self._call("tri_wrench", p, f, float(delta), out_sizes=[4])[0]
+
+    def wrench_inverse(self, p, w):
+        f, delta = self._call("tri_wrench_inverse", p, w, out_sizes=[3, 1])
+        return f, float(delta[0])
+
+    def dynamics(self, p, x, f, delta, tau_d):
+        return self._call("tri_dynamics", p, x, f, float(delta), tau_d, out_sizes=[12])[0]
+
+    def rotor_forces(self, p, f, delta):
+        return np.concatenate(self._call("tri_rotor_forces", p, f, float(delta), out_sizes=[3, 3]))
+
+    def rigid_body(self, p, x, force, torque):
+        return self._call("tri_rigid_body", p, x, force, torque, out_sizes=[12])[0]
+
+    def allocate(self, p, w, delta_lo: float, delta_hi: float) -> tuple[int, np.ndarray, float, int]:
+        """tri_allocate: status, f, delta, saturation bits."""
+        f, delta, flags = np.zeros(3), np.zeros(1), ctypes.c_int(0)
+        status = self.lib.tri_allocate(ctypes.byref(p), _ptr(np.ascontiguousarray(w, dtype=float)), delta_lo, delta_hi,
+                                       _ptr(f), _ptr(delta), ctypes.byref(flags))
+        return status, f, float(delta[0]), flags.value
+
+    def controller_init(self, p: TriParams, gains: TriGains, law: int) -> tuple[int, ctypes.Structure]:
+        c = self.TriController()
+        status = self.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(p), ctypes.byref(gains), law)
+        return status, c
+
+    def controller_update(self, c: ctypes.Structure, y, r, dt: float, first: float) -> tuple[int, TriCommand, TriUpdate]:
+        """tri_controller_update on the parameters, gains and state of a controller: status, the
+        command before saturation (its status and saturation left 0) and the rest of the update."""
+        cmd, upd = TriCommand(), TriUpdate()
+        status = self.lib.tri_controller_update(
+            ctypes.byref(c.params), ctypes.byref(c.gains), ctypes.byref(to_struct(TriMeasurement, y)),
+            ctypes.byref(to_struct(TriReference, r)), c.A_inv, ctypes.c_double(c.side_force), c.w,
+            ctypes.c_double(first), ctypes.c_double(dt), ctypes.byref(cmd), ctypes.byref(upd))
+        return status, cmd, upd
+
+    def controller_step(self, c: ctypes.Structure, y, r, dt: float) -> TriCommand:
+        """One step from flat measurement and reference vectors; the command carries the status."""
+        cmd = TriCommand()
+        self.lib.tri_controller_step(ctypes.byref(c), ctypes.byref(to_struct(TriMeasurement, y)),
+                                     ctypes.byref(to_struct(TriReference, r)), float(dt), ctypes.byref(cmd))
+        return cmd

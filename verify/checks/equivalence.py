@@ -1,0 +1,199 @@
+"""Generated C against the numpy reference on random inputs.
+
+Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-180 deg, rates
+(eta_dot, Omega) in +-5 rad/s, thrusts in [0, 5] N, delta in +-45 deg, position in +-10 m,
+velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
+file's (alpha capped at 89 deg so that it stays a valid geometry), drawn again until the vehicle is one
+tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality).  tri_controller_step: two
+steps of a fresh controller (RISE or PD at random) with random gains, references and measurements
+(Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared,
+and the status and saturation bits must be equal.  The actuator limits are sampled with the other
+parameters, so most controller samples saturate (the positions lie up to 20 m from the reference).
+Error metric per sample: max over outputs of |c - ref| / (1 + |ref|) (ERROR_METRIC).  For the
+forward evaluations that error is itself the rounding error and must stay <= TOLERANCE.  Two
+functions are ill conditioned somewhere in the sampled domain, and there both implementations
+amplify their rounding alike, so the error is divided by the sample's condition number:
+- tri_wrench_inverse: delta = atan2(f3 sin delta, f3 cos delta) moves by |dw| / f3, so
+  kappa = ||w||_inf (1 + 1/f3); tolerance INVERSE_TOLERANCE.  With tail thrusts of 1e-7 .. 1e-4 N the
+  raw error exceeds 1e-12 and the scaled one stays below 1e-15 (verify/checks/test_equivalence.py).
+- tri_controller_step: (24) and its derivative eta_d_dot are singular at a demanded roll or pitch
+  of 90 deg (the random references lie up to 20 m away), with kappa = 1 / (cos phi_d cos theta_d)^2,
+  the largest over the steps so far; tolerance TOLERANCE.  The sample of ill_conditioned_step.json
+  (phi_d = 89.8 deg) has a raw error of 2.0e-12 and a scaled one of 8e-17.
+Neither scaling hides a wrong coefficient: a relative error of 1e-7 in one term still fails
+(verify/test_equivalence.py).
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from tririse.core.layout import COMMAND_FIELDS, PARAM_FIELDS, layout_slices, params_valid
+from tririse.core.params import Vehicle
+
+from tririse.verify.oracle import model as oracle
+from tririse.verify.bindings.clib import Library, TriGains, from_struct, params_struct, to_struct
+from tririse.verify.oracle.controller import Controller
+
+TOLERANCE = 1e-12
+INVERSE_TOLERANCE = 1e-14
+ERROR_METRIC = ("max |c - ref| / (1 + |ref|) over the outputs, divided by the sample's condition number for "
+                "tri_wrench_inverse (||w||_inf (1 + 1/f3)) and tri_controller_step (1 / (cos phi_d cos theta_d)^2)")
+DEG = np.pi / 180.0
+_ALPHA = layout_slices(PARAM_FIELDS)["alpha"].start
+
+
+@dataclass(frozen=True)
+class Result:
+    function: str
+    samples: int
+    worst_error: float
+    worst_index: int
+    tolerance: float
+
+    @property
+    def ok(self) -> bool:
+        return self.worst_error <= self.tolerance
+
+
+def relative_error(c, r) -> float:
+    c, r = np.ravel(c), np.ravel(r)
+    return float(np.max(np.abs(c - r) / (1.0 + np.abs(r))))
+
+
+class Sampler:
+    def __init__(self, vehicle: Vehicle, seed: int):
+        self.rng = np.random.default_rng(seed)
+        self.center = np.array(vehicle.vector())
+
+    def params(self):
+        """Each parameter within +-50 % of the file's, alpha capped at 89 deg; drawn again until the
+        vehicle is one tri_controller_init accepts (J within the triangle inequality)."""
+        while True:
+            p = self.center * self.rng.uniform(0.5, 1.5, self.center.size)
+            p[_ALPHA] = min(p[_ALPHA], 89 * DEG)
+            if params_valid(p):
+                return p
+
+    def eta(self):
+        return np.array([*self.rng.uniform(-80 * DEG, 80 * DEG, 2), self.rng.uniform(-np.pi, np.pi)])
+
+    def rates(self):
+        return self.rng.uniform(-5, 5, 3)
+
+    def thrusts(self):
+        return self.rng.uniform(0, 5, 3)
+
+    def delta(self):
+        return float(self.rng.uniform(-45 * DEG, 45 * DEG))
+
+    def state(self):
+        return np.concatenate([self.rng.uniform(-10, 10, 3), self.rng.uniform(-5, 5, 3),
+                               self.eta(), self.rates()])
+
+    def tau_d(self):
+        return self.rng.uniform(-0.5, 0.5, 3)
+
+    def wrench_vector(self):
+        """A body force [N] or torque [N m] component vector, uniform in +-5."""
+        return self.rng.uniform(-5, 5, 3)
+
+    def gains(self):
+        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30]."""
+        K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
+        K += self.rng.uniform(-0.3, 0.3, K.shape)
+        return np.concatenate([K.ravel(), self.rng.uniform(1, 10, 6), self.rng.uniform(1, 40, 3),
+                               self.rng.uniform(0, 30, 3)])
+
+    def reference(self):
+        """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""
+        return np.concatenate([self.rng.uniform(-10, 10, 3), self.rng.uniform(-2, 2, 9),
+                               [self.rng.uniform(-np.pi, np.pi), self.rng.uniform(-1, 1)]])
+
+    def measurement(self):
+        """Near-hover flight: roll and pitch in +-40 deg, position within 1 m of the reference."""
+        return np.concatenate([self.rng.uniform(-10, 10, 3), self.rng.uniform(-2, 2, 3),
+                               [*self.rng.uniform(-40 * DEG, 40 * DEG, 2), self.rng.uniform(-np.pi, np.pi)],
+                               self.rng.uniform(-2, 2, 3)])
+
+
+def inverse_error(lib: Library, p, f, delta) -> tuple[float, float]:
+    """tri_wrench_inverse of the wrench of (f, delta) against the oracle's: the raw error and the
+    error divided by the condition number ||w||_inf (1 + 1/f3)."""
+    w = oracle.wrench(p, f, delta)
+    c_f, c_delta = lib.wrench_inverse(params_struct(p), w)
+    r_f, r_delta = oracle.wrench_inverse(p, w)
+    raw = max(relative_error(c_f, r_f), relative_error(c_delta, r_delta))
+    return raw, raw / (float(np.max(np.abs(w))) * (1.0 + 1.0 / r_f[2]))
+
+
+def controller_error(lib: Library, p, gains, law: int, steps) -> tuple[float, float]:
+    """A fresh controller, C and oracle, through ``steps`` [(y, r, dt)]: the raw error over every
+    command field, and the error divided by the condition number 1 / (cos phi_d cos theta_d)^2 (the
+    largest so far); inf if a status or saturation bit differs."""
+    status, c = lib.controller_init(params_struct(p), to_struct(TriGains, gains), law)
+    if status != 0:
+        raise RuntimeError(f"tri_controller_init returned {status}")
+    py = Controller(p, gains, law)
+    raw, scaled, kappa = 0.0, 0.0, 1.0
+    for y, r, dt in steps:
+        cmd = lib.controller_step(c, y, r, dt)
+        got, want = from_struct(cmd), py.step(y, r, dt)
+        if (cmd.status, cmd.saturation) != (want["status"], want["saturation"]):
+            return math.inf, math.inf  # a different status or saturation is a disagreement of any size
+        phi_d, theta_d = want["eta_d"][0], want["eta_d"][1]
+        kappa = max(kappa, 1.0 / (math.cos(phi_d) * math.cos(theta_d)) ** 2)
+        e = max(relative_error(got[f.name], want[f.name]) for f in COMMAND_FIELDS)
+        raw, scaled = max(raw, e), max(scaled, e / kappa)
+    return raw, scaled
+
+
+def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
+    def one(c_fn, r_fn, *draws):
+        def run():
+            p = s.params()
+            args = [d() for d in draws]
+            return relative_error(c_fn(params_struct(p), *args), r_fn(p, *args))
+        return run
+
+    def inverse():
+        return inverse_error(lib, s.params(), s.thrusts(), s.delta())[1]
+
+    def controller():
+        """Two steps of a fresh controller: the first sets the RISE state, the second uses it and side_force."""
+        p, gains, law = s.params(), s.gains(), int(s.rng.integers(0, 2))
+        steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(2)]
+        return controller_error(lib, p, gains, law, steps)[1]
+
+    return {
+        "tri_rotation": one(lib.rotation, lambda p, e: oracle.rotation(e), s.eta),
+        "tri_mass_matrix": one(lib.mass_matrix, oracle.mass_matrix, s.eta),
+        "tri_coriolis": one(lib.coriolis, oracle.coriolis, s.eta, s.rates),
+        "tri_wrench": one(lib.wrench, oracle.wrench, s.thrusts, s.delta),
+        "tri_wrench_inverse": inverse,
+        "tri_dynamics": one(lib.dynamics, oracle.dynamics, s.state, s.thrusts, s.delta, s.tau_d),
+        "tri_rotor_forces": one(lib.rotor_forces, lambda p, f, d: np.concatenate(oracle.force_torque(p, f, d)),
+                                s.thrusts, s.delta),
+        "tri_rigid_body": one(lib.rigid_body, oracle.rigid_body, s.state, s.wrench_vector, s.wrench_vector),
+        "tri_controller_step": controller,
+    }
+
+
+def run(lib: Library, vehicle: Vehicle, n: int = 10_000, seed: int = 0,
+        progress: Callable[[str, int, int], None] | None = None) -> list[Result]:
+    """Worst error of every generated function over ``n`` random samples each."""
+    results = []
+    cases = _cases(lib, Sampler(vehicle, seed))
+    for i, (name, case) in enumerate(cases.items()):
+        errors = np.empty(n)
+        for j in range(n):
+            errors[j] = case()
+        if progress:
+            progress(name, i + 1, len(cases))
+        worst = int(np.argmax(errors))
+        tolerance = INVERSE_TOLERANCE if name == "tri_wrench_inverse" else TOLERANCE
+        results.append(Result(name, n, float(errors[worst]), worst, tolerance))
+    return results

@@ -1,0 +1,65 @@
+"""The generated C in the closed loop against the numpy loop (oracle controller and plant)."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tririse.core.paths import REPO
+from tririse.sim.closed_loop import Harness
+from tririse.sim.scenario import load_scenario
+from tririse.verify.checks import closed_loop as cl
+from tririse.verify.checks.closed_loop import AGREEMENT, run_python
+from tririse.verify.oracle import controller as cr
+
+
+@pytest.fixture(scope="module")
+def harness(generated_dir):
+    return Harness(generated_dir)
+
+
+def test_c_and_numpy_closed_loops_agree_over_a_whole_run(harness):
+    """The step scenario with its model mismatch, shortened to 3 s with the step at 1 s."""
+    s = load_scenario(REPO / "scenarios" / "step.toml")
+    s = replace(s, duration=3.0, plant_substeps=2, reference={**s.reference, "at_s": 1.0})
+    c, py = harness.run(s), run_python(s)
+    assert c.status == 0 and c.largest_difference(py) < AGREEMENT, c.largest_difference(py)
+    assert np.max(np.abs(c.x[-1, 0:3] - c.x[0, 0:3])) > 0.2  # it did fly the step
+
+
+def test_pd_closed_loops_agree_too(harness):
+    s = load_scenario(REPO / "scenarios" / "hover.toml").with_law(cr.PD)
+    s = replace(s, duration=1.5)
+    c, py = harness.run(s), run_python(s)
+    assert c.largest_difference(py) < AGREEMENT, c.largest_difference(py)
+
+
+def test_a_wrong_sign_in_the_controller_breaks_the_agreement(mutated_generated):
+    # z - z_d becomes z + z_d
+    broken = mutated_generated("tri_controller_update", r"= r->xi_d\[2\];\n\s+a\d+ = a\d+(-)a\d+;", "+")
+    s = replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=0.5)
+    assert Harness(broken).run(s).largest_difference(run_python(s)) > 1e-3
+
+
+def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
+    """docs/scenarios.md: dropping the previous side force from the acceleration estimate leaves
+    e_phi near b3 / (m g) * k_d / alpha; with it the error settles to ~0 (numpy loop, 4 s hover)."""
+    s = replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=4.0, sines=(), steps=(),
+                plant_substeps=1)
+
+    class NoSideForce(cr.Controller):
+        def step(self, y, r, dt):
+            out = super().step(y, r, dt)
+            self.side_force = 0.0
+            return out
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(cl, "Controller", NoSideForce)
+        biased = run_python(s)
+    good = run_python(s)
+    e_biased, e_good = np.degrees(biased.field("e")[-1, 0]), np.degrees(good.field("e")[-1, 0])
+    m, g = s.plant.m, s.plant.g
+    b3 = good.field("f")[-1, 2] * np.sin(good.field("delta")[-1, 0])
+    expected = np.degrees(b3 / (m * g) * -s.K_xi[1, 4] / s.alpha[0])
+    assert abs(e_good) < 0.05 and abs(abs(e_biased) - abs(expected)) < 0.25 * abs(expected), (e_biased, expected)
+
+

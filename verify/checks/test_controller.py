@@ -1,0 +1,147 @@
+"""The generated tri_controller_init / tri_controller_step: contract, error statuses, the two laws,
+and step-by-step agreement with the numpy reference (verify/controller_reference.py)."""
+import ctypes
+
+import numpy as np
+import pytest
+
+from tririse.verify.oracle import controller as cr
+from tririse.verify.checks import equivalence
+from tririse.verify.bindings.clib import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
+
+
+@pytest.fixture(scope="module")
+def lib(generated_dir):
+    return Library(generated_dir)
+
+
+def _hover(s):
+    y = s.x0.copy()
+    r = s.reference_samples()[0]
+    return y, r
+
+
+def _init(lib, s, law=cr.RISE, gains=None):
+    status, c = lib.controller_init(params_struct(s.controller.vector()),
+                                    to_struct(TriGains, s.gains_vector() if gains is None else gains), law)
+    assert status == 0
+    return c
+
+
+def test_steps_agree_with_the_reference_on_random_inputs(lib, paper_vehicle):
+    (result,) = [r for r in equivalence.run(lib, paper_vehicle, n=3000, seed=11)
+                 if r.function == "tri_controller_step"]
+    assert result.ok, result
+
+
+def test_a_long_sequence_of_steps_agrees_with_the_reference(lib, paper):
+    """2000 steps on one controller with random measurements: the RISE state stays in step."""
+    rng = np.random.default_rng(5)
+    c, py = _init(lib, paper), cr.Controller(np.array(paper.controller.vector()), paper.gains_vector())
+    y0, r = _hover(paper)
+    worst = 0.0
+    for _ in range(2000):
+        y = y0 + rng.normal(0, 0.05, 12)
+        cmd = lib.controller_step(c, y, r, 1e-3)
+        got, want = from_struct(cmd), py.step(y, r, 1e-3)
+        assert (cmd.status, cmd.saturation) == (want["status"], want["saturation"])
+        worst = max(worst, max(equivalence.relative_error(got[k], want[k]) for k in got))
+    assert worst < 1e-12, worst
+    # The C keeps w = (k_s + 1) s0 - nu, the reference s0 and nu.
+    assert np.allclose(np.array(c.w[:]), (paper.k_s + 1) * py.s0 - py.nu, rtol=1e-12, atol=1e-15)
+
+
+def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(lib, paper):
+    """tri_controller_update on the controller's state gives the step's command and next RISE
+    state; a NaN or an overflowing measurement makes it return TRI_ERR_NUMERIC."""
+    y, r = _hover(paper)
+    c = _init(lib, paper, cr.RISE)
+    status, cmd, upd = lib.controller_update(c, y, r, 1e-3, first=1.0)
+    step = lib.controller_step(c, y, r, 1e-3)
+    assert status == 0 and step.status == 0 and step.saturation == 0
+    got, want = from_struct(cmd), from_struct(step)
+    assert all(np.array_equal(got[k], want[k]) for k in want), (got, want)
+    assert list(upd.w_next) == list(c.w) and upd.lift > 0
+    assert list(upd.w_now) == list((paper.k_s + 1) * np.array(step.s[:]))
+    numeric = lib.status["ERR_NUMERIC"]
+    for field, value in ((8, np.nan), (7, np.inf), (0, 1e300)):
+        bad = y.copy()
+        bad[field] = value
+        assert lib.controller_update(c, bad, r, 1e-3, first=0.0)[0] == numeric, (field, value)
+
+
+def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
+    y, r = _hover(paper)
+    c = _init(lib, paper, cr.RISE)
+    first = lib.controller_step(c, y, r, 1e-3)
+    assert list(first.u) == [0.0, 0.0, 0.0]
+    assert np.allclose(c.w[:], (paper.k_s + 1) * np.array(first.s[:]) - 1e-3 * (
+        (paper.k_s + 1) * paper.beta * np.array(first.s[:]) + paper.h * np.sign(first.s[:])), rtol=1e-14)
+    c = _init(lib, paper, cr.PD)
+    for _ in range(5):
+        cmd = lib.controller_step(c, y, r, 1e-3)
+    assert list(c.w) == [0.0] * 3
+    assert np.allclose(cmd.u[:], -(paper.k_s + 1) * np.array(cmd.s[:]), rtol=1e-15)
+
+
+@pytest.mark.parametrize("field, index, value", [("alpha", 0, 0.0), ("beta", 2, -1.0), ("k_s", 1, float("nan")),
+                                                ("h", 0, -1e-9), ("K_xi", 7, float("inf"))])
+def test_init_rejects_bad_gains_and_disarms_the_controller(lib, paper, field, index, value):
+    gains = to_struct(TriGains, paper.gains_vector())
+    getattr(gains, field)[index] = value
+    c = _init(lib, paper)
+    status = lib.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(params_struct(paper.controller.vector())),
+                                         ctypes.byref(gains), 0)
+    assert status == lib.status["ERR_GAINS"] == c.status
+    y, r = _hover(paper)
+    cmd = lib.controller_step(c, y, r, 1e-3)
+    assert cmd.status == status and list(cmd.f) == [0.0] * 3 and cmd.delta == 0.0
+
+
+@pytest.mark.parametrize("field, value", [("alpha", np.pi / 2), ("J", 0.0), ("f_max", 0.0), ("f_min", -0.1),
+                                          ("delta_max", 1.5607), ("delta_rate_max", 0.0)])
+def test_init_rejects_bad_parameters(lib, paper, field, value):
+    """delta_max = 1.5607 rad (89.4 deg) is below pi/2 but k tan(delta_max) > l3: no positive thrust direction."""
+    p = params_struct(paper.controller.vector())
+    if field == "J":
+        p.J[1] = value
+    else:
+        setattr(p, field, value)
+    assert lib.controller_init(p, to_struct(TriGains, paper.gains_vector()), 0)[0] == lib.status["ERR_PARAMS"]
+
+
+def test_init_rejects_an_unknown_law(lib, paper):
+    p, g = params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector())
+    assert lib.controller_init(p, g, 7)[0] == lib.status["ERR_ARG"]
+
+
+@pytest.mark.parametrize("dt", [0.0, -1e-3, float("nan"), 0.1000001, float("inf")])
+def test_step_rejects_a_bad_period_and_holds_the_last_command(lib, paper, dt):
+    y, r = _hover(paper)
+    c = _init(lib, paper)
+    good = lib.controller_step(c, y, r, 1e-3)
+    before = bytes(c)
+    cmd = lib.controller_step(c, y, r, dt)
+    assert cmd.status == lib.status["ERR_DT"] and bytes(c) == before
+    assert list(cmd.f) == list(good.f) and cmd.delta == good.delta and list(cmd.tau) == [0.0] * 3
+
+
+def test_null_pointers_are_refused(lib, paper):
+    c = _init(lib, paper)
+    cmd = TriCommand()
+    assert lib.lib.tri_controller_step(ctypes.byref(c), None, None, 1e-3, ctypes.byref(cmd)) == 1
+    assert lib.lib.tri_controller_init(None, None, None, 0) == 1
+
+
+def test_hover_command_is_the_trim(lib, paper):
+    """At rest on the reference the command is the hover trim of the exact inverse allocation."""
+    from tririse.verify.oracle import model as reference
+
+    y, r = _hover(paper)
+    y[0:3] = r[0:3]
+    y[3:12] = 0.0
+    r[3:14] = 0.0
+    cmd = lib.controller_step(_init(lib, paper), y, r, 1e-3)
+    p = np.array(paper.controller.vector())
+    f, delta = reference.wrench_inverse(p, [p[0] * p[1], 0, 0, 0])
+    assert np.allclose(cmd.f[:], f, rtol=1e-12) and abs(cmd.delta - delta) < 1e-12 and abs(cmd.T - p[0] * p[1]) < 1e-12

@@ -1,0 +1,32 @@
+"""The libFuzzer harnesses of verify/fuzz/ run for a bounded time with zero findings, and a
+harness does find a planted bug (so a green run means something)."""
+import os
+import shutil
+
+import pytest
+
+from tririse.verify.checks import fuzzing
+
+#: Seconds per target; CI sets TRIRISE_FUZZ_SECONDS (.ci/run), `tririse fuzz` runs longer.
+SECONDS = float(os.environ.get("TRIRISE_FUZZ_SECONDS", "20"))
+
+
+@pytest.mark.parametrize("target", fuzzing.TARGETS)
+def test_fuzzing_finds_nothing(generated_dir, target):
+    run = fuzzing.run(target, generated_dir, SECONDS)
+    print(f"{target}: {run.executions} executions in {SECONDS:g} s, corpus {run.corpus_before} -> {run.corpus_after}")
+    assert run.ok, run.log[-4000:]
+    assert run.executions > 1000 and run.corpus_before >= 5
+
+
+def test_the_controller_harness_catches_a_command_beyond_the_limits(generated_dir, tmp_path):
+    """Plant a bug: the saturation's final clamp to f_max removed.  The fuzzer must find it."""
+    broken = tmp_path / "generated"
+    shutil.copytree(generated_dir, broken)
+    src = (broken / "tricopter.c").read_text()
+    clamp = "    if (f[i] > p->f_max) f[i] = p->f_max;\n"
+    assert clamp in src
+    (broken / "tricopter.c").write_text(src.replace(clamp, "").replace(
+        "f[i] = dir[i] * t + lambda * rp[i];", "f[i] = dir[i] * t + lambda * rp[i] + TRI_C(1e-3);"))
+    run = fuzzing.run("controller_step", broken, 30)
+    assert not run.ok and "deadly signal" in run.log

@@ -1,0 +1,198 @@
+"""The controller in plain numpy, independent of the sympy/CasADi path, for step-by-step and
+closed-loop comparison with the generated tri_controller_step.
+
+Written again by hand and computed another way where possible: the reference attitude rates
+by differentiating (24) by hand (derive/ uses sympy's diff); the yaw error wrapped with the exact
+IEEE remainder (derive/ uses floor); eta_dot and the torque map by linear solves,
+tau = Psi^-T (M u + C eta_dot) (derive/ has J (Psi u + Psi_dot eta_dot) + Omega x J Omega);
+the inverse allocation by a numerical 4x4 solve.  Vectors follow derive.symbols' layouts.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION, STATE, STATUS, \
+    layout_slices
+
+from . import model
+
+# The codes and limits of the generated header, read from the one table that renders it.
+RISE, PD = LAW["LAW_RISE"], LAW["LAW_PD"]
+OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERIC = (
+    STATUS[n] for n in ("OK", "ERR_DT", "ERR_MEASUREMENT", "ERR_REFERENCE", "ERR_ATTITUDE", "ERR_THRUST", "ERR_NUMERIC"))
+SAT_MOTOR, SAT_SERVO, SAT_THRUST, SAT_ROLL_PITCH, SAT_YAW = (
+    SATURATION[n] for n in ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW"))
+PITCH_LIMIT = math.radians(PITCH_LIMIT_DEG)
+_GAIN = layout_slices(GAIN_FIELDS)
+_REF = layout_slices(REFERENCE_FIELDS)
+
+
+def split_gains(gains) -> dict[str, np.ndarray]:
+    gains = np.asarray(gains, float)
+    out = {name: gains[sl] for name, sl in _GAIN.items()}
+    out["K_xi"] = out["K_xi"].reshape(3, 6)
+    return out
+
+
+def position_loop(p, gains, y, r, side_force):
+    """Eqs. (29), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and
+    c = v_z + g [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the previous
+    command."""
+    m, g = model.param(p, "m"), model.param(p, "g")
+    K = split_gains(gains)["K_xi"]
+    y, r = np.asarray(y, float), np.asarray(r, float)
+    xi, xi_dot, eta = y[STATE["xi"]], y[STATE["xi_dot"]], y[STATE["eta"]]
+    xi_d, xi_d_dot = r[_REF["xi_d"]], r[_REF["xi_d_dot"]]
+    xi_d_ddot, xi_d_dddot = r[_REF["xi_d_ddot"]], r[_REF["xi_d_dddot"]]
+    psi_d, psi_d_dot = r[_REF["psi_d"]][0], r[_REF["psi_d_dot"]][0]
+    v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot
+    sp_, cp_ = math.sin(psi_d), math.cos(psi_d)
+    a = v[0] * sp_ - v[1] * cp_
+    b = v[0] * cp_ + v[1] * sp_
+    c = v[2] + g
+    T = m * float(np.linalg.norm(v + g * model.E3))
+    rho = math.hypot(b, c)
+    phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c = v_z + g > 0
+    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3
+    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot
+    a_dot = v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * b
+    b_dot = v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * a
+    c_dot = v_dot[2]
+    rho_dot = (b * b_dot + c * c_dot) / rho
+    phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho)
+    theta_d_dot = (c * b_dot - b * c_dot) / (b * b + c * c)
+    return T, np.array([phi_d, theta_d, psi_d]), np.array([phi_d_dot, theta_d_dot, psi_d_dot]), c
+
+
+def attitude_error(gains, y, eta_d, eta_d_dot):
+    """Eqs. (18), (30): e [rad] (yaw wrapped to [-pi, pi]) and s [rad/s]."""
+    eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
+    e = eta - eta_d
+    e[2] = math.remainder(e[2], 2 * math.pi)
+    eta_dot = np.linalg.solve(model.psi_matrix(eta), omega)
+    return e, eta_dot - eta_d_dot + split_gains(gains)["alpha"] * e
+
+
+def attitude_loop(p, gains, y, s, s0, nu, T):
+    """Eqs. (39), (15), (3) inverted: u, tau, (f1, f2, a3, b3) of the exact inverse, nu_dot."""
+    G = split_gains(gains)
+    eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
+    gain = G["k_s"] + 1.0
+    u = -gain * (s - s0) - nu
+    nu_dot = gain * G["beta"] * s + G["h"] * np.sign(s)
+    P = model.psi_matrix(eta)
+    eta_dot = np.linalg.solve(P, omega)
+    tau = np.linalg.solve(P.T, model.mass_matrix(p, eta) @ u + model.coriolis(p, eta, eta_dot) @ eta_dot)
+    return u, tau, model.allocation_solve(p, np.array([T, *tau])), nu_dot
+
+
+def fixed_servo_solve(p, delta, w3):
+    """(f1, f2, f3) with (T, tau_phi, tau_theta) = w3 at servo angle delta: a numerical solve of the
+    first three rows of Eq. (3), whose columns are the wrenches of unit thrusts."""
+    B = np.column_stack([model.wrench(p, e, delta)[:3] for e in np.eye(3)])
+    return np.linalg.solve(B, np.asarray(w3, float))
+
+
+def saturate(p, T, tau, alloc, delta_range):
+    """The saturating allocation of tri_controller_step: roll and pitch first, then thrust, then yaw.
+    alloc = (f1, f2, a3, b3) of the exact inverse, delta_range = (lo, hi) of the servo this step.
+    Returns f, delta, the side force f3 sin(delta), and the TRI_SAT_* bits."""
+    f_min, f_max, _, _ = model.limits(p)
+    f1, f2, a3, b3 = alloc
+    f, delta = np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3) if a3 > 0 else math.nan
+    lo, hi = delta_range
+    d = float(np.clip(delta, lo, hi)) if a3 > 0 else (hi if b3 >= 0 else lo)
+    flags = SAT_SERVO if d != delta else 0
+    if not flags and np.all((f >= f_min) & (f <= f_max)):
+        return f, delta, b3, 0
+    flags |= SAT_YAW
+    direction = fixed_servo_solve(p, d, [1.0, 0.0, 0.0])
+    rp = fixed_servo_solve(p, d, [0.0, tau[0], tau[1]])
+    # the largest lambda in [0, 1] for which max_i (f_min - lambda rp_i) / dir_i <= min_j (f_max - ...) / dir_j
+    lam = 1.0
+    for i in range(3):
+        for j in range(3):
+            slope = rp[j] / direction[j] - rp[i] / direction[i]
+            room = f_max / direction[j] - f_min / direction[i]
+            if slope * lam > room:
+                lam = room / slope if room > 0 else 0.0
+    if lam < 1:
+        flags |= SAT_ROLL_PITCH
+    t_lo = np.max((f_min - lam * rp) / direction)
+    t_hi = np.min((f_max - lam * rp) / direction)
+    t = min(max(T, t_lo), t_hi)
+    if t != T:
+        flags |= SAT_THRUST
+    if flags & (SAT_THRUST | SAT_ROLL_PITCH):
+        flags |= SAT_MOTOR
+    f = np.clip(direction * t + lam * rp, f_min, f_max)
+    return f, d, f[2] * math.sin(d), flags
+
+
+@dataclass
+class Controller:
+    """tri_controller: parameters, gains, law, the RISE state s0, nu, and the last good command."""
+
+    p: np.ndarray
+    gains: np.ndarray
+    law: int = RISE
+    started: bool = False
+    s0: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    nu: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    side_force: float = 0.0
+    f_last: np.ndarray | None = None
+    delta_last: float = 0.0
+
+    def __post_init__(self):
+        if self.f_last is None:
+            self.f_last = np.full(3, model.limits(self.p)[0])
+
+    def _input_status(self, y, r, dt) -> int:
+        if not 0 < dt <= DT_MAX:
+            return ERR_DT
+        if not np.all(np.isfinite(y)):
+            return ERR_MEASUREMENT
+        if not np.all(np.isfinite(r)):
+            return ERR_REFERENCE
+        return OK if abs(y[STATE["eta"]][1]) < PITCH_LIMIT else ERR_ATTITUDE
+
+    def _hold(self, status: int) -> dict:
+        out = {f: np.zeros(3) for f in ("tau", "eta_d", "eta_d_dot", "e", "s", "u")}
+        return out | {"f": self.f_last.copy(), "delta": self.delta_last, "T": 0.0, "status": status, "saturation": 0}
+
+    def step(self, y, r, dt: float) -> dict[str, np.ndarray | float]:
+        """tri_controller_step: the command fields (derive.symbols.COMMAND_FIELDS) by name, and
+        its status and saturation bits."""
+        y, r = np.asarray(y, float), np.asarray(r, float)
+        status = self._input_status(y, r, dt)
+        if status != OK:
+            return self._hold(status)
+        with np.errstate(all="ignore"):
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, y, r, self.side_force)
+            if not lift > 0:
+                return self._hold(ERR_THRUST)
+            e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
+            s0 = s.copy() if self.law == RISE and not self.started else self.s0
+            u, tau, alloc, nu_dot = attitude_loop(self.p, self.gains, y, s, s0, self.nu, T)
+        if not all(np.all(np.isfinite(v)) for v in (T, eta_d_dot, s, u, tau, alloc, nu_dot)):
+            return self._hold(ERR_NUMERIC)
+        _, _, delta_max, rate = model.limits(self.p)
+        lo, hi = -delta_max, delta_max
+        if self.started:
+            lo, hi = max(lo, self.delta_last - rate * dt), min(hi, self.delta_last + rate * dt)
+        with np.errstate(all="ignore"):
+            f, delta, side_force, flags = saturate(self.p, T, tau, alloc, (lo, hi))
+        if not np.all(np.isfinite([*f, delta, side_force])):  # degenerate parameters, as in C
+            return self._hold(ERR_NUMERIC)
+        if self.law == RISE:
+            self.s0 = s0
+            # anti-windup: hold nu (so w) on the axes whose torque the allocation gave up
+            held = np.array([flags & SAT_ROLL_PITCH, flags & SAT_ROLL_PITCH, flags & SAT_YAW]) != 0
+            self.nu = np.where(held, self.nu, self.nu + dt * nu_dot)
+        self.started = True
+        self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
+        return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
+                "e": e, "s": s, "u": u, "status": OK, "saturation": flags}

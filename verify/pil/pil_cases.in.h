@@ -1,0 +1,17 @@
+/* pil_cases.h: rendered by verify/checks/embedded.py from pil_cases.in.h; the inputs of the PIL program. */
+#define PIL_N_MODEL {{ model_params|length }}
+#define PIL_N_STEPS {{ measurements|length }}
+static const tri_params MODEL_P[PIL_N_MODEL] = {
+  {{ model_params|join(",\n  ") }}};
+{% for array in model_arrays %}
+{{ array }}
+{% endfor %}
+static const tri_params CTRL_P = {{ params }};
+static const tri_gains CTRL_GAINS = {{ gains }};
+static const int CTRL_LAW = {{ law }};
+static const tri_measurement CTRL_Y[PIL_N_STEPS] = {
+  {{ measurements|join(",\n  ") }}};
+static const tri_reference CTRL_R[PIL_N_STEPS] = {
+  {{ references|join(",\n  ") }}};
+{{ dt }}
+#define PIL_EMIT_COMMAND(c) do { {% for f in command_fields %}emit({{ "&" if f.size == 1 else "" }}c.{{ f.name }}, {{ f.size }});{{ " " if not loop.last }}{% endfor %} } while (0)
