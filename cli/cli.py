@@ -134,13 +134,18 @@ def _num(x, spec: str = ".4f") -> str:
 
 def _print_metrics(m: dict) -> None:
     settle = m["attitude_settle_time_s"]
+    failed = ", ".join(f"{n} x {code}" for code, n in m["failed_steps"].items()) or "none"
+    _say(f"  flown: {m['steps_flown']} of {m['steps_planned']} steps"
+         + ("" if m["completed"] else f", STOPPED at t = {m['stopped_at_s']:g} s (init: {m['init_status']})")
+         + f"; failed steps: {failed}; every figure below is over the steps flown")
     _say(f"  attitude error after 5 s: max {_num(m['attitude_error_max_deg_after_5s'])} deg, "
          f"RMS {_num(m['attitude_error_rms_deg_after_5s'])} deg; inside +-1 deg from "
          + (f"{settle:.2f} s" if settle is not None else "never"))
     _say(f"  position error: RMS {_num(m['position_error_rms_m'])} m, max after 10 s "
          f"{_num(m['position_error_max_after_10s_m'])} m")
-    _say(f"  servo |delta| max {m['servo_delta_max_deg']:.2f} deg; rotor thrusts "
-         f"{m['motor_thrust_min_N']:.3f} .. {m['motor_thrust_max_N']:.3f} N; all finite: {m['all_finite']}")
+    _say(f"  servo |delta| max {_num(m['servo_delta_max_deg'], '.2f')} deg; rotor thrusts "
+         f"{_num(m['motor_thrust_min_N'], '.3f')} .. {_num(m['motor_thrust_max_N'], '.3f')} N; "
+         f"all finite: {m['all_finite']}")
 
 
 def _warn_gains(s) -> None:

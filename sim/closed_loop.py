@@ -27,21 +27,39 @@ N_COMMAND = layout_size(COMMAND_FIELDS)
 
 @dataclass(frozen=True)
 class Run:
-    """One closed-loop run: state x(t_k) for k = 0..n (n + 1 rows), the command of each step
-    (n rows, columns laid out as COMMAND_FIELDS), and the inputs it ran on."""
+    """One closed-loop run, the n steps that were flown and nothing else: state x(t_k) for k = 0..n
+    (n + 1 rows), the command and status of each step (n rows, columns laid out as COMMAND_FIELDS),
+    and the inputs it ran on.  A failed step holds the last good command and the flight goes on; a
+    run ends early only if init failed (n = 0) or the plant state stopped being finite."""
 
     t: np.ndarray  # (n,) controller sample times [s]
     x: np.ndarray  # (n + 1, 12)
     command: np.ndarray  # (n, N_COMMAND)
     reference: np.ndarray  # (n, 14)
     tau_d: np.ndarray  # (n, 3) disturbance at the controller sample times [N m]
-    status: int
+    statuses: np.ndarray  # (n,) enum tri_status of each step
+    planned: int  # the scenario's number of steps
+    init_status: int = 0
+
+    @property
+    def status(self) -> int:
+        """init's status if it failed, else the first failed step's, else TRI_OK (0)."""
+        failed = self.statuses[self.statuses != 0]
+        return self.init_status or (int(failed[0]) if failed.size else 0)
+
+    @property
+    def completed(self) -> bool:
+        """Whether every planned step was flown (it may still have failed steps)."""
+        return self.init_status == 0 and self.t.size == self.planned
 
     def field(self, name: str) -> np.ndarray:
         return self.command[:, COMMAND[name]]
 
     def largest_difference(self, other: "Run") -> float:
-        """max |self - other| over every state and command sample (compared with AGREEMENT)."""
+        """max |self - other| over every state and command sample (compared with AGREEMENT); inf when
+        the runs did not fly the same steps or their statuses differ."""
+        if self.x.shape != other.x.shape or not np.array_equal(self.statuses, other.statuses):
+            return float("inf")
         return max(float(np.max(np.abs(self.x - other.x))), float(np.max(np.abs(self.command - other.command))))
 
 
@@ -70,7 +88,7 @@ class Harness:
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
         fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_long, ctypes.c_int,
-                       ctypes.c_double, D, D, D]
+                       ctypes.c_double, D, D, D, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_long)]
 
     def run(self, s: Scenario) -> Run:
         n = s.n_steps
@@ -78,6 +96,7 @@ class Harness:
         sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
         steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
         x_log, cmd_log, tau_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3))
+        status_log, flown = np.zeros(n, dtype=np.intc), ctypes.c_long(0)
 
         def ptr(a):
             return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
@@ -85,5 +104,9 @@ class Harness:
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
         status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
                                           len(sines), ptr(sines), len(steps), ptr(steps),
-                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log))
-        return Run(s.times(), x_log, cmd_log, refs, tau_log, int(status))
+                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log),
+                                          status_log.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
+                                          ctypes.byref(flown))
+        k = flown.value
+        return Run(s.times()[:k], x_log[:k + 1], cmd_log[:k], refs[:k], tau_log[:k], status_log[:k].astype(int), n,
+                   int(status))

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tririse.core.layout import STATE
+from tririse.core.layout import STATE, STATUS_CODES
 
 from .closed_loop import Run
 from .scenario import Scenario, condition_44_bound
@@ -20,6 +20,8 @@ def position_error(run: Run) -> np.ndarray:
 
 def settle_time(t: np.ndarray, error: np.ndarray, band: float) -> float | None:
     """First time from which |error| stays within band on every axis; None if it never does."""
+    if t.size == 0:
+        return None  # nothing was flown
     outside = np.flatnonzero(np.max(np.abs(error), axis=1) > band)
     if outside.size == 0:
         return 0.0
@@ -39,8 +41,17 @@ def _per_axis(fn, a: np.ndarray) -> dict[str, float | None]:
     return {axis: fn(a[:, i]) for i, axis in enumerate(("roll", "pitch", "yaw"))}
 
 
+_STATUS_NAME = {c.value: f"TRI_{c.name}" for c in STATUS_CODES}
+
+
+def _extreme(fn, a: np.ndarray) -> float | None:
+    return float(fn(a)) if a.size else None
+
+
 def compute(s: Scenario, run: Run) -> dict:
-    """metrics.json: attitude errors in deg, positions in m, thrusts in N, the servo in deg."""
+    """metrics.json: attitude errors in deg, positions in m, thrusts in N, the servo in deg, each
+    computed over the steps that were flown and nothing else (``run`` holds only those); whether the
+    run completed, and how many of its steps failed, by status."""
     t = run.t
     e_deg = np.degrees(run.field("e"))
     late = t >= ATTITUDE_FROM_S
@@ -48,10 +59,17 @@ def compute(s: Scenario, run: Run) -> dict:
     f, delta = run.field("f"), run.field("delta")[:, 0]
     finite = bool(np.all(np.isfinite(run.x)) and np.all(np.isfinite(run.command)))
     axes = ("roll", "pitch", "yaw")
+    codes, counts = np.unique(run.statuses[run.statuses != 0], return_counts=True)
     return {
         "scenario": s.name,
         "law": "rise" if s.law == 0 else "pd",
         "status": run.status,
+        "completed": run.completed,
+        "steps_flown": int(t.size),
+        "steps_planned": run.planned,
+        "stopped_at_s": None if run.completed else float(t.size * s.dt),
+        "failed_steps": {_STATUS_NAME[int(c)]: int(n) for c, n in zip(codes, counts)},
+        "init_status": _STATUS_NAME[run.init_status],
         "all_finite": finite,
         "attitude_error_max_deg_after_5s": _max(e_deg[late]),
         "attitude_error_rms_deg_after_5s": _rms(e_deg[late]),
@@ -60,9 +78,9 @@ def compute(s: Scenario, run: Run) -> dict:
         "attitude_settle_time_s": settle_time(t, e_deg, ATTITUDE_BAND_DEG),
         "position_error_rms_m": _rms(e_pos),
         "position_error_max_after_10s_m": _max(e_pos[t >= POSITION_FROM_S]),
-        "servo_delta_max_deg": float(np.degrees(np.max(np.abs(delta)))),
-        "motor_thrust_min_N": float(np.min(f)),
-        "motor_thrust_max_N": float(np.max(f)),
+        "servo_delta_max_deg": _extreme(lambda a: np.degrees(np.max(np.abs(a))), delta),
+        "motor_thrust_min_N": _extreme(np.min, f),
+        "motor_thrust_max_N": _extreme(np.max, f),
         "condition_44_bound_rad_s3": dict(zip(axes, condition_44_bound(s).tolist())),
         "h_rad_s3": dict(zip(axes, s.h.tolist())),
     }
@@ -71,14 +89,19 @@ def compute(s: Scenario, run: Run) -> dict:
 def passes_paper_claims(m: dict) -> list[str]:
     """What Sec. IV reports and the issue requires, as failures (empty when all hold)."""
     failures = []
-    if not m["all_finite"] or m["status"] != 0:
-        failures.append("non-finite values or a non-OK status")
+    if not m["completed"]:
+        failures.append(f"the run stopped at t = {m['stopped_at_s']:g} s ({m['steps_flown']} of {m['steps_planned']} "
+                        f"steps flown; init: {m['init_status']})")
+    if m["failed_steps"]:
+        failures.append("failed steps: " + ", ".join(f"{n} x {code}" for code, n in m["failed_steps"].items()))
+    if not m["all_finite"]:
+        failures.append("non-finite values")
     if m["attitude_error_max_deg_after_5s"] is None:
         failures.append("the run is shorter than 5 s")
     elif m["attitude_error_max_deg_after_5s"] > ATTITUDE_BAND_DEG:
         failures.append(f"attitude error {m['attitude_error_max_deg_after_5s']:.3f} deg > 1 deg after 5 s")
-    if m["servo_delta_max_deg"] > 20.0:
+    if m["servo_delta_max_deg"] is not None and m["servo_delta_max_deg"] > 20.0:
         failures.append(f"servo angle {m['servo_delta_max_deg']:.2f} deg outside +-20 deg")
-    if m["motor_thrust_min_N"] <= 0.0:
+    if m["motor_thrust_min_N"] is not None and m["motor_thrust_min_N"] <= 0.0:
         failures.append(f"motor thrust {m['motor_thrust_min_N']:.3f} N not positive")
     return failures

@@ -92,11 +92,12 @@ def run_one(sources: dict[str, str], base: Scenario, seed: int, index: int, how:
     late = run.t >= ATTITUDE_FROM_S
     e_deg = np.degrees(run.field("e")[late])
     finite = bool(np.all(np.isfinite(run.x)) and np.all(np.isfinite(run.command)))
-    worst = float(np.max(np.abs(e_deg))) if run.status == 0 and finite and e_deg.size else math.inf
-    return {"index": index, "seed": seed, "status": run.status, "finite": finite,
+    ok = run.status == 0 and run.completed and finite
+    worst = float(np.max(np.abs(e_deg))) if ok and e_deg.size else math.inf
+    return {"index": index, "seed": seed, "status": run.status, "completed": run.completed, "finite": finite,
             "attitude_error_max_deg_after_5s": worst, "meets_bound": worst <= ATTITUDE_BAND_DEG,
             "position_error_rms_m": float(np.sqrt(np.mean(np.sum(position_error(run) ** 2, axis=1))))
-            if run.status == 0 else math.inf,
+            if ok else math.inf,
             "plant": {"m": s.plant.m, "J": list(s.plant.J), "l": s.plant.l, "l3": s.plant.l3, "k": s.plant.k}}
 
 

@@ -31,7 +31,7 @@ int sim_controller_step(const double *y, const double *r, double dt, double *com
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
                 const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log);
+                double *tau_log, int *status_log, long *flown);
 
 static int start(disturbance *d) {
   int k;
@@ -90,16 +90,21 @@ static void rk4(const tri_params *p, double *x, const double F_B[3], const doubl
   for (i = 0; i < 3; ++i) tau_d[i] = tau_d[6 + i];
 }
 
-/* Returns TRI_OK, or the first non-OK status of the controller's init or step. */
+/* Flies n_steps controller steps, as firmware would: a step that fails holds the last good command
+ * (tri_controller_step does) and the flight goes on; status_log gets every step's status.  Stops
+ * early only when the plant state is no longer finite.  *flown is the number of steps whose end
+ * state is finite (x_log rows 0 .. *flown are the flight); returns TRI_OK, or init's status (then
+ * nothing is flown). */
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
                 const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log) {
+                double *tau_log, int *status_log, long *flown) {
   disturbance d;
   tri_params p;
   double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], *pv = (double *)&p;
   long k;
   int i, j, status = sim_controller_init(ctrl_params, gains, law);
+  *flown = 0;
   if (status != TRI_OK) return status;
   d.n_sines = n_sines;
   d.n_steps = n_dsteps;
@@ -112,12 +117,15 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   for (i = 0; i < TRI_NX; ++i) x[i] = x_log[i] = x0[i];
   for (k = 0; k < n_steps; ++k) {
     double *cmd = cmd_log + k * TRI_N_COMMAND;
-    status = sim_controller_step(x, ref + k * TRI_N_REFERENCE, dt, cmd);
-    if (status != TRI_OK) return status;
+    double sum = 0.0;
+    status_log[k] = sim_controller_step(x, ref + k * TRI_N_REFERENCE, dt, cmd);
     for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
     (void)tri_rotor_forces(&p, cmd, cmd[3], F_B, tau_B); /* the command is held over the step */
     for (j = 0; j < n_sub; ++j) rk4(&p, x, F_B, tau_B, &d, tau_d, dt / n_sub);
+    for (i = 0; i < TRI_NX; ++i) sum += 0.0 * x[i];
+    if (sum != 0.0) break; /* NaN: the state left the reals, and nothing after this is a flight */
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];
+    *flown = k + 1;
   }
   return TRI_OK;
 }

@@ -27,8 +27,10 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
     x = s.x0.copy()
     x_log, command = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
     x_log[0] = x
+    statuses, flown = np.zeros(n, dtype=int), 0
     for k in range(n):
-        cmd = ctl.step(x, refs[k], s.dt)
+        cmd = ctl.step(x, refs[k], s.dt)  # a failed step holds the last good command, as in C
+        statuses[k] = cmd["status"]
         for f in COMMAND_FIELDS:
             command[k, COMMAND[f.name]] = cmd[f.name]
         f_rotor, delta = cmd["f"], float(cmd["delta"])
@@ -39,10 +41,14 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
             k3 = oracle.dynamics(p_plant, x + h / 2 * k2, f_rotor, delta, d[1])
             k4 = oracle.dynamics(p_plant, x + h * k3, f_rotor, delta, d[2])
             x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        if not np.all(np.isfinite(x)):
+            break  # the state left the reals: nothing after this is a flight
         x_log[k + 1] = x
+        flown = k + 1
         if progress and (k + 1) % 1000 == 0:
             progress(k + 1, n)
-    return Run(s.times(), x_log, command, refs, tau_d[::2 * s.plant_substeps][:n], 0)
+    k = flown
+    return Run(s.times()[:k], x_log[:k + 1], command[:k], refs[:k], tau_d[::2 * s.plant_substeps][:k], statuses[:k], n)
 
 
 def agreement(generated: Path, s: Scenario, seconds: float) -> float:

@@ -1,0 +1,53 @@
+"""The simulator tells the truth: a run with failed steps says so, a run that stops says where, and no
+figure is computed over steps that were not flown."""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tririse.core.paths import REPO
+from tririse.sim import metrics
+from tririse.sim.closed_loop import Harness
+from tririse.sim.scenario import Step, load_scenario
+from tririse.verify.checks.closed_loop import run_python
+
+
+@pytest.fixture(scope="module")
+def harness(generated_dir):
+    return Harness(generated_dir)
+
+
+@pytest.fixture(scope="module")
+def hover():
+    return replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=3.0, sines=(), steps=())
+
+
+def test_refused_steps_are_counted_and_flown_through_with_the_held_command(harness, hover):
+    """A 3 m step down demands g + v_z <= 0: the controller refuses those steps (TRI_ERR_THRUST) and holds
+    its last command, as firmware would, and the flight goes on to the end."""
+    s = replace(hover, reference={"kind": "step", "psi_deg": 0.0, "position_m": hover.reference["position_m"],
+                                   "step_m": np.array([0.0, 0.0, -3.0]), "at_s": 1.0})
+    run = harness.run(s)
+    m = metrics.compute(s, run)
+    assert m["completed"] and m["steps_flown"] == m["steps_planned"] == 3000
+    assert m["failed_steps"].get("TRI_ERR_THRUST", 0) > 0 and m["status"] == 9
+    assert any("failed steps" in f and "TRI_ERR_THRUST" in f for f in metrics.passes_paper_claims(m))
+    py = run_python(s)  # the numpy loop refuses the same steps
+    assert np.array_equal(py.statuses, run.statuses) and run.largest_difference(py) < 1e-9
+
+
+def test_a_run_that_leaves_the_reals_stops_and_its_figures_cover_only_what_was_flown(harness, hover):
+    """A torque step of 1e300 N m at t = 2 s overflows the plant: the run stops there, and every figure
+    comes from the 2 s before."""
+    s = replace(hover, steps=(Step(0, 1e300, 2.0),))
+    run = harness.run(s)
+    m = metrics.compute(s, run)
+    assert not run.completed and not m["completed"] and 1990 <= m["steps_flown"] < 2010
+    assert m["stopped_at_s"] == pytest.approx(m["steps_flown"] * s.dt)
+    assert run.x.shape == (m["steps_flown"] + 1, 12) and np.all(np.isfinite(run.x)) and m["all_finite"]
+    assert m["attitude_error_max_deg_after_5s"] is None  # the run never reached 5 s
+    assert m["servo_delta_max_deg"] == pytest.approx(np.degrees(np.max(np.abs(run.field("delta")))))
+    assert any(f.startswith("the run stopped at t = ") for f in metrics.passes_paper_claims(m))
+    full = harness.run(hover)  # the same scenario without the step flies all of it
+    k = m["steps_flown"]  # row k already feels the step (its last RK4 stages lie at t >= 2 s): compare before
+    assert full.completed and np.allclose(full.x[:k], run.x[:k], atol=1e-12, rtol=0)
