@@ -42,8 +42,8 @@ def test_public_header_declares_the_contract(generated):
         "void tri_params_default(tri_params *p);",
         "int tri_mass_matrix(const tri_params *p, const tri_real eta[3], tri_real M[9]);",
         "int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_dot[3], tri_real C[9]);",
-        "int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]);",
-        "int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta);",
+        "int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real wrench[4]);",
+        "int tri_wrench_inverse(const tri_params *p, const tri_real wrench[4], tri_real f[3], tri_real *delta);",
         "int tri_dynamics(const tri_params *p, const tri_real x[12], const tri_real f[3], tri_real delta, "
         "const tri_real tau_d[3], tri_real xdot[12]);",
     ):

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:afc006d99cf1f8910de4634059544f48f76c20a77214f83c4c71937398301f0b
+ * Input hash: sha256:d0c883418a04a6e6ed6936afa51d396ddb12f12871662e3c23732fa3af7975c7
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -305,7 +305,7 @@ int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_
 
 /* Eq. (3): rotor thrusts and servo angle -> w = [T, tau_phi, tau_theta, tau_psi].  CasADi: 38 instructions, 26 operations.
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
-static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]) {
+static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real delta, tri_real wrench[4]) {
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8;
     a0 = f[0];
@@ -316,14 +316,14 @@ static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real de
     a5 = f[2];
     a4 = a4*a5;
     a2 = a2+a4;
-    w[0] = a2;
+    wrench[0] = a2;
     a2 = p->l;
     a6 = a0-a1;
     a6 = a2*a6;
     a7 = p->alpha;
     a8 = TRI_COS(a7);
     a6 = a6*a8;
-    w[1] = a6;
+    wrench[1] = a6;
     a6 = p->l3;
     a8 = a4*a6;
     a7 = TRI_SIN(a7);
@@ -337,7 +337,7 @@ static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real de
     a5 = p->k;
     a2 = a3*a5;
     a8 = a8-a2;
-    w[2] = a8;
+    wrench[2] = a8;
     a4 = a4*a5;
     a3 = a3*a6;
     a4 = a4+a3;
@@ -345,19 +345,19 @@ static int tri_wrench_body(const tri_params *p, const tri_real f[3], tri_real de
     a4 = a4-a0;
     a1 = a1*a5;
     a4 = a4-a1;
-    w[3] = a4;
+    wrench[3] = a4;
   }
   return TRI_OK;
 }
 
-int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]) {
-  if (!p || !f || !w) return TRI_ERR_NULL;
-  return tri_wrench_body(p, f, delta, w);
+int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real wrench[4]) {
+  if (!p || !f || !wrench) return TRI_ERR_NULL;
+  return tri_wrench_body(p, f, delta, wrench);
 }
 
 /* Eq. (3), inverted exactly: w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle.  CasADi: 76 instructions, 64 operations.
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
-static int tri_wrench_inverse_body(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta) {
+static int tri_wrench_inverse_body(const tri_params *p, const tri_real wrench[4], tri_real f[3], tri_real *delta) {
   tri_real probe; /* the sum of the results the others reach (codegen/nonfinite.py): finite if they all are */
   {
     tri_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12, a13, a14, a15, a16, a17, a18, a19;
@@ -378,13 +378,13 @@ static int tri_wrench_inverse_body(const tri_params *p, const tri_real w[4], tri
     a11 = a1+a1;
     a11 = a11*a0;
     a10 = a10/a11;
-    a11 = w[1];
+    a11 = wrench[1];
     a12 = a4*a11;
     a13 = a5*a11;
     a12 = a12+a13;
     a9 = a9*a11;
     a12 = a12+a9;
-    a9 = w[0];
+    a9 = wrench[0];
     a11 = a8*a9;
     a13 = a1*a0;
     a14 = a11*a13;
@@ -392,11 +392,11 @@ static int tri_wrench_inverse_body(const tri_params *p, const tri_real w[4], tri
     a15 = a13*a5;
     a15 = a15*a9;
     a14 = a14+a15;
-    a15 = w[3];
+    a15 = wrench[3];
     a16 = a15*a7;
     a17 = a13*a16;
     a14 = a14-a17;
-    a18 = w[2];
+    a18 = wrench[2];
     a19 = a18*a3;
     a13 = a13*a19;
     a14 = a14-a13;
@@ -446,9 +446,9 @@ static int tri_wrench_inverse_body(const tri_params *p, const tri_real w[4], tri
   return TRI_OK;
 }
 
-int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta) {
-  if (!p || !w || !f || !delta) return TRI_ERR_NULL;
-  return tri_wrench_inverse_body(p, w, f, delta);
+int tri_wrench_inverse(const tri_params *p, const tri_real wrench[4], tri_real f[3], tri_real *delta) {
+  if (!p || !wrench || !f || !delta) return TRI_ERR_NULL;
+  return tri_wrench_inverse_body(p, wrench, f, delta);
 }
 
 /* Eqs. (1), (3), (8): 6-DOF plant x_dot = f(x, f, delta, tau_d).  CasADi: 130 instructions, 93 operations.
@@ -1454,23 +1454,23 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
   return flags;
 }
 
-int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
   tri_real side_force, tail_a;
   int status;
-  if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
+  if (!p || !wrench || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
   if (status != TRI_OK) return status;
-  if (!((TRI_C(0.0) * w[0] + TRI_C(0.0) * w[1] + TRI_C(0.0) * w[2] + TRI_C(0.0) * w[3] == TRI_C(0.0)) && delta_lo <= delta_hi)) return TRI_ERR_ARG;
+  if (!((TRI_C(0.0) * wrench[0] + TRI_C(0.0) * wrench[1] + TRI_C(0.0) * wrench[2] + TRI_C(0.0) * wrench[3] == TRI_C(0.0)) && delta_lo <= delta_hi)) return TRI_ERR_ARG;
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  if (tri_wrench_inverse_body(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  if (tri_wrench_inverse_body(p, wrench, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
   side_force = f[2] * TRI_SIN(*delta);
   tail_a = f[2] * TRI_COS(*delta);
   *saturation = tri_within_limits(p, delta_lo, delta_hi, tail_a, f, *delta)
                     ? 0
-                    : tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, tail_a, f, delta, &side_force);
+                    : tri_saturate(p, delta_lo, delta_hi, wrench[0], wrench + 1, tail_a, f, delta, &side_force);
   if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }

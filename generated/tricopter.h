@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:afc006d99cf1f8910de4634059544f48f76c20a77214f83c4c71937398301f0b
+ * Input hash: sha256:d0c883418a04a6e6ed6936afa51d396ddb12f12871662e3c23732fa3af7975c7
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -193,17 +193,17 @@ int tri_coriolis(const tri_params *p, const tri_real eta[3], const tri_real eta_
 /* Eq. (3): rotor thrusts and servo angle -> w = [T, tau_phi, tau_theta, tau_psi].
  *   in  f[3] [N] rotor thrusts f1, f2, f3
  *   in  delta [rad] tail servo angle
- *   out w[4] [N, N m] thrust along +z_B and body torque
+ *   out wrench[4] [N, N m] thrust along +z_B and body torque
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real w[4]);
+int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_real wrench[4]);
 
 /* Eq. (3), inverted exactly: w = [T, tau_phi, tau_theta, tau_psi] -> rotor thrusts and servo angle.
- *   in  w[4] [N, N m] thrust along +z_B and body torque
+ *   in  wrench[4] [N, N m] thrust along +z_B and body torque
  *   out f[3] [N] rotor thrusts f1, f2, f3
  *   out delta [rad] tail servo angle
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
  * infinite input, or one so large that it overflows). */
-int tri_wrench_inverse(const tri_params *p, const tri_real w[4], tri_real f[3], tri_real *delta);
+int tri_wrench_inverse(const tri_params *p, const tri_real wrench[4], tri_real f[3], tri_real *delta);
 
 /* Eqs. (1), (3), (8): 6-DOF plant x_dot = f(x, f, delta, tau_d).
  *   in  x[12] [SI] state [xi, xi_dot, eta, omega_body]
@@ -266,13 +266,13 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
-/* The saturating allocation of tri_controller_step on its own: the wrench w = [T, tau_phi,
+/* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
  * tau_theta, tau_psi] [N, N m] to rotor thrusts f[3] [N] within [f_min, f_max] and a servo angle
  * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max), with the priority described at
  * tri_controller_step; *saturation gets the TRI_SAT_* bits.  Returns TRI_ERR_NULL, TRI_ERR_PARAMS
- * (the checks of tri_controller_init), TRI_ERR_ARG if w is not finite or the servo range is empty,
- * TRI_ERR_NUMERIC if w is so large that a result overflows, else TRI_OK. */
-int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+ * (the checks of tri_controller_init), TRI_ERR_ARG if wrench is not finite or the servo range is empty,
+ * TRI_ERR_NUMERIC if wrench is so large that a result overflows, else TRI_OK. */
+int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation);
 
 /* One control step of period dt [s]: tri_controller_update with the controller's state, then

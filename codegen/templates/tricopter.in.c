@@ -149,23 +149,23 @@ static int tri_saturate(const tri_params *p, tri_real lo, tri_real hi, tri_real 
   return flags;
 }
 
-int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
   tri_real side_force, tail_a;
   int status;
-  if (!p || !w || !f || !delta || !saturation) return TRI_ERR_NULL;
+  if (!p || !wrench || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
   if (status != TRI_OK) return status;
-  if (!({{ all_finite(["w[0]", "w[1]", "w[2]", "w[3]"]) }} && delta_lo <= delta_hi)) return TRI_ERR_ARG;
+  if (!({{ all_finite(["wrench[0]", "wrench[1]", "wrench[2]", "wrench[3]"]) }} && delta_lo <= delta_hi)) return TRI_ERR_ARG;
   if (delta_lo < -p->delta_max) delta_lo = -p->delta_max;
   if (delta_hi > p->delta_max) delta_hi = p->delta_max;
   if (delta_lo > delta_hi) return TRI_ERR_ARG;
-  if (tri_wrench_inverse_body(p, w, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
+  if (tri_wrench_inverse_body(p, wrench, f, delta) != TRI_OK) return TRI_ERR_NUMERIC;
   side_force = f[2] * TRI_SIN(*delta);
   tail_a = f[2] * TRI_COS(*delta);
   *saturation = tri_within_limits(p, delta_lo, delta_hi, tail_a, f, *delta)
                     ? 0
-                    : tri_saturate(p, delta_lo, delta_hi, w[0], w + 1, tail_a, f, delta, &side_force);
+                    : tri_saturate(p, delta_lo, delta_hi, wrench[0], wrench + 1, tail_a, f, delta, &side_force);
   if (!{{ all_finite(["f[0]", "f[1]", "f[2]", "*delta"]) }}) return TRI_ERR_NUMERIC;
   return TRI_OK;
 }

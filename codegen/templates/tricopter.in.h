@@ -141,13 +141,13 @@ int {{ fn.name }}({{ fn.c_params }});
  * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
-/* The saturating allocation of tri_controller_step on its own: the wrench w = [T, tau_phi,
+/* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
  * tau_theta, tau_psi] [N, N m] to rotor thrusts f[3] [N] within [f_min, f_max] and a servo angle
  * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max), with the priority described at
  * tri_controller_step; *saturation gets the TRI_SAT_* bits.  Returns TRI_ERR_NULL, TRI_ERR_PARAMS
- * (the checks of tri_controller_init), TRI_ERR_ARG if w is not finite or the servo range is empty,
- * TRI_ERR_NUMERIC if w is so large that a result overflows, else TRI_OK. */
-int tri_allocate(const tri_params *p, const tri_real w[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
+ * (the checks of tri_controller_init), TRI_ERR_ARG if wrench is not finite or the servo range is empty,
+ * TRI_ERR_NUMERIC if wrench is so large that a result overflows, else TRI_OK. */
+int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation);
 
 /* One control step of period dt [s]: tri_controller_update with the controller's state, then
