@@ -149,3 +149,13 @@ def test_the_extreme_parameters_allowed_compile_in_float(generated_dir, tmp_path
     (tmp_path / "tricopter.h").write_bytes((generated_dir / "tricopter.h").read_bytes())
     for extra in ((), ("-DTRI_SINGLE_PRECISION", "-Wdouble-promotion", "-Wfloat-conversion", "-Wconversion")):
         compile_object(tmp_path, tmp_path / "t.o", "gcc", extra)
+
+
+def test_a_missing_tool_exits_2_naming_it_and_its_package(tmp_path, capsys, monkeypatch, generated_dir):
+    import shutil as sh
+
+    real = sh.which
+    monkeypatch.setattr(sh, "which", lambda name, *a, **k: None if name == "gcc" else real(name, *a, **k))
+    assert main(["verify", "--generated", str(generated_dir), "-n", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "'gcc' is not installed" in err and "apt-get install gcc" in err and "Traceback" not in err

@@ -21,6 +21,10 @@ class InputError(ValueError):
     message, which names what is wrong."""
 
 
+class ToolMissing(InputError):
+    """A program or library a command needs is not installed; the message names it and its Debian package."""
+
+
 class ConfigError(InputError):
     """A parameter file that cannot be used; the message names the field."""
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tririse.core.params import ToolMissing
 from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
@@ -23,8 +24,8 @@ def _sanitize() -> tuple[str, ...]:
     return SANITIZE_FLAGS if os.environ.get("TRIRISE_SANITIZE") == "1" else ()
 
 
-class CompilerMissing(RuntimeError):
-    """The C compiler a check needs is not installed."""
+class CompilerMissing(ToolMissing, RuntimeError):
+    """The C compiler (or another tool) a check needs is not installed; the CLI exits 2 with the message."""
 
 
 #: Debian packages of the tools whose package is not named like the tool.
