@@ -6,7 +6,6 @@ import sys
 import pytest
 
 from tririse.cli import main
-from tririse.codegen.generate import casadi_function  # noqa: F401  (warm import: rows time nothing)
 from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 
 PARAMS = DEFAULT_PARAMS.read_text()
