@@ -2,7 +2,7 @@
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
 # make figures: the paper scenario with RISE and PD, into docs/figures/paper, and the 1000-run Monte Carlo
 #               campaign into docs/figures/montecarlo (the README's figures)
-# make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv first)
+# make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv, and Debian's Eigen first)
 PYTHON ?= python3
 VENV   := .venv
 STAMP  := $(VENV)/.installed
@@ -19,6 +19,7 @@ figures: $(STAMP)
 	$(VENV)/bin/tririse montecarlo scenarios/paper.toml -n 1000 --out docs/figures/montecarlo
 
 bench: $(STAMP)
+	@sh .ci/system-deps bench
 	$(VENV)/bin/pip install --quiet -e '.[bench]'
 	$(VENV)/bin/tririse bench
 
