@@ -58,16 +58,19 @@ def build(target: str, generated_dir: Path, out_dir: Path) -> Path:
     return exe
 
 
-def run(target: str, generated_dir: Path, seconds: float, merge: bool = False, seed: int = 1) -> FuzzRun:
-    """Fuzz ``target`` for ``seconds`` on a scratch copy of its corpus; with ``merge``, add the
-    inputs that cover new code to the committed corpus."""
+def run(target: str, generated_dir: Path, seconds: float, merge: bool = False, seed: int = 1,
+        runs: int | None = None) -> FuzzRun:
+    """Fuzz ``target`` for ``seconds`` (and at most ``runs`` executions) on a scratch copy of its corpus;
+    with ``merge``, add the inputs that cover new code to the committed corpus.  With ``runs`` and a
+    fixed seed, every machine fast enough to reach the budget explores as much, along nearly the same path."""
     with tempfile.TemporaryDirectory(prefix=f"tririse-fuzz-{target}-") as tmp:
         tmp = Path(tmp)
         exe = build(target, generated_dir, tmp)
         scratch = tmp / "corpus"
         shutil.copytree(corpus_dir(target), scratch)
         before = len(list(scratch.iterdir()))
-        proc = subprocess.run([str(exe), str(scratch), f"-max_total_time={int(seconds)}", f"-seed={seed}",
+        budget = [f"-runs={runs}"] if runs is not None else []
+        proc = subprocess.run([str(exe), str(scratch), f"-max_total_time={int(seconds)}", f"-seed={seed}", *budget,
                                "-print_final_stats=1", "-max_len=4096", f"-artifact_prefix={tmp}/"],
                               capture_output=True, text=True, cwd=tmp)
         log = proc.stdout + proc.stderr

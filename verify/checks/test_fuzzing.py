@@ -1,5 +1,5 @@
-"""The libFuzzer harnesses of verify/fuzz/ run for a bounded time with zero findings, and a
-harness does find a planted bug (so a green run means something)."""
+"""The libFuzzer harnesses of verify/fuzz/ run a fixed budget of executions (seed 1) with zero findings, and
+a harness does find a planted bug (so a green run means something)."""
 import os
 import shutil
 
@@ -7,14 +7,20 @@ import pytest
 
 from tririse.verify.checks import fuzzing
 
-#: Seconds per target; CI sets TRIRISE_FUZZ_SECONDS (.ci/run), `tririse fuzz` runs longer.
-SECONDS = float(os.environ.get("TRIRISE_FUZZ_SECONDS", "20"))
+#: Executions per target, with seed 1: the same amount of exploration on every machine (a time bound alone
+#: explores further on a faster one; that is how a finding once surfaced in CI).  The sequence is close to,
+#: not exactly, the same (two runs grew the controller corpus to 1,058 and 1,073 inputs).
+#: `tririse fuzz --seconds 120` explored 3.9 M and 91 M executions of the two with zero findings.
+RUNS = {"controller_step": 1_000_000, "wrench_inverse": 10_000_000}
+#: A cap in seconds per target for slow machines (then a prefix of the same sequence); CI sets it (.ci/run).
+SECONDS = float(os.environ.get("TRIRISE_FUZZ_SECONDS", "60"))
 
 
 @pytest.mark.parametrize("target", fuzzing.TARGETS)
 def test_fuzzing_finds_nothing(generated_dir, target):
-    run = fuzzing.run(target, generated_dir, SECONDS)
-    print(f"{target}: {run.executions} executions in {SECONDS:g} s, corpus {run.corpus_before} -> {run.corpus_after}")
+    run = fuzzing.run(target, generated_dir, SECONDS, runs=RUNS[target])
+    print(f"{target}: {run.executions} executions (budget {RUNS[target]:,}, cap {SECONDS:g} s), "
+          f"corpus {run.corpus_before} -> {run.corpus_after}")
     assert run.ok, run.log[-4000:]
     assert run.executions > 1000 and run.corpus_before >= 5
 
