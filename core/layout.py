@@ -206,11 +206,21 @@ def relation_holds(rel: Relation, values: dict) -> bool:
     return bool(eval(rel.expr, {"__builtins__": {}, "sin": math.sin, "cos": math.cos}, dict(values)))  # noqa: S307
 
 
+def first_violation(values: dict) -> tuple[str, int, float] | Relation | None:
+    """What tri_controller_init would refuse in the parameter fields ``values`` (by name, in the struct's
+    units): (field, entry index, value) of the first entry out of its range, else the first relation that
+    fails, else None."""
+    for f in PARAM_FIELDS:
+        entries = values[f.name] if f.size > 1 else (values[f.name],)
+        for i, x in enumerate(entries):
+            if not param_in_range(f.name, x):
+                return f.name, i, x
+    return next((r for r in PARAM_RELATIONS if not relation_holds(r, values)), None)
+
+
 def params_valid(vector) -> bool:
     """Whether a flat parameter vector passes what tri_controller_init checks."""
     at = layout_slices(PARAM_FIELDS)
     values = {f.name: [float(x) for x in vector[at[f.name]]] if f.size > 1 else float(vector[at[f.name]][0])
               for f in PARAM_FIELDS}
-    in_range = all(param_in_range(f.name, x) for f in PARAM_FIELDS
-                   for x in (values[f.name] if f.size > 1 else [values[f.name]]))
-    return in_range and all(relation_holds(r, values) for r in PARAM_RELATIONS)
+    return first_violation(values) is None

@@ -12,8 +12,8 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, POSITIVE, \
-    param_in_range, relation_holds
+from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, POSITIVE, \
+    Relation, first_violation
 
 
 class InputError(ValueError):
@@ -116,16 +116,15 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
     for key in _DEGREES:
         values[key] = math.radians(values[key])
     # core.layout's ranges and relations, which tri_controller_init checks too
-    for f in PARAM_FIELDS:
-        entries = values[f.name] if f.size > 1 else (values[f.name],)
-        for i, x in enumerate(entries):
-            if not param_in_range(f.name, x):
-                label = f"'{_TOML_KEY[f.name]}'" if f.size == 1 else f"'{_TOML_KEY[f.name]}[{i}]' ({_AXES[i]})"
-                raise ConfigError(f"{where}: field {label} {_range_error(f.name, x)}, got "
-                                  f"{(shown[f.name] if f.size == 1 else shown[f.name][i]):g}")
-    for rel in PARAM_RELATIONS:
-        if not relation_holds(rel, values):
-            raise ConfigError(f"{where}: field '{_TOML_KEY[rel.field]}' {rel.why}, got {shown[rel.field]}")
+    bad = first_violation(values)
+    if isinstance(bad, Relation):
+        raise ConfigError(f"{where}: field '{_TOML_KEY[bad.field]}' {bad.why}, got {shown[bad.field]}")
+    if bad is not None:
+        name, i, x = bad
+        size = next(f.size for f in PARAM_FIELDS if f.name == name)
+        label = f"'{_TOML_KEY[name]}'" if size == 1 else f"'{_TOML_KEY[name]}[{i}]' ({_AXES[i]})"
+        raise ConfigError(f"{where}: field {label} {_range_error(name, x)}, got "
+                          f"{(shown[name] if size == 1 else shown[name][i]):g}")
     return Vehicle(**values)
 
 
