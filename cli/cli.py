@@ -11,6 +11,7 @@ from pathlib import Path
 
 import tririse
 from tririse.core import paths
+from tririse.core.layout import LAW_NAMES
 from tririse.codegen.writer import OutputError, write_file, write_tree
 from tririse.core.params import InputError, load_vehicle
 
@@ -431,7 +432,8 @@ def parser() -> argparse.ArgumentParser:
     p = add("simulate", _simulate, "run a closed-loop scenario with the generated C controller in the loop",
             params=False, out=True)
     p.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
-    p.add_argument("--law", choices=("rise", "pd"), help="override the scenario's inner-loop law")
+    p.add_argument("--law", choices=tuple(LAW_NAMES), help="override the scenario's law (paper: the paper's controller "
+                   "exactly, the envelope and the observer off)")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
     add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
     add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
@@ -452,7 +454,7 @@ def parser() -> argparse.ArgumentParser:
                    help="fuzz only this target (repeatable)")
     p.add_argument("--merge", action="store_true", help="add the new coverage to the committed corpus (checkout only)")
     p.add_argument("--write-seeds", action="store_true", help="rewrite the corpus's hand-made seeds first")
-    p = add("compare", _compare, "run a scenario with RISE and with the PD baseline; tabulate attitude errors",
+    p = add("compare", _compare, "run a scenario with each law (RISE, PD, the paper's); tabulate attitude errors",
             params=False, out=True)
     p.add_argument("scenario", type=Path)
     return ap

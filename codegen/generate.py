@@ -19,7 +19,7 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (COMMAND_FIELDS, DT_MAX, GAIN_FIELDS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
+from tririse.core.layout import (COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
                                  PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
                                  SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
 from tririse.core.params import Vehicle
@@ -114,7 +114,9 @@ def _c_params(spec: FunctionSpec) -> str:
 #: Valid range of each run-time input tri_controller_init checks: C condition on member {x}, which
 #: is also false for NaN and +-Inf.  The parameters' come from core.layout (the loader checks the same).
 _FINITE = "isfinite({x})"
-_GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE}
+_GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE,
+               # the extensions' ranges are core.layout.GAIN_RELATIONS, checked after these
+               **{r.field: _FINITE for r in GAIN_RELATIONS}}
 _POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
 
 
@@ -127,11 +129,13 @@ def _param_condition(name: str) -> str:
     return f"{{x}} == TRI_C(0.0) || ({inside})" if r.closed else inside
 
 
-def _c_relation(expr: str) -> str:
-    """A core.layout.Relation in C: p-> before each field, TRI_SIN / TRI_COS, &&."""
-    names = {f.name for f in PARAM_FIELDS}
-    c = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: f"p->{m.group(0)}" if m.group(0) in names else m.group(0), expr)
-    return c.replace("sin(", "TRI_SIN(").replace("cos(", "TRI_COS(").replace(" and ", " && ")
+def _c_relation(expr: str, ptr: str = "p", fields=PARAM_FIELDS) -> str:
+    """A core.layout.Relation in C: ptr-> before each field, TRI_C around each literal, TRI_SIN /
+    TRI_COS, && and ||."""
+    names = {f.name for f in fields}
+    c = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: f"{ptr}->{m.group(0)}" if m.group(0) in names else m.group(0), expr)
+    c = re.sub(r"(?<![\w\[.])(\d+\.\d+)", r"TRI_C(\1)", c)
+    return c.replace("sin(", "TRI_SIN(").replace("cos(", "TRI_COS(").replace(" and ", " && ").replace(" or ", " || ")
 
 
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
@@ -168,6 +172,10 @@ def input_hash(specs, vehicle: Vehicle) -> str:
                        [sp.srepr(e) for e in s.output_exprs],
                        [[sp.srepr(k), sp.srepr(v)] for k, v in s.bindings]] for s in specs],
         "vehicle": vehicle.vector(),
+        # the core.layout tables rendered into the files (a changed default or code is a new input)
+        "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
+                        GAIN_DEFAULTS, GAIN_RELATIONS, PARAM_RANGES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
+                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX)),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
                       for name in sorted(outputs().values())},
     }
@@ -220,7 +228,13 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
                                                   "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
                "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
-               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS"),
+               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
+                                                 [_c_relation(r.expr, "g", GAIN_FIELDS) for r in GAIN_RELATIONS]),
+               "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
+               "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),
+               "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",
+               "gain_defaults": [(member, c_literal(value)) for member, value in zip(
+                   _members("g", GAIN_FIELDS), [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]], strict=True)],
                "measurement_terms": _members("y", STATE_FIELDS),
                "reference_terms": _members("r", REFERENCE_FIELDS),
                "command_terms": _members("cmd", COMMAND_FIELDS),

@@ -84,17 +84,21 @@ class Bridge:
             return 1 / ca.cos(self(e.args[0]))
         if isinstance(e, sp.Piecewise):
             return self._piecewise(e.args)
+        if isinstance(e, (sp.And, sp.Or)):
+            return self._fold(ca.logic_and if isinstance(e, sp.And) else ca.logic_or, e.args)
         for rel, op in _RELATIONAL.items():
             if isinstance(e, rel):
                 return op(self(e.lhs), self(e.rhs))
         if isinstance(e, (sp.Min, sp.Max)):
-            op = ca.fmin if isinstance(e, sp.Min) else ca.fmax
-            args = [self(a) for a in e.args]
-            out = args[0]
-            for a in args[1:]:
-                out = op(out, a)
-            return out
+            return self._fold(ca.fmin if isinstance(e, sp.Min) else ca.fmax, e.args)
         raise UnsupportedExpression(f"no CasADi translation for {type(e).__name__}: {e}")
+
+    def _fold(self, op, args) -> ca.SX:
+        """op(op(a0, a1), a2) ... over the converted args (And, Or, Min, Max)."""
+        out = self(args[0])
+        for a in args[1:]:
+            out = op(out, self(a))
+        return out
 
     def _piecewise(self, pieces) -> ca.SX:
         """Nested if_else: CasADi selects one branch exactly (the other is multiplied by nothing)."""

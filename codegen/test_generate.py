@@ -79,3 +79,14 @@ def test_the_license_is_stated_once_and_matches_the_banner():
 
     assert tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["license"] == LICENSE
     assert (REPO / "LICENSE").read_text().startswith(f"{LICENSE} License")
+
+
+def test_a_changed_default_or_code_of_the_layout_changes_the_input_hash(monkeypatch, paper_vehicle):
+    """The cache is keyed on the input hash, so every rendered table must be in it: a new default gain
+    once came back stale from the cache."""
+    from tririse.codegen import generate as gen
+
+    specs = gen.all_functions()
+    before = gen.input_hash(specs, paper_vehicle)
+    monkeypatch.setattr(gen, "GAIN_DEFAULTS", {**gen.GAIN_DEFAULTS, "observer": (5.0,)})
+    assert gen.input_hash(specs, paper_vehicle) != before

@@ -74,7 +74,29 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
     Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
     Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
+    # Beyond the paper (derive.envelope, derive.observer); TRI_LAW_PAPER switches both off.
+    Field("envelope", 1, "-", "1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); "
+          "0: Eq. (24) on the raw demand, as in the paper"),
+    Field("tilt_max", 1, "rad", "largest tilt of the commanded thrust axis from the vertical, in (0, pi/2)"),
+    Field("thrust_range", 2, "-", "collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration "
+          "stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max"),
+    Field("observer", 1, "rad/s", "bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off"),
 )
+#: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
+#: -2 rad/s, alpha 5, beta 2, k_s 19, h from Eq. (44) for its disturbance) and the extensions on.
+GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
+    "K_xi": (4.0, 0.0, 0.0, 4.0, 0.0, 0.0,
+             0.0, 4.0, 0.0, 0.0, 4.0, 0.0,
+             0.0, 0.0, 4.0, 0.0, 0.0, 4.0),
+    "alpha": (5.0, 5.0, 5.0),
+    "beta": (2.0, 2.0, 2.0),
+    "k_s": (19.0, 19.0, 19.0),
+    "h": (25.0, 3.5, 2.5),
+    "envelope": (1.0,),
+    "tilt_max": (math.radians(40.0),),  # PX4's MPC_TILTMAX_AIR is 45 deg, ArduPilot's ANGLE_MAX 30 deg
+    "thrust_range": (0.1, 0.9),  # PX4's MPC_THR_MIN 0.12, MPC_THR_MAX 1; 10 % kept for torque
+    "observer": (4.0,),  # twice the outer loop's poles: a 2 N gust peaks at 2.7 deg (6 deg at 2 rad/s)
+}
 #: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
 #: sim/sim_harness.c reads the command (f, delta) from the first four entries.
 COMMAND_FIELDS: tuple[Field, ...] = (
@@ -87,6 +109,7 @@ COMMAND_FIELDS: tuple[Field, ...] = (
     Field("e", 3, "rad", "attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18)"),
     Field("s", 3, "rad/s", "filtered attitude error, Eq. (30)"),
     Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
+    Field("d_hat", 3, "m/s^2", "the observer's estimate of the unmodelled acceleration in {I} (0 when it is off)"),
 )
 #: What tri_controller_update returns besides the command (struct tri_update): what
 #: tri_controller_step needs to saturate, check and advance the step.
@@ -95,7 +118,10 @@ UPDATE_FIELDS: tuple[Field, ...] = (
     Field("side_force", 1, "N", "b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command"),
     Field("w_now", 3, "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
     Field("w_next", 3, "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
-    Field("lift", 1, "m/s^2", "v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0"),
+    Field("lift", 1, "m/s^2", "v_z + g after the envelope, the vertical acceleration the thrust must supply; (24) holds "
+          "for lift > 0"),
+    Field("z_next", 3, "m/s", "observer velocity estimate for the next step, before its thrust is known"),
+    Field("d_next", 3, "m/s^2", "observer disturbance estimate for the next step"),
 )
 
 STATE = layout_slices(STATE_FIELDS)
@@ -122,7 +148,7 @@ STATUS_CODES: tuple[Code, ...] = (
     Code("ERR_MEASUREMENT", 6, "a tri_measurement field is NaN or +-Inf"),
     Code("ERR_REFERENCE", 7, "a tri_reference field is NaN or +-Inf"),
     Code("ERR_ATTITUDE", 8, "|pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular"),
-    Code("ERR_THRUST", 9, "the position loop demands g + v_z <= 0: zero or downward thrust"),
+    Code("ERR_THRUST", 9, "envelope off: the position loop demands g + v_z <= 0, zero or downward thrust"),
     Code("ERR_NUMERIC", 10, "a finite input overflowed inside the step (a result is not finite)"),
 )
 #: enum tri_saturation: bits of tri_command.saturation.
@@ -137,8 +163,11 @@ SATURATION_BITS: tuple[Code, ...] = (
 LAW_CODES: tuple[Code, ...] = (
     Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s)"),
     Code("LAW_PD", 1, "baseline without the integral: u = -(k_s+1) s"),
+    Code("LAW_PAPER", 2, "the paper's controller exactly: LAW_RISE with the envelope and the observer off"),
 )
 STATUS = {c.name: c.value for c in STATUS_CODES}
+#: The laws by the names scenarios and the CLI use: rise, pd, paper.
+LAW_NAMES = {c.name.removeprefix("LAW_").lower(): c.value for c in LAW_CODES}
 SATURATION = {c.name: c.value for c in SATURATION_BITS}
 LAW = {c.name: c.value for c in LAW_CODES}
 
@@ -193,6 +222,20 @@ PARAM_RELATIONS: tuple[Relation, ...] = (
 )
 
 
+#: Conditions on the gains beyond the paper's (K_xi finite, h >= 0, alpha, beta, k_s > 0): valid
+#: Python and, with g-> before each field and TRI_C around each literal, valid C; checked in order.
+GAIN_RELATIONS: tuple[Relation, ...] = (
+    Relation("envelope", "envelope == 0.0 or envelope == 1.0", "must be 0 (off) or 1 (on)"),
+    Relation("tilt_max", "tilt_max > 0.0 and tilt_max < 1.5707963267948966",
+             "must lie strictly between 0 and pi/2 (90 deg)"),
+    Relation("thrust_range", "thrust_range[0] > 0.0 and thrust_range[1] <= 1.0 and "
+             "thrust_range[0] < thrust_range[1] * cos(tilt_max)",
+             "must satisfy 0 < T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
+    # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
+    Relation("observer", "observer >= 0.0 and observer <= 1000.0", "must lie in [0, 1000] rad/s"),
+)
+
+
 def param_in_range(name: str, x: float) -> bool:
     """Whether x is a valid value of parameter field ``name`` (False for NaN and +-Inf)."""
     r = PARAM_RANGES.get(name, POSITIVE)
@@ -204,6 +247,11 @@ def param_in_range(name: str, x: float) -> bool:
 def relation_holds(rel: Relation, values: dict) -> bool:
     """Whether ``rel`` holds for the parameter fields ``values`` (by name, in the struct's units)."""
     return bool(eval(rel.expr, {"__builtins__": {}, "sin": math.sin, "cos": math.cos}, dict(values)))  # noqa: S307
+
+
+def gain_violation(values: dict) -> Relation | None:
+    """The first of GAIN_RELATIONS that the gain fields ``values`` (by name) fail, else None."""
+    return next((r for r in GAIN_RELATIONS if not relation_holds(r, values)), None)
 
 
 def first_violation(values: dict) -> tuple[str, int, float] | Relation | None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from tririse.core import layout
-from . import allocation, attitude_loop, position_loop
+from . import allocation, attitude_loop, envelope, observer, position_loop
 from . import symbols as sym
 from .model import Arg, FunctionSpec, struct_arg
 
@@ -63,32 +63,47 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (Arg("F", 9, "1, 1/m", "row-major 3x3; column 0, the thrust direction, is positive"),),
             (sp.Matrix([sym.delta]),), (sp.Matrix(list(allocation.fixed_servo_inverse())),)),
         FunctionSpec(
+            "envelope_limits", "Not in the paper: the thrust and tilt envelope (derive/envelope.py)",
+            "the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; "
+            "tri_controller_init computes them once",
+            (GAINS,), (Arg("limits", 3, "m/s^2, m/s^2, -", "(c_lo, c_top, tan(tilt_max))"),),
+            (sym.gains,), (envelope.limits(),)),
+        FunctionSpec(
             "controller_update", "Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted",
-            "one controller step before saturation: outer loop, reference attitude and rates, filtered error, "
-            "RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state",
+            "one controller step before saturation: disturbance observer, outer loop, envelope, reference attitude "
+            "and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next "
+            "RISE and observer states",
             (GAINS, MEASUREMENT, REFERENCE, Arg("A_inv", 16, "1, 1/m", "tri_allocation_inverse of the parameters"),
+             Arg("limits", 3, "m/s^2, m/s^2, -", "tri_envelope_limits of the gains"),
              _scalar("side_force", "N", f"{side}, of the previous step (0 at the first)"),
+             _scalar("thrust_prev", "N", "collective thrust f1 + f2 + f3 cos(delta) of the previous command"),
              _vec("w", "rad/s^2", "RISE integrator state (0 for the PD law)"),
+             _vec("z", "m/s", "observer velocity estimate (z_next of the previous step; 0 at the first)"),
+             _vec("d", "m/s^2", "observer disturbance estimate (d_next of the previous step; 0 at the first)"),
              _scalar("first", "-", "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; "
                      "else 0"),
+             _scalar("fresh", "-", "1 on the first step of any law, which starts the observer at z = xi_dot; else 0"),
              _scalar("dt", "s", "step period")),
             (COMMAND, UPDATE),
-            (sym.gains, sym.x_state, sym.reference, sp.Matrix(list(sym.A_inv)), sp.Matrix([sym.side_force]), sym.w_rise,
-             sp.Matrix([sym.first_step]), sp.Matrix([sym.dt])),
+            (sym.gains, sym.x_state, sym.reference, sp.Matrix(list(sym.A_inv)), sym.envelope_limits,
+             sp.Matrix([sym.side_force]), sp.Matrix([sym.thrust_prev]), sym.w_rise, sym.z_obs, sym.d_obs,
+             sp.Matrix([sym.first_step]), sp.Matrix([sym.fresh]), sp.Matrix([sym.dt])),
             (_layout(layout.COMMAND_FIELDS, {
                 "f": sp.Matrix([f1, f2, sp.sqrt(allocation.tail_a**2 + allocation.tail_b**2)]),
                 "delta": sp.Matrix([sp.atan(allocation.tail_b / allocation.tail_a)]),
                 "T": sp.Matrix([sym.T]), "tau": sym.tau, "eta_d": sym.eta_d, "eta_d_dot": sym.eta_d_dot,
-                "e": attitude_loop.attitude_error(), "s": sym.s_eta, "u": sym.u_ctrl}),
+                "e": attitude_loop.attitude_error(), "s": sym.s_eta, "u": sym.u_ctrl, "d_hat": sym.d_obs}),
              _layout(layout.UPDATE_FIELDS, {
                  "tail_a": sp.Matrix([allocation.tail_a]), "side_force": sp.Matrix([allocation.tail_b]),
                  "w_now": attitude_loop.rise_state_now(), "w_next": attitude_loop.rise_state_update(),
-                 "lift": position_loop.STAGE[2:3, 0]})),
+                 "lift": envelope.PROJECTED[2:3, 0],
+                 "z_next": observer.observer_update()[0], "d_next": observer.observer_update()[1]})),
             bindings=((sym.v_ctrl, position_loop.outer_loop()),
-                      stages.components, stages.rho,
+                      stages.components, stages.envelope.vertical, stages.envelope.horizontal, stages.rho,
                       (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]), sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),
                       (sym.v_ctrl_dot, position_loop.virtual_control_rate()),
-                      stages.components_rate, stages.rho_rate,
+                      stages.components_rate, stages.envelope.vertical_rate, stages.envelope.horizontal_rate,
+                      stages.rho_rate,
                       (sym.eta_d_dot[0:2, 0], attitude.eta_d_dot[0:2, 0]),
                       (sym.s_eta, attitude_loop.filtered_error()),
                       (sym.u_ctrl, u.subs(dict(zip(sym.w_rise, attitude_loop.rise_state_now())))),

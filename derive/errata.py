@@ -132,7 +132,8 @@ def check_eq23() -> bool:
 def check_eq24() -> bool:
     positive = sp.Symbol("X", positive=True)  # v_z + g > 0, where arctan and atan2 agree
     at = {sym.v_ctrl[2]: positive - sym.g}
-    (T_p, _, theta_p), (T, _, theta) = ([e.subs(at) for e in f()] for f in (paper.eq24, position_loop.thrust_and_attitude))
+    derived = lambda: [position_loop.paper(e) for e in position_loop.thrust_and_attitude()]  # noqa: E731
+    (T_p, _, theta_p), (T, _, theta) = ([e.subs(at) for e in f()] for f in (paper.eq24, derived))
     same = sp.simplify(T_p - T) == 0 and sp.simplify(theta_p - theta) == 0
     return (same and position_loop.check_phi_d_equals_printed_asin()
             and position_loop.check_thrust_and_attitude_invert_virtual_control())

@@ -22,6 +22,7 @@ from typing import NamedTuple
 
 import sympy as sp
 
+from . import envelope, observer
 from . import symbols as sym
 from .dynamics import E3
 from .rotations import R_inertial_body
@@ -60,28 +61,34 @@ def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
 @cache
 def outer_loop() -> sp.Matrix:
-    """Eq. (29): v = -K_xi E_xi + xi_ddot_d [m/s^2], E_xi = [xi - xi_d, xi_dot - xi_d_dot] (19)."""
+    """Eq. (29), with the observer: v = -K_xi E_xi + xi_ddot_d - d_hat [m/s^2], E_xi = [xi - xi_d,
+    xi_dot - xi_d_dot] (19), d_hat [m/s^2] of derive.observer (0 when it is off: the printed (29))."""
     E_xi = sp.Matrix.vstack(sym.xi - sym.xi_d, sym.xi_dot - sym.xi_d_dot)
-    return -sym.K_xi * E_xi + sym.xi_d_ddot
+    return -sym.K_xi * E_xi + sym.xi_d_ddot - sym.d_obs
 
 
 @cache
 def acceleration_estimate() -> sp.Matrix:
-    """Eq. (1), with the previous command: model acceleration (1/m) R(eta) (0, -b_3, T) - g e3 [m/s^2] at the measured attitude eta, for
-    the thrust T [N] of this step and the side force b_3 [N] of the previous one: Eq. (1) without
-    disturbances."""
-    return R_inertial_body() * sp.Matrix([0, -sym.side_force, sym.T]) / sym.m - sym.g * E3
+    """Eq. (1), with the previous command: (1/m) R(eta) (0, -b_3, T) - g e3 + d_hat + l1 eps [m/s^2] at the measured
+    attitude eta, for the thrust T [N] of this step, the side force b_3 [N] of the previous one, and
+    the observer's z_dot - a = d_hat + l1 eps (derive.observer): its estimate of the unmodelled
+    acceleration with the innovation term, which follows a changing disturbance without the lag of
+    d_hat alone (0 when the observer is off)."""
+    l1, _ = observer.observer_gains()
+    return (R_inertial_body() * sp.Matrix([0, -sym.side_force, sym.T]) / sym.m - sym.g * E3 + sym.d_obs
+            + l1 * observer.innovation())
 
 
 @cache
 def virtual_control_rate() -> sp.Matrix:
-    """Eq. (29), differentiated: d/dt of Eq. (29): v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot [m/s^3], with the
-    unmeasured xi_ddot replaced by ``acceleration_estimate``."""
+    """Eq. (29), differentiated: v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot - d_hat_dot [m/s^3], with the
+    unmeasured xi_ddot replaced by ``acceleration_estimate`` and d_hat_dot = l2 eps of the observer."""
     E_xi_dot = sp.Matrix.vstack(sym.xi_dot - sym.xi_d_dot, acceleration_estimate() - sym.xi_d_ddot)
-    return -sym.K_xi * E_xi_dot + sym.xi_d_dddot
+    return -sym.K_xi * E_xi_dot + sym.xi_d_dddot - observer.disturbance_rate()
 
 
-#: Stage symbols of (24): (a, b, c) of ``_attitude_components``, rho = sqrt(b^2 + c^2), and their rates.
+#: Stage symbols of (24): (a, b, c) of ``_attitude_components``, rho = sqrt(b_e^2 + c_e^2) of the
+#: projected components (derive.envelope), and their rates.
 STAGE = sp.Matrix(sp.symbols("a_v b_v c_v rho_v", real=True))
 STAGE_DOT = sp.Matrix(sp.symbols(r"\dot{a}_v \dot{b}_v \dot{c}_v \dot{\rho}_v", real=True))
 
@@ -96,21 +103,24 @@ class AttitudeStages(NamedTuple):
 
     components: tuple[sp.Matrix, sp.Matrix]  # (a, b, c) in (v, psi_d)
     components_rate: tuple[sp.Matrix, sp.Matrix]  # their time derivatives in (v_dot, psi_d_dot)
-    rho: tuple[sp.Matrix, sp.Matrix]  # rho = sqrt(b^2 + c^2)
+    envelope: envelope.Projection  # (a_e, b_e, c_e) and their rates
+    rho: tuple[sp.Matrix, sp.Matrix]  # rho = sqrt(b_e^2 + c_e^2)
     rho_rate: tuple[sp.Matrix, sp.Matrix]  # its time derivative
 
 
 @cache
 def attitude_stages() -> AttitudeStages:
     """Eq. (24), staged: the stages of ``staged_attitude``, in evaluation order.  Every derivative is sympy's chain rule."""
-    a, b, c, rho = STAGE
     abc = sp.Matrix(_attitude_components())
     inputs, rates = [*sym.v_ctrl, sym.psi_d], [*sym.v_ctrl_dot, sym.psi_d_dot]
-    rho_expr = sp.sqrt(b**2 + c**2)
+    _, b_e, c_e = envelope.PROJECTED
+    rho_expr = sp.sqrt(b_e**2 + c_e**2)
     return AttitudeStages(
         (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], abc.applyfunc(lambda e: _time_derivative(e, inputs, rates))),
+        envelope.projection(*STAGE[0:3], *STAGE_DOT[0:3]),
         (STAGE[3:4, 0], sp.Matrix([rho_expr])),
-        (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, STAGE[1:3, 0], STAGE_DOT[1:3, 0])])))
+        (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, envelope.PROJECTED[1:3, 0],
+                                                        envelope.PROJECTED_DOT[1:3, 0])])))
 
 
 class Attitude(NamedTuple):
@@ -125,21 +135,26 @@ def staged_attitude() -> Attitude:
     [rad/s] over the stage symbols of ``attitude_stages`` (v [m/s^2], psi_d [rad] and their rates).
 
     T = m |v + g e3| = m sqrt(a^2 + rho^2);  phi_d = arctan(a / rho);  theta_d = arctan(b / c), with
-    (a, b, c) from ``_attitude_components``, and the rates by the chain rule through the stages.
+    (a, b, c) from ``_attitude_components`` after the envelope (derive.envelope: a_e, b_e, c_e), and
+    the rates by the chain rule through the stages.
     phi_d equals the printed asin(m a / T) (same sine, cosine > 0) but cannot leave asin's domain by
     rounding; theta_d is the printed arctan.  Both are the principal branches, valid while the thrust
     demand points up, c = v_z + g > 0; arctan costs less than atan2 (59 against 149 instructions in
     glibc)."""
-    a, b, c, rho = STAGE
+    a, b, c = envelope.PROJECTED
+    rho = STAGE[3]
     phi_d, theta_d = sp.atan(a / rho), sp.atan(b / c)
-    rates = [_time_derivative(phi_d, (a, rho), (STAGE_DOT[0], STAGE_DOT[3])),
-             _time_derivative(theta_d, (b, c), (STAGE_DOT[1], STAGE_DOT[2]))]
+    a_dot, b_dot, c_dot = envelope.PROJECTED_DOT
+    rates = [_time_derivative(phi_d, (a, rho), (a_dot, STAGE_DOT[3])),
+             _time_derivative(theta_d, (b, c), (b_dot, c_dot))]
     return Attitude(sym.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, sym.psi_d_dot]))
 
 
 def unstage(expr):
     """Eq. (24), written out: an expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot)."""
-    for symbols, values in reversed(attitude_stages()):
+    stages = attitude_stages()
+    flat = [*stages[:2], *stages.envelope, *stages[3:]]
+    for symbols, values in reversed(flat):
         expr = expr.subs(dict(zip(symbols, values)))
     return expr
 
@@ -169,6 +184,13 @@ def check_thrust_and_attitude_invert_virtual_control() -> bool:
 def check_phi_d_equals_printed_asin() -> bool:
     """sin of the arctan form of phi_d is the printed asin argument m a / T; both forms lie in
     (-pi/2, pi/2), where the sine is one-to-one."""
-    T, phi_d, _ = thrust_and_attitude()
+    T, phi_d, _ = (paper(x) for x in thrust_and_attitude())
     a, _, _ = _attitude_components()
     return sp.simplify(sp.sin(phi_d) - sym.m / T * a) == 0
+
+
+def paper(expr):
+    """Eqs. (24), (29) as printed: an expression of the position loop with the extensions off (envelope 0, observer 0: the paper's
+    Eqs. (24), (29)); the envelope's pieces then select their arguments."""
+    return expr.subs({sym.envelope_on: 0, sym.observer_bandwidth: 0, sym.d_obs[0]: 0, sym.d_obs[1]: 0,
+                      sym.d_obs[2]: 0})

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import allocation, attitude_loop, dynamics, position_loop, rotations
+from . import allocation, attitude_loop, dynamics, envelope, observer, position_loop, rotations
 from . import symbols as sym
 
 
@@ -15,7 +15,7 @@ def _tex(expr) -> str:
 def sections() -> list[dict]:
     """[{eq, title, latex, note}] in the paper's order."""
     f, delta = allocation.wrench_inverse()
-    T, phi_d, theta_d = position_loop.thrust_and_attitude()
+    T, phi_d, theta_d = (position_loop.paper(e) for e in position_loop.thrust_and_attitude())
     force, _ = allocation.force_torque_body()
     C = dynamics.coriolis_matrix()
     return [
@@ -51,7 +51,15 @@ def sections() -> list[dict]:
          "latex": r"T = " + _tex(T) + r",\quad \phi_d = " + _tex(phi_d) + r",\quad \theta_d = " + _tex(theta_d),
          "note": "φ_d = arctan(a/ρ) equals the printed arcsin; θ_d is the printed arctan; both hold while v_z + g > 0."},
         {"eq": "(29)", "title": "Outer loop", "latex": r"v = " + _tex(position_loop.outer_loop()),
-         "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains)."},
+         "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains); d̂ is the disturbance observer's (0 when off)."},
+        {"eq": "(24), envelope", "title": "Thrust and tilt envelope (not in the paper)",
+         "latex": r"c_e = " + _tex(envelope.vertical(sym.v_ctrl[2] + sym.g)) + r",\quad (a_e, b_e) = "
+                  + _tex(envelope.horizontal_scale(*position_loop.STAGE[0:2], envelope.PROJECTED[2])) + r"\,(a, b)",
+         "note": "Applied to (a, b, c) of (24) before the arctangents when tri_gains.envelope = 1; "
+                 "its rates are sympy's chain rule of these pieces (derive/envelope.py)."},
+        {"eq": "(1), observer", "title": "Disturbance observer (not in the paper)",
+         "latex": r"z_k = " + _tex(observer.velocity_estimate()) + r",\quad \hat d_{k+1} = " + _tex(observer.observer_update()[1]),
+         "note": "l₁ = 2ω_o, l₂ = ω_o²: the error has a double pole at −ω_o (derive/observer.py)."},
         {"eq": "d(24)/dt", "title": "Reference attitude rates",
          "latex": r"\dot v = " + _tex(position_loop.virtual_control_rate()) + r",\quad \hat{\ddot\xi} = "
                   + _tex(position_loop.acceleration_estimate()),

@@ -67,7 +67,6 @@ alpha_eta = sp.Matrix(sp.symbols(r"\alpha_\phi \alpha_\theta \alpha_\psi", posit
 beta_eta = sp.Matrix(sp.symbols(r"\beta_\phi \beta_\theta \beta_\psi", positive=True))
 k_s = sp.Matrix(sp.symbols(r"k_{s\phi} k_{s\theta} k_{s\psi}", positive=True))
 h_eta = sp.Matrix(sp.symbols(r"h_\phi h_\theta h_\psi", positive=True))
-gains = sp.Matrix.vstack(sp.Matrix(list(K_xi)), alpha_eta, beta_eta, k_s, h_eta)
 
 #: Time derivative of the virtual control [m/s^3] and the reference attitude rates [rad/s].
 v_ctrl_dot = sp.Matrix(sp.symbols(r"\dot{v}_x \dot{v}_y \dot{v}_z", real=True))
@@ -84,3 +83,20 @@ u_ctrl = sp.Matrix(sp.symbols("u_phi u_theta u_psi", real=True))
 A_inv = sp.Matrix(4, 4, sp.symbols("Ainv_1:17", real=True))
 #: The tail's side force f_3 sin(delta) [N] (along -y_B) of the previous command.
 side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)
+
+#: Extensions beyond the paper (derive.envelope, derive.observer), gains in the order of GAIN_FIELDS.
+envelope_on, tilt_max, observer_bandwidth = sp.symbols(r"e_\mathrm{env} \theta_\max \omega_o", nonnegative=True)
+thrust_range = sp.Matrix(sp.symbols(r"\bar{T}_\min \bar{T}_\max", positive=True))
+#: What tri_controller_init derives from them: the vertical acceleration range [c_lo, c_top] of the
+#: envelope [m/s^2] and tan(tilt_max).
+envelope_limits = sp.Matrix(sp.symbols(r"c_\mathrm{lo} c_\mathrm{top} \tan\theta_\max", positive=True))
+#: Disturbance observer state: velocity estimate before this step's correction [m/s] and the
+#: estimated unmodelled acceleration [m/s^2]; the previous command's collective thrust [N]; 1 on the
+#: controller's first step (any law), else 0.
+z_obs = sp.Matrix(sp.symbols("z_x z_y z_z", real=True))
+d_obs = sp.Matrix(sp.symbols(r"\hat{d}_x \hat{d}_y \hat{d}_z", real=True))
+thrust_prev = sp.Symbol(r"T_\mathrm{prev}", real=True)
+fresh = sp.Symbol("fresh", real=True)
+
+gains = sp.Matrix.vstack(sp.Matrix(list(K_xi)), alpha_eta, beta_eta, k_s, h_eta,
+                         sp.Matrix([envelope_on, tilt_max]), thrust_range, sp.Matrix([observer_bandwidth]))

@@ -7,9 +7,9 @@ import re
 
 import pytest
 
-from tririse.derive import allocation, attitude_loop, dynamics, position_loop, rotations
+from tririse.derive import allocation, attitude_loop, dynamics, envelope, observer, position_loop, rotations
 
-MODULES = (rotations, dynamics, allocation, position_loop, attitude_loop)
+MODULES = (rotations, dynamics, allocation, position_loop, attitude_loop, envelope, observer)
 OPENING = re.compile(r"^(Eqs?\. \(\d+\)|Not in the paper: )")
 
 
@@ -31,7 +31,7 @@ def test_every_generated_function_names_its_equations():
     from tririse.derive.model import model_functions
 
     for spec in model_functions() + controller_functions():
-        assert re.match(r"^Eqs?\. \(\d+\)", spec.eq), (spec.name, spec.eq)
+        assert OPENING.match(spec.eq), (spec.name, spec.eq)
 
 
 def test_the_generated_form_of_eq24_carries_its_documentation():

@@ -12,11 +12,12 @@ def test_thrust_and_attitude_invert_the_virtual_control():
 
 
 def test_reference_rates_are_the_time_derivative_of_eq24():
-    """Along v(t), psi_d(t) polynomials, the derived eta_d_dot equals central differences of (24)."""
-    T, phi_d, theta_d = pl.thrust_and_attitude()
+    """Along v(t), psi_d(t) polynomials, the derived eta_d_dot equals central differences of (24), the
+    extensions off (derive/test_envelope.py has them on)."""
+    T, phi_d, theta_d = (pl.paper(x) for x in pl.thrust_and_attitude())
     args = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m)
     angles = sp.lambdify(args, [phi_d, theta_d])
-    rates = sp.lambdify((*args, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.reference_attitude_rates()))
+    rates = sp.lambdify((*args, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.paper(pl.reference_attitude_rates())))
     rng = np.random.default_rng(3)
     for _ in range(50):
         c = rng.uniform(-3, 3, (4, 3))  # v(t) = c0 + c1 t + c2 t^2, psi_d(t) = c3 . (1, t, t^2)
@@ -35,7 +36,7 @@ def test_acceleration_estimate_vanishes_at_a_tilted_hover_only_with_the_side_for
     without b3 would report b3/m of sideways acceleration, the bias docs/scenarios.md describes."""
     b3, T, phi = sp.symbols("b3 T phi0", positive=True)
     at = {sym.phi: -phi, sym.theta: 0, sym.psi: 0, sym.side_force: b3, sym.T: T}  # roll left against b3
-    est = pl.acceleration_estimate().subs(at)
+    est = pl.paper(pl.acceleration_estimate()).subs(at)
     balance = {b3: sym.m * sym.g * sp.sin(phi), T: sym.m * sym.g * sp.cos(phi)}  # R_x(phi)(0, -b3, T) = (0, 0, m g) at roll -phi0
     assert sp.simplify(est.subs(balance)) == sp.zeros(3, 1)
     without = est.subs(b3, 0).subs(balance)

@@ -1,8 +1,7 @@
-/* examples/firmware_loop.c: tri_controller_step at 1 kHz in flight firmware, the paper's gains
- * (scenarios/paper.toml).  The five extern functions are the board's; everything else is
+/* examples/firmware_loop.c: tri_controller_step at 1 kHz in flight firmware, the default gains
+ * (tri_gains_default: the paper's, with the envelope and the observer).  The five extern functions are the board's; everything else is
  * generated/.  Build with -DTRI_SINGLE_PRECISION on an FPU-single MCU such as the STM32F4. */
 #include "tricopter.h"
-#include "paper_gains.h"
 
 void wait_for_1khz_tick(void);                            /* timer interrupt or RTOS delay */
 void read_state(tri_measurement *y);                      /* estimator: xi, xi_dot, eta, omega_body */
@@ -15,8 +14,10 @@ void control_task(void);
 void control_task(void) {
   static tri_controller controller; /* plain data: no heap, no hidden state */
   tri_params params;
+  tri_gains gains;
   tri_params_default(&params); /* the vehicle of the parameter file; adjust at run time if needed */
-  if (tri_controller_init(&controller, &params, &paper_gains, TRI_LAW_RISE) != TRI_OK) fail_safe(TRI_ERR_ARG);
+  tri_gains_default(&gains);   /* the paper's gains, the envelope and the observer on */
+  if (tri_controller_init(&controller, &params, &gains, TRI_LAW_RISE) != TRI_OK) fail_safe(TRI_ERR_ARG);
   for (;;) {
     tri_measurement y;
     tri_reference r;

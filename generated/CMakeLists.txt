@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:d0c883418a04a6e6ed6936afa51d396ddb12f12871662e3c23732fa3af7975c7
+# Input hash: sha256:e7fbed06800fe8e147fa85a1ec316358b7fba364ae930784d4c77a48929767d9
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

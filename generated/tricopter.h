@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:d0c883418a04a6e6ed6936afa51d396ddb12f12871662e3c23732fa3af7975c7
+ * Input hash: sha256:e7fbed06800fe8e147fa85a1ec316358b7fba364ae930784d4c77a48929767d9
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -42,7 +42,7 @@ enum tri_status {
   TRI_ERR_MEASUREMENT = 6, /* a tri_measurement field is NaN or +-Inf */
   TRI_ERR_REFERENCE = 7,   /* a tri_reference field is NaN or +-Inf */
   TRI_ERR_ATTITUDE = 8,    /* |pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular */
-  TRI_ERR_THRUST = 9,      /* the position loop demands g + v_z <= 0: zero or downward thrust */
+  TRI_ERR_THRUST = 9,      /* envelope off: the position loop demands g + v_z <= 0, zero or downward thrust */
   TRI_ERR_NUMERIC = 10     /* a finite input overflowed inside the step (a result is not finite) */
 };
 
@@ -90,9 +90,9 @@ enum tri_state_layout {
 /* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
 enum tri_layout_size {
   TRI_N_PARAMS = 13,
-  TRI_N_GAINS = 30,
+  TRI_N_GAINS = 35,
   TRI_N_REFERENCE = 14,
-  TRI_N_COMMAND = 23
+  TRI_N_COMMAND = 26
 };
 
 /* Controller gains (Eqs. 29-39), read at run time. */
@@ -102,6 +102,10 @@ typedef struct tri_gains {
   tri_real beta[3]; /* [1/s] beta_eta of Eq. (31) */
   tri_real k_s[3]; /* [1/s] the paper's g_eta of Eq. (39), renamed because g is gravity */
   tri_real h[3]; /* [rad/s^3] h_eta of Eq. (39), the gain of the integral of sign(s) */
+  tri_real envelope; /* [-] 1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); 0: Eq. (24) on the raw demand, as in the paper */
+  tri_real tilt_max; /* [rad] largest tilt of the commanded thrust axis from the vertical, in (0, pi/2) */
+  tri_real thrust_range[2]; /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
+  tri_real observer; /* [rad/s] bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off */
 } tri_gains;
 
 /* What the controller measures: the plant state, laid out as x[TRI_NX]. */
@@ -134,6 +138,7 @@ typedef struct tri_command {
   tri_real e[3]; /* [rad] attitude error eta - eta_d, yaw wrapped to (-pi, pi], Eq. (18) */
   tri_real s[3]; /* [rad/s] filtered attitude error, Eq. (30) */
   tri_real u[3]; /* [rad/s^2] eta_ddot demand of the inner loop, Eq. (39) */
+  tri_real d_hat[3]; /* [m/s^2] the observer's estimate of the unmodelled acceleration in {I} (0 when it is off) */
   int status;     /* enum tri_status of the step */
   int saturation; /* enum tri_saturation bits; 0 when no limit was met */
 } tri_command;
@@ -144,29 +149,41 @@ typedef struct tri_update {
   tri_real side_force; /* [N] b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command */
   tri_real w_now[3]; /* [rad/s^2] RISE integrator state of this step (the initial one on the first step) */
   tri_real w_next[3]; /* [rad/s^2] RISE integrator state for the next step, w_now + dt w_dot */
-  tri_real lift; /* [m/s^2] v_z + g, the vertical acceleration the thrust must supply; (24) holds for lift > 0 */
+  tri_real lift; /* [m/s^2] v_z + g after the envelope, the vertical acceleration the thrust must supply; (24) holds for lift > 0 */
+  tri_real z_next[3]; /* [m/s] observer velocity estimate for the next step, before its thrust is known */
+  tri_real d_next[3]; /* [m/s^2] observer disturbance estimate for the next step */
 } tri_update;
 
 /* Inner-loop law. */
 enum tri_law {
-  TRI_LAW_RISE = 0, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
-  TRI_LAW_PD = 1    /* baseline without the integral: u = -(k_s+1) s */
+  TRI_LAW_RISE = 0,  /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
+  TRI_LAW_PD = 1,    /* baseline without the integral: u = -(k_s+1) s */
+  TRI_LAW_PAPER = 2  /* the paper's controller exactly: LAW_RISE with the envelope and the observer off */
 };
 
-/* Controller: a copy of the parameters and gains, and the RISE state.  Set up with
+/* Controller: a copy of the parameters and gains, and the RISE and observer states.  Set up with
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;
+  tri_gains gains;  /* as given, but with envelope = observer = 0 for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
-  tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
-  tri_real A_inv[16];  /* tri_allocation_inverse of params, computed once */
+  tri_real z[3];    /* [m/s] observer velocity estimate, without the last command's acceleration */
+  tri_real d[3];    /* [m/s^2] observer estimate of the unmodelled acceleration */
+  tri_real side_force;  /* [N] f3 sin(delta) of the previous command, for the acceleration estimates */
+  tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
+  tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
+  tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_real f_last[3];  /* [N] the last good command, held when a step fails */
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
 } tri_controller;
+
+/* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
+ * with tilt_max 40 deg and thrust 0.1..0.9 of 3 f_max, observer at 4 rad/s).
+ * A user who sets only the paper's gains keeps these. */
+void tri_gains_default(tri_gains *g);
 
 /* Fill *p with the default vehicle (0.5 kg, the paper's unless regenerated from another file). */
 void tri_params_default(tri_params *p);
@@ -241,20 +258,31 @@ int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
 int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]);
 
-/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: outer loop, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE state.
+/* Not in the paper: the thrust and tilt envelope (derive/envelope.py): the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; tri_controller_init computes them once.
+ *   in  *gains (tri_gains) controller gains
+ *   out limits[3] [m/s^2, m/s^2, -] (c_lo, c_top, tan(tilt_max))
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
+int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real limits[3]);
+
+/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: disturbance observer, outer loop, envelope, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE and observer states.
  *   in  *gains (tri_gains) controller gains
  *   in  *y (tri_measurement) measured state (xi, xi_dot, eta, omega_body)
  *   in  *r (tri_reference) position and yaw reference with derivatives
  *   in  A_inv[16] [1, 1/m] tri_allocation_inverse of the parameters
+ *   in  limits[3] [m/s^2, m/s^2, -] tri_envelope_limits of the gains
  *   in  side_force [N] the tail's lateral thrust b3 = f3 sin(delta) along -y_B, of the previous step (0 at the first)
+ *   in  thrust_prev [N] collective thrust f1 + f2 + f3 cos(delta) of the previous command
  *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
+ *   in  z[3] [m/s] observer velocity estimate (z_next of the previous step; 0 at the first)
+ *   in  d[3] [m/s^2] observer disturbance estimate (d_next of the previous step; 0 at the first)
  *   in  first [-] 1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0
+ *   in  fresh [-] 1 on the first step of any law, which starts the observer at z = xi_dot; else 0
  *   in  dt [s] step period
  *   out *cmd (tri_command) the command before saturation: its tri_real members (status and saturation are not written); delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps atan2)
  *   out *next (tri_update) what the step needs to saturate, check and advance
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
  * infinite input, or one so large that it overflows). */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], tri_real side_force, const tri_real w[3], tri_real first, tri_real dt, tri_command *cmd, tri_update *next);
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real first, tri_real fresh, tri_real dt, tri_command *cmd, tri_update *next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
@@ -262,8 +290,10 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * positive (f_min: negative), non-zero of a magnitude outside [1e-15, 1e+15], alpha or delta_max
  * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
  * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
- * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
+ * finite, alpha, beta or k_s is not positive, h is negative, envelope is not 0 or 1, tilt_max is not in
+ * (0, pi/2), thrust_range is not 0 < T_min < T_max cos(tilt_max), T_max <= 1, or observer is not in
+ * [0, 1000]; else TRI_OK.  TRI_LAW_PAPER ignores envelope and observer (both off).  After a failure
+ * the controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
@@ -278,6 +308,14 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
 /* One control step of period dt [s]: tri_controller_update with the controller's state, then
  * the saturating allocation, then the state update.
  *
+ * Envelope (gains.envelope = 1).  The demand of the outer loop is projected onto collective thrust
+ * and tilt limits before Eq. (24): vertical acceleration first, within [T_min / m, T_max
+ * cos(tilt_max) / m], then the horizontal demand scaled to the tilt limit.  Any reference is then
+ * flown (a descent faster than free fall at the lowest thrust), and TRI_ERR_THRUST is not returned.
+ * Observer (gains.observer > 0).  The unmodelled acceleration (wind force, mass error) is estimated
+ * from the velocity and the command flown, and removed in the outer loop and in the acceleration
+ * estimate of the reference attitude rates, which it would otherwise bias.
+ *
  * Saturation.  The servo angle is clamped to +-delta_max and to delta_rate_max dt from the last
  * command (no slew limit on the first step).  If the servo or a motor meets a limit, the motors
  * are solved again at the clamped servo angle for (T, tau_phi, tau_theta) (tri_allocation_fixed_servo):
@@ -289,7 +327,7 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  *
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written).  Otherwise writes *cmd, status
  * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,
- * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST, TRI_ERR_NUMERIC, checked in that order; else
+ * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST (envelope off), TRI_ERR_NUMERIC, checked in that order; else
  * TRI_OK.  On any failure *c is unchanged and the command holds the last good (f, delta) (f_min and
  * 0 before the first), so f and delta are always finite and within the limits. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,

@@ -87,14 +87,15 @@ class Harness:
         D = ctypes.POINTER(ctypes.c_double)
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
-        fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_long, ctypes.c_int,
-                       ctypes.c_double, D, D, D, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_long)]
+        fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_int, D, D, ctypes.c_long,
+                       ctypes.c_int, ctypes.c_double, D, D, D, ctypes.POINTER(ctypes.c_int), ctypes.POINTER(ctypes.c_long)]
 
     def run(self, s: Scenario) -> Run:
         n = s.n_steps
         refs = np.ascontiguousarray(s.reference_samples())
         sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
         steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
+        forces = np.array([d.row() for d in s.forces]).reshape(-1, 7)
         x_log, cmd_log, tau_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3))
         status_log, flown = np.zeros(n, dtype=np.intc), ctypes.c_long(0)
 
@@ -103,8 +104,8 @@ class Harness:
 
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
         status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
-                                          len(sines), ptr(sines), len(steps), ptr(steps),
-                                          n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log),
+                                          len(sines), ptr(sines), len(steps), ptr(steps), len(forces), ptr(forces),
+                                          ptr(np.array(s.motor_tau)), n, s.plant_substeps, s.dt, ptr(x_log), ptr(cmd_log), ptr(tau_log),
                                           status_log.ctypes.data_as(ctypes.POINTER(ctypes.c_int)),
                                           ctypes.byref(flown))
         k = flown.value

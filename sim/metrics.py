@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tririse.core.layout import STATE, STATUS_CODES
+from tririse.core.layout import LAW_NAMES, STATE, STATUS_CODES
 
 from .closed_loop import Run
 from .scenario import Scenario, condition_44_bound
@@ -62,7 +62,7 @@ def compute(s: Scenario, run: Run) -> dict:
     codes, counts = np.unique(run.statuses[run.statuses != 0], return_counts=True)
     return {
         "scenario": s.name,
-        "law": "rise" if s.law == 0 else "pd",
+        "law": next(name for name, code in LAW_NAMES.items() if code == s.law),
         "status": run.status,
         "completed": run.completed,
         "steps_flown": int(t.size),

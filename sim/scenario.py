@@ -15,12 +15,18 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.params import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
-from tririse.core.layout import GAIN_FIELDS, REFERENCE_FIELDS, layout_size
+from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, REFERENCE_FIELDS, gain_violation, layout_size
 
-from tririse.core.layout import LAW
-
-LAWS = {"rise": LAW["LAW_RISE"], "pd": LAW["LAW_PD"]}
+LAWS = LAW_NAMES
+#: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, entries,
+#: factor from the file's unit to the struct's).  Each defaults to tri_gains_default()'s.
+EXTENSION_GAINS = (("envelope", "envelope", 1, 1.0), ("tilt_max", "tilt_max_deg", 1, math.pi / 180),
+                   ("thrust_range", "thrust_range", 2, 1.0), ("observer", "observer_rad_s", 1, 1.0))
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
+FORCE_AXES = {"x": 0, "y": 1, "z": 2}  # components of the force disturbance in {I}
+#: Shapes of a force disturbance, as sim_harness.c codes them: a step from at_s; a 1 - cos gust of
+#: duration_s from at_s; a sine from at_s.
+FORCE_KINDS = {"step": 0, "gust": 1, "sine": 2}
 REFERENCE_KINDS = ("circle", "hover", "step")
 N_REF = layout_size(REFERENCE_FIELDS)
 #: A run's size is bounded, so that a typo cannot hang the simulator or exhaust memory: at most
@@ -50,6 +56,38 @@ class Step:
 
 
 @dataclass(frozen=True)
+class Force:
+    axis: int  # FORCE_AXES
+    kind: int  # FORCE_KINDS
+    amplitude: float  # [N]
+    at: float  # [s]
+    duration: float = 0.0  # [s] of a gust
+    frequency: float = 0.0  # [Hz] of a sine
+    phase: float = 0.0  # [rad] of a sine
+
+    def row(self) -> list[float]:
+        """The row of sim_harness.c: axis, amplitude, kind, start, duration, frequency, phase."""
+        return [self.axis, self.amplitude, self.kind, self.at, self.duration, self.frequency, self.phase]
+
+
+def force(forces, t: np.ndarray) -> np.ndarray:
+    """F_I(t) [N] in {I}: the sum of the force disturbances, as sim_harness.c evaluates it."""
+    out = np.zeros((np.size(t), 3))
+    for d in forces:
+        since = np.asarray(t, float) - d.at
+        on = since >= 0
+        if d.kind == FORCE_KINDS["step"]:
+            value = np.where(on, d.amplitude, 0.0)
+        elif d.kind == FORCE_KINDS["gust"]:
+            value = np.where(on & (since < d.duration),
+                             d.amplitude * 0.5 * (1.0 - np.cos(2.0 * 3.141592653589793 * since / d.duration)), 0.0)
+        else:
+            value = np.where(on, d.amplitude * np.sin(2.0 * 3.141592653589793 * d.frequency * since + d.phase), 0.0)
+        out[:, d.axis] += value
+    return out
+
+
+@dataclass(frozen=True)
 class Scenario:
     name: str
     duration: float  # [s]
@@ -64,10 +102,13 @@ class Scenario:
     beta: np.ndarray
     k_s: np.ndarray
     h: np.ndarray
+    extensions: dict  # tri_gains field -> np.ndarray, in the struct's units (EXTENSION_GAINS)
     x0: np.ndarray  # (12,) plant state
     reference: dict
     sines: tuple[Sine, ...]
     steps: tuple[Step, ...]
+    forces: tuple[Force, ...] = ()
+    motor_tau: tuple[float, float] = (0.0, 0.0)  # [s] first-order motor lag rising, falling (0: none)
 
     @property
     def dt(self) -> float:
@@ -80,7 +121,7 @@ class Scenario:
     def gains_vector(self) -> np.ndarray:
         """The gains in the order of derive.symbols.GAIN_FIELDS (struct tri_gains)."""
         parts = {"K_xi": self.K_xi.ravel(), "alpha": self.alpha, "beta": self.beta,
-                 "k_s": self.k_s, "h": self.h}
+                 "k_s": self.k_s, "h": self.h, **self.extensions}
         return np.concatenate([parts[f.name] for f in GAIN_FIELDS])
 
     def with_law(self, law: int) -> "Scenario":
@@ -168,7 +209,7 @@ def gain_warnings(s: Scenario) -> list[str]:
     bound = condition_44_bound(s)
     return [f"[gains] h[{i}] = {s.h[i]:g} rad/s^3 does not exceed the {axis} bound {bound[i]:.3g} of Eq. (44) "
             "for this disturbance (sufficient condition, sim/scenario.py::condition_44_bound)"
-            for i, axis in enumerate(AXES) if s.law == LAWS["rise"] and not s.h[i] > bound[i]]
+            for i, axis in enumerate(AXES) if s.law != LAWS["pd"] and not s.h[i] > bound[i]]
 
 
 # --- loading ---------------------------------------------------------------------------------
@@ -247,40 +288,103 @@ def _reference(where: str, table: dict) -> dict:
     return out
 
 
+def _entries(path: Path, data: dict, kind: str) -> list[dict]:
+    """The tables of [[disturbance.<kind>]]."""
+    entries = data.get("disturbance", {}).get(kind, [])
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        raise ScenarioError(f"{path} [disturbance]: '{kind}' must be an array of tables [[disturbance.{kind}]], "
+                            f"got {entries!r}")
+    return entries
+
+
+def _choice(where: str, entry: dict, key: str, options: dict, allowed=(), what: str = "") -> int:
+    """entry[key] as its code in ``options``, after checking that entry has only the fields ``allowed``."""
+    unknown = sorted(set(entry) - set(allowed)) if allowed else []
+    if unknown:
+        raise ScenarioError(f"{where}: unknown field '{unknown[0]}'{what} (expected {', '.join(allowed)})")
+    value = entry.get(key)
+    if value not in options:
+        raise ScenarioError(f"{where}: field '{key}' must be one of {', '.join(options)}, got {value!r}")
+    return options[value]
+
+
 def _disturbances(path: Path, data: dict) -> tuple[tuple[Sine, ...], tuple[Step, ...]]:
     table = data.get("disturbance", {})
-    if not isinstance(table, dict) or set(table) - {"sine", "step"}:
-        raise ScenarioError(f"{path} [disturbance]: only [[disturbance.sine]] and [[disturbance.step]] are allowed")
+    if not isinstance(table, dict) or set(table) - {"sine", "step", "force"}:
+        raise ScenarioError(f"{path} [disturbance]: only [[disturbance.sine]], [[disturbance.step]] and "
+                            "[[disturbance.force]] are allowed")
     sines, steps = [], []
     for kind, allowed in (("sine", ("axis", "amplitude_Nm", "frequency_hz", "phase_deg")),
                           ("step", ("axis", "amplitude_Nm", "at_s"))):
-        entries = table.get(kind, [])
-        if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
-            raise ScenarioError(f"{path} [disturbance]: '{kind}' must be an array of tables [[disturbance.{kind}]], "
-                                f"got {entries!r}")
-        for i, entry in enumerate(entries):
+        for i, entry in enumerate(_entries(path, data, kind)):
             where = f"{path} [[disturbance.{kind}]] #{i + 1}"
-            unknown = sorted(set(entry) - set(allowed))
-            if unknown:
-                raise ScenarioError(f"{where}: unknown field '{unknown[0]}' (expected {', '.join(allowed)})")
-            axis = entry.get("axis")
-            if axis not in AXES:
-                raise ScenarioError(f"{where}: field 'axis' must be one of {', '.join(AXES)}, got {axis!r}")
+            axis = _choice(where, entry, "axis", AXES, allowed)
             amplitude = _num(where, "amplitude_Nm", entry.get("amplitude_Nm"))
             if kind == "sine":
-                sines.append(Sine(AXES[axis], amplitude,
+                sines.append(Sine(axis, amplitude,
                                   _num(where, "frequency_hz", entry.get("frequency_hz"), nonneg=True),
                                   math.radians(_num(where, "phase_deg", entry.get("phase_deg", 0.0)))))
             else:
-                steps.append(Step(AXES[axis], amplitude, _num(where, "at_s", entry.get("at_s"), nonneg=True)))
+                steps.append(Step(axis, amplitude, _num(where, "at_s", entry.get("at_s"), nonneg=True)))
     return tuple(sines), tuple(steps)
+
+
+def _extension_gains(where: str, gains: dict) -> dict:
+    """The extensions' gains of a [gains] table, tri_gains_default()'s where absent, checked as
+    tri_controller_init checks them (core.layout.GAIN_RELATIONS)."""
+    out = {}
+    for name, key, n, unit in EXTENSION_GAINS:
+        if name == "envelope":
+            value = gains.get(key, bool(GAIN_DEFAULTS[name][0]))
+            if not isinstance(value, bool):
+                raise ScenarioError(f"{where}: field '{key}' must be true or false, got {value!r}")
+            out[name] = np.array([float(value)])
+        elif n == 1:
+            out[name] = np.array([_num(where, key, gains[key]) * unit if key in gains else GAIN_DEFAULTS[name][0]])
+        else:
+            out[name] = _vec(where, gains, key, n, default=GAIN_DEFAULTS[name]) * unit
+    broken = gain_violation({k: list(v) if v.size > 1 else float(v[0]) for k, v in out.items()})
+    if broken is not None:
+        key = next(k for name, k, _, _ in EXTENSION_GAINS if name == broken.field)
+        raise ScenarioError(f"{where}: field '{key}' {broken.why}")
+    return out
+
+
+def _forces(path: Path, data: dict) -> tuple[Force, ...]:
+    fields = {"step": (), "gust": ("duration_s",), "sine": ("frequency_hz", "phase_deg")}
+    out = []
+    for i, entry in enumerate(_entries(path, data, "force")):
+        where = f"{path} [[disturbance.force]] #{i + 1}"
+        kind = entry.get("kind")
+        _choice(where, entry, "kind", FORCE_KINDS)
+        axis = _choice(where, entry, "axis", FORCE_AXES, ("axis", "kind", "amplitude_N", "at_s", *fields[kind]),
+                       f" for kind '{kind}'")
+        extra = {}
+        if kind == "gust":
+            extra["duration"] = _num(where, "duration_s", entry.get("duration_s"), positive=True)
+        if kind == "sine":
+            extra["frequency"] = _num(where, "frequency_hz", entry.get("frequency_hz"), nonneg=True)
+            extra["phase"] = math.radians(_num(where, "phase_deg", entry.get("phase_deg", 0.0)))
+        out.append(Force(axis, FORCE_KINDS[kind], _num(where, "amplitude_N", entry.get("amplitude_N")),
+                         _num(where, "at_s", entry.get("at_s", 0.0), nonneg=True), **extra))
+    return tuple(out)
+
+
+def _actuators(path: Path, data: dict) -> tuple[float, float]:
+    """(tau_up, tau_down) [s] of the motors' first-order lag; tau_down defaults to tau_up, both to 0."""
+    if "actuators" not in data:
+        return 0.0, 0.0
+    table = _table(str(path), data, "actuators", ("motor_time_constant_s", "motor_time_constant_down_s"))
+    where = f"{path} [actuators]"
+    up = _num(where, "motor_time_constant_s", table.get("motor_time_constant_s", 0.0), nonneg=True)
+    return up, _num(where, "motor_time_constant_down_s", table.get("motor_time_constant_down_s", up), nonneg=True)
 
 
 def load_scenario(path: Path | str) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
     data = read_toml(path, ScenarioError)
-    known = {"simulation", "plant", "controller", "gains", "initial", "reference", "disturbance"}
+    known = {"simulation", "plant", "controller", "gains", "initial", "reference", "disturbance", "actuators"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise ScenarioError(f"{path}: unknown table [{unknown[0]}] (expected {', '.join(sorted(known))})")
@@ -305,7 +409,8 @@ def load_scenario(path: Path | str) -> Scenario:
     if n_steps < 1:
         raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make no controller step")
 
-    gains = _table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h"))
+    gains = _table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h",
+                                              *(key for _, key, _, _ in EXTENSION_GAINS)))
     where = f"{path} [gains]"
     law = gains.get("law", "rise")
     if law not in LAWS:
@@ -327,6 +432,8 @@ def load_scenario(path: Path | str) -> Scenario:
     if not np.all(eig.real < 0):
         raise ScenarioError(f"{where}: A1 - B1 K_xi is not Hurwitz (Eq. 29): eigenvalues {np.round(eig, 4)}")
 
+    extensions = _extension_gains(where, gains)
+
     init = _table(str(path), data, "initial", ("xi_m", "xi_dot_m_s", "eta_deg", "omega_body_deg_s"))
     where = f"{path} [initial]"
     x0 = np.concatenate([_vec(where, init, "xi_m", 3), _vec(where, init, "xi_dot_m_s", 3, default=(0, 0, 0)),
@@ -343,4 +450,5 @@ def load_scenario(path: Path | str) -> Scenario:
         plant=_vehicle(path, data, "plant"), controller=_vehicle(path, data, "controller"), law=LAWS[law],
         K_xi=K_xi, alpha=_vec(where := f"{path} [gains]", gains, "alpha", 3, positive=True),
         beta=_vec(where, gains, "beta", 3, positive=True), k_s=_vec(where, gains, "k_s", 3, positive=True),
-        h=_vec(where, gains, "h", 3, nonneg=True), x0=x0, reference=reference, sines=sines, steps=steps)
+        h=_vec(where, gains, "h", 3, nonneg=True), extensions=extensions, x0=x0, reference=reference, sines=sines,
+        steps=steps, forces=_forces(path, data), motor_tau=_actuators(path, data))

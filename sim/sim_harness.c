@@ -8,6 +8,12 @@
  * (rows of steps: axis, amplitude [N m], time [s]), evaluated at every RK4 stage time i h / 2,
  * in order.  Each sine advances by a fixed rotation per stage time instead of calling sin (the
  * recurrence drifts by about i * 1e-16 relative: 1e-10 over 10^6 stage times).
+ * Force disturbances act in {I} (rows of forces: axis, amplitude [N], kind (0 step, 1 gust 1 - cos,
+ * 2 sine), start [s], duration [s], frequency [Hz], phase [rad]); they are evaluated at every RK4
+ * stage time and enter as F_I / m in the velocity derivative.  Motors: each rotor thrust lags its
+ * command by a first-order lag, time constant tau_up when rising and tau_down when falling (0 for
+ * none); over each RK4 step the thrust is held at its exact average under that lag, and starts at
+ * the first command.
  * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, x_log n_steps + 1 rows
  * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order), tau_log
  * n_steps rows of 3 (the disturbance at each controller sample time).
@@ -28,10 +34,46 @@ typedef struct {
 
 int sim_controller_init(const double *params, const double *gains, int law);
 int sim_controller_step(const double *y, const double *r, double dt, double *command);
+typedef struct {
+  int n;
+  const double *rows;
+} forces;
+
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log, int *status_log, long *flown);
+                const double *dsteps, int n_forces, const double *force_rows, const double *motor_tau,
+                long n_steps, int n_sub, double dt, double *x_log, double *cmd_log, double *tau_log,
+                int *status_log, long *flown);
+
+/* The force disturbance [N] in {I} at time t [s]. */
+static void force_at(const forces *d, double t, double out[3]) {
+  int k;
+  out[0] = out[1] = out[2] = 0.0;
+  for (k = 0; k < d->n; ++k) {
+    const double *r = d->rows + 7 * k, since = t - r[3];
+    double value = 0.0;
+    if (since < 0.0) continue;
+    if (r[2] == 0.0) value = r[1];
+    else if (r[2] == 1.0) value = since < r[4] ? r[1] * 0.5 * (1.0 - cos(2.0 * 3.141592653589793 * since / r[4])) : 0.0;
+    else value = r[1] * sin(2.0 * 3.141592653589793 * r[5] * since + r[6]);
+    out[(int)r[0]] += value;
+  }
+}
+
+/* The exact average over h of a first-order lag from f towards the command u (tau_up rising,
+ * tau_down falling), and f advanced to the end of h. */
+static double motor_average(double *f, double u, const double tau[2], double h) {
+  const double tau_k = u > *f ? tau[0] : tau[1];
+  double decay, average;
+  if (!(tau_k > 0.0)) {
+    *f = u;
+    return u;
+  }
+  decay = exp(-h / tau_k);
+  average = u + (*f - u) * tau_k / h * (1.0 - decay);
+  *f = u + (*f - u) * decay;
+  return average;
+}
 
 static int start(disturbance *d) {
   int k;
@@ -70,22 +112,31 @@ static void axpy(double *out, const double *x, double a, const double *d) {
   for (i = 0; i < TRI_NX; ++i) out[i] = x[i] + a * d[i];
 }
 
-/* One RK4 step of h under the rotor force F_B and torque tau_B (held) plus the disturbance;
- * tau_d[0..2] holds the disturbance at its start and is left at its end. */
+/* x_dot under the body wrench, plus the inertial force F_I [N] as F_I / m in the velocity derivative. */
+static void plant_rate(const tri_params *p, const double *x, const double F_B[3], const double tau[3],
+                       const double F_I[3], double *out) {
+  int i;
+  (void)tri_rigid_body(p, x, F_B, tau, out);
+  for (i = 0; i < 3; ++i) out[TRI_X_XI_DOT + i] += F_I[i] / p->m;
+}
+
+/* One RK4 step of h from time t under the rotor force F_B and torque tau_B (held) plus the
+ * disturbances; tau_d[0..2] holds the torque at its start and is left at its end. */
 static void rk4(const tri_params *p, double *x, const double F_B[3], const double tau_B[3], disturbance *d,
-                double tau_d[9], double h) {
-  double k1[TRI_NX], k2[TRI_NX], k3[TRI_NX], k4[TRI_NX], tmp[TRI_NX], torque[9];
+                const forces *fd, double t, double tau_d[9], double h) {
+  double k1[TRI_NX], k2[TRI_NX], k3[TRI_NX], k4[TRI_NX], tmp[TRI_NX], torque[9], F_I[9];
   int i;
   next_torque(d, tau_d + 3);
   next_torque(d, tau_d + 6);
   for (i = 0; i < 9; ++i) torque[i] = tau_B[i % 3] + tau_d[i];
-  (void)tri_rigid_body(p, x, F_B, torque, k1);
+  for (i = 0; i < 3; ++i) force_at(fd, t + i * h / 2, F_I + 3 * i);
+  plant_rate(p, x, F_B, torque, F_I, k1);
   axpy(tmp, x, h / 2, k1);
-  (void)tri_rigid_body(p, tmp, F_B, torque + 3, k2);
+  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, k2);
   axpy(tmp, x, h / 2, k2);
-  (void)tri_rigid_body(p, tmp, F_B, torque + 3, k3);
+  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, k3);
   axpy(tmp, x, h, k3);
-  (void)tri_rigid_body(p, tmp, F_B, torque + 6, k4);
+  plant_rate(p, tmp, F_B, torque + 6, F_I + 6, k4);
   for (i = 0; i < TRI_NX; ++i) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   for (i = 0; i < 3; ++i) tau_d[i] = tau_d[6 + i];
 }
@@ -97,11 +148,13 @@ static void rk4(const tri_params *p, double *x, const double F_B[3], const doubl
  * nothing is flown). */
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log, int *status_log, long *flown) {
+                const double *dsteps, int n_forces, const double *force_rows, const double *motor_tau,
+                long n_steps, int n_sub, double dt, double *x_log, double *cmd_log, double *tau_log,
+                int *status_log, long *flown) {
   disturbance d;
+  forces fd;
   tri_params p;
-  double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], *pv = (double *)&p;
+  double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], motor[3], *pv = (double *)&p;
   long k;
   int i, j, status = sim_controller_init(ctrl_params, gains, law);
   *flown = 0;
@@ -111,6 +164,8 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   d.sines = sines;
   d.steps = dsteps;
   d.half_h = dt / n_sub / 2;
+  fd.n = n_forces;
+  fd.rows = force_rows;
   if (start(&d) != 0) return TRI_ERR_ARG;
   next_torque(&d, tau_d);
   for (i = 0; i < TRI_N_PARAMS; ++i) pv[i] = plant[i];
@@ -120,8 +175,15 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
     double sum = 0.0;
     status_log[k] = sim_controller_step(x, ref + k * TRI_N_REFERENCE, dt, cmd);
     for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
-    (void)tri_rotor_forces(&p, cmd, cmd[3], F_B, tau_B); /* the command is held over the step */
-    for (j = 0; j < n_sub; ++j) rk4(&p, x, F_B, tau_B, &d, tau_d, dt / n_sub);
+    if (k == 0)
+      for (i = 0; i < 3; ++i) motor[i] = cmd[i];
+    for (j = 0; j < n_sub; ++j) {
+      const double h = dt / n_sub;
+      double f[3];
+      for (i = 0; i < 3; ++i) f[i] = motor_average(&motor[i], cmd[i], motor_tau, h);
+      (void)tri_rotor_forces(&p, f, cmd[3], F_B, tau_B); /* the servo angle is held over the step */
+      rk4(&p, x, F_B, tau_B, &d, &fd, (double)(k * n_sub + j) * h, tau_d, h);
+    }
     for (i = 0; i < TRI_NX; ++i) sum += 0.0 * x[i];
     if (sum != 0.0) break; /* NaN: the state left the reals, and nothing after this is a flight */
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];

@@ -77,7 +77,8 @@ def comparison_table(by_law: dict[str, dict]) -> str:
 
 
 def compare(s: Scenario, harness: Harness, say: Callable[[str], None]) -> tuple[dict, dict[str, str | bytes]]:
-    """The scenario with the RISE law and with the PD baseline, same everything else."""
+    """The scenario with each law (RISE with the extensions of its gains, PD with them, the paper's
+    controller exactly), same everything else."""
     files, by_law, runs = {}, {}, {}
     for name, law in LAWS.items():
         variant = s.with_law(law)
@@ -87,7 +88,8 @@ def compare(s: Scenario, harness: Harness, say: Callable[[str], None]) -> tuple[
         runs[name.upper()] = run
         files.update({f"{name}/{k}": v for k, v in run_outputs(variant, run, by_law[name]).items()})
     table = comparison_table(by_law)
-    files["comparison.md"] = (f"# {s.name}: RISE against PD\n\nAttitude error after "
-                              f"{metrics.ATTITUDE_FROM_S:g} s, same disturbance and gains.\n\n{table}")
-    files["attitude_rise_vs_pd.png"] = plots.comparison(runs, f"Attitude errors, {s.name}: RISE and PD")
+    files["comparison.md"] = (f"# {s.name}: RISE, PD and the paper's law\n\nAttitude error after "
+                              f"{metrics.ATTITUDE_FROM_S:g} s, same disturbance and gains; RISE and PD with the "
+                              f"envelope and the observer of the gains, PAPER without.\n\n{table}")
+    files["attitude_by_law.png"] = plots.comparison(runs, f"Attitude errors, {s.name}: RISE, PD and the paper's law")
     return by_law, files

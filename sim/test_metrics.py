@@ -5,6 +5,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from tririse.core.layout import LAW
+
 from tririse.core.paths import REPO
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
@@ -23,10 +25,10 @@ def hover():
 
 
 def test_refused_steps_are_counted_and_flown_through_with_the_held_command(harness, hover):
-    """A 3 m step down demands g + v_z <= 0: the controller refuses those steps (TRI_ERR_THRUST) and holds
+    """A 3 m step down demands g + v_z <= 0: the paper's law refuses those steps (TRI_ERR_THRUST) and holds
     its last command, as firmware would, and the flight goes on to the end."""
     s = replace(hover, reference={"kind": "step", "psi_deg": 0.0, "position_m": hover.reference["position_m"],
-                                   "step_m": np.array([0.0, 0.0, -3.0]), "at_s": 1.0})
+                                   "step_m": np.array([0.0, 0.0, -3.0]), "at_s": 1.0}, law=LAW["LAW_PAPER"])
     run = harness.run(s)
     m = metrics.compute(s, run)
     assert m["completed"] and m["steps_flown"] == m["steps_planned"] == 3000
@@ -34,6 +36,24 @@ def test_refused_steps_are_counted_and_flown_through_with_the_held_command(harne
     assert any("failed steps" in f and "TRI_ERR_THRUST" in f for f in metrics.passes_paper_claims(m))
     py = run_python(s)  # the numpy loop refuses the same steps
     assert np.array_equal(py.statuses, run.statuses) and run.largest_difference(py) < 1e-9
+
+
+def test_the_default_controller_flies_the_step_down_within_its_envelope(harness, hover):
+    """The same 3 m step down with the envelope on (the default): no step refused, the descent at the
+    lowest thrust, tilt within tilt_max, and the vehicle ends on the new setpoint."""
+    s = replace(hover, reference={"kind": "step", "psi_deg": 0.0, "position_m": hover.reference["position_m"],
+                                   "step_m": np.array([0.0, 0.0, -3.0]), "at_s": 1.0}, duration=8.0)
+    run = harness.run(s)
+    assert run.completed and not np.any(run.statuses)
+    T_min = 3 * s.controller.f_max * s.extensions["thrust_range"][0]
+    eta_d = run.field("eta_d")
+    vertical = run.field("T")[:, 0] * np.cos(eta_d[:, 0]) * np.cos(eta_d[:, 1])  # m c_e: at its floor while falling
+    assert abs(vertical.min() - T_min) < 1e-9 * T_min
+    tilt = np.arccos(np.cos(run.x[:, 6]) * np.cos(run.x[:, 7]))
+    assert tilt.max() < s.extensions["tilt_max"][0]
+    error = run.x[-1, 0:3] - (hover.reference["position_m"] + [0, 0, -3])
+    # y keeps the paper's offset from the tail's side force, b3 / (m k_p) = 0.09 m, which (29) does not model
+    assert abs(error[2]) < 0.01 and np.max(np.abs(error[:2])) < 0.1, error
 
 
 def test_a_run_that_leaves_the_reals_stops_and_its_figures_cover_only_what_was_flown(harness, hover):

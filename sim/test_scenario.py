@@ -93,17 +93,11 @@ def test_a_gain_h_below_eq44_gets_a_warning_not_an_error(tmp_path):
     assert gain_warnings(weak.with_law(1)) == []  # the PD law has no h
 
 
-def test_the_papers_gains_in_c_are_those_of_the_paper_scenario():
-    """scenarios/paper.toml defines the paper's gains; the C examples and the fuzz harness start from copies,
-    which must stay equal to it."""
-    import re
+def test_the_paper_scenario_flies_the_default_gains():
+    """scenarios/paper.toml spells out the paper's gains and leaves the extensions at their defaults: its
+    gains are tri_gains_default()'s (core.layout.GAIN_DEFAULTS, rendered into C), so the C examples
+    and the fuzz harness, which start from tri_gains_default(), fly the paper's experiment."""
+    from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS
 
-    want = load_scenario(PAPER_SCENARIO).gains_vector()
-    number = r"-?\d+(?:\.\d+)?(?:e-?\d+)?"
-    example = (REPO / "examples" / "paper_gains.h").read_text()
-    got = [float(x) for x in re.findall(rf"TRI_C\(({number})\)|({number})", example.split("= {", 1)[1])
-           for x in x if x]
-    harness = (REPO / "verify" / "fuzz" / "fuzz_controller_step.c").read_text()
-    fuzz = re.search(r"gains\[TRI_N_GAINS\] = \{([^}]*)\}", harness).group(1)
-    assert got == list(want)
-    assert [float(x) for x in fuzz.replace("\n", " ").split(",")] == list(want)
+    want = [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]]
+    assert list(load_scenario(PAPER_SCENARIO).gains_vector()) == want

@@ -25,6 +25,13 @@ void tri_params_default(tri_params *p) {
   {{ lhs }} = {{ rhs }};
 {% endfor %}
 }
+
+void tri_gains_default(tri_gains *g) {
+  if (!g) return;
+{% for lhs, rhs in gain_defaults %}
+  {{ lhs }} = {{ rhs }};
+{% endfor %}
+}
 {% for fn in functions %}
 
 /* {{ fn.eq }}: {{ fn.doc }}.  CasADi: {{ fn.n_instructions }} instructions, {{ fn.n_operations }} operations.
@@ -58,9 +65,9 @@ static int tri_disarm(tri_controller *c, int status) {
   int i;
   c->status = status;
   c->started = 0;
-  c->side_force = TRI_C(0.0);
+  c->side_force = c->thrust_last = TRI_C(0.0);
   c->delta_last = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = c->f_last[i] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->f_last[i] = TRI_C(0.0);
   return status;
 }
 
@@ -79,16 +86,18 @@ static int {{ name }}(const {{ ctype }} *{{ ptr }}) {
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law) {
   int i, status;
   if (!c || !p || !g) return TRI_ERR_NULL;
-  if (law != TRI_LAW_RISE && law != TRI_LAW_PD) return tri_disarm(c, TRI_ERR_ARG);
+  if (law != TRI_LAW_RISE && law != TRI_LAW_PD && law != TRI_LAW_PAPER) return tri_disarm(c, TRI_ERR_ARG);
   status = tri_check_params(p);
   if (status == TRI_OK) status = tri_check_gains(g);
   if (status != TRI_OK) return tri_disarm(c, status);
   (void)tri_disarm(c, TRI_OK);
   c->params = *p;
   c->gains = *g;
+  if (law == TRI_LAW_PAPER) c->gains.envelope = c->gains.observer = TRI_C(0.0);
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
+  (void)tri_envelope_limits_body(p, &c->gains, c->limits);
   return TRI_OK;
 }
 
@@ -203,10 +212,10 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        The update tests its results for NaN and Inf (a sum of them beyond the range, of results
        near 1e306, counts as an overflow); only when one is not finite are the inputs searched
        for the cause. */
-    const int finite = tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->side_force, c->w,
-                                                  (c->law == TRI_LAW_RISE && !c->started) ? TRI_C(1.0)
-                                                                                           : TRI_C(0.0),
-                                                  dt, cmd, &upd) == TRI_OK;
+    const int finite =
+        tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
+                                   c->w, c->z, c->d, (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0),
+                                   c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd, &upd) == TRI_OK;
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
@@ -221,6 +230,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
     if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
       cmd->saturation = 0;
+      c->thrust_last = cmd->T;
     } else {
       cmd->saturation = tri_saturate(&c->params, lo, hi, cmd->T, cmd->tau, upd.tail_a, cmd->f, &cmd->delta,
                                      &upd.side_force);
@@ -229,15 +239,20 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
          never returned */
       if (!(TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + upd.side_force) == TRI_C(0.0)))
         return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+      c->thrust_last = cmd->f[0] + cmd->f[1] + cmd->f[2] * TRI_COS(cmd->delta);
     }
   }
-  if (c->law == TRI_LAW_RISE) {
+  if (c->law != TRI_LAW_PD) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;
     c->w[0] = roll_pitch ? upd.w_now[0] : upd.w_next[0];
     c->w[1] = roll_pitch ? upd.w_now[1] : upd.w_next[1];
     c->w[2] = yaw ? upd.w_now[2] : upd.w_next[2];
   }
-  for (i = 0; i < 3; ++i) c->f_last[i] = cmd->f[i];
+  for (i = 0; i < 3; ++i) {
+    c->f_last[i] = cmd->f[i];
+    c->z[i] = upd.z_next[i];
+    c->d[i] = upd.d_next[i];
+  }
   c->delta_last = cmd->delta;
   c->side_force = upd.side_force;
   c->started = 1;

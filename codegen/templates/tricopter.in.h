@@ -101,20 +101,29 @@ enum tri_law {
 {% endfor %}
 };
 
-/* Controller: a copy of the parameters and gains, and the RISE state.  Set up with
+/* Controller: a copy of the parameters and gains, and the RISE and observer states.  Set up with
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;
+  tri_gains gains;  /* as given, but with envelope = observer = 0 for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
-  tri_real side_force; /* [N] f3 sin(delta) of the previous command, for the acceleration estimate */
-  tri_real A_inv[16];  /* tri_allocation_inverse of params, computed once */
+  tri_real z[3];    /* [m/s] observer velocity estimate, without the last command's acceleration */
+  tri_real d[3];    /* [m/s^2] observer estimate of the unmodelled acceleration */
+  tri_real side_force;  /* [N] f3 sin(delta) of the previous command, for the acceleration estimates */
+  tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
+  tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
+  tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_real f_last[3];  /* [N] the last good command, held when a step fails */
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
 } tri_controller;
+
+/* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
+ * with tilt_max {{ "%.0f"|format(tilt_max_deg) }} deg and thrust {{ thrust_range }} of 3 f_max, observer at {{ observer }} rad/s).
+ * A user who sets only the paper's gains keeps these. */
+void tri_gains_default(tri_gains *g);
 
 /* Fill *p with the default vehicle ({{ "%.6g"|format(vehicle.m) }} kg, the paper's unless regenerated from another file). */
 void tri_params_default(tri_params *p);
@@ -137,8 +146,10 @@ int {{ fn.name }}({{ fn.c_params }});
  * positive (f_min: negative), non-zero of a magnitude outside [{{ magnitude_min }}, {{ magnitude_max }}], alpha or delta_max
  * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
  * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, or h is negative; else TRI_OK.  After a failure the
- * controller is disarmed: every step returns that status with f = 0 and delta = 0. */
+ * finite, alpha, beta or k_s is not positive, h is negative, envelope is not 0 or 1, tilt_max is not in
+ * (0, pi/2), thrust_range is not 0 < T_min < T_max cos(tilt_max), T_max <= 1, or observer is not in
+ * [0, 1000]; else TRI_OK.  TRI_LAW_PAPER ignores envelope and observer (both off).  After a failure
+ * the controller is disarmed: every step returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
@@ -153,6 +164,14 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
 /* One control step of period dt [s]: tri_controller_update with the controller's state, then
  * the saturating allocation, then the state update.
  *
+ * Envelope (gains.envelope = 1).  The demand of the outer loop is projected onto collective thrust
+ * and tilt limits before Eq. (24): vertical acceleration first, within [T_min / m, T_max
+ * cos(tilt_max) / m], then the horizontal demand scaled to the tilt limit.  Any reference is then
+ * flown (a descent faster than free fall at the lowest thrust), and TRI_ERR_THRUST is not returned.
+ * Observer (gains.observer > 0).  The unmodelled acceleration (wind force, mass error) is estimated
+ * from the velocity and the command flown, and removed in the outer loop and in the acceleration
+ * estimate of the reference attitude rates, which it would otherwise bias.
+ *
  * Saturation.  The servo angle is clamped to +-delta_max and to delta_rate_max dt from the last
  * command (no slew limit on the first step).  If the servo or a motor meets a limit, the motors
  * are solved again at the clamped servo angle for (T, tau_phi, tau_theta) (tri_allocation_fixed_servo):
@@ -164,7 +183,7 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  *
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written).  Otherwise writes *cmd, status
  * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,
- * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST, TRI_ERR_NUMERIC, checked in that order; else
+ * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST (envelope off), TRI_ERR_NUMERIC, checked in that order; else
  * TRI_OK.  On any failure *c is unchanged and the command holds the last good (f, delta) (f_min and
  * 0 before the first), so f and delta are always finite and within the limits. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,

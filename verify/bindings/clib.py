@@ -205,6 +205,11 @@ class Library:
         self.lib.tri_params_default(ctypes.byref(p))
         return p
 
+    def gains_default(self) -> "TriGains":
+        g = TriGains()
+        self.lib.tri_gains_default(ctypes.byref(g))
+        return g
+
     def _call(self, name, p, *args, out_sizes):
         outs = [np.zeros(n) for n in out_sizes]
         keep = [a if isinstance(a, float) else np.ascontiguousarray(a, dtype=float) for a in args]
@@ -251,14 +256,18 @@ class Library:
         status = self.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(p), ctypes.byref(gains), law)
         return status, c
 
-    def controller_update(self, c: ctypes.Structure, y, r, dt: float, first: float) -> tuple[int, TriCommand, TriUpdate]:
+    def controller_update(self, c: ctypes.Structure, y, r, dt: float, first: float,
+                          fresh: float | None = None) -> tuple[int, TriCommand, TriUpdate]:
         """tri_controller_update on the parameters, gains and state of a controller: status, the
-        command before saturation (its status and saturation left 0) and the rest of the update."""
+        command before saturation (its status and saturation left 0) and the rest of the update.
+        ``fresh`` (the observer's first step) defaults to ``first``."""
         cmd, upd = TriCommand(), TriUpdate()
         status = self.lib.tri_controller_update(
             ctypes.byref(c.params), ctypes.byref(c.gains), ctypes.byref(to_struct(TriMeasurement, y)),
-            ctypes.byref(to_struct(TriReference, r)), c.A_inv, ctypes.c_double(c.side_force), c.w,
-            ctypes.c_double(first), ctypes.c_double(dt), ctypes.byref(cmd), ctypes.byref(upd))
+            ctypes.byref(to_struct(TriReference, r)), c.A_inv, c.limits, ctypes.c_double(c.side_force),
+            ctypes.c_double(c.thrust_last), c.w, c.z, c.d, ctypes.c_double(first),
+            ctypes.c_double(first if fresh is None else fresh), ctypes.c_double(dt), ctypes.byref(cmd),
+            ctypes.byref(upd))
         return status, cmd, upd
 
     def controller_step(self, c: ctypes.Structure, y, r, dt: float) -> TriCommand:

@@ -10,7 +10,7 @@ import numpy as np
 
 from tririse.core.layout import COMMAND_FIELDS, N_STATE
 from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness, Run
-from tririse.sim.scenario import Scenario
+from tririse.sim.scenario import Scenario, force
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
 
@@ -24,7 +24,7 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
     refs, tau_d = s.reference_samples(), s.disturbance_samples()
     p_plant = np.array(s.plant.vector())
     ctl = Controller(np.array(s.controller.vector()), s.gains_vector(), s.law)
-    x = s.x0.copy()
+    x, motor = s.x0.copy(), None
     x_log, command = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
     x_log[0] = x
     statuses, flown = np.zeros(n, dtype=int), 0
@@ -33,13 +33,23 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
         statuses[k] = cmd["status"]
         for f in COMMAND_FIELDS:
             command[k, COMMAND[f.name]] = cmd[f.name]
-        f_rotor, delta = cmd["f"], float(cmd["delta"])
+        u, delta = np.array(cmd["f"], float), float(cmd["delta"])
+        motor = u.copy() if motor is None else motor  # the motors start at the first command
         for j in range(s.plant_substeps):
             d = tau_d[2 * (k * s.plant_substeps + j):]
-            k1 = oracle.dynamics(p_plant, x, f_rotor, delta, d[0])
-            k2 = oracle.dynamics(p_plant, x + h / 2 * k1, f_rotor, delta, d[1])
-            k3 = oracle.dynamics(p_plant, x + h / 2 * k2, f_rotor, delta, d[1])
-            k4 = oracle.dynamics(p_plant, x + h * k3, f_rotor, delta, d[2])
+            t = (k * s.plant_substeps + j) * h
+            F_I = force(s.forces, np.array([t, t + h / 2, t + 2 * (h / 2)]))
+            f_rotor, motor = motor_lag(motor, u, s.motor_tau, h)
+
+            def rate(x, tau, F):
+                out = oracle.dynamics(p_plant, x, f_rotor, delta, tau)
+                out[3:6] += F / oracle.param(p_plant, "m")
+                return out
+
+            k1 = rate(x, d[0], F_I[0])
+            k2 = rate(x + h / 2 * k1, d[1], F_I[1])
+            k3 = rate(x + h / 2 * k2, d[1], F_I[1])
+            k4 = rate(x + h * k3, d[2], F_I[2])
             x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         if not np.all(np.isfinite(x)):
             break  # the state left the reals: nothing after this is a flight
@@ -49,6 +59,17 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
             progress(k + 1, n)
     k = flown
     return Run(s.times()[:k], x_log[:k + 1], command[:k], refs[:k], tau_d[::2 * s.plant_substeps][:k], statuses[:k], n)
+
+
+def motor_lag(f, u, tau, h):
+    """Each motor's first-order lag from f towards the command u over h (tau[0] rising, tau[1]
+    falling, 0: none): (the thrust's exact average over h, its value at the end)."""
+    tau_k = np.where(u > f, tau[0], tau[1])
+    lagged = tau_k > 0
+    safe = np.where(lagged, tau_k, 1.0)
+    decay = np.exp(-h / safe)
+    average = np.where(lagged, u + (f - u) * safe / h * (1 - decay), u)
+    return average, np.where(lagged, u + (f - u) * decay, u)
 
 
 def agreement(generated: Path, s: Scenario, seconds: float) -> float:

@@ -4,8 +4,8 @@ Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-1
 (eta_dot, Omega) in +-5 rad/s, thrusts in [0, 5] N, delta in +-45 deg, position in +-10 m,
 velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
 file's (alpha capped at 89 deg so that it stays a valid geometry), drawn again until the vehicle is one
-tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality).  tri_controller_step: two
-steps of a fresh controller (RISE or PD at random) with random gains, references and measurements
+tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality).  tri_controller_step: three
+steps of a fresh controller (any law at random) with random gains, references and measurements
 (Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared,
 and the status and saturation bits must be equal.  The actuator limits are sampled with the other
 parameters, so most controller samples saturate (the positions lie up to 20 m from the reference).
@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, PARAM_FIELDS, layout_slices, params_valid
+from tririse.core.layout import COMMAND_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
 from tririse.core.params import Vehicle
 
 from tririse.verify.oracle import model as oracle
@@ -102,11 +102,18 @@ class Sampler:
         return self.rng.uniform(-5, 5, 3)
 
     def gains(self):
-        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30]."""
+        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30];
+        the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in [0.5, 1] (drawn
+        again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s."""
         K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
         K += self.rng.uniform(-0.3, 0.3, K.shape)
+        while True:
+            tilt, thrust = self.rng.uniform(10 * DEG, 80 * DEG), self.rng.uniform([0.02, 0.5], [0.3, 1.0])
+            if thrust[0] < thrust[1] * math.cos(tilt):
+                break
+        observer = 0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.5, 10)
         return np.concatenate([K.ravel(), self.rng.uniform(1, 10, 6), self.rng.uniform(1, 40, 3),
-                               self.rng.uniform(0, 30, 3)])
+                               self.rng.uniform(0, 30, 3), [float(self.rng.integers(0, 2)), tilt], thrust, [observer]])
 
     def reference(self):
         """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""
@@ -163,9 +170,10 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         return inverse_error(lib, s.params(), s.thrusts(), s.delta())[1]
 
     def controller():
-        """Two steps of a fresh controller: the first sets the RISE state, the second uses it and side_force."""
-        p, gains, law = s.params(), s.gains(), int(s.rng.integers(0, 2))
-        steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(2)]
+        """Three steps of a fresh controller: the first sets the RISE and observer states, the second uses
+        them and side_force, the third the disturbance estimate the second made."""
+        p, gains, law = s.params(), s.gains(), int(s.rng.integers(0, len(LAW)))
+        steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(3)]
         return controller_error(lib, p, gains, law, steps)[1]
 
     return {

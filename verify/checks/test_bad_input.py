@@ -44,8 +44,8 @@ class Target:
     def _p(a):
         return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
-    def init(self, params, gains):
-        return self.lib.sim_controller_init(self._p(params), self._p(gains), 0)
+    def init(self, params, gains, law=0):
+        return self.lib.sim_controller_init(self._p(params), self._p(gains), law)
 
     def step(self, y, r, dt):
         out = np.zeros(N_COMMAND)
@@ -153,16 +153,20 @@ def test_pitch_near_the_singularity(target, paper, pitch_deg, expected):
 
 
 def test_a_demand_for_downward_thrust(target, paper):
-    """g + v_z <= 0: the reference accelerates down faster than gravity."""
+    """g + v_z <= 0: the reference accelerates down faster than gravity.  The paper's law has no thrust
+    for it (TRI_ERR_THRUST); with the envelope (the default) it is flown at the lowest thrust."""
+    from tririse.core.layout import LAW_NAMES
+
     precision, t = target
-    assert t.init(paper.controller.vector(), paper.gains_vector()) == 0
     r = paper.reference_samples()[0].copy()
     y = paper.x0.copy()
     y[0:3], y[3:6], r[3:6] = r[0:3], 0.0, 0.0
     r[8] = -paper.controller.g - 0.5
-    status, out = t.step(y, r, 1e-3)
-    assert status == t.status["ERR_THRUST"]
-    _check_command(np.array(paper.controller.vector()), out, precision)
+    for law, expected in (("paper", "ERR_THRUST"), ("rise", "OK")):
+        assert t.init(paper.controller.vector(), paper.gains_vector(), LAW_NAMES[law]) == 0
+        status, out = t.step(y, r, 1e-3)
+        assert status == t.status[expected], law
+        _check_command(np.array(paper.controller.vector()), out, precision)
 
 
 def test_the_table_covers_every_field():
@@ -203,10 +207,11 @@ def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(
     assert lib.controller_init(params_struct(p), to_struct(TriGains, gains), 0)[0] == lib.status["ERR_PARAMS"]
     q = good.copy()
     q[at["m"]], q[at["l3"]] = p[at["m"]], p[at["l3"]]
-    status, c = lib.controller_init(params_struct(q), to_struct(TriGains, gains), 0)
+    # the paper's law: the envelope would scale the demand of a reference 3.5e30 m away down to a finite one
+    status, c = lib.controller_init(params_struct(q), to_struct(TriGains, gains), 2)
     assert status == 0
     c.params.alpha = float(p[at["alpha"]][0])
-    py = Controller(p, gains, 0)
+    py = Controller(p, gains, 2)
     y = np.array([1.5, -0.5, 1.5, 0, 0, 0, 0.0873, -0.0873, 0.1745, 0, 0, 0])
     r = np.array([2, 3.5295369653413445e30, 2, 0, 0.0628, 0, -0.00197, 0, 0, 0, -6.2e-5, 0, 0, 0])
     statuses = []

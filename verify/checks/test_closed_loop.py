@@ -43,8 +43,8 @@ def test_a_wrong_sign_in_the_controller_breaks_the_agreement(mutated_generated):
 def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
     """docs/scenarios.md: dropping the previous side force from the acceleration estimate leaves
     e_phi near b3 / (m g) * k_d / alpha; with it the error settles to ~0 (numpy loop, 4 s hover)."""
-    s = replace(load_scenario(REPO / "scenarios" / "hover.toml"), duration=4.0, sines=(), steps=(),
-                plant_substeps=1)
+    s = replace(load_scenario(REPO / "scenarios" / "hover.toml").with_law(cr.PAPER), duration=4.0, sines=(),
+                steps=(), plant_substeps=1)  # the observer would estimate the missing side force
 
     class NoSideForce(cr.Controller):
         def step(self, y, r, dt):
@@ -63,3 +63,18 @@ def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
     assert abs(e_good) < 0.05 and abs(abs(e_biased) - abs(expected)) < 0.25 * abs(expected), (e_biased, expected)
 
 
+
+
+def test_the_loops_agree_with_force_disturbances_motor_lag_and_a_heavier_plant(generated_dir):
+    """sim_harness.c's force disturbances (a 1 N step and a 2 N gust in {I}), first-order motors (35 ms up,
+    20 ms down) and a 20 % heavier plant, against the numpy loop, for every law."""
+    from tririse.sim.scenario import FORCE_KINDS, Force
+
+    s = load_scenario(REPO / "scenarios" / "hover.toml")
+    s = replace(s, duration=1.0, plant=replace(s.plant, m=1.2 * s.plant.m), motor_tau=(0.035, 0.02),
+                forces=(Force(0, FORCE_KINDS["step"], 1.0, 0.1), Force(1, FORCE_KINDS["gust"], 2.0, 0.2, duration=0.5),
+                        Force(2, FORCE_KINDS["sine"], 0.5, 0.0, frequency=2.0, phase=0.3)))
+    harness = Harness(generated_dir)
+    for law in cr.RISE, cr.PD, cr.PAPER:
+        v = s.with_law(law)
+        assert harness.run(v).largest_difference(run_python(v)) < AGREEMENT, law

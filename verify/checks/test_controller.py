@@ -64,6 +64,7 @@ def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(
     assert list(upd.w_next) == list(c.w) and upd.lift > 0
     assert list(upd.w_now) == list((paper.k_s + 1) * np.array(step.s[:]))
     numeric = lib.status["ERR_NUMERIC"]
+    c = _init(lib, paper, cr.PAPER)  # the envelope would scale an overflowing horizontal demand to a finite one
     for field, value in ((8, np.nan), (7, np.inf), (0, 1e300)):
         bad = y.copy()
         bad[field] = value

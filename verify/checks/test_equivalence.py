@@ -33,6 +33,14 @@ def test_params_default_is_the_parameter_file(lib, paper_vehicle):
     assert got == paper_vehicle.vector()
 
 
+def test_gains_default_is_the_default_registry(lib):
+    """tri_gains_default() is core.layout.GAIN_DEFAULTS, rendered."""
+    from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS
+
+    got = np.concatenate([np.ravel(v) for v in from_struct(lib.gains_default()).values()]).tolist()
+    assert got == [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]]
+
+
 def test_null_pointer_returns_error_and_writes_nothing(lib, paper_vehicle):
     out = np.full(9, 7.0)
     status = lib.lib.tri_mass_matrix(ctypes.byref(params_struct(paper_vehicle.vector())), None,

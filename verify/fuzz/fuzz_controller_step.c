@@ -2,8 +2,8 @@
  * clang -fsanitize=fuzzer,address,undefined).
  *
  * The input is a list of 9-byte records over one flat vector v = [tri_params | tri_gains |
- * tri_measurement | tri_reference | dt], which starts at the default vehicle, the paper scenario's
- * gains, a tilted hover and dt = 1 ms.  Record (op, 8 bytes): op % (N + 1) == N runs a step (after
+ * tri_measurement | tri_reference | dt], which starts at the default vehicle, the default gains
+ * (tri_gains_default: the paper's, the envelope and the observer on), a tilted hover and dt = 1 ms.  Record (op, 8 bytes): op % (N + 1) == N runs a step (after
  * tri_controller_init if params or gains changed); otherwise it sets v[op % (N + 1)] to the 8 bytes
  * as a double if op >= 128 (so NaN, Inf, huge, subnormal), or adds their first 4 bytes as a signed
  * fixed-point number in [-128, 128).  After every step it traps unless:
@@ -12,7 +12,10 @@
  *     and two consecutive good steps move delta by at most delta_rate_max dt, plus an ulp of delta
  *     for the rounding of the clamp (f = 0, delta = 0 when
  *     init failed);
- *   - the controller state (w, side_force, f_last, delta_last) is finite. */
+ *   - with the envelope on, no step is refused for its thrust (TRI_ERR_THRUST), and a good step's
+ *     thrust demand T is within T_max and its reference attitude tilts at most tilt_max (to 1e-9);
+ *   - the controller state (w, z, d, side_force, thrust_last, f_last, delta_last) is finite. */
+#include <math.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -24,21 +27,21 @@
 typedef char params_are_flat[sizeof(tri_params) == TRI_N_PARAMS * sizeof(tri_real) ? 1 : -1];
 typedef char gains_are_flat[sizeof(tri_gains) == TRI_N_GAINS * sizeof(tri_real) ? 1 : -1];
 
-static int finite(double x) { return x - x == 0.0; }
+static int is_finite(double x) { return x - x == 0.0; }
 
 static void check(int ok) {
   if (!ok) __builtin_trap();
 }
 
 static void start(double *v) {
-  static const double gains[TRI_N_GAINS] = {4, 0, 0, 4, 0, 0, 0, 4, 0, 0, 4, 0, 0, 0, 4, 0, 0, 4,
-                                            5, 5, 5, 2, 2, 2, 19, 19, 19, 25, 3.5, 2.5};
   static const double y[TRI_NX] = {1.5, -0.5, 1.5, 0, 0, 0, 0.0873, -0.0873, 0.1745, 0, 0, 0};
   static const double r[TRI_N_REFERENCE] = {2, 0, 2, 0, 0.0628, 0, -0.00197, 0, 0, 0, -6.2e-5, 0, 0, 0};
   tri_params p;
+  tri_gains g;
   tri_params_default(&p);
+  tri_gains_default(&g);
   memcpy(v, &p, sizeof p);
-  memcpy(v + TRI_N_PARAMS, gains, sizeof gains);
+  memcpy(v + TRI_N_PARAMS, &g, sizeof g);
   memcpy(v + TRI_N_PARAMS + TRI_N_GAINS, y, sizeof y);
   memcpy(v + TRI_N_PARAMS + TRI_N_GAINS + TRI_NX, r, sizeof r);
   v[N_V - 1] = 1e-3;
@@ -82,7 +85,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     memcpy(&r, v + TRI_N_PARAMS + TRI_N_GAINS + TRI_NX, sizeof r);
     status = tri_controller_step(&c, &y, &r, v[N_V - 1], &cmd);
     check(status == cmd.status && status >= TRI_OK && status <= TRI_ERR_NUMERIC && status != TRI_ERR_NULL);
-    for (i = 0; i < TRI_N_COMMAND; ++i) check(finite(((const tri_real *)&cmd)[i]));
+    for (i = 0; i < TRI_N_COMMAND; ++i) check(is_finite(((const tri_real *)&cmd)[i]));
     if (c.status != TRI_OK) {
       check(cmd.f[0] == 0.0 && cmd.f[1] == 0.0 && cmd.f[2] == 0.0 && cmd.delta == 0.0);
     } else {
@@ -95,8 +98,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         check(cmd.delta - last_delta <= slew && last_delta - cmd.delta <= slew);
       }
     }
-    for (i = 0; i < 3; ++i) check(finite(c.w[i]) && finite(c.f_last[i]));
-    check(finite(c.side_force) && finite(c.delta_last));
+    if (c.status == TRI_OK && c.gains.envelope == 1.0) {
+      check(status != TRI_ERR_THRUST);
+      if (status == TRI_OK) {
+        check(cmd.T <= 3.0 * c.params.f_max * c.gains.thrust_range[1] * (1.0 + 1e-9));
+        check(cos(cmd.eta_d[0]) * cos(cmd.eta_d[1]) >= cos(c.gains.tilt_max) * (1.0 - 1e-9));
+      }
+    }
+    for (i = 0; i < 3; ++i) check(is_finite(c.w[i]) && is_finite(c.z[i]) && is_finite(c.d[i]) && is_finite(c.f_last[i]));
+    check(is_finite(c.side_force) && is_finite(c.thrust_last) && is_finite(c.delta_last));
     if (status == TRI_OK) {
       last_ok = 1;
       last_delta = cmd.delta;

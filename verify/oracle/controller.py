@@ -20,7 +20,7 @@ from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PITCH_LIMIT_DEG, REFER
 from . import model
 
 # The codes and limits of the generated header, read from the one table that renders it.
-RISE, PD = LAW["LAW_RISE"], LAW["LAW_PD"]
+RISE, PD, PAPER = LAW["LAW_RISE"], LAW["LAW_PD"], LAW["LAW_PAPER"]
 OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERIC = (
     STATUS[n] for n in ("OK", "ERR_DT", "ERR_MEASUREMENT", "ERR_REFERENCE", "ERR_ATTITUDE", "ERR_THRUST", "ERR_NUMERIC"))
 SAT_MOTOR, SAT_SERVO, SAT_THRUST, SAT_ROLL_PITCH, SAT_YAW = (
@@ -37,30 +37,74 @@ def split_gains(gains) -> dict[str, np.ndarray]:
     return out
 
 
-def position_loop(p, gains, y, r, side_force):
-    """Eqs. (29), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and
-    c = v_z + g [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the previous
-    command."""
+def envelope_limits(p, gains):
+    """(c_lo, c_top [m/s^2], tan(tilt_max)) of the thrust and tilt envelope."""
+    G = split_gains(gains)
+    m, f_max = model.param(p, "m"), model.limits(p)[1]
+    tilt = float(G["tilt_max"][0])
+    T_min, T_max = 3 * f_max * G["thrust_range"]
+    return T_min / m, T_max * math.cos(tilt) / m, math.tan(tilt)
+
+
+def project(on, limits, abc, abc_dot):
+    """The envelope: (a, b, c) [m/s^2] with rates onto c in [c_lo, c_top], then |(a, b)| <= c tan(tilt_max);
+    the rates of the result by hand, through the direction (a, b) / |(a, b)| where it is scaled."""
+    (a, b, c), (a_dot, b_dot, c_dot) = abc, abc_dot
+    if not on:
+        return abc, abc_dot
+    c_lo, c_top, tan_tilt = limits
+    if c < c_lo or c > c_top:
+        c, c_dot = (c_lo if c < c_lo else c_top), 0.0
+    n, allowed = math.hypot(a, b), c * tan_tilt
+    if n > allowed:
+        n_dot = (a * a_dot + b * b_dot) / n
+        ua, ub = a / n, b / n
+        ua_dot, ub_dot = (a_dot - ua * n_dot) / n, (b_dot - ub * n_dot) / n
+        allowed_dot = c_dot * tan_tilt
+        a, b, a_dot, b_dot = allowed * ua, allowed * ub, allowed_dot * ua + allowed * ua_dot, \
+            allowed_dot * ub + allowed * ub_dot
+    return (a, b, c), (a_dot, b_dot, c_dot)
+
+
+def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
+    """The disturbance observer: the velocity estimate z_k [m/s] (xi_dot on the first step), the
+    innovation eps, and the next (z, d) by forward Euler; l1 = 2 w, l2 = w^2."""
+    w = float(split_gains(gains)["observer"][0])
     m, g = model.param(p, "m"), model.param(p, "g")
-    K = split_gains(gains)["K_xi"]
+    y = np.asarray(y, float)
+    xi_dot, eta = y[STATE["xi_dot"]], y[STATE["eta"]]
+    applied = model.rotation(eta) @ np.array([0.0, -side_force, thrust_prev]) / m - g * model.E3
+    z_k = xi_dot.copy() if fresh else z + dt * applied
+    eps = xi_dot - z_k
+    return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
+
+
+def position_loop(p, gains, y, r, side_force, d=np.zeros(3), eps=np.zeros(3), limits=None):
+    """Eqs. (29) with the observer's d [m/s^2] and innovation eps [m/s], the envelope, (24) and the
+    hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and c_e [m/s^2], which (24)
+    needs positive; side_force [N] is f3 sin(delta) of the previous command.  ``limits`` defaults
+    to ``envelope_limits``."""
+    m, g = model.param(p, "m"), model.param(p, "g")
+    G = split_gains(gains)
+    K, l2 = G["K_xi"], float(G["observer"][0]) ** 2
     y, r = np.asarray(y, float), np.asarray(r, float)
     xi, xi_dot, eta = y[STATE["xi"]], y[STATE["xi_dot"]], y[STATE["eta"]]
     xi_d, xi_d_dot = r[_REF["xi_d"]], r[_REF["xi_d_dot"]]
     xi_d_ddot, xi_d_dddot = r[_REF["xi_d_ddot"]], r[_REF["xi_d_dddot"]]
     psi_d, psi_d_dot = r[_REF["psi_d"]][0], r[_REF["psi_d_dot"]][0]
-    v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot
+    v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot - d
     sp_, cp_ = math.sin(psi_d), math.cos(psi_d)
-    a = v[0] * sp_ - v[1] * cp_
-    b = v[0] * cp_ + v[1] * sp_
-    c = v[2] + g
-    T = m * float(np.linalg.norm(v + g * model.E3))
+    on, limits = G["envelope"][0] == 1.0, envelope_limits(p, gains) if limits is None else limits
+    raw = (v[0] * sp_ - v[1] * cp_, v[0] * cp_ + v[1] * sp_, v[2] + g)
+    (a, b, c), _ = project(on, limits, raw, (0.0, 0.0, 0.0))
+    T = m * math.sqrt(a * a + b * b + c * c)
     rho = math.hypot(b, c)
-    phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c = v_z + g > 0
-    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3
-    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot
-    a_dot = v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * b
-    b_dot = v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * a
-    c_dot = v_dot[2]
+    phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c > 0
+    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + 2 * math.sqrt(l2) * eps
+    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot - l2 * eps
+    raw_dot = (v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * raw[1],
+               v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * raw[0], v_dot[2])
+    _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot)
     rho_dot = (b * b_dot + c * c_dot) / rho
     phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho)
     theta_d_dot = (c * b_dot - b * c_dot) / (b * b + c * c)
@@ -140,6 +184,9 @@ class Controller:
     gains: np.ndarray
     law: int = RISE
     started: bool = False
+    z: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    d: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    thrust_last: float = 0.0
     s0: np.ndarray = field(default_factory=lambda: np.zeros(3))
     nu: np.ndarray = field(default_factory=lambda: np.zeros(3))
     side_force: float = 0.0
@@ -149,6 +196,9 @@ class Controller:
     def __post_init__(self):
         if self.f_last is None:
             self.f_last = np.full(3, model.limits(self.p)[0])
+        if self.law == PAPER:  # the paper's law: the extensions off
+            self.gains = np.array(self.gains, float)
+            self.gains[_GAIN["envelope"]] = self.gains[_GAIN["observer"]] = 0.0
 
     def _input_status(self, y, r, dt) -> int:
         if not 0 < dt <= DT_MAX:
@@ -160,7 +210,7 @@ class Controller:
         return OK if abs(y[STATE["eta"]][1]) < PITCH_LIMIT else ERR_ATTITUDE
 
     def _hold(self, status: int) -> dict:
-        out = {f: np.zeros(3) for f in ("tau", "eta_d", "eta_d_dot", "e", "s", "u")}
+        out = {f: np.zeros(3) for f in ("tau", "eta_d", "eta_d_dot", "e", "s", "u", "d_hat")}
         return out | {"f": self.f_last.copy(), "delta": self.delta_last, "T": 0.0, "status": status, "saturation": 0}
 
     def step(self, y, r, dt: float) -> dict[str, np.ndarray | float]:
@@ -171,13 +221,15 @@ class Controller:
         if status != OK:
             return self._hold(status)
         with np.errstate(all="ignore"):
-            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, y, r, self.side_force)
+            eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
+                                                self.side_force, not self.started, dt)
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, y, r, self.side_force, self.d, eps)
             if not lift > 0:
                 return self._hold(ERR_THRUST)
             e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
-            s0 = s.copy() if self.law == RISE and not self.started else self.s0
+            s0 = s.copy() if self.law != PD and not self.started else self.s0
             u, tau, alloc, nu_dot = attitude_loop(self.p, self.gains, y, s, s0, self.nu, T)
-        if not all(np.all(np.isfinite(v)) for v in (T, eta_d_dot, s, u, tau, alloc, nu_dot)):
+        if not all(np.all(np.isfinite(v)) for v in (T, eta_d_dot, s, u, tau, alloc, nu_dot, z_next, d_next)):
             return self._hold(ERR_NUMERIC)
         _, _, delta_max, rate = model.limits(self.p)
         lo, hi = -delta_max, delta_max
@@ -187,12 +239,14 @@ class Controller:
             f, delta, side_force, flags = saturate(self.p, T, tau, alloc, (lo, hi))
         if not np.all(np.isfinite([*f, delta, side_force])):  # degenerate parameters, as in C
             return self._hold(ERR_NUMERIC)
-        if self.law == RISE:
+        if self.law != PD:
             self.s0 = s0
             # anti-windup: hold nu (so w) on the axes whose torque the allocation gave up
             held = np.array([flags & SAT_ROLL_PITCH, flags & SAT_ROLL_PITCH, flags & SAT_YAW]) != 0
             self.nu = np.where(held, self.nu, self.nu + dt * nu_dot)
         self.started = True
+        d_hat, self.z, self.d = self.d, z_next, d_next
+        self.thrust_last = T if not flags else float(f[0] + f[1] + f[2] * math.cos(delta))
         self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
-                "e": e, "s": s, "u": u, "status": OK, "saturation": flags}
+                "e": e, "s": s, "u": u, "d_hat": d_hat, "status": OK, "saturation": flags}

@@ -1,0 +1,84 @@
+"""Thrust and tilt envelope of the outer loop, beyond Hao et al. (../shared/paper).
+
+Eq. (24) turns the demand v of Eq. (29) into (T, phi_d, theta_d) for any v with v_z + g > 0, however
+large: the paper's vehicle has no thrust or tilt limit, and at v_z + g <= 0 (a descent faster than free
+fall, a large step down) (24) has no solution.  The envelope projects the demand, in the frame yawed
+by psi_d where (a, b, c) = (v + g e3) rotated (derive.position_loop), onto what the vehicle can do:
+
+    c_e = clamp(c, c_lo, c_top)                    vertical first (altitude before horizontal),
+    (a_e, b_e) = sigma (a, b),  sigma = min(1, c_e tan(tilt_max) / sqrt(a^2 + b^2))   then horizontal,
+
+with c_lo = T_min / m and c_top = T_max cos(tilt_max) / m, so that the tilt never exceeds tilt_max and
+the thrust m |(a_e, b_e, c_e)| <= m c_top / cos(tilt_max) = T_max at every tilt: full tilt authority
+is kept at every vertical demand (the role of PX4's horizontal thrust margin).  A demand below
+c_lo flies at the lowest thrust, level if nothing horizontal is asked; attitude control never stops.
+
+Every rate is sympy's chain rule of these piecewise expressions: eta_d_dot is the exact time
+derivative of the commanded attitude wherever the projection is differentiable (off the switching
+surfaces c = c_lo, c = c_top, |(a, b)| = c_e tan(tilt_max)).  With the envelope off (gain 0) each
+piece selects its argument, so a_e = 1 a exactly and the paper's law is computed bit for bit.
+"""
+from __future__ import annotations
+
+from functools import cache
+from typing import NamedTuple
+
+import sympy as sp
+
+from . import symbols as sym
+
+#: Stage symbols: the projected components and their rates.
+PROJECTED = sp.Matrix(sp.symbols("a_e b_e c_e", real=True))
+PROJECTED_DOT = sp.Matrix(sp.symbols(r"\dot{a}_e \dot{b}_e \dot{c}_e", real=True))
+
+
+def _on() -> sp.Basic:
+    return sym.envelope_on > sp.Rational(1, 2)
+
+
+def limits() -> sp.Matrix:
+    """Not in the paper: (c_lo [m/s^2], c_top [m/s^2], tan(tilt_max)): c_lo = T_min / m, c_top = T_max cos(tilt_max) / m
+    with (T_min, T_max) = thrust_range 3 f_max [N]; tri_controller_init computes them once."""
+    T_min, T_max = (3 * sym.f_max * x for x in sym.thrust_range)
+    return sp.Matrix([T_min / sym.m, T_max * sp.cos(sym.tilt_max) / sym.m, sp.tan(sym.tilt_max)])
+
+
+def vertical(c: sp.Expr) -> sp.Expr:
+    """Not in the paper: c_e = clamp(c, c_lo, c_top) [m/s^2] when the envelope is on, else c."""
+    c_lo, c_top, _ = sym.envelope_limits
+    return sp.Piecewise((c_lo, sp.And(_on(), c < c_lo)), (c_top, sp.And(_on(), c > c_top)), (c, True))
+
+
+def horizontal_scale(a: sp.Expr, b: sp.Expr, c_e: sp.Expr) -> sp.Expr:
+    """Not in the paper: sigma = c_e tan(tilt_max) / |(a, b)| where that is below 1 (envelope on), else 1 [-]."""
+    allowed, n = c_e * sym.envelope_limits[2], sp.sqrt(a**2 + b**2)
+    return sp.Piecewise((allowed / n, sp.And(_on(), n > allowed)), (1, True))
+
+
+def _rate(expr, variables, rates):
+    return sum((sp.diff(expr, x) * xd for x, xd in zip(variables, rates)), sp.Integer(0))
+
+
+class Projection(NamedTuple):
+    """The stages of the projection as (symbols, expressions), in evaluation order; each stage's symbols are
+    variables of the later ones, so CSE keeps them.  The values come before the rates: the thrust
+    needs the values, and the rates need the acceleration estimate, which needs the thrust."""
+
+    vertical: tuple[sp.Matrix, sp.Matrix]  # c_e
+    horizontal: tuple[sp.Matrix, sp.Matrix]  # a_e, b_e
+    vertical_rate: tuple[sp.Matrix, sp.Matrix]  # c_e_dot
+    horizontal_rate: tuple[sp.Matrix, sp.Matrix]  # a_e_dot, b_e_dot
+
+
+@cache
+def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
+    """Not in the paper: the envelope applied to the components (a, b, c) [m/s^2] with rates (a_dot, b_dot, c_dot) [m/s^3]."""
+    a_e, b_e, c_e = PROJECTED
+    c_proj = vertical(c)
+    sigma = horizontal_scale(a, b, c_e)
+    variables, rates = (a, b, c_e), (a_dot, b_dot, PROJECTED_DOT[2])
+    return Projection((PROJECTED[2:3, 0], sp.Matrix([c_proj])),
+                      (PROJECTED[0:2, 0], sp.Matrix([sigma * a, sigma * b])),
+                      (PROJECTED_DOT[2:3, 0], sp.Matrix([_rate(c_proj, (c,), (c_dot,))])),
+                      (PROJECTED_DOT[0:2, 0], sp.Matrix([_rate(sigma * a, variables, rates),
+                                                          _rate(sigma * b, variables, rates)])))

@@ -1,0 +1,75 @@
+"""The thrust and tilt envelope: what it guarantees, that its rates are the time derivative of the
+attitude it commands, and that switched off it is the paper's Eq. (24)."""
+import math
+
+import numpy as np
+import sympy as sp
+
+from tririse.derive import envelope
+from tririse.derive import position_loop as pl
+from tririse.derive import symbols as sym
+
+M, G, F_MAX, TILT, RANGE = 0.5, 9.81, 4.0, math.radians(40.0), (0.1, 0.9)
+LIMITS = [float(x) for x in envelope.limits().subs({sym.m: M, sym.f_max: F_MAX, sym.tilt_max: TILT,
+                                                    sym.thrust_range[0]: RANGE[0], sym.thrust_range[1]: RANGE[1]})]
+ARGS = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.envelope_on, *sym.envelope_limits)
+
+
+def _attitude(on):
+    T, phi_d, theta_d = pl.thrust_and_attitude()
+    return sp.lambdify(ARGS, [T, phi_d, theta_d]), lambda v, psi: (*v, psi, G, M, on, *LIMITS)
+
+
+def test_every_demand_is_flown_within_tilt_and_thrust():
+    """Random demands up to 10 g, any direction, including v_z + g <= 0: the commanded attitude is
+    finite, tilts at most tilt_max, and thrust lies in [T_min, T_max]."""
+    f, args = _attitude(1)
+    rng = np.random.default_rng(1)
+    for _ in range(2000):
+        v, psi = rng.normal(0, 30, 3) * rng.choice([0.01, 0.3, 1, 3]), rng.uniform(-math.pi, math.pi)
+        T, phi_d, theta_d = f(*args(v, psi))
+        tilt = math.acos(math.cos(phi_d) * math.cos(theta_d))
+        assert tilt <= TILT * (1 + 1e-12)
+        assert 3 * F_MAX * RANGE[0] * (1 - 1e-12) <= T <= 3 * F_MAX * RANGE[1] * (1 + 1e-12)
+
+
+def test_a_descent_faster_than_free_fall_flies_level_at_the_lowest_thrust():
+    f, args = _attitude(1)
+    T, phi_d, theta_d = f(*args((0.0, 0.0, -30.0), 0.3))
+    assert (phi_d, theta_d) == (0.0, 0.0) and math.isclose(T, 3 * F_MAX * RANGE[0])
+
+
+def test_rates_are_the_time_derivative_of_the_commanded_attitude():
+    """Along random v(t), psi_d(t) in every region of the projection (inside, vertical clamp low or high,
+    tilt-limited), the derived eta_d_dot equals central differences of the projected (24)."""
+    f, args = _attitude(1)
+    rates = sp.lambdify((*ARGS, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.reference_attitude_rates()))
+    rng = np.random.default_rng(4)
+    regions = {"inside": 0, "low": 0, "high": 0, "tilted": 0}
+    for _ in range(400):
+        c = rng.normal(0, 1, (4, 3)) * [[8, 8, 15], [3, 3, 3], [1, 1, 1], [1, 1, 1]]
+        v = lambda t: c[0] + c[1] * t + c[2] * t * t  # noqa: E731
+        psi = lambda t: c[3] @ [1, t, t * t]  # noqa: E731
+        t0, h = rng.uniform(-1, 1), 1e-6
+        vz = v(t0)[2] + G
+        n = math.hypot(*v(t0)[:2])
+        vert = min(max(vz, LIMITS[0]), LIMITS[1])
+        margins = [abs(vz - LIMITS[0]), abs(vz - LIMITS[1]), abs(n - vert * LIMITS[2])]
+        if min(margins) < 1e-3:
+            continue  # on a switching surface, where the projection has no derivative
+        regions["low" if vz < LIMITS[0] else "high" if vz > LIMITS[1] else
+                "tilted" if n > vert * LIMITS[2] else "inside"] += 1
+        fd = (np.array(f(*args(v(t0 + h), psi(t0 + h)))[1:]) - np.array(f(*args(v(t0 - h), psi(t0 - h)))[1:])) / (2 * h)
+        exact = rates(*args(v(t0), psi(t0)), *(c[1] + 2 * c[2] * t0), c[3][1] + 2 * c[3][2] * t0)
+        assert np.allclose(exact[:2], fd, rtol=1e-5, atol=1e-6), (regions, exact, fd)
+    assert min(regions.values()) >= 20, regions
+
+
+def test_switched_off_it_is_the_paper_eq24():
+    """With the envelope gain 0 every piece selects its argument: (24) and its rates as printed."""
+    a, b, c = pl._attitude_components()
+    T, phi_d, theta_d = (pl.paper(x) for x in pl.thrust_and_attitude())
+    assert sp.simplify(T - sym.m * sp.sqrt(a**2 + b**2 + c**2)) == 0
+    assert sp.simplify(phi_d - sp.atan(a / sp.sqrt(b**2 + c**2))) == 0
+    assert sp.simplify(theta_d - sp.atan(b / c)) == 0
+    assert not any(x.has(sp.Piecewise) for x in (T, phi_d, theta_d, *pl.paper(pl.reference_attitude_rates())))
