@@ -36,7 +36,7 @@ from tririse.derive.symbols import PARAMS
 
 from tririse.verify.oracle import model as oracle
 from tririse.verify.bindings.clib import CompilerMissing, find_compiler
-from tririse.verify.oracle.controller import OK, Controller
+from tririse.verify.oracle.controller import OK, Controller, envelope_limits
 from tririse.verify.checks.equivalence import Sampler
 
 REPEATS, CALLS = 15, 20_000
@@ -155,8 +155,10 @@ def _inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
         "rotation": [s.eta()], "mass_matrix": [s.eta()], "coriolis": [s.eta(), s.rates()],
         "wrench": [f, np.array([delta])], "wrench_inverse": [oracle.wrench(p, f, delta)],
         "dynamics": [s.state(), f, np.array([delta]), s.tau_d()],
-        "controller_update": [gains, y, r, ref_allocation(p), np.array([0.1]), np.array([0.01, -0.02, 0.03]),
-                              np.array([0.0]), np.array([1e-3])],
+        # a later step: the observer running (fresh = 0), the previous command's thrust and side force
+        "controller_update": [gains, y, r, ref_allocation(p), np.array(envelope_limits(p, gains)), np.array([0.1]),
+                              np.array([4.9]), np.array([0.01, -0.02, 0.03]), y[3:6] - 1e-3,
+                              np.array([0.05, -0.02, 0.1]), np.array([0.0]), np.array([0.0]), np.array([1e-3])],
     }
     return {spec.name: values[spec.name] for spec in specs}
 
