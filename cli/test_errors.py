@@ -76,6 +76,31 @@ ROWS = [
      r"field 'plant_substeps' = 1000000000 makes 1e\+14 RK4 steps"),
     ("scenario unbounded duration", _scenario("duration_s = 100.0", "duration_s = 1e9"), SIMULATE,
      r"make 1e\+12 controller steps"),
+    ("scenario tilt_max of 90 deg", _scenario('law = "rise"', 'law = "rise"\ntilt_max_deg = 90.0'), SIMULATE,
+     r"\[gains\]: field 'tilt_max_deg' must lie strictly between 0 and pi/2"),
+    ("scenario thrust range without room to tilt", _scenario('law = "rise"', 'law = "rise"\nthrust_range = [0.8, 0.9]'),
+     SIMULATE, r"field 'thrust_range' must satisfy 0 < T_min < T_max cos\(tilt_max\)"),
+    ("scenario envelope = 1", _scenario('law = "rise"', 'law = "rise"\nenvelope = 1'), SIMULATE,
+     r"field 'envelope' must be true or false, got 1"),
+    ("scenario observer too fast", _scenario('law = "rise"', 'law = "rise"\nobserver_rad_s = 5000.0'), SIMULATE,
+     r"field 'observer_rad_s' must lie in \[0, 1000\] rad/s"),
+    ("scenario force of an unknown kind", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
+                                                    'kind = "gale"\namplitude_N = 1.0\n[[disturbance.sine]]'),
+     SIMULATE, r"\[\[disturbance.force\]\] #1: field 'kind' must be one of step, gust, sine, got 'gale'"),
+    ("scenario force on a body axis", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "roll"\n'
+                                                'kind = "step"\namplitude_N = 1.0\n[[disturbance.sine]]'),
+     SIMULATE, r"#1: field 'axis' must be one of x, y, z, got 'roll'"),
+    ("scenario gust without duration", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
+                                                 'kind = "gust"\namplitude_N = 1.0\n[[disturbance.sine]]'),
+     SIMULATE, r"#1: field 'duration_s' must be a finite number, got None"),
+    ("scenario gust with a frequency", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
+                                                 'kind = "gust"\namplitude_N = 1.0\nfrequency_hz = 2.0\n'
+                                                 '[[disturbance.sine]]'),
+     SIMULATE, r"#1: unknown field 'frequency_hz' for kind 'gust'"),
+    ("scenario negative motor lag", _scenario("[initial]", "[actuators]\nmotor_time_constant_s = -0.02\n\n[initial]"),
+     SIMULATE, r"\[actuators\]: field 'motor_time_constant_s' must not be negative, got -0.02"),
+    ("scenario unknown actuator", _scenario("[initial]", "[actuators]\nservo_lag_s = 0.02\n\n[initial]"),
+     SIMULATE, r"\[actuators\]: unknown field 'servo_lag_s'"),
     ("montecarlo no address", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}",
                                                   "--scheduler", "notanaddress"],
      r"--scheduler 'notanaddress': not a Dask scheduler address"),

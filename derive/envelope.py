@@ -26,6 +26,7 @@ from typing import NamedTuple
 import sympy as sp
 
 from . import symbols as sym
+from .rotations import time_derivative
 
 #: Stage symbols: the projected components and their rates.
 PROJECTED = sp.Matrix(sp.symbols("a_e b_e c_e", real=True))
@@ -55,10 +56,6 @@ def horizontal_scale(a: sp.Expr, b: sp.Expr, c_e: sp.Expr) -> sp.Expr:
     return sp.Piecewise((allowed / n, sp.And(_on(), n > allowed)), (1, True))
 
 
-def _rate(expr, variables, rates):
-    return sum((sp.diff(expr, x) * xd for x, xd in zip(variables, rates)), sp.Integer(0))
-
-
 class Projection(NamedTuple):
     """The stages of the projection as (symbols, expressions), in evaluation order; each stage's symbols are
     variables of the later ones, so CSE keeps them.  The values come before the rates: the thrust
@@ -79,6 +76,6 @@ def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
     variables, rates = (a, b, c_e), (a_dot, b_dot, PROJECTED_DOT[2])
     return Projection((PROJECTED[2:3, 0], sp.Matrix([c_proj])),
                       (PROJECTED[0:2, 0], sp.Matrix([sigma * a, sigma * b])),
-                      (PROJECTED_DOT[2:3, 0], sp.Matrix([_rate(c_proj, (c,), (c_dot,))])),
-                      (PROJECTED_DOT[0:2, 0], sp.Matrix([_rate(sigma * a, variables, rates),
-                                                          _rate(sigma * b, variables, rates)])))
+                      (PROJECTED_DOT[2:3, 0], sp.Matrix([time_derivative(c_proj, (c,), (c_dot,))])),
+                      (PROJECTED_DOT[0:2, 0], sp.Matrix([time_derivative(sigma * a, variables, rates),
+                                                          time_derivative(sigma * b, variables, rates)])))

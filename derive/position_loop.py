@@ -25,7 +25,7 @@ import sympy as sp
 from . import envelope, observer
 from . import symbols as sym
 from .dynamics import E3
-from .rotations import R_inertial_body
+from .rotations import R_inertial_body, time_derivative
 from .trig import is_identically_zero
 
 
@@ -93,10 +93,6 @@ STAGE = sp.Matrix(sp.symbols("a_v b_v c_v rho_v", real=True))
 STAGE_DOT = sp.Matrix(sp.symbols(r"\dot{a}_v \dot{b}_v \dot{c}_v \dot{\rho}_v", real=True))
 
 
-def _time_derivative(expr: sp.Expr, variables, rates) -> sp.Expr:
-    return sum((sp.diff(expr, x) * xd for x, xd in zip(variables, rates)), sp.Integer(0))
-
-
 class AttitudeStages(NamedTuple):
     """Each stage of (24) as (symbols, expressions); the symbols of one stage are the variables of the
     next, so that CSE keeps them."""
@@ -116,10 +112,10 @@ def attitude_stages() -> AttitudeStages:
     _, b_e, c_e = envelope.PROJECTED
     rho_expr = sp.sqrt(b_e**2 + c_e**2)
     return AttitudeStages(
-        (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], abc.applyfunc(lambda e: _time_derivative(e, inputs, rates))),
+        (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], time_derivative(abc, inputs, rates)),
         envelope.projection(*STAGE[0:3], *STAGE_DOT[0:3]),
         (STAGE[3:4, 0], sp.Matrix([rho_expr])),
-        (STAGE_DOT[3:4, 0], sp.Matrix([_time_derivative(rho_expr, envelope.PROJECTED[1:3, 0],
+        (STAGE_DOT[3:4, 0], sp.Matrix([time_derivative(rho_expr, envelope.PROJECTED[1:3, 0],
                                                         envelope.PROJECTED_DOT[1:3, 0])])))
 
 
@@ -145,8 +141,8 @@ def staged_attitude() -> Attitude:
     rho = STAGE[3]
     phi_d, theta_d = sp.atan(a / rho), sp.atan(b / c)
     a_dot, b_dot, c_dot = envelope.PROJECTED_DOT
-    rates = [_time_derivative(phi_d, (a, rho), (a_dot, STAGE_DOT[3])),
-             _time_derivative(theta_d, (b, c), (b_dot, c_dot))]
+    rates = [time_derivative(phi_d, (a, rho), (a_dot, STAGE_DOT[3])),
+             time_derivative(theta_d, (b, c), (b_dot, c_dot))]
     return Attitude(sym.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, sym.psi_d_dot]))
 
 

@@ -5,6 +5,7 @@ import sympy as sp
 
 from tririse.derive import observer
 from tririse.derive import symbols as sym
+from tririse.derive.rotations import R_inertial_body
 
 
 def test_error_dynamics_are_a_double_pole_at_minus_omega():
@@ -21,8 +22,7 @@ def test_discrete_observer_finds_a_constant_disturbance():
     m, g, dt, w = 0.5, 9.81, 1e-3, 2.0
     d_true = np.array([0.8, -0.4, -1.5])
     eta, T, b3 = np.array([0.05, -0.02, 0.3]), 5.2, 0.1
-    R = np.array(sp.lambdify(sym.eta, __import__("tririse.derive.rotations", fromlist=["x"]).R_inertial_body())(*eta),
-                 float)
+    R = np.array(sp.lambdify(sym.eta, R_inertial_body())(*eta), float)
     a = R @ [0.0, -b3, T] / m - [0.0, 0.0, g]
     v, z, d = np.array([0.3, 0.0, -0.2]), np.zeros(3), np.zeros(3)
     for k in range(20000):

@@ -60,18 +60,27 @@ static void force_at(const forces *d, double t, double out[3]) {
   }
 }
 
-/* The exact average over h of a first-order lag from f towards the command u (tau_up rising,
- * tau_down falling), and f advanced to the end of h. */
-static double motor_average(double *f, double u, const double tau[2], double h) {
-  const double tau_k = u > *f ? tau[0] : tau[1];
-  double decay, average;
-  if (!(tau_k > 0.0)) {
-    *f = u;
-    return u;
+/* A first-order lag over a step of h: the fraction of f - u left at its end, exp(-h / tau), and in
+ * its average over the step, tau / h (1 - exp(-h / tau)); (0, 0) without a lag (tau = 0). */
+typedef struct {
+  double end, mean;
+} lag;
+
+static lag lag_over(double tau, double h) {
+  lag out = {0.0, 0.0};
+  if (tau > 0.0) {
+    out.end = exp(-h / tau);
+    out.mean = tau / h * (1.0 - out.end);
   }
-  decay = exp(-h / tau_k);
-  average = u + (*f - u) * tau_k / h * (1.0 - decay);
-  *f = u + (*f - u) * decay;
+  return out;
+}
+
+/* The exact average over a step of a motor thrust f lagging towards its command u (lags[0] rising,
+ * lags[1] falling), and f advanced to the end of the step. */
+static double motor_average(double *f, double u, const lag lags[2]) {
+  const lag l = lags[u > *f ? 0 : 1];
+  const double average = u + (*f - u) * l.mean;
+  *f = u + (*f - u) * l.end;
   return average;
 }
 
@@ -155,6 +164,7 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   forces fd;
   tri_params p;
   double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], motor[3], *pv = (double *)&p;
+  const lag lags[2] = {lag_over(motor_tau[0], dt / n_sub), lag_over(motor_tau[1], dt / n_sub)};
   long k;
   int i, j, status = sim_controller_init(ctrl_params, gains, law);
   *flown = 0;
@@ -180,7 +190,7 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
     for (j = 0; j < n_sub; ++j) {
       const double h = dt / n_sub;
       double f[3];
-      for (i = 0; i < 3; ++i) f[i] = motor_average(&motor[i], cmd[i], motor_tau, h);
+      for (i = 0; i < 3; ++i) f[i] = motor_average(&motor[i], cmd[i], lags);
       (void)tri_rotor_forces(&p, f, cmd[3], F_B, tau_B); /* the servo angle is held over the step */
       rk4(&p, x, F_B, tau_B, &d, &fd, (double)(k * n_sub + j) * h, tau_d, h);
     }

@@ -2,6 +2,7 @@
 sim.closed_loop's C harness, and the check that the two agree over a run."""
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -24,7 +25,13 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
     refs, tau_d = s.reference_samples(), s.disturbance_samples()
     p_plant = np.array(s.plant.vector())
     ctl = Controller(np.array(s.controller.vector()), s.gains_vector(), s.law)
-    x, motor = s.x0.copy(), None
+    x, motor, lags = s.x0.copy(), None, [lag_over(tau, h) for tau in s.motor_tau]
+
+    def rate(x, f_rotor, delta, tau, F):
+        out = oracle.dynamics(p_plant, x, f_rotor, delta, tau)
+        out[3:6] += F / oracle.param(p_plant, "m")
+        return out
+
     x_log, command = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND))
     x_log[0] = x
     statuses, flown = np.zeros(n, dtype=int), 0
@@ -39,17 +46,11 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
             d = tau_d[2 * (k * s.plant_substeps + j):]
             t = (k * s.plant_substeps + j) * h
             F_I = force(s.forces, np.array([t, t + h / 2, t + 2 * (h / 2)]))
-            f_rotor, motor = motor_lag(motor, u, s.motor_tau, h)
-
-            def rate(x, tau, F):
-                out = oracle.dynamics(p_plant, x, f_rotor, delta, tau)
-                out[3:6] += F / oracle.param(p_plant, "m")
-                return out
-
-            k1 = rate(x, d[0], F_I[0])
-            k2 = rate(x + h / 2 * k1, d[1], F_I[1])
-            k3 = rate(x + h / 2 * k2, d[1], F_I[1])
-            k4 = rate(x + h * k3, d[2], F_I[2])
+            f_rotor, motor = motor_lag(motor, u, lags)
+            k1 = rate(x, f_rotor, delta, d[0], F_I[0])
+            k2 = rate(x + h / 2 * k1, f_rotor, delta, d[1], F_I[1])
+            k3 = rate(x + h / 2 * k2, f_rotor, delta, d[1], F_I[1])
+            k4 = rate(x + h * k3, f_rotor, delta, d[2], F_I[2])
             x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         if not np.all(np.isfinite(x)):
             break  # the state left the reals: nothing after this is a flight
@@ -61,15 +62,20 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
     return Run(s.times()[:k], x_log[:k + 1], command[:k], refs[:k], tau_d[::2 * s.plant_substeps][:k], statuses[:k], n)
 
 
-def motor_lag(f, u, tau, h):
-    """Each motor's first-order lag from f towards the command u over h (tau[0] rising, tau[1]
-    falling, 0: none): (the thrust's exact average over h, its value at the end)."""
-    tau_k = np.where(u > f, tau[0], tau[1])
-    lagged = tau_k > 0
-    safe = np.where(lagged, tau_k, 1.0)
-    decay = np.exp(-h / safe)
-    average = np.where(lagged, u + (f - u) * safe / h * (1 - decay), u)
-    return average, np.where(lagged, u + (f - u) * decay, u)
+def lag_over(tau: float, h: float) -> tuple[float, float]:
+    """A first-order lag of tau [s] over h [s]: the fraction of f - u left at the end, exp(-h/tau),
+    and in the average over h, tau/h (1 - exp(-h/tau)); (0, 0) without a lag (tau = 0)."""
+    if not tau > 0:
+        return 0.0, 0.0
+    end = math.exp(-h / tau)
+    return end, tau / h * (1.0 - end)
+
+
+def motor_lag(f, u, lags):
+    """Each motor's lag from f towards the command u over one step (lags[0] rising, lags[1] falling,
+    from ``lag_over``): (the thrust's exact average over the step, its value at the end)."""
+    end, mean = (np.where(u > f, lags[0][i], lags[1][i]) for i in range(2))
+    return u + (f - u) * mean, u + (f - u) * end
 
 
 def agreement(generated: Path, s: Scenario, seconds: float) -> float:

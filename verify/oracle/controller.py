@@ -79,14 +79,14 @@ def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
     return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
 
 
-def position_loop(p, gains, y, r, side_force, d=np.zeros(3), eps=np.zeros(3), limits=None):
-    """Eqs. (29) with the observer's d [m/s^2] and innovation eps [m/s], the envelope, (24) and the
-    hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and c_e [m/s^2], which (24)
-    needs positive; side_force [N] is f3 sin(delta) of the previous command.  ``limits`` defaults
-    to ``envelope_limits``."""
+def position_loop(p, gains, limits, y, r, side_force, d, eps):
+    """Eqs. (29) with the observer's d [m/s^2] and innovation eps [m/s], the envelope of ``limits``
+    (``envelope_limits``), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot
+    [rad/s], and c_e [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the
+    previous command."""
     m, g = model.param(p, "m"), model.param(p, "g")
     G = split_gains(gains)
-    K, l2 = G["K_xi"], float(G["observer"][0]) ** 2
+    K, w = G["K_xi"], float(G["observer"][0])
     y, r = np.asarray(y, float), np.asarray(r, float)
     xi, xi_dot, eta = y[STATE["xi"]], y[STATE["xi_dot"]], y[STATE["eta"]]
     xi_d, xi_d_dot = r[_REF["xi_d"]], r[_REF["xi_d_dot"]]
@@ -94,14 +94,14 @@ def position_loop(p, gains, y, r, side_force, d=np.zeros(3), eps=np.zeros(3), li
     psi_d, psi_d_dot = r[_REF["psi_d"]][0], r[_REF["psi_d_dot"]][0]
     v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot - d
     sp_, cp_ = math.sin(psi_d), math.cos(psi_d)
-    on, limits = G["envelope"][0] == 1.0, envelope_limits(p, gains) if limits is None else limits
+    on = G["envelope"][0] == 1.0
     raw = (v[0] * sp_ - v[1] * cp_, v[0] * cp_ + v[1] * sp_, v[2] + g)
     (a, b, c), _ = project(on, limits, raw, (0.0, 0.0, 0.0))
     T = m * math.sqrt(a * a + b * b + c * c)
     rho = math.hypot(b, c)
     phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c > 0
-    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + 2 * math.sqrt(l2) * eps
-    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot - l2 * eps
+    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + 2 * w * eps
+    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot - w * w * eps
     raw_dot = (v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * raw[1],
                v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * raw[0], v_dot[2])
     _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot)
@@ -187,6 +187,7 @@ class Controller:
     z: np.ndarray = field(default_factory=lambda: np.zeros(3))
     d: np.ndarray = field(default_factory=lambda: np.zeros(3))
     thrust_last: float = 0.0
+    limits: tuple = field(init=False, default=())  # envelope_limits, set once from p and gains
     s0: np.ndarray = field(default_factory=lambda: np.zeros(3))
     nu: np.ndarray = field(default_factory=lambda: np.zeros(3))
     side_force: float = 0.0
@@ -199,6 +200,7 @@ class Controller:
         if self.law == PAPER:  # the paper's law: the extensions off
             self.gains = np.array(self.gains, float)
             self.gains[_GAIN["envelope"]] = self.gains[_GAIN["observer"]] = 0.0
+        self.limits = envelope_limits(self.p, self.gains)  # once, as tri_controller_init
 
     def _input_status(self, y, r, dt) -> int:
         if not 0 < dt <= DT_MAX:
@@ -223,7 +225,7 @@ class Controller:
         with np.errstate(all="ignore"):
             eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
                                                 self.side_force, not self.started, dt)
-            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, y, r, self.side_force, self.d, eps)
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force, self.d, eps)
             if not lift > 0:
                 return self._hold(ERR_THRUST)
             e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
