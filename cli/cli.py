@@ -139,14 +139,18 @@ def _print_metrics(m: dict) -> None:
     _say(f"  flown: {m['steps_flown']} of {m['steps_planned']} steps"
          + ("" if m["completed"] else f", STOPPED at t = {m['stopped_at_s']:g} s (init: {m['init_status']})")
          + f"; failed steps: {failed}; every figure below is over the steps flown")
-    _say(f"  attitude error after 5 s: max {_num(m['attitude_error_max_deg_after_5s'])} deg, "
-         f"RMS {_num(m['attitude_error_rms_deg_after_5s'])} deg; inside +-1 deg from "
+    _say(f"  attitude error after 5 s: true max {_num(m['true_attitude_error_max_deg_after_5s'])} deg, RMS "
+         f"{_num(m['true_attitude_error_rms_deg_after_5s'])} deg; as the controller sees it max "
+         f"{_num(m['attitude_error_max_deg_after_5s'])} deg; inside +-1 deg from "
          + (f"{settle:.2f} s" if settle is not None else "never"))
     _say(f"  position error: RMS {_num(m['position_error_rms_m'])} m, max after 10 s "
-         f"{_num(m['position_error_max_after_10s_m'])} m")
+         f"{_num(m['position_error_max_after_10s_m'])} m; tilt max {_num(m['tilt_max_deg'], '.2f')} deg")
     _say(f"  servo |delta| max {_num(m['servo_delta_max_deg'], '.2f')} deg; rotor thrusts "
          f"{_num(m['motor_thrust_min_N'], '.3f')} .. {_num(m['motor_thrust_max_N'], '.3f')} N; "
          f"all finite: {m['all_finite']}")
+    _say(f"  command rates RMS: motors {_num(m['motor_command_rate_rms_N_s'], '.3g')} N/s, servo "
+         f"{_num(m['servo_command_rate_rms_deg_s'], '.3g')} deg/s; saturated on "
+         f"{_num(m['saturated_fraction'] and 100 * m['saturated_fraction'], '.3g')} % of steps")
 
 
 def _warn_gains(s) -> None:
@@ -176,8 +180,11 @@ def _simulate(args) -> int:
     write_tree(files, args.out, keep_other_files=args.keep_other_files)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
     _print_metrics(m)
+    limits = metrics.flight_limits(m)
+    _say("flight limits (every step flown, none refused, finite, tilt <= tilt_max, |delta| <= delta_max, "
+         "thrusts within [f_min, f_max]): " + ("hold" if not limits else "FAIL: " + "; ".join(limits)))
     failures = metrics.passes_paper_claims(m)
-    _say("paper's claims (attitude within +-1 deg from 5 s, |delta| <= 20 deg, thrusts > 0, finite): "
+    _say("paper's claims (the limits, true attitude within +-1 deg from 5 s, |delta| <= 20 deg, thrusts > 0): "
          + ("hold" if not failures else "FAIL: " + "; ".join(failures)))
     return 1 if failures and args.strict else 0
 
@@ -316,6 +323,21 @@ def _bench(args) -> int:
     return 0
 
 
+def _suite(args) -> int:
+    from tririse.bench import suite
+
+    harness = _harness(args)
+    _say(f"the scenario suite: {len(suite.SUITE)} cases, each with {', '.join(l.upper() for l in suite.SUITE_LAWS)} ...")
+    result = suite.run(harness, _say)
+    files = suite.outputs(result)
+    write_tree(files, args.out, keep_other_files=args.keep_other_files)
+    missed = [row["case"] for row in result["cases"] if row["misses"]]
+    _say(f"the default controller meets its bounds in {len(result['cases']) - len(missed)} of {len(result['cases'])} "
+         "cases" + (f"; misses: {', '.join(missed)}" if missed else ""))
+    _say(f"wrote {', '.join(sorted(files))} to {args.out}")
+    return 0
+
+
 def _fuzz(args) -> int:
     from tririse.verify.checks import fuzzing
 
@@ -433,11 +455,13 @@ def parser() -> argparse.ArgumentParser:
             params=False, out=True)
     p.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
     p.add_argument("--law", choices=tuple(LAW_NAMES), help="override the scenario's law (paper: the paper's controller "
-                   "exactly, the envelope and the observer off)")
+                   "exactly, every extension off)")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
     add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
     add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
         out=paths.RESULTS / "bench")
+    add("suite", _suite, "fly the scenario suite (scenarios/suite/) with each law; table and figure (a benchmark)",
+        params=False, out=paths.RESULTS / "suite")
     p = add("montecarlo", _montecarlo, "closed-loop runs with the plant, disturbance and start perturbed, on Dask",
             params=False, out=True)
     p.add_argument("scenario", type=Path)

@@ -33,6 +33,14 @@ def _scenario(old, new):
     return make
 
 
+def _on_paper(text):
+    """A scenario that builds on the paper's (top-level ``from``) with ``text`` on top."""
+    def make(d):
+        (d / "s.toml").write_text(f'from = "{PAPER_SCENARIO}"\n{text}')
+        return d / "s.toml"
+    return make
+
+
 def _sine_is_5(d):
     (d / "s.toml").write_text(SCENARIO[:SCENARIO.index("[[disturbance")] + "[disturbance]\nsine = 5\n")
     return d / "s.toml"
@@ -101,6 +109,42 @@ ROWS = [
      SIMULATE, r"\[actuators\]: field 'motor_time_constant_s' must not be negative, got -0.02"),
     ("scenario unknown actuator", _scenario("[initial]", "[actuators]\nservo_lag_s = 0.02\n\n[initial]"),
      SIMULATE, r"\[actuators\]: unknown field 'servo_lag_s'"),
+    ("scenario filter cutoff negative", _on_paper("[gains]\nfilter_hz = [2.0, 2.0, -1.0, 15.0]\n"), SIMULATE,
+     r"\[gains\]: field 'filter_hz' must each lie in \[0, 10000\] Hz"),
+    ("scenario motor lead without its filter", _on_paper("[gains]\nmotor_lead_s = [0.03, 0.0]\n"), SIMULATE,
+     r"field 'motor_lead_s' must be tau_m in \[0, 1\] s and tau_f in \[0.0001, 1\] s"),
+    ("scenario delay of half a sample", _on_paper("[sensors]\ndelay_samples = 1.5\n"), SIMULATE,
+     r"\[sensors\]: field 'delay_samples' must be a whole number >= 0, got 1.5"),
+    ("scenario noise band above Nyquist", _on_paper("[sensors]\nangle_rad = 0.01\nbandwidth_hz = 600.0\n"), SIMULATE,
+     r"field 'bandwidth_hz' \(600\) must be below half the controller rate \(500 Hz\)"),
+    ("scenario noise quoted and band-limited", _on_paper("[sensors]\nangle_rad = 0.01\nbandwidth_hz = 50.0\n"
+                                                         "quoted_at_hz = 1000.0\n"), SIMULATE,
+     r"field 'quoted_at_hz' is for white noise"),
+    ("scenario noise of two channels", _on_paper("[sensors]\ngyro_rad_s = [0.01, 0.01]\n"), SIMULATE,
+     r"\[sensors\]: field 'gyro_rad_s' must be a list of 3 numbers"),
+    ("scenario unknown sensor field", _on_paper("[sensors]\nbias = 0.1\n"), SIMULATE,
+     r"\[sensors\]: unknown field 'bias'"),
+    ("scenario negative rotor drag", _on_paper("[aerodynamics]\nrotor_drag_N_s_m = -0.1\n"), SIMULATE,
+     r"\[aerodynamics\]: field 'rotor_drag_N_s_m' must not be negative"),
+    ("scenario servo rate negative", _on_paper("[actuators]\nservo_rate_deg_s = -300.0\n"), SIMULATE,
+     r"\[actuators\]: field 'servo_rate_deg_s' must not be negative"),
+    ("scenario one waypoint", _on_paper('[reference]\nkind = "waypoints"\nwaypoints_m = [[0.0, 0.0, 1.0]]\n'
+                                        "segment_s = 1.0\n"), SIMULATE,
+     r"\[reference\]: field 'waypoints_m' must be a list of at least 2 points"),
+    ("scenario waypoint segment of 0 s", _on_paper('[reference]\nkind = "waypoints"\nwaypoints_m = [[0.0, 0.0, 1.0], '
+                                                   "[1.0, 0.0, 1.0]]\nsegment_s = 0.0\n"), SIMULATE,
+     r"field 'segment_s' must be positive, got 0.0"),
+    ("scenario lemniscate with a radius", _on_paper('[reference]\nkind = "lemniscate"\nradius_m = 2.0\n'), SIMULATE,
+     r"unknown field 'radius_m' for kind 'lemniscate'"),
+    ("scenario lemniscate standing still", _on_paper('[reference]\nkind = "lemniscate"\namplitude_m = 2.0\n'
+                                                     "speed_m_s = 0.0\naltitude_m = 2.0\n"), SIMULATE,
+     r"field 'speed_m_s' must be positive, got 0.0"),
+    ("scenario builds on itself", lambda d: (d / "s.toml").write_text('from = "s.toml"\n') and d / "s.toml", SIMULATE,
+     r"field 'from' = 's.toml' builds on itself"),
+    ("scenario builds on a number", lambda d: (d / "s.toml").write_text("from = 5\n") and d / "s.toml", SIMULATE,
+     r"field 'from' must be the path of the scenario it builds on, got 5"),
+    ("scenario builds on a missing file", lambda d: (d / "s.toml").write_text('from = "nowhere.toml"\n') and d / "s.toml",
+     SIMULATE, r"field 'from': .*nowhere.toml: no such file"),
     ("montecarlo no address", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}",
                                                   "--scheduler", "notanaddress"],
      r"--scheduler 'notanaddress': not a Dask scheduler address"),

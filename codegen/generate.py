@@ -20,7 +20,7 @@ import sympy as sp
 
 import tririse
 from tririse.core.layout import (COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
-                                 PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
+                                 PAPER_OFF, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
                                  SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
 from tririse.core.params import Vehicle
 from tririse.derive import errata, report
@@ -118,6 +118,26 @@ _GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE,
                # the extensions' ranges are core.layout.GAIN_RELATIONS, checked after these
                **{r.field: _FINITE for r in GAIN_RELATIONS}}
 _POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
+
+
+_GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
+
+
+def _paper_off_doc() -> str:
+    """core.layout.PAPER_OFF in words: each field whole, or its entries."""
+    entries: dict[str, list[int]] = {}
+    for name, i in PAPER_OFF:
+        entries.setdefault(name, []).append(i)
+    return ", ".join(name if len(idx) == _GAIN_SIZE[name] else ", ".join(f"{name}[{i}]" for i in idx)
+                     for name, idx in entries.items())
+
+
+def _filter_fields() -> list[dict]:
+    """tri_filter's terms per measurement field (filter_hz[j] of field j): the input y->f[i], the
+    state c->y_f.f[i], the output out->f[i], and whether it is the yaw, filtered through its wrapped
+    difference."""
+    return [{"index": j, "terms": [{"input": f"y->{f.name}[{i}]", "state": f"c->y_f.{f.name}[{i}]", "output": f"out->{f.name}[{i}]",
+                        "wrapped": f.name == "eta" and i == 2} for i in range(f.size)]} for j, f in enumerate(STATE_FIELDS)]
 
 
 def _param_condition(name: str) -> str:
@@ -233,6 +253,12 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
                "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),
                "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",
+               "filter_hz": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["filter_hz"]),
+               "motor_lead": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["motor_lead"]),
+               "gain_relations": GAIN_RELATIONS, "paper_off_doc": _paper_off_doc(),
+               "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
+               "filter_fields": _filter_fields(),
+               "filter_terms": [t for f in _filter_fields() for t in f["terms"]],
                "gain_defaults": [(member, c_literal(value)) for member, value in zip(
                    _members("g", GAIN_FIELDS), [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]], strict=True)],
                "measurement_terms": _members("y", STATE_FIELDS),

@@ -74,13 +74,18 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
     Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
     Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
-    # Beyond the paper (derive.envelope, derive.observer); TRI_LAW_PAPER switches both off.
+    # Beyond the paper (derive.envelope, derive.observer, the measurement filter and the motor lead of
+    # tri_controller_step); TRI_LAW_PAPER switches them off (PAPER_OFF).
     Field("envelope", 1, "-", "1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); "
           "0: Eq. (24) on the raw demand, as in the paper"),
     Field("tilt_max", 1, "rad", "largest tilt of the commanded thrust axis from the vertical, in (0, pi/2)"),
     Field("thrust_range", 2, "-", "collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration "
           "stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max"),
     Field("observer", 1, "rad/s", "bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off"),
+    Field("filter_hz", len(STATE_FIELDS), "Hz", "cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, "
+          "omega_body) before the step uses it; 0 passes that field through"),
+    Field("motor_lead", 2, "s", "(tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a "
+          "first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off"),
 )
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
 #: -2 rad/s, alpha 5, beta 2, k_s 19, h from Eq. (44) for its disturbance) and the extensions on.
@@ -94,9 +99,21 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     "h": (25.0, 3.5, 2.5),
     "envelope": (1.0,),
     "tilt_max": (math.radians(40.0),),  # PX4's MPC_TILTMAX_AIR is 45 deg, ArduPilot's ANGLE_MAX 30 deg
-    "thrust_range": (0.1, 0.9),  # PX4's MPC_THR_MIN 0.12, MPC_THR_MAX 1; 10 % kept for torque
+    # PX4 MPC_THR_MIN 0.12, MPC_THR_MAX 1; 10 % kept for torque at the top, and at the bottom 15 %, because
+    # at 10 % the motor lead drives a motor to 0 N while a 5 m climb decelerates (5.1 deg against 3.1 deg)
+    "thrust_range": (0.15, 0.9),
     "observer": (4.0,),  # twice the outer loop's poles: a 2 N gust peaks at 2.7 deg (6 deg at 2 rad/s)
+    # measured on the scenario suite (docs/scenarios.md): position and velocity at 2 Hz, attitude at 30 Hz
+    # and rates at 15 Hz (PX4 filters its gyro at 30-40 Hz) keep the command rates of typical noise
+    # within 10 N/s and 100 deg/s
+    "filter_hz": (2.0, 2.0, 30.0, 15.0),
+    # a 30 ms motor (a 10-inch propeller's) made to answer in 5 ms; harmless on faster motors
+    "motor_lead": (0.03, 0.005),
 }
+#: The gain entries TRI_LAW_PAPER sets to 0 at init (field, entry), which switches every extension
+#: off and leaves the paper's controller exactly.
+PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0), *(("filter_hz", i) for i in range(len(STATE_FIELDS))),
+                                          ("motor_lead", 0))
 #: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
 #: sim/sim_harness.c reads the command (f, delta) from the first four entries.
 COMMAND_FIELDS: tuple[Field, ...] = (
@@ -163,7 +180,7 @@ SATURATION_BITS: tuple[Code, ...] = (
 LAW_CODES: tuple[Code, ...] = (
     Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s)"),
     Code("LAW_PD", 1, "baseline without the integral: u = -(k_s+1) s"),
-    Code("LAW_PAPER", 2, "the paper's controller exactly: LAW_RISE with the envelope and the observer off"),
+    Code("LAW_PAPER", 2, "the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off"),
 )
 STATUS = {c.name: c.value for c in STATUS_CODES}
 #: The laws by the names scenarios and the CLI use: rise, pd, paper.
@@ -233,6 +250,12 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
              "must satisfy 0 < T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
     # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
     Relation("observer", "observer >= 0.0 and observer <= 1000.0", "must lie in [0, 1000] rad/s"),
+    # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
+    Relation("filter_hz", " and ".join(f"filter_hz[{i}] >= 0.0 and filter_hz[{i}] <= 10000.0" for i in range(len(STATE_FIELDS))),
+             "must each lie in [0, 10000] Hz"),
+    # tau_f >= 0.1 ms bounds the lead's gain tau_m / tau_f to 10^4 (a subnormal tau_f made it Inf: the fuzzer)
+    Relation("motor_lead", "motor_lead[0] >= 0.0 and motor_lead[0] <= 1.0 and motor_lead[1] >= 0.0001 and "
+             "motor_lead[1] <= 1.0", "must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s"),
 )
 
 

@@ -14,6 +14,7 @@ def _data(package: str, name: str) -> Path:
 
 DEFAULT_PARAMS = _data("tririse.params", "paper.toml")
 PAPER_SCENARIO = _data("tririse.scenarios", "paper.toml")
+SCENARIOS = PAPER_SCENARIO.parent  # scenarios/, with the suite in scenarios/suite/
 GENERATED = Path("generated")  # relative to the current directory
 RESULTS = Path("results")
 

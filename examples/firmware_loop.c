@@ -1,5 +1,5 @@
 /* examples/firmware_loop.c: tri_controller_step at 1 kHz in flight firmware, the default gains
- * (tri_gains_default: the paper's, with the envelope and the observer).  The five extern functions are the board's; everything else is
+ * (tri_gains_default: the paper's, with every extension).  The five extern functions are the board's; everything else is
  * generated/.  Build with -DTRI_SINGLE_PRECISION on an FPU-single MCU such as the STM32F4. */
 #include "tricopter.h"
 
@@ -16,7 +16,7 @@ void control_task(void) {
   tri_params params;
   tri_gains gains;
   tri_params_default(&params); /* the vehicle of the parameter file; adjust at run time if needed */
-  tri_gains_default(&gains);   /* the paper's gains, the envelope and the observer on */
+  tri_gains_default(&gains);   /* the paper's gains, every extension on */
   if (tri_controller_init(&controller, &params, &gains, TRI_LAW_RISE) != TRI_OK) fail_safe(TRI_ERR_ARG);
   for (;;) {
     tri_measurement y;

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:e7fbed06800fe8e147fa85a1ec316358b7fba364ae930784d4c77a48929767d9
+# Input hash: sha256:4f3641e614cd689a1e01007cd6da8f407ce64dd3b30f990f1d753c6a82a8f157
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:e7fbed06800fe8e147fa85a1ec316358b7fba364ae930784d4c77a48929767d9
+ * Input hash: sha256:4f3641e614cd689a1e01007cd6da8f407ce64dd3b30f990f1d753c6a82a8f157
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -103,9 +103,15 @@ void tri_gains_default(tri_gains *g) {
   g->h[2] = TRI_C(2.5);
   g->envelope = TRI_C(1.0);
   g->tilt_max = TRI_C(0.6981317007977318);
-  g->thrust_range[0] = TRI_C(0.1);
+  g->thrust_range[0] = TRI_C(0.15);
   g->thrust_range[1] = TRI_C(0.9);
   g->observer = TRI_C(4.0);
+  g->filter_hz[0] = TRI_C(2.0);
+  g->filter_hz[1] = TRI_C(2.0);
+  g->filter_hz[2] = TRI_C(30.0);
+  g->filter_hz[3] = TRI_C(15.0);
+  g->motor_lead[0] = TRI_C(0.03);
+  g->motor_lead[1] = TRI_C(0.005);
 }
 
 /* Eq. (1): R_inertial_body(eta): maps body vectors to {I}.  CasADi: 35 instructions, 23 operations.
@@ -1621,7 +1627,19 @@ static int tri_disarm(tri_controller *c, int status) {
   c->started = 0;
   c->side_force = c->thrust_last = TRI_C(0.0);
   c->delta_last = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->f_last[i] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = TRI_C(0.0);
+  c->y_f.xi[0] = TRI_C(0.0);
+  c->y_f.xi[1] = TRI_C(0.0);
+  c->y_f.xi[2] = TRI_C(0.0);
+  c->y_f.xi_dot[0] = TRI_C(0.0);
+  c->y_f.xi_dot[1] = TRI_C(0.0);
+  c->y_f.xi_dot[2] = TRI_C(0.0);
+  c->y_f.eta[0] = TRI_C(0.0);
+  c->y_f.eta[1] = TRI_C(0.0);
+  c->y_f.eta[2] = TRI_C(0.0);
+  c->y_f.omega_body[0] = TRI_C(0.0);
+  c->y_f.omega_body[1] = TRI_C(0.0);
+  c->y_f.omega_body[2] = TRI_C(0.0);
   return status;
 }
 
@@ -1657,10 +1675,14 @@ static int tri_check_gains(const tri_gains *g) {
   if (!(isfinite(g->tilt_max))) return TRI_ERR_GAINS;
   for (i = 0; i < 2; ++i) if (!(isfinite(g->thrust_range[i]))) return TRI_ERR_GAINS;
   if (!(isfinite(g->observer))) return TRI_ERR_GAINS;
+  for (i = 0; i < 4; ++i) if (!(isfinite(g->filter_hz[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 2; ++i) if (!(isfinite(g->motor_lead[i]))) return TRI_ERR_GAINS;
   if (!(g->envelope == TRI_C(0.0) || g->envelope == TRI_C(1.0))) return TRI_ERR_GAINS;
   if (!(g->tilt_max > TRI_C(0.0) && g->tilt_max < TRI_C(1.5707963267948966))) return TRI_ERR_GAINS;
   if (!(g->thrust_range[0] > TRI_C(0.0) && g->thrust_range[1] <= TRI_C(1.0) && g->thrust_range[0] < g->thrust_range[1] * TRI_COS(g->tilt_max))) return TRI_ERR_GAINS;
   if (!(g->observer >= TRI_C(0.0) && g->observer <= TRI_C(1000.0))) return TRI_ERR_GAINS;
+  if (!(g->filter_hz[0] >= TRI_C(0.0) && g->filter_hz[0] <= TRI_C(10000.0) && g->filter_hz[1] >= TRI_C(0.0) && g->filter_hz[1] <= TRI_C(10000.0) && g->filter_hz[2] >= TRI_C(0.0) && g->filter_hz[2] <= TRI_C(10000.0) && g->filter_hz[3] >= TRI_C(0.0) && g->filter_hz[3] <= TRI_C(10000.0))) return TRI_ERR_GAINS;
+  if (!(g->motor_lead[0] >= TRI_C(0.0) && g->motor_lead[0] <= TRI_C(1.0) && g->motor_lead[1] >= TRI_C(0.0001) && g->motor_lead[1] <= TRI_C(1.0))) return TRI_ERR_GAINS;
   return TRI_OK;
 }
 
@@ -1674,7 +1696,15 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   (void)tri_disarm(c, TRI_OK);
   c->params = *p;
   c->gains = *g;
-  if (law == TRI_LAW_PAPER) c->gains.envelope = c->gains.observer = TRI_C(0.0);
+  if (law == TRI_LAW_PAPER) {
+    c->gains.envelope = TRI_C(0.0);
+    c->gains.observer = TRI_C(0.0);
+    c->gains.filter_hz[0] = TRI_C(0.0);
+    c->gains.filter_hz[1] = TRI_C(0.0);
+    c->gains.filter_hz[2] = TRI_C(0.0);
+    c->gains.filter_hz[3] = TRI_C(0.0);
+    c->gains.motor_lead[0] = TRI_C(0.0);
+  }
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
@@ -1803,13 +1833,101 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
   return status;
 }
 
+/* The measurement the step uses: each field low-passed from the last good step's by backward Euler,
+ * x_f += k (x - x_f) with k = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
+ * cutoff), the yaw through its difference wrapped to [-pi, pi); a cutoff of 0, or the first step,
+ * passes y through. */
+static void tri_filter(const tri_controller *c, const tri_measurement *y, tri_real dt, tri_measurement *out) {
+  const tri_real two_pi_dt = TRI_C(6.283185307179586) * dt;
+  tri_real k, step;
+  if (!c->started) {
+    *out = *y;
+    return;
+  }
+  if (c->gains.filter_hz[0] != TRI_C(0.0)) {
+    k = c->gains.filter_hz[0] * two_pi_dt;
+    k = k / (TRI_C(1.0) + k);
+    step = y->xi[0] - c->y_f.xi[0];
+    out->xi[0] = c->y_f.xi[0] + k * step;
+    step = y->xi[1] - c->y_f.xi[1];
+    out->xi[1] = c->y_f.xi[1] + k * step;
+    step = y->xi[2] - c->y_f.xi[2];
+    out->xi[2] = c->y_f.xi[2] + k * step;
+  } else {
+    out->xi[0] = y->xi[0];
+    out->xi[1] = y->xi[1];
+    out->xi[2] = y->xi[2];
+  }
+  if (c->gains.filter_hz[1] != TRI_C(0.0)) {
+    k = c->gains.filter_hz[1] * two_pi_dt;
+    k = k / (TRI_C(1.0) + k);
+    step = y->xi_dot[0] - c->y_f.xi_dot[0];
+    out->xi_dot[0] = c->y_f.xi_dot[0] + k * step;
+    step = y->xi_dot[1] - c->y_f.xi_dot[1];
+    out->xi_dot[1] = c->y_f.xi_dot[1] + k * step;
+    step = y->xi_dot[2] - c->y_f.xi_dot[2];
+    out->xi_dot[2] = c->y_f.xi_dot[2] + k * step;
+  } else {
+    out->xi_dot[0] = y->xi_dot[0];
+    out->xi_dot[1] = y->xi_dot[1];
+    out->xi_dot[2] = y->xi_dot[2];
+  }
+  if (c->gains.filter_hz[2] != TRI_C(0.0)) {
+    k = c->gains.filter_hz[2] * two_pi_dt;
+    k = k / (TRI_C(1.0) + k);
+    step = y->eta[0] - c->y_f.eta[0];
+    out->eta[0] = c->y_f.eta[0] + k * step;
+    step = y->eta[1] - c->y_f.eta[1];
+    out->eta[1] = c->y_f.eta[1] + k * step;
+    step = y->eta[2] - c->y_f.eta[2];
+    if (step >= TRI_C(3.141592653589793) || step < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
+      step -= TRI_C(6.283185307179586) * TRI_FLOOR((step + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
+    out->eta[2] = c->y_f.eta[2] + k * step;
+  } else {
+    out->eta[0] = y->eta[0];
+    out->eta[1] = y->eta[1];
+    out->eta[2] = y->eta[2];
+  }
+  if (c->gains.filter_hz[3] != TRI_C(0.0)) {
+    k = c->gains.filter_hz[3] * two_pi_dt;
+    k = k / (TRI_C(1.0) + k);
+    step = y->omega_body[0] - c->y_f.omega_body[0];
+    out->omega_body[0] = c->y_f.omega_body[0] + k * step;
+    step = y->omega_body[1] - c->y_f.omega_body[1];
+    out->omega_body[1] = c->y_f.omega_body[1] + k * step;
+    step = y->omega_body[2] - c->y_f.omega_body[2];
+    out->omega_body[2] = c->y_f.omega_body[2] + k * step;
+  } else {
+    out->omega_body[0] = y->omega_body[0];
+    out->omega_body[1] = y->omega_body[1];
+    out->omega_body[2] = y->omega_body[2];
+  }
+}
+
+/* The motor lead (motor_lead = (tau_m, tau_f), tau_m > 0): each command f led by
+ * (tau_m s + 1) / (tau_f s + 1) = tau_m / tau_f + (1 - tau_m / tau_f) / (tau_f s + 1), by backward
+ * Euler: q += dt / (tau_f + dt) (f - q), f = q + tau_m / tau_f (f - q), clipped to [f_min, f_max].
+ * A first-order motor of time constant tau_m then answers as one of tau_f. */
+static void tri_lead(tri_controller *c, tri_real dt, tri_real f[3]) {
+  const tri_real b = dt / (c->gains.motor_lead[1] + dt), gain = c->gains.motor_lead[0] / c->gains.motor_lead[1];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    c->q[i] = c->started ? c->q[i] + b * (f[i] - c->q[i]) : f[i];
+    f[i] = c->q[i] + gain * (f[i] - c->q[i]);
+    if (f[i] < c->params.f_min) f[i] = c->params.f_min;
+    if (f[i] > c->params.f_max) f[i] = c->params.f_max;
+  }
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_update upd;
+  tri_measurement y_f;
   int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
+  tri_filter(c, y, dt, &y_f);
   {
     /* RISE starts bumpless: its first step, from the w = 0 of init, sets w = (k_s + 1) s, so u(0) = 0;
        PD keeps w = 0.
@@ -1817,7 +1935,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        near 1e306, counts as an overflow); only when one is not finite are the inputs searched
        for the cause. */
     const int finite =
-        tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
+        tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
                                    c->w, c->z, c->d, (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0),
                                    c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd, &upd) == TRI_OK;
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
@@ -1852,11 +1970,14 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     c->w[1] = roll_pitch ? upd.w_now[1] : upd.w_next[1];
     c->w[2] = yaw ? upd.w_now[2] : upd.w_next[2];
   }
+  /* the observer's model (thrust_last) is the allocated thrust, which the lead makes the motors deliver */
+  if (c->gains.motor_lead[0] > TRI_C(0.0)) tri_lead(c, dt, cmd->f);
   for (i = 0; i < 3; ++i) {
     c->f_last[i] = cmd->f[i];
     c->z[i] = upd.z_next[i];
     c->d[i] = upd.d_next[i];
   }
+  c->y_f = y_f;
   c->delta_last = cmd->delta;
   c->side_force = upd.side_force;
   c->started = 1;

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:e7fbed06800fe8e147fa85a1ec316358b7fba364ae930784d4c77a48929767d9
+ * Input hash: sha256:4f3641e614cd689a1e01007cd6da8f407ce64dd3b30f990f1d753c6a82a8f157
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -90,7 +90,7 @@ enum tri_state_layout {
 /* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
 enum tri_layout_size {
   TRI_N_PARAMS = 13,
-  TRI_N_GAINS = 35,
+  TRI_N_GAINS = 41,
   TRI_N_REFERENCE = 14,
   TRI_N_COMMAND = 26
 };
@@ -106,6 +106,8 @@ typedef struct tri_gains {
   tri_real tilt_max; /* [rad] largest tilt of the commanded thrust axis from the vertical, in (0, pi/2) */
   tri_real thrust_range[2]; /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
   tri_real observer; /* [rad/s] bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off */
+  tri_real filter_hz[4]; /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
+  tri_real motor_lead[2]; /* [s] (tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off */
 } tri_gains;
 
 /* What the controller measures: the plant state, laid out as x[TRI_NX]. */
@@ -158,14 +160,14 @@ typedef struct tri_update {
 enum tri_law {
   TRI_LAW_RISE = 0,  /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
   TRI_LAW_PD = 1,    /* baseline without the integral: u = -(k_s+1) s */
-  TRI_LAW_PAPER = 2  /* the paper's controller exactly: LAW_RISE with the envelope and the observer off */
+  TRI_LAW_PAPER = 2  /* the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off */
 };
 
 /* Controller: a copy of the parameters and gains, and the RISE and observer states.  Set up with
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;  /* as given, but with envelope = observer = 0 for TRI_LAW_PAPER */
+  tri_gains gains;  /* as given, but with the extensions off (core.layout.PAPER_OFF) for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */
@@ -176,12 +178,15 @@ typedef struct tri_controller {
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
+  tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
+  tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
   tri_real f_last[3];  /* [N] the last good command, held when a step fails */
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
- * with tilt_max 40 deg and thrust 0.1..0.9 of 3 f_max, observer at 4 rad/s).
+ * with tilt_max 40 deg and thrust 0.15..0.9 of 3 f_max, observer at 4 rad/s,
+ * measurement filter at 2, 2, 30, 15 Hz, motor lead 0.03, 0.005 s).
  * A user who sets only the paper's gains keeps these. */
 void tri_gains_default(tri_gains *g);
 
@@ -290,10 +295,16 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * positive (f_min: negative), non-zero of a magnitude outside [1e-15, 1e+15], alpha or delta_max
  * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
  * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, h is negative, envelope is not 0 or 1, tilt_max is not in
- * (0, pi/2), thrust_range is not 0 < T_min < T_max cos(tilt_max), T_max <= 1, or observer is not in
- * [0, 1000]; else TRI_OK.  TRI_LAW_PAPER ignores envelope and observer (both off).  After a failure
- * the controller is disarmed: every step returns that status with f = 0 and delta = 0. */
+ * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
+ *   envelope must be 0 (off) or 1 (on);
+ *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
+ *   thrust_range must satisfy 0 < T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
+ *   observer must lie in [0, 1000] rad/s;
+ *   filter_hz must each lie in [0, 10000] Hz;
+ *   motor_lead must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s;
+ * else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0] to 0 (every extension
+ * off: the paper's controller).  After a failure the controller is disarmed: every step
+ * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,

@@ -120,3 +120,25 @@ def montecarlo_histogram(summary: dict) -> bytes:
     ax.legend()
     fig.tight_layout()
     return _png(fig)
+
+
+def suite_bars(names, late: dict, peak: dict, bounds, title: str) -> bytes:
+    """One group of bars per case: each law's true attitude error after 5 s (bars) and over the
+    run (markers), log scale, with the case's bound on the first (dashes)."""
+    fig, ax = plt.subplots(figsize=(12, 4.8))
+    x, width = np.arange(len(names)), 0.8 / len(late)
+    for i, law in enumerate(late):
+        at = x - 0.4 + width * (i + 0.5)
+        ax.bar(at, np.maximum(late[law], 1e-4), width, label=f"{law.upper()} after 5 s", color=f"C{i}")
+        ax.plot(at, np.maximum(peak[law], 1e-4), "v", color=f"C{i}", ms=4, label=f"{law.upper()} peak")
+    for xi, b in zip(x, bounds):
+        if b is not None:
+            ax.hlines(b, xi - 0.45, xi + 0.45, colors="k", linestyles="--", lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xticks(x, names, rotation=60, ha="right", fontsize=8)
+    ax.set_ylabel("attitude error [deg]")
+    ax.set_title(title)
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=7, ncol=3)
+    fig.tight_layout()
+    return _png(fig)

@@ -15,19 +15,21 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.params import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
-from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, REFERENCE_FIELDS, gain_violation, layout_size
+from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, N_STATE, REFERENCE_FIELDS, STATE,
+                                 gain_violation, layout_size)
 
 LAWS = LAW_NAMES
 #: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, entries,
 #: factor from the file's unit to the struct's).  Each defaults to tri_gains_default()'s.
 EXTENSION_GAINS = (("envelope", "envelope", 1, 1.0), ("tilt_max", "tilt_max_deg", 1, math.pi / 180),
-                   ("thrust_range", "thrust_range", 2, 1.0), ("observer", "observer_rad_s", 1, 1.0))
+                   ("thrust_range", "thrust_range", 2, 1.0), ("observer", "observer_rad_s", 1, 1.0),
+                   ("filter_hz", "filter_hz", 4, 1.0), ("motor_lead", "motor_lead_s", 2, 1.0))
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
 FORCE_AXES = {"x": 0, "y": 1, "z": 2}  # components of the force disturbance in {I}
 #: Shapes of a force disturbance, as sim_harness.c codes them: a step from at_s; a 1 - cos gust of
 #: duration_s from at_s; a sine from at_s.
 FORCE_KINDS = {"step": 0, "gust": 1, "sine": 2}
-REFERENCE_KINDS = ("circle", "hover", "step")
+REFERENCE_KINDS = ("circle", "hover", "step", "lemniscate", "waypoints")
 N_REF = layout_size(REFERENCE_FIELDS)
 #: A run's size is bounded, so that a typo cannot hang the simulator or exhaust memory: at most
 #: MAX_STEPS controller steps (1,000 s at 1 kHz, about 0.5 GB of logged state and commands) and
@@ -70,6 +72,44 @@ class Force:
         return [self.axis, self.amplitude, self.kind, self.at, self.duration, self.frequency, self.phase]
 
 
+@dataclass(frozen=True)
+class Effects:
+    """The plant's departures from the paper's ideal vehicle, each 0 for none: the members of
+    struct sim_effects (sim_harness.c), by name."""
+
+    motor_tau_up: float = 0.0  # [s] first-order motor lag, thrust rising
+    motor_tau_down: float = 0.0  # [s] the same, falling
+    servo_rate: float = 0.0  # [rad/s] servo slew-rate limit
+    servo_tau: float = 0.0  # [s] servo first-order lag
+    rotor_drag: float = 0.0  # [N s/m] F_B = -rotor_drag (v_x, v_y, 0) of the velocity in {B}
+    delay: int = 0  # [samples] the controller measures the state this many steps ago
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Measurement noise added to the state the controller sees: a standard deviation per state
+    channel (STATE_FIELDS order), white, or band-limited by a first-order low-pass of
+    ``bandwidth_hz`` (same standard deviation), drawn from numpy's PCG64 with ``seed``."""
+
+    sigma: tuple[float, ...] = (0.0,) * 12
+    bandwidth_hz: float = 0.0  # 0: white at the controller rate
+    seed: int = 0
+
+    def samples(self, n: int, dt: float) -> np.ndarray | None:
+        """(n, 12) noise, one row per controller step; None when every sigma is 0."""
+        sigma = np.asarray(self.sigma, float)
+        if not np.any(sigma > 0):
+            return None
+        white = np.random.default_rng(self.seed).standard_normal((n, sigma.size))
+        if self.bandwidth_hz > 0:
+            # y_k = a y_{k-1} + sqrt(1 - a^2) w_k keeps the variance of w (y_0 = w_0: stationary)
+            a = math.exp(-2.0 * math.pi * self.bandwidth_hz * dt)
+            gain = math.sqrt(1.0 - a * a)
+            for k in range(1, n):
+                white[k] = a * white[k - 1] + gain * white[k]
+        return white * sigma
+
+
 def force(forces, t: np.ndarray) -> np.ndarray:
     """F_I(t) [N] in {I}: the sum of the force disturbances, as sim_harness.c evaluates it."""
     out = np.zeros((np.size(t), 3))
@@ -108,7 +148,8 @@ class Scenario:
     sines: tuple[Sine, ...]
     steps: tuple[Step, ...]
     forces: tuple[Force, ...] = ()
-    motor_tau: tuple[float, float] = (0.0, 0.0)  # [s] first-order motor lag rising, falling (0: none)
+    effects: Effects = Effects()
+    noise: Noise = Noise()
 
     @property
     def dt(self) -> float:
@@ -141,10 +182,30 @@ class Scenario:
         return disturbance(self.sines, self.steps, t)
 
 
+def septic(tau: np.ndarray) -> list[np.ndarray]:
+    """The septic smoothstep sigma(tau) = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7 on [0, 1] and its
+    first three derivatives: it goes from 0 to 1 with its first three derivatives zero at both ends,
+    so a path of such segments between rests is C^3 (its jerk, which enters eta_d_dot, is continuous)."""
+    t2, t3 = tau * tau, tau**3
+    return [t2 * t2 * (35 - 84 * tau + 70 * t2 - 20 * t3), t3 * (140 - 420 * tau + 420 * t2 - 140 * t3),
+            t2 * (420 - 1680 * tau + 2100 * t2 - 840 * t3), tau * (840 - 5040 * tau + 8400 * t2 - 4200 * t3)]
+
+
+def waypoint_times(spec: dict) -> np.ndarray:
+    """(segments, 2): the start and end [s] of each segment of a waypoints reference: the first at
+    start_s, each next one hold_s after the previous ends."""
+    starts, t = [], spec["start_s"]
+    for duration in spec["segment_s"]:
+        starts.append((t, t + duration))
+        t += duration + spec["hold_s"]
+    return np.array(starts).reshape(-1, 2)
+
+
 def reference_signal(spec: dict, t: np.ndarray) -> np.ndarray:
-    """xi_d and its first three derivatives, psi_d and psi_d_dot at times t [s]."""
+    """xi_d and its first three derivatives, psi_d and psi_d_dot at times t [s], all analytic."""
     out = np.zeros((t.size, N_REF))
     kind = spec["kind"]
+    out[:, 12] = math.radians(spec["psi_deg"])
     if kind == "circle":
         R, w = spec["radius_m"], spec["angular_rate_rad_s"]
         cx, cy = spec["center_m"]
@@ -155,12 +216,33 @@ def reference_signal(spec: dict, t: np.ndarray) -> np.ndarray:
             out[:, 3 * n] = R * w**n * dx + (cx if n == 0 else 0.0)
             out[:, 3 * n + 1] = R * w**n * dy + (cy if n == 0 else 0.0)
         out[:, 2] = spec["altitude_m"]
+    elif kind == "lemniscate":
+        # Gerono's figure-eight (x, y) = c + A (sin(w t), sin(2 w t) / 2): peak speed sqrt(2) A w,
+        # at the crossing
+        A = spec["amplitude_m"]
+        w = spec["speed_m_s"] / (math.sqrt(2.0) * A)
+        for axis, (amplitude, rate) in enumerate(((A, w), (A / 2, 2 * w))):
+            for n in range(4):  # d^n/dt^n sin(w t) = w^n sin(w t + n pi / 2)
+                out[:, 3 * n + axis] = amplitude * rate**n * np.sin(rate * t + n * math.pi / 2)
+        out[:, 0:2] += spec["center_m"]
+        out[:, 2] = spec["altitude_m"]
     elif kind == "hover":
         out[:, 0:3] = spec["position_m"]
-    else:  # step
+    elif kind == "step":
         out[:, 0:3] = spec["position_m"]
         out[t >= spec["at_s"], 0:3] += spec["step_m"]
-    out[:, 12] = math.radians(spec["psi_deg"])
+    else:  # waypoints: septic segments between rests, psi with the same profile
+        points = np.column_stack([spec["waypoints_m"], np.radians(spec["yaw_deg"])])  # (x, y, z, psi)
+        out[:, 0:3], out[:, 12] = points[0, :3], points[0, 3]
+        for i, (t0, t1) in enumerate(waypoint_times(spec)):
+            step, T = points[i + 1] - points[i], t1 - t0
+            out[t >= t1, 0:3], out[t >= t1, 12] = points[i + 1, :3], points[i + 1, 3]
+            inside = np.flatnonzero((t >= t0) & (t < t1))
+            for n, sigma in enumerate(septic((t[inside] - t0) / T)):
+                value = (points[i] if n == 0 else 0.0) + np.outer(sigma / T**n, step)
+                out[inside, 3 * n:3 * n + 3] = value[:, :3]
+                if n < 2:  # psi_d, psi_d_dot
+                    out[inside, 12 + n] = value[:, 3]
     return out
 
 
@@ -264,28 +346,58 @@ def _vehicle(path: Path, data: dict, key: str) -> Vehicle:
     return vehicle_from_table({**base, **table}, where=where)
 
 
+#: The fields of each reference kind (besides kind and psi_deg).
+REFERENCE_SCHEMA = {"circle": ("radius_m", "angular_rate_rad_s", "center_m", "altitude_m"),
+                    "hover": ("position_m",), "step": ("position_m", "step_m", "at_s"),
+                    "lemniscate": ("amplitude_m", "speed_m_s", "center_m", "altitude_m"),
+                    "waypoints": ("waypoints_m", "yaw_deg", "segment_s", "hold_s", "start_s")}
+
+
 def _reference(where: str, table: dict) -> dict:
     kind = table.get("kind")
     if kind not in REFERENCE_KINDS:
         raise ScenarioError(f"{where}: field 'kind' must be one of {', '.join(REFERENCE_KINDS)}, got {kind!r}")
-    fields = {"circle": ("radius_m", "angular_rate_rad_s", "center_m", "altitude_m"),
-              "hover": ("position_m",), "step": ("position_m", "step_m", "at_s")}[kind]
-    allowed = ("kind", "psi_deg", *fields)
+    allowed = ("kind", "psi_deg", *REFERENCE_SCHEMA[kind])
     unknown = sorted(set(table) - set(allowed))
     if unknown:
         raise ScenarioError(f"{where}: unknown field '{unknown[0]}' for kind '{kind}' (expected {', '.join(allowed)})")
     out = {"kind": kind, "psi_deg": _num(where, "psi_deg", table.get("psi_deg", 0.0))}
+    if kind in ("circle", "lemniscate"):
+        out["center_m"] = _vec(where, table, "center_m", 2, default=(0.0, 0.0))
+        out["altitude_m"] = _num(where, "altitude_m", table.get("altitude_m"))
     if kind == "circle":
         out["radius_m"] = _num(where, "radius_m", table.get("radius_m"), positive=True)
         out["angular_rate_rad_s"] = _num(where, "angular_rate_rad_s", table.get("angular_rate_rad_s"))
-        out["center_m"] = _vec(where, table, "center_m", 2, default=(0.0, 0.0))
-        out["altitude_m"] = _num(where, "altitude_m", table.get("altitude_m"))
-    else:
+    elif kind == "lemniscate":
+        out["amplitude_m"] = _num(where, "amplitude_m", table.get("amplitude_m"), positive=True)
+        out["speed_m_s"] = _num(where, "speed_m_s", table.get("speed_m_s"), positive=True)
+    elif kind in ("hover", "step"):
         out["position_m"] = _vec(where, table, "position_m", 3)
     if kind == "step":
         out["step_m"] = _vec(where, table, "step_m", 3)
         out["at_s"] = _num(where, "at_s", table.get("at_s"), nonneg=True)
+    if kind == "waypoints":
+        out.update(_waypoints(where, table, out["psi_deg"]))
     return out
+
+
+def _waypoints(where: str, table: dict, psi_deg: float) -> dict:
+    """A path through waypoints_m (yaw_deg at each, psi_deg by default): it rests at the first until
+    start_s, then flies septic segments of segment_s (one for all, or one each), resting hold_s at
+    each waypoint."""
+    points = table.get("waypoints_m")
+    if not isinstance(points, list) or len(points) < 2:
+        raise ScenarioError(f"{where}: field 'waypoints_m' must be a list of at least 2 points [x, y, z], "
+                            f"got {points!r}")
+    n = len(points)
+    segments = table.get("segment_s")
+    return {"waypoints_m": np.array([_vec(where, {f"waypoints_m[{i}]": q}, f"waypoints_m[{i}]", 3)
+                                     for i, q in enumerate(points)]),
+            "yaw_deg": _vec(where, table, "yaw_deg", n, default=(psi_deg,) * n),
+            "segment_s": (_vec(where, table, "segment_s", n - 1, positive=True) if isinstance(segments, list)
+                          else np.full(n - 1, _num(where, "segment_s", segments, positive=True))),
+            "hold_s": _num(where, "hold_s", table.get("hold_s", 0.0), nonneg=True),
+            "start_s": _num(where, "start_s", table.get("start_s", 0.0), nonneg=True)}
 
 
 def _entries(path: Path, data: dict, kind: str) -> list[dict]:
@@ -370,21 +482,103 @@ def _forces(path: Path, data: dict) -> tuple[Force, ...]:
     return tuple(out)
 
 
-def _actuators(path: Path, data: dict) -> tuple[float, float]:
-    """(tau_up, tau_down) [s] of the motors' first-order lag; tau_down defaults to tau_up, both to 0."""
-    if "actuators" not in data:
-        return 0.0, 0.0
-    table = _table(str(path), data, "actuators", ("motor_time_constant_s", "motor_time_constant_down_s"))
-    where = f"{path} [actuators]"
-    up = _num(where, "motor_time_constant_s", table.get("motor_time_constant_s", 0.0), nonneg=True)
-    return up, _num(where, "motor_time_constant_down_s", table.get("motor_time_constant_down_s", up), nonneg=True)
+def _optional_table(path: Path, data: dict, key: str, allowed) -> tuple[str, dict]:
+    """(where, table) of an optional table; an absent one is empty."""
+    return f"{path} [{key}]", (_table(str(path), data, key, allowed) if key in data else {})
+
+
+def _effects(path: Path, data: dict) -> Effects:
+    """[actuators], [aerodynamics] and [sensors]' delay: each effect 0 (off) where absent."""
+    where, act = _optional_table(path, data, "actuators", ("motor_time_constant_s", "motor_time_constant_down_s",
+                                                            "servo_rate_deg_s", "servo_time_constant_s"))
+    up = _num(where, "motor_time_constant_s", act.get("motor_time_constant_s", 0.0), nonneg=True)
+    out = {"motor_tau_up": up,
+           "motor_tau_down": _num(where, "motor_time_constant_down_s", act.get("motor_time_constant_down_s", up),
+                                  nonneg=True),
+           "servo_rate": math.radians(_num(where, "servo_rate_deg_s", act.get("servo_rate_deg_s", 0.0), nonneg=True)),
+           "servo_tau": _num(where, "servo_time_constant_s", act.get("servo_time_constant_s", 0.0), nonneg=True)}
+    where, aero = _optional_table(path, data, "aerodynamics", ("rotor_drag_N_s_m",))
+    out["rotor_drag"] = _num(where, "rotor_drag_N_s_m", aero.get("rotor_drag_N_s_m", 0.0), nonneg=True)
+    where, sensors = _optional_table(path, data, "sensors", SENSOR_FIELDS)
+    out["delay"] = _count(where, "delay_samples", sensors.get("delay_samples", 0))
+    return Effects(**out)
+
+
+def _count(where: str, key: str, value) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ScenarioError(f"{where}: field '{key}' must be a whole number >= 0, got {value!r}")
+    return value
+
+
+#: [sensors] fields: the noise standard deviation of each state field (a number for its three
+#: channels, or three numbers), the rate white noise is quoted at or its band limit, the seed, and
+#: the delay.
+NOISE_KEYS = {"position_m": "xi", "velocity_m_s": "xi_dot", "angle_rad": "eta", "gyro_rad_s": "omega_body"}
+SENSOR_FIELDS = ("delay_samples", *NOISE_KEYS, "quoted_at_hz", "bandwidth_hz", "seed")
+
+
+def _noise(path: Path, data: dict, rate: float) -> Noise:
+    """[sensors]' noise.  White noise quoted at quoted_at_hz (default: the controller rate) keeps its
+    density at the controller rate: sigma sqrt(rate / quoted_at_hz) per sample, as a sensor sampled
+    faster and averaged down would give.  Band-limited noise has the sigma given."""
+    where, table = _optional_table(path, data, "sensors", SENSOR_FIELDS)
+    sigma = np.zeros(N_STATE)
+    for key, field in NOISE_KEYS.items():
+        value = table.get(key, 0.0)
+        sigma[STATE[field]] = (_vec(where, table, key, 3, nonneg=True) if isinstance(value, list)
+                               else _num(where, key, value, nonneg=True))
+    band = _num(where, "bandwidth_hz", table.get("bandwidth_hz", 0.0), nonneg=True)
+    if band >= rate / 2:
+        raise ScenarioError(f"{where}: field 'bandwidth_hz' ({band:g}) must be below half the controller rate "
+                            f"({rate / 2:g} Hz); leave it out for white noise")
+    if "quoted_at_hz" in table:
+        if band > 0:
+            raise ScenarioError(f"{where}: field 'quoted_at_hz' is for white noise; band-limited noise "
+                                "(bandwidth_hz) has the standard deviations given")
+        sigma *= math.sqrt(rate / _num(where, "quoted_at_hz", table["quoted_at_hz"], positive=True))
+    return Noise(tuple(sigma.tolist()), band, _count(where, "seed", table.get("seed", 0)))
+
+
+#: Tables a scenario replaces whole when it inherits (the fields of a reference depend on its kind).
+_REPLACED_TABLES = ("reference",)
+
+
+def _inherit(path: Path, data: dict, seen: tuple[Path, ...] = ()) -> dict:
+    """The scenario's tables on top of those of the scenario its top-level ``from`` names (relative
+    to it, itself perhaps inheriting): each table field by field, [reference] and each array of
+    [[disturbance.*]] whole.  The base's vehicle ``from`` paths stay relative to the base."""
+    if "from" not in data:
+        return data
+    name = data["from"]
+    if not isinstance(name, str):
+        raise ScenarioError(f"{path}: field 'from' must be the path of the scenario it builds on, got {name!r}")
+    base_path = (path.parent / name).resolve()
+    if base_path in seen or base_path == path.resolve():
+        raise ScenarioError(f"{path}: field 'from' = {name!r} builds on itself through {base_path}")
+    try:
+        base = _inherit(base_path, read_toml(base_path, ScenarioError), (*seen, path.resolve()))
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: field 'from': {exc}") from None
+    merged = {}
+    for key, table in base.items():
+        if key in ("plant", "controller") and isinstance(table, dict) and isinstance(table.get("from"), str):
+            table = {**table, "from": str((base_path.parent / table["from"]).resolve())}
+        merged[key] = table
+    for key, value in data.items():
+        if key == "from":
+            continue
+        if isinstance(value, dict) and isinstance(merged.get(key), dict) and key not in _REPLACED_TABLES:
+            value = {**merged[key], **value}
+        merged[key] = value
+    return merged
 
 
 def load_scenario(path: Path | str) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
-    data = read_toml(path, ScenarioError)
-    known = {"simulation", "plant", "controller", "gains", "initial", "reference", "disturbance", "actuators"}
+    data = _inherit(path, read_toml(path, ScenarioError))
+    known = {"simulation", "plant", "controller", "gains", "initial", "reference", "disturbance", "actuators",
+             "aerodynamics", "sensors"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise ScenarioError(f"{path}: unknown table [{unknown[0]}] (expected {', '.join(sorted(known))})")
@@ -451,4 +645,4 @@ def load_scenario(path: Path | str) -> Scenario:
         K_xi=K_xi, alpha=_vec(where := f"{path} [gains]", gains, "alpha", 3, positive=True),
         beta=_vec(where, gains, "beta", 3, positive=True), k_s=_vec(where, gains, "k_s", 3, positive=True),
         h=_vec(where, gains, "h", 3, nonneg=True), extensions=extensions, x0=x0, reference=reference, sines=sines,
-        steps=steps, forces=_forces(path, data), motor_tau=_actuators(path, data))
+        steps=steps, forces=_forces(path, data), effects=_effects(path, data), noise=_noise(path, data, rate))

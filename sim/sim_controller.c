@@ -4,7 +4,7 @@
 #include "tricopter.h"
 
 int sim_controller_init(const double *params, const double *gains, int law);
-int sim_controller_step(const double *y, const double *r, double dt, double *command);
+int sim_controller_step(const double *y, const double *r, double dt, double *command, int *saturation);
 
 /* Every struct below holds only tri_real members, laid out as its TRI_N_* flat vector. */
 typedef char params_are_flat[sizeof(tri_params) == TRI_N_PARAMS * sizeof(tri_real) ? 1 : -1];
@@ -27,7 +27,7 @@ int sim_controller_init(const double *params, const double *gains, int law) {
   return tri_controller_init(&controller, &p, &g, law);
 }
 
-int sim_controller_step(const double *y, const double *r, double dt, double *command) {
+int sim_controller_step(const double *y, const double *r, double dt, double *command, int *saturation) {
   tri_measurement m;
   tri_reference ref;
   tri_command cmd;
@@ -37,5 +37,6 @@ int sim_controller_step(const double *y, const double *r, double dt, double *com
   load((tri_real *)&ref, r, TRI_N_REFERENCE);
   status = tri_controller_step(&controller, &m, &ref, (tri_real)dt, &cmd);
   for (i = 0; i < TRI_N_COMMAND; ++i) command[i] = (double)out[i]; /* the tri_real members precede status */
+  *saturation = cmd.saturation;
   return status;
 }

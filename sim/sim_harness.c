@@ -2,21 +2,27 @@
  * drives the generated 6-DOF plant (tri_dynamics, double), integrated by classical RK4.  Not part
  * of generated/: it is the test bench, built with the generated sources.
  *
- * The controller runs every dt with the plant state as its measurement; its command (f, delta)
- * is held over the n_sub RK4 steps of h = dt / n_sub that follow.  The disturbance torque is a
+ * The controller runs every dt; its command (f, delta) is held over the n_sub RK4 steps of
+ * h = dt / n_sub that follow.  It measures the plant state fx->delay samples ago (the initial state
+ * before the run had that many), plus the row of noise for the step (noise: n_steps rows of TRI_NX,
+ * or NULL for none).  The disturbance torque is a
  * sum of sines (rows of sines: axis, amplitude [N m], frequency [Hz], phase [rad]) and steps
  * (rows of steps: axis, amplitude [N m], time [s]), evaluated at every RK4 stage time i h / 2,
  * in order.  Each sine advances by a fixed rotation per stage time instead of calling sin (the
  * recurrence drifts by about i * 1e-16 relative: 1e-10 over 10^6 stage times).
  * Force disturbances act in {I} (rows of forces: axis, amplitude [N], kind (0 step, 1 gust 1 - cos,
  * 2 sine), start [s], duration [s], frequency [Hz], phase [rad]); they are evaluated at every RK4
- * stage time and enter as F_I / m in the velocity derivative.  Motors: each rotor thrust lags its
+ * stage time and enter as F_I / m in the velocity derivative, as does the rotor drag of
+ * struct sim_effects, evaluated from each stage's state.  Motors: each rotor thrust lags its
  * command by a first-order lag, time constant tau_up when rising and tau_down when falling (0 for
  * none); over each RK4 step the thrust is held at its exact average under that lag, and starts at
- * the first command.
+ * the first command.  Servo: with a lag or a rate limit, the angle moves towards its command by
+ * the lag's exact step, clipped to the rate limit, and the RK4 step flies the mean of its angles at
+ * the step's ends; without either it is the command.
  * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, x_log n_steps + 1 rows
  * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order), tau_log
- * n_steps rows of 3 (the disturbance at each controller sample time).
+ * n_steps rows of 3 (the disturbance at each controller sample time), servo_log n_steps rows of
+ * the servo's angle at the end of each step.
  */
 #include <math.h>
 
@@ -33,7 +39,19 @@ typedef struct {
 } disturbance;
 
 int sim_controller_init(const double *params, const double *gains, int law);
-int sim_controller_step(const double *y, const double *r, double dt, double *command);
+int sim_controller_step(const double *y, const double *r, double dt, double *command, int *saturation);
+
+/* The plant's departures from the paper's ideal vehicle, each 0 for none.  sim/closed_loop.py
+ * reads this declaration (one member per line) and fills it by member name. */
+typedef struct sim_effects {
+  double motor_tau_up;   /* [s] motor first-order lag time constant, thrust rising */
+  double motor_tau_down; /* [s] the same, thrust falling */
+  double servo_rate;     /* [rad/s] servo slew-rate limit */
+  double servo_tau;      /* [s] servo first-order lag time constant */
+  double rotor_drag;     /* [N s/m] rotor drag: F_B = -rotor_drag (v_x, v_y, 0) of the velocity in {B} */
+  double delay;          /* [samples] measurement delay, a whole number */
+} sim_effects;
+
 typedef struct {
   int n;
   const double *rows;
@@ -41,9 +59,9 @@ typedef struct {
 
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, int n_forces, const double *force_rows, const double *motor_tau,
-                long n_steps, int n_sub, double dt, double *x_log, double *cmd_log, double *tau_log,
-                int *status_log, long *flown);
+                const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
+                const double *noise, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
+                double *tau_log, double *servo_log, int *status_log, int *sat_log, long *flown);
 
 /* The force disturbance [N] in {I} at time t [s]. */
 static void force_at(const forces *d, double t, double out[3]) {
@@ -121,50 +139,71 @@ static void axpy(double *out, const double *x, double a, const double *d) {
   for (i = 0; i < TRI_NX; ++i) out[i] = x[i] + a * d[i];
 }
 
-/* x_dot under the body wrench, plus the inertial force F_I [N] as F_I / m in the velocity derivative. */
+/* The servo angle after a step of h from delta towards its command u: the first-order lag's exact
+ * step (end = exp(-h / tau), 0 without a lag), no larger than the rate limit allows. */
+static double servo_move(double delta, double u, double end, double rate, double h) {
+  double step = (u - delta) * (1.0 - end);
+  if (rate > 0.0 && fabs(step) > rate * h) step = step > 0.0 ? rate * h : -rate * h;
+  return delta + step;
+}
+
+/* x_dot under the body wrench, plus the inertial force F_I [N] and the rotor drag as force / m in
+ * the velocity derivative. */
 static void plant_rate(const tri_params *p, const double *x, const double F_B[3], const double tau[3],
-                       const double F_I[3], double *out) {
+                       const double F_I[3], double drag, double *out) {
+  double F[3] = {F_I[0], F_I[1], F_I[2]};
   int i;
   (void)tri_rigid_body(p, x, F_B, tau, out);
-  for (i = 0; i < 3; ++i) out[TRI_X_XI_DOT + i] += F_I[i] / p->m;
+  if (drag > 0.0) {
+    double R[9], v_B[2];
+    (void)tri_rotation(p, x + TRI_X_ETA, R);
+    for (i = 0; i < 2; ++i) /* the velocity in {B}, R^T xi_dot, without its z_B component */
+      v_B[i] = R[i] * x[TRI_X_XI_DOT] + R[3 + i] * x[TRI_X_XI_DOT + 1] + R[6 + i] * x[TRI_X_XI_DOT + 2];
+    for (i = 0; i < 3; ++i) F[i] -= drag * (R[3 * i] * v_B[0] + R[3 * i + 1] * v_B[1]);
+  }
+  for (i = 0; i < 3; ++i) out[TRI_X_XI_DOT + i] += F[i] / p->m;
 }
 
 /* One RK4 step of h from time t under the rotor force F_B and torque tau_B (held) plus the
  * disturbances; tau_d[0..2] holds the torque at its start and is left at its end. */
 static void rk4(const tri_params *p, double *x, const double F_B[3], const double tau_B[3], disturbance *d,
-                const forces *fd, double t, double tau_d[9], double h) {
+                const forces *fd, double drag, double t, double tau_d[9], double h) {
   double k1[TRI_NX], k2[TRI_NX], k3[TRI_NX], k4[TRI_NX], tmp[TRI_NX], torque[9], F_I[9];
   int i;
   next_torque(d, tau_d + 3);
   next_torque(d, tau_d + 6);
   for (i = 0; i < 9; ++i) torque[i] = tau_B[i % 3] + tau_d[i];
   for (i = 0; i < 3; ++i) force_at(fd, t + i * h / 2, F_I + 3 * i);
-  plant_rate(p, x, F_B, torque, F_I, k1);
+  plant_rate(p, x, F_B, torque, F_I, drag, k1);
   axpy(tmp, x, h / 2, k1);
-  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, k2);
+  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, drag, k2);
   axpy(tmp, x, h / 2, k2);
-  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, k3);
+  plant_rate(p, tmp, F_B, torque + 3, F_I + 3, drag, k3);
   axpy(tmp, x, h, k3);
-  plant_rate(p, tmp, F_B, torque + 6, F_I + 6, k4);
+  plant_rate(p, tmp, F_B, torque + 6, F_I + 6, drag, k4);
   for (i = 0; i < TRI_NX; ++i) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
   for (i = 0; i < 3; ++i) tau_d[i] = tau_d[6 + i];
 }
 
 /* Flies n_steps controller steps, as firmware would: a step that fails holds the last good command
- * (tri_controller_step does) and the flight goes on; status_log gets every step's status.  Stops
- * early only when the plant state is no longer finite.  *flown is the number of steps whose end
- * state is finite (x_log rows 0 .. *flown are the flight); returns TRI_OK, or init's status (then
- * nothing is flown). */
+ * (tri_controller_step does) and the flight goes on; status_log and sat_log get every step's status
+ * and saturation bits.  Stops early only when the plant state is no longer finite.  *flown is the
+ * number of steps whose end state is finite (x_log rows 0 .. *flown are the flight); returns TRI_OK,
+ * or init's status (then nothing is flown). */
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, int n_forces, const double *force_rows, const double *motor_tau,
-                long n_steps, int n_sub, double dt, double *x_log, double *cmd_log, double *tau_log,
-                int *status_log, long *flown) {
+                const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
+                const double *noise, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
+                double *tau_log, double *servo_log, int *status_log, int *sat_log, long *flown) {
   disturbance d;
   forces fd;
   tri_params p;
-  double x[TRI_NX], tau_d[9], F_B[3], tau_B[3], motor[3], *pv = (double *)&p;
-  const lag lags[2] = {lag_over(motor_tau[0], dt / n_sub), lag_over(motor_tau[1], dt / n_sub)};
+  const double h = dt / n_sub;
+  double x[TRI_NX], y[TRI_NX], tau_d[9], F_B[3], tau_B[3], motor[3], servo = 0.0, *pv = (double *)&p;
+  const lag lags[2] = {lag_over(fx->motor_tau_up, h), lag_over(fx->motor_tau_down, h)};
+  const double servo_end = lag_over(fx->servo_tau, h).end;
+  const int servo_model = fx->servo_tau > 0.0 || fx->servo_rate > 0.0;
+  const long delay = (long)fx->delay;
   long k;
   int i, j, status = sim_controller_init(ctrl_params, gains, law);
   *flown = 0;
@@ -173,27 +212,36 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   d.n_steps = n_dsteps;
   d.sines = sines;
   d.steps = dsteps;
-  d.half_h = dt / n_sub / 2;
+  d.half_h = h / 2;
   fd.n = n_forces;
   fd.rows = force_rows;
-  if (start(&d) != 0) return TRI_ERR_ARG;
+  if (start(&d) != 0 || delay < 0) return TRI_ERR_ARG;
   next_torque(&d, tau_d);
   for (i = 0; i < TRI_N_PARAMS; ++i) pv[i] = plant[i];
   for (i = 0; i < TRI_NX; ++i) x[i] = x_log[i] = x0[i];
   for (k = 0; k < n_steps; ++k) {
     double *cmd = cmd_log + k * TRI_N_COMMAND;
+    const double *seen = x_log + (k > delay ? k - delay : 0) * TRI_NX;
     double sum = 0.0;
-    status_log[k] = sim_controller_step(x, ref + k * TRI_N_REFERENCE, dt, cmd);
+    for (i = 0; i < TRI_NX; ++i) y[i] = seen[i] + (noise ? noise[k * TRI_NX + i] : 0.0);
+    status_log[k] = sim_controller_step(y, ref + k * TRI_N_REFERENCE, dt, cmd, sat_log + k);
     for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
-    if (k == 0)
+    if (k == 0) {
       for (i = 0; i < 3; ++i) motor[i] = cmd[i];
-    for (j = 0; j < n_sub; ++j) {
-      const double h = dt / n_sub;
-      double f[3];
-      for (i = 0; i < 3; ++i) f[i] = motor_average(&motor[i], cmd[i], lags);
-      (void)tri_rotor_forces(&p, f, cmd[3], F_B, tau_B); /* the servo angle is held over the step */
-      rk4(&p, x, F_B, tau_B, &d, &fd, (double)(k * n_sub + j) * h, tau_d, h);
+      servo = cmd[3];
     }
+    for (j = 0; j < n_sub; ++j) {
+      double f[3], delta = cmd[3];
+      for (i = 0; i < 3; ++i) f[i] = motor_average(&motor[i], cmd[i], lags);
+      if (servo_model) {
+        const double next = servo_move(servo, cmd[3], servo_end, fx->servo_rate, h);
+        delta = 0.5 * (servo + next);
+        servo = next;
+      }
+      (void)tri_rotor_forces(&p, f, delta, F_B, tau_B);
+      rk4(&p, x, F_B, tau_B, &d, &fd, fx->rotor_drag, (double)(k * n_sub + j) * h, tau_d, h);
+    }
+    servo_log[k] = servo_model ? servo : cmd[3];
     for (i = 0; i < TRI_NX; ++i) sum += 0.0 * x[i];
     if (sum != 0.0) break; /* NaN: the state left the reals, and nothing after this is a flight */
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];

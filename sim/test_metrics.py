@@ -71,3 +71,38 @@ def test_a_run_that_leaves_the_reals_stops_and_its_figures_cover_only_what_was_f
     full = harness.run(hover)  # the same scenario without the step flies all of it
     k = m["steps_flown"]  # row k already feels the step (its last RK4 stages lie at t >= 2 s): compare before
     assert full.completed and np.allclose(full.x[:k], run.x[:k], atol=1e-12, rtol=0)
+
+
+def test_with_noise_the_true_error_and_the_one_the_controller_sees_differ(harness, hover):
+    """Noise on the attitude: the controller's e is off the plant's true error by the noise the
+    filter lets through, and the command rates rise; without noise or filter they are the same."""
+    from tririse.sim.scenario import Noise
+
+    unfiltered = replace(hover, extensions={**hover.extensions, "filter_hz": np.zeros(4)})
+    run = harness.run(unfiltered)
+    assert np.allclose(metrics.true_attitude_error(run), run.field("e"), rtol=0, atol=1e-12)
+    clean = metrics.compute(hover, harness.run(hover))
+    noisy_s = replace(hover, noise=Noise((0.0,) * 6 + (0.01,) * 3 + (0.0,) * 3, 0.0, 2))
+    noisy = metrics.compute(noisy_s, noisy_run := harness.run(noisy_s))
+    seen, true = np.degrees(noisy_run.field("e")), np.degrees(metrics.true_attitude_error(noisy_run))
+    assert np.max(np.abs(seen - true)) > 0.05
+    assert noisy["motor_command_rate_rms_N_s"] > 2 * clean["motor_command_rate_rms_N_s"]
+    assert noisy["servo_command_rate_rms_deg_s"] > 2 * clean["servo_command_rate_rms_deg_s"]
+
+
+def test_tilt_rates_and_saturation_are_computed_from_what_was_flown(harness, hover):
+    s = replace(hover, reference={"kind": "step", "psi_deg": 0.0, "position_m": hover.reference["position_m"],
+                                   "step_m": np.array([6.0, 0.0, 0.0]), "at_s": 0.5})
+    run = harness.run(s)
+    m = metrics.compute(s, run)
+    eta = run.x[1:, 6:9]
+    assert m["tilt_max_deg"] == pytest.approx(np.degrees(np.max(np.arccos(np.cos(eta[:, 0]) * np.cos(eta[:, 1])))))
+    assert m["tilt_limit_deg"] == pytest.approx(40.0) and 35.0 < m["tilt_max_deg"] <= 40.0
+    f = run.field("f")
+    assert m["motor_command_rate_rms_N_s"] == pytest.approx(np.sqrt(np.mean((np.diff(f, axis=0) / s.dt) ** 2)))
+    assert m["saturated_fraction"] == pytest.approx(np.mean(run.saturation != 0)) and m["saturated_fraction"] > 0
+    assert metrics.flight_limits(m) == []
+    assert metrics.flight_limits({**m, "tilt_max_deg": 41.0}) == ["tilt 41.00 deg > tilt_max 40 deg"]
+    assert metrics.flight_limits({**m, "motor_thrust_min_N": -0.1})[0].startswith("motor thrusts -0.100")
+    paper = metrics.compute(s.with_law(LAW["LAW_PAPER"]), harness.run(s.with_law(LAW["LAW_PAPER"])))
+    assert paper["tilt_limit_deg"] is None and paper["tilt_max_deg"] > 45.0  # no envelope: nothing to hold

@@ -101,3 +101,97 @@ def test_the_paper_scenario_flies_the_default_gains():
 
     want = [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]]
     assert list(load_scenario(PAPER_SCENARIO).gains_vector()) == want
+
+
+SUITE_FILES = sorted((REPO / "scenarios" / "suite").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", SUITE_FILES, ids=lambda p: p.stem)
+def test_suite_scenarios_load(path):
+    s = load_scenario(path)
+    assert s.n_steps == round(s.duration * s.controller_rate) and s.duration == 20.0
+
+
+def _finite_difference_check(spec, t, h=1e-5, atol=1e-6):
+    """d/dt of each derivative of xi_d (and of psi_d) is the next one, by central differences."""
+    r, ahead, behind = (reference_signal(spec, t + d) for d in (0.0, h, -h))
+    for n in range(3):
+        fd = (ahead[:, 3 * n:3 * n + 3] - behind[:, 3 * n:3 * n + 3]) / (2 * h)
+        assert np.allclose(fd, r[:, 3 * n + 3:3 * n + 6], atol=atol * max(1.0, np.max(np.abs(r[:, 3 * n + 3:]))))
+    assert np.allclose((ahead[:, 12] - behind[:, 12]) / (2 * h), r[:, 13], atol=atol)
+
+
+def test_lemniscate_derivatives_are_consistent_and_its_peak_speed_is_as_asked():
+    spec = {"kind": "lemniscate", "amplitude_m": 2.0, "speed_m_s": 3.0, "center_m": np.array([1.0, -0.5]),
+            "altitude_m": 2.5, "psi_deg": 0.0}
+    _finite_difference_check(spec, np.linspace(0.05, 20, 41))
+    r = reference_signal(spec, np.linspace(0, 20, 20001))
+    assert abs(np.max(np.linalg.norm(r[:, 3:6], axis=1)) - 3.0) < 1e-6
+    assert np.allclose(r[0, 0:3], [1.0, -0.5, 2.5])  # it starts at the crossing
+
+
+def test_waypoint_paths_are_c3_smooth_with_analytic_derivatives():
+    """Septic segments between rests: central differences agree inside segments, and every
+    derivative up to the jerk is continuous across their ends (where the path rests)."""
+    spec = {"kind": "waypoints", "psi_deg": 0.0, "waypoints_m": np.array([[0, 0, 1.0], [3, 0, 1], [3, 2, 4]]),
+            "yaw_deg": np.array([0.0, 90.0, -45.0]), "segment_s": np.array([2.0, 1.5]), "hold_s": 0.5, "start_s": 1.0}
+    _finite_difference_check(spec, np.array([1.3, 2.0, 2.9, 3.6, 4.2, 4.9]))
+    ends = np.array([1.0, 3.0, 3.5, 5.0])
+    for side in (-1e-9, 1e-9):
+        r = reference_signal(spec, ends + side)
+        assert np.allclose(r[:, 3:12], 0.0, atol=1e-6) and np.allclose(r[:, 13], 0.0, atol=1e-6)
+    r = reference_signal(spec, np.array([0.0, 3.2, 10.0]))
+    assert np.allclose(r[:, 0:3], [[0, 0, 1], [3, 0, 1], [3, 2, 4]]) and np.allclose(np.degrees(r[:, 12]), [0, 90, -45])
+
+
+def _file(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_a_scenario_builds_on_another_table_by_table(tmp_path):
+    """``from`` at the top: the base's tables, each field overridden, [reference] whole, the base's
+    vehicle files found relative to the base."""
+    base = REPO / "scenarios" / "hover.toml"
+    path = _file(tmp_path, "case.toml", f'from = "{base}"\n[plant]\nm = 0.6\n[simulation]\nduration_s = 3.0\n'
+                  '[reference]\nkind = "hover"\nposition_m = [1.0, 2.0, 3.0]\n')
+    s, b = load_scenario(path), load_scenario(base)
+    assert s.plant.m == 0.6 and s.plant.J == b.plant.J and s.controller == b.controller
+    assert s.duration == 3.0 and s.controller_rate == b.controller_rate and s.sines == b.sines
+    assert list(s.reference["position_m"]) == [1.0, 2.0, 3.0]
+
+
+def test_a_scenario_cannot_build_on_itself(tmp_path):
+    a = _file(tmp_path, "a.toml", 'from = "b.toml"\n')
+    _file(tmp_path, "b.toml", 'from = "a.toml"\n')
+    with pytest.raises(ConfigError, match="builds on itself"):
+        load_scenario(a)
+
+
+def test_noise_is_seeded_white_or_band_limited_with_the_sigma_given():
+    from tririse.sim.scenario import Noise
+
+    sigma = (0.02,) * 3 + (0.05,) * 3 + (0.002,) * 3 + (0.01,) * 3
+    white = Noise(sigma, 0.0, 3).samples(200_000, 1e-3)
+    assert np.array_equal(white, Noise(sigma, 0.0, 3).samples(200_000, 1e-3))
+    assert np.allclose(white.std(axis=0), sigma, rtol=0.01)
+    assert abs(np.corrcoef(white[1:, 0], white[:-1, 0])[0, 1]) < 0.01
+    band = Noise(sigma, 5.0, 3).samples(200_000, 1e-3)
+    assert np.allclose(band.std(axis=0), sigma, rtol=0.1)
+    a = math.exp(-2 * math.pi * 5.0 * 1e-3)  # first-order: lag-1 correlation exp(-w dt)
+    assert abs(np.corrcoef(band[1:, 0], band[:-1, 0])[0, 1] - a) < 0.01
+    assert Noise().samples(10, 1e-3) is None
+
+
+def test_white_noise_quoted_at_another_rate_keeps_its_density(tmp_path):
+    base = REPO / "scenarios" / "hover.toml"
+    path = _file(tmp_path, "n.toml", f'from = "{base}"\n[simulation]\ncontroller_rate_hz = 400.0\n'
+                  '[sensors]\nvelocity_m_s = 0.05\nangle_rad = [0.001, 0.002, 0.003]\nquoted_at_hz = 1000.0\n'
+                  'delay_samples = 2\n[actuators]\nservo_rate_deg_s = 300.0\nservo_time_constant_s = 0.02\n'
+                  '[aerodynamics]\nrotor_drag_N_s_m = 0.1\n')
+    s = load_scenario(path)
+    assert np.allclose(s.noise.sigma[3:6], 0.05 * math.sqrt(0.4)) and np.allclose(
+        s.noise.sigma[6:9], np.array([0.001, 0.002, 0.003]) * math.sqrt(0.4)) and s.noise.sigma[0] == 0.0
+    assert s.effects.delay == 2 and s.effects.servo_rate == pytest.approx(math.radians(300.0))
+    assert s.effects.servo_tau == 0.02 and s.effects.rotor_drag == 0.1 and s.effects.motor_tau_up == 0.0

@@ -67,7 +67,10 @@ static int tri_disarm(tri_controller *c, int status) {
   c->started = 0;
   c->side_force = c->thrust_last = TRI_C(0.0);
   c->delta_last = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->f_last[i] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = TRI_C(0.0);
+{% for term in filter_terms %}
+  {{ term.state }} = TRI_C(0.0);
+{% endfor %}
   return status;
 }
 
@@ -93,7 +96,11 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   (void)tri_disarm(c, TRI_OK);
   c->params = *p;
   c->gains = *g;
-  if (law == TRI_LAW_PAPER) c->gains.envelope = c->gains.observer = TRI_C(0.0);
+  if (law == TRI_LAW_PAPER) {
+{% for term in paper_off %}
+    {{ term }} = TRI_C(0.0);
+{% endfor %}
+  }
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
@@ -199,13 +206,61 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
   return status;
 }
 
+/* The measurement the step uses: each field low-passed from the last good step's by backward Euler,
+ * x_f += k (x - x_f) with k = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
+ * cutoff), the yaw through its difference wrapped to [-pi, pi); a cutoff of 0, or the first step,
+ * passes y through. */
+static void tri_filter(const tri_controller *c, const tri_measurement *y, tri_real dt, tri_measurement *out) {
+  const tri_real two_pi_dt = TRI_C(6.283185307179586) * dt;
+  tri_real k, step;
+  if (!c->started) {
+    *out = *y;
+    return;
+  }
+{% for field in filter_fields %}
+  if (c->gains.filter_hz[{{ field.index }}] != TRI_C(0.0)) {
+    k = c->gains.filter_hz[{{ field.index }}] * two_pi_dt;
+    k = k / (TRI_C(1.0) + k);
+{% for term in field.terms %}
+    step = {{ term.input }} - {{ term.state }};
+{% if term.wrapped %}
+    if (step >= TRI_C(3.141592653589793) || step < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
+      step -= TRI_C(6.283185307179586) * TRI_FLOOR((step + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
+{% endif %}
+    {{ term.output }} = {{ term.state }} + k * step;
+{% endfor %}
+  } else {
+{% for term in field.terms %}
+    {{ term.output }} = {{ term.input }};
+{% endfor %}
+  }
+{% endfor %}
+}
+
+/* The motor lead (motor_lead = (tau_m, tau_f), tau_m > 0): each command f led by
+ * (tau_m s + 1) / (tau_f s + 1) = tau_m / tau_f + (1 - tau_m / tau_f) / (tau_f s + 1), by backward
+ * Euler: q += dt / (tau_f + dt) (f - q), f = q + tau_m / tau_f (f - q), clipped to [f_min, f_max].
+ * A first-order motor of time constant tau_m then answers as one of tau_f. */
+static void tri_lead(tri_controller *c, tri_real dt, tri_real f[3]) {
+  const tri_real b = dt / (c->gains.motor_lead[1] + dt), gain = c->gains.motor_lead[0] / c->gains.motor_lead[1];
+  int i;
+  for (i = 0; i < 3; ++i) {
+    c->q[i] = c->started ? c->q[i] + b * (f[i] - c->q[i]) : f[i];
+    f[i] = c->q[i] + gain * (f[i] - c->q[i]);
+    if (f[i] < c->params.f_min) f[i] = c->params.f_min;
+    if (f[i] > c->params.f_max) f[i] = c->params.f_max;
+  }
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_update upd;
+  tri_measurement y_f;
   int i;
   if (!c || !y || !r || !cmd) return TRI_ERR_NULL;
   if (c->status != TRI_OK) return tri_hold(c, cmd, c->status);
   if (!(dt > TRI_C(0.0) && dt <= (tri_real)TRI_DT_MAX)) return tri_hold(c, cmd, TRI_ERR_DT);
+  tri_filter(c, y, dt, &y_f);
   {
     /* RISE starts bumpless: its first step, from the w = 0 of init, sets w = (k_s + 1) s, so u(0) = 0;
        PD keeps w = 0.
@@ -213,7 +268,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        near 1e306, counts as an overflow); only when one is not finite are the inputs searched
        for the cause. */
     const int finite =
-        tri_controller_update_body(&c->params, &c->gains, y, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
+        tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
                                    c->w, c->z, c->d, (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0),
                                    c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd, &upd) == TRI_OK;
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
@@ -248,11 +303,14 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     c->w[1] = roll_pitch ? upd.w_now[1] : upd.w_next[1];
     c->w[2] = yaw ? upd.w_now[2] : upd.w_next[2];
   }
+  /* the observer's model (thrust_last) is the allocated thrust, which the lead makes the motors deliver */
+  if (c->gains.motor_lead[0] > TRI_C(0.0)) tri_lead(c, dt, cmd->f);
   for (i = 0; i < 3; ++i) {
     c->f_last[i] = cmd->f[i];
     c->z[i] = upd.z_next[i];
     c->d[i] = upd.d_next[i];
   }
+  c->y_f = y_f;
   c->delta_last = cmd->delta;
   c->side_force = upd.side_force;
   c->started = 1;

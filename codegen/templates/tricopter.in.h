@@ -105,7 +105,7 @@ enum tri_law {
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;  /* as given, but with envelope = observer = 0 for TRI_LAW_PAPER */
+  tri_gains gains;  /* as given, but with the extensions off (core.layout.PAPER_OFF) for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */
@@ -116,12 +116,15 @@ typedef struct tri_controller {
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
+  tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
+  tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
   tri_real f_last[3];  /* [N] the last good command, held when a step fails */
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
- * with tilt_max {{ "%.0f"|format(tilt_max_deg) }} deg and thrust {{ thrust_range }} of 3 f_max, observer at {{ observer }} rad/s).
+ * with tilt_max {{ "%.0f"|format(tilt_max_deg) }} deg and thrust {{ thrust_range }} of 3 f_max, observer at {{ observer }} rad/s,
+ * measurement filter at {{ filter_hz }} Hz, motor lead {{ motor_lead }} s).
  * A user who sets only the paper's gains keeps these. */
 void tri_gains_default(tri_gains *g);
 
@@ -146,10 +149,13 @@ int {{ fn.name }}({{ fn.c_params }});
  * positive (f_min: negative), non-zero of a magnitude outside [{{ magnitude_min }}, {{ magnitude_max }}], alpha or delta_max
  * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
  * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, h is negative, envelope is not 0 or 1, tilt_max is not in
- * (0, pi/2), thrust_range is not 0 < T_min < T_max cos(tilt_max), T_max <= 1, or observer is not in
- * [0, 1000]; else TRI_OK.  TRI_LAW_PAPER ignores envelope and observer (both off).  After a failure
- * the controller is disarmed: every step returns that status with f = 0 and delta = 0. */
+ * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
+{% for r in gain_relations %}
+ *   {{ r.field }} {{ r.why }};
+{% endfor %}
+ * else TRI_OK.  TRI_LAW_PAPER sets {{ paper_off_doc }} to 0 (every extension
+ * off: the paper's controller).  After a failure the controller is disarmed: every step
+ * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,

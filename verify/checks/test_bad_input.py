@@ -37,7 +37,7 @@ class Target:
         lib = self.harness.lib.lib
         D = ctypes.POINTER(ctypes.c_double)
         lib.sim_controller_init.argtypes = [D, D, ctypes.c_int]
-        lib.sim_controller_step.argtypes = [D, D, ctypes.c_double, D]
+        lib.sim_controller_step.argtypes = [D, D, ctypes.c_double, D, ctypes.POINTER(ctypes.c_int)]
         self.lib = lib
 
     @staticmethod
@@ -48,8 +48,8 @@ class Target:
         return self.lib.sim_controller_init(self._p(params), self._p(gains), law)
 
     def step(self, y, r, dt):
-        out = np.zeros(N_COMMAND)
-        status = self.lib.sim_controller_step(self._p(y), self._p(r), float(dt), self._p(out))
+        out, saturation = np.zeros(N_COMMAND), ctypes.c_int(0)
+        status = self.lib.sim_controller_step(self._p(y), self._p(r), float(dt), self._p(out), ctypes.byref(saturation))
         return status, out
 
 

@@ -68,13 +68,33 @@ def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
 def test_the_loops_agree_with_force_disturbances_motor_lag_and_a_heavier_plant(generated_dir):
     """sim_harness.c's force disturbances (a 1 N step and a 2 N gust in {I}), first-order motors (35 ms up,
     20 ms down) and a 20 % heavier plant, against the numpy loop, for every law."""
-    from tririse.sim.scenario import FORCE_KINDS, Force
+    from tririse.sim.scenario import FORCE_KINDS, Effects, Force
 
     s = load_scenario(REPO / "scenarios" / "hover.toml")
-    s = replace(s, duration=1.0, plant=replace(s.plant, m=1.2 * s.plant.m), motor_tau=(0.035, 0.02),
+    s = replace(s, duration=1.0, plant=replace(s.plant, m=1.2 * s.plant.m), effects=Effects(0.035, 0.02),
                 forces=(Force(0, FORCE_KINDS["step"], 1.0, 0.1), Force(1, FORCE_KINDS["gust"], 2.0, 0.2, duration=0.5),
                         Force(2, FORCE_KINDS["sine"], 0.5, 0.0, frequency=2.0, phase=0.3)))
     harness = Harness(generated_dir)
     for law in cr.RISE, cr.PD, cr.PAPER:
         v = s.with_law(law)
         assert harness.run(v).largest_difference(run_python(v)) < AGREEMENT, law
+
+
+def test_the_loops_agree_with_servo_lag_and_rate_limit_drag_delay_and_noise(generated_dir):
+    """The servo's lag (20 ms) and rate limit (300 deg/s), rotor drag, two samples of measurement
+    delay and band-limited noise on every channel, in sim_harness.c against the numpy loop, for every
+    law, on a waypoint path with a yaw turn (so the servo and the drag work)."""
+    from tririse.sim.scenario import Effects, Noise
+
+    s = load_scenario(REPO / "scenarios" / "hover.toml")
+    reference = {"kind": "waypoints", "psi_deg": 0.0, "waypoints_m": np.array([[0.0, 0.0, 1.5], [1.0, 0.5, 2.0]]),
+                 "yaw_deg": np.array([0.0, 60.0]), "segment_s": np.array([0.6]), "hold_s": 0.0, "start_s": 0.1}
+    s = replace(s, duration=1.0, reference=reference,
+                effects=Effects(0.03, 0.02, np.radians(300.0), 0.02, 0.3, 2),
+                noise=Noise((0.01,) * 3 + (0.03,) * 3 + (0.002,) * 3 + (0.01,) * 3, 80.0, 7))
+    harness = Harness(generated_dir)
+    for law in cr.RISE, cr.PD, cr.PAPER:
+        v = s.with_law(law)
+        c, py = harness.run(v), run_python(v)
+        assert c.completed and np.any(c.servo != c.field("delta")[:, 0]), law  # the servo model was on
+        assert c.largest_difference(py) < AGREEMENT, law

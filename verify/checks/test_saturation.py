@@ -3,6 +3,8 @@ within the actuator limits, the priority is roll and pitch, then thrust, then ya
 what was given up, the servo slew is limited, and the RISE integrator does not wind up."""
 import math
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -126,8 +128,9 @@ def test_the_servo_slews_at_most_its_rate(lib, paper):
 
 def test_the_rise_integrator_is_held_while_its_axis_is_saturated(lib, paper):
     """After a bumpless start, a sudden large roll error saturates roll-pitch: w_phi and w_theta stop
-    integrating while w_psi goes on; once the error is gone they integrate again."""
-    c = _controller(lib, paper)
+    integrating while w_psi goes on; once the error is gone they integrate again.  The measurement
+    filter is off, so that the jump reaches the loop at once."""
+    c = _controller(lib, replace(paper, extensions={**paper.extensions, "filter_hz": np.zeros(4)}))
     y, r = paper.x0.copy(), paper.reference_samples()[0].copy()
     assert lib.controller_step(c, y, r, 1e-3).saturation == 0
     y[6], y[9] = 1.0, 8.0  # 57 deg and 8 rad/s of roll: more torque than the front motors give

@@ -3,7 +3,7 @@
  *
  * The input is a list of 9-byte records over one flat vector v = [tri_params | tri_gains |
  * tri_measurement | tri_reference | dt], which starts at the default vehicle, the default gains
- * (tri_gains_default: the paper's, the envelope and the observer on), a tilted hover and dt = 1 ms.  Record (op, 8 bytes): op % (N + 1) == N runs a step (after
+ * (tri_gains_default: the paper's, with every extension on), a tilted hover and dt = 1 ms.  Record (op, 8 bytes): op % (N + 1) == N runs a step (after
  * tri_controller_init if params or gains changed); otherwise it sets v[op % (N + 1)] to the 8 bytes
  * as a double if op >= 128 (so NaN, Inf, huge, subnormal), or adds their first 4 bytes as a signed
  * fixed-point number in [-128, 128).  After every step it traps unless:
@@ -14,7 +14,7 @@
  *     init failed);
  *   - with the envelope on, no step is refused for its thrust (TRI_ERR_THRUST), and a good step's
  *     thrust demand T is within T_max and its reference attitude tilts at most tilt_max (to 1e-9);
- *   - the controller state (w, z, d, side_force, thrust_last, f_last, delta_last) is finite. */
+ *   - the controller state (w, z, d, q, y_f, side_force, thrust_last, f_last, delta_last) is finite. */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -105,7 +105,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         check(cos(cmd.eta_d[0]) * cos(cmd.eta_d[1]) >= cos(c.gains.tilt_max) * (1.0 - 1e-9));
       }
     }
-    for (i = 0; i < 3; ++i) check(is_finite(c.w[i]) && is_finite(c.z[i]) && is_finite(c.d[i]) && is_finite(c.f_last[i]));
+    for (i = 0; i < 3; ++i)
+      check(is_finite(c.w[i]) && is_finite(c.z[i]) && is_finite(c.d[i]) && is_finite(c.q[i]) && is_finite(c.f_last[i]));
+    for (i = 0; i < TRI_NX; ++i) check(is_finite(((const tri_real *)&c.y_f)[i]));
     check(is_finite(c.side_force) && is_finite(c.thrust_last) && is_finite(c.delta_last));
     if (status == TRI_OK) {
       last_ok = 1;

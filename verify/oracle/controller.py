@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION, STATE, STATUS, \
+from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PAPER_OFF, PITCH_LIMIT_DEG, STATE_FIELDS, REFERENCE_FIELDS, SATURATION, STATE, STATUS, \
     layout_slices
 
 from . import model
@@ -77,6 +77,35 @@ def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
     z_k = xi_dot.copy() if fresh else z + dt * applied
     eps = xi_dot - z_k
     return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
+
+
+def measurement_filter(gains, y_f, y, started, dt):
+    """The measurement the step uses: each field's first-order low-pass (filter_hz) by backward
+    Euler from the last good step's y_f, yaw through its difference wrapped to [-pi, pi); a cutoff of
+    0, or the first step, passes y through."""
+    y, out = np.asarray(y, float), np.array(y, float)
+    cutoff = split_gains(gains)["filter_hz"]
+    start, two_pi_dt = 0, 6.283185307179586 * dt
+    for j, f in enumerate(STATE_FIELDS):
+        k = cutoff[j] * two_pi_dt
+        k = k / (1.0 + k)
+        for i in range(start, start + f.size):
+            step = y[i] - y_f[i]
+            if f.name == "eta" and i == start + 2 and not -3.141592653589793 <= step < 3.141592653589793:
+                step -= 6.283185307179586 * math.floor((step + 3.141592653589793) / 6.283185307179586)
+            out[i] = y_f[i] + k * step if started and cutoff[j] != 0.0 else y[i]
+        start += f.size
+    return out
+
+
+def motor_lead(p, lead, q, f, started, dt):
+    """The lead (tau_m s + 1) / (tau_f s + 1) of each motor command, by backward Euler, clipped to
+    [f_min, f_max]: (the commands, the next low-passed thrusts q)."""
+    tau_m, tau_f = lead
+    f_min, f_max = model.limits(p)[:2]
+    b, gain = dt / (tau_f + dt), tau_m / tau_f
+    q = q + b * (f - q) if started else np.array(f, float)
+    return np.clip(q + gain * (f - q), f_min, f_max), q
 
 
 def position_loop(p, gains, limits, y, r, side_force, d, eps):
@@ -187,6 +216,8 @@ class Controller:
     z: np.ndarray = field(default_factory=lambda: np.zeros(3))
     d: np.ndarray = field(default_factory=lambda: np.zeros(3))
     thrust_last: float = 0.0
+    y_f: np.ndarray = field(default_factory=lambda: np.zeros(12))  # the low-passed measurement
+    q: np.ndarray = field(default_factory=lambda: np.zeros(3))  # the motor lead's low-passed thrusts
     limits: tuple = field(init=False, default=())  # envelope_limits, set once from p and gains
     s0: np.ndarray = field(default_factory=lambda: np.zeros(3))
     nu: np.ndarray = field(default_factory=lambda: np.zeros(3))
@@ -199,10 +230,12 @@ class Controller:
             self.f_last = np.full(3, model.limits(self.p)[0])
         if self.law == PAPER:  # the paper's law: the extensions off
             self.gains = np.array(self.gains, float)
-            self.gains[_GAIN["envelope"]] = self.gains[_GAIN["observer"]] = 0.0
+            for name, i in PAPER_OFF:
+                self.gains[_GAIN[name].start + i] = 0.0
         self.limits = envelope_limits(self.p, self.gains)  # once, as tri_controller_init
 
     def _input_status(self, y, r, dt) -> int:
+        """The step's refusal for its inputs (the pitch limit on the raw measurement), else OK."""
         if not 0 < dt <= DT_MAX:
             return ERR_DT
         if not np.all(np.isfinite(y)):
@@ -222,6 +255,8 @@ class Controller:
         status = self._input_status(y, r, dt)
         if status != OK:
             return self._hold(status)
+        started = self.started
+        y = measurement_filter(self.gains, self.y_f, y, started, dt)
         with np.errstate(all="ignore"):
             eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
                                                 self.side_force, not self.started, dt)
@@ -249,6 +284,10 @@ class Controller:
         self.started = True
         d_hat, self.z, self.d = self.d, z_next, d_next
         self.thrust_last = T if not flags else float(f[0] + f[1] + f[2] * math.cos(delta))
+        lead = split_gains(self.gains)["motor_lead"]
+        if lead[0] > 0:
+            f, self.q = motor_lead(self.p, lead, self.q, f, started, dt)
+        self.y_f = y
         self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
                 "e": e, "s": s, "u": u, "d_hat": d_hat, "status": OK, "saturation": flags}
