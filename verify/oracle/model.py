@@ -113,16 +113,21 @@ def wrench(p, f, delta):
     return np.array([force[2], *torque])
 
 
-def allocation_solve(p, w):
-    """(f1, f2, f3 cos delta, f3 sin delta) from w = (T, tau), by a numerical solve; A from the geometry."""
+def allocation_matrix(p):
+    """A with w = (T, tau) = A (f1, f2, f3 cos delta, f3 sin delta), from the geometry: columns are
+    the wrenches of a unit thrust of rotor 1 and 2 along e3, and of the tail force (0, 0, 1) and (0, -1, 0)."""
     k = param(p, "k")
     r, _ = rotor_geometry(p, 0.0)
-    # Columns: unit thrust of rotor 1 and 2 along e3, tail force (0, 0, 1) and (0, -1, 0).
     cols = []
     for idx, vec, spin in ((0, E3, SPIN[0]), (1, E3, SPIN[1]), (2, E3, SPIN[2]), (2, -E2, SPIN[2])):
         torque = np.cross(r[idx], vec) - k * spin * vec
         cols.append([vec[2], *torque])
-    return np.linalg.solve(np.array(cols).T, np.asarray(w, float))
+    return np.array(cols).T
+
+
+def allocation_solve(p, w):
+    """(f1, f2, f3 cos delta, f3 sin delta) from w = (T, tau), by a numerical solve of ``allocation_matrix``."""
+    return np.linalg.solve(allocation_matrix(p), np.asarray(w, float))
 
 
 def wrench_inverse(p, w):
