@@ -340,6 +340,31 @@ def simulation_speed(generated_dir: Path, scenario_path: Path, repeats: int = 5)
     return {"scenario": s.name, "simulated_s": s.duration, "wall_s": wall, "real_time_factor": s.duration / wall}
 
 
+def montecarlo_scaling(generated_dir: Path, scenario_path: Path, n: int = 1000, workers: int = 2) -> dict[str, float]:
+    """A campaign of n runs of a scenario: serially in this process (its harness compiled first, not
+    timed) against a local Dask cluster of ``workers`` processes (cluster start and the workers'
+    compiles included), and the serial pass's time inside the C closed loop alone."""
+    import time
+
+    from tririse.sim import montecarlo
+    from tririse.sim.scenario import load_scenario
+
+    s = load_scenario(scenario_path)
+    sources = {name: (Path(generated_dir) / name).read_text(encoding="utf-8") for name in montecarlo.SOURCES}
+    harness = montecarlo._harness(sources)
+    montecarlo.run_batch(sources, s, 0, range(2), montecarlo.Perturbation())  # warm-up
+    c_before, t0 = harness.c_seconds, time.perf_counter()
+    serial = montecarlo.run_batch(sources, s, 0, range(n), montecarlo.Perturbation())
+    serial_s, c_s = time.perf_counter() - t0, harness.c_seconds - c_before
+    t0 = time.perf_counter()
+    parallel = montecarlo.campaign(generated_dir, s, n, seed=0, workers=workers)
+    parallel_s = time.perf_counter() - t0
+    if serial != parallel:
+        raise RuntimeError("the campaign on the cluster and the serial pass disagree")
+    return {"scenario": s.name, "runs": n, "workers": workers, "serial_s": serial_s, "cluster_s": parallel_s,
+            "c_loop_s": c_s, "speedup": serial_s / parallel_s, "per_run_over_c_loop": serial_s / c_s}
+
+
 def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> dict:
     """Every measurement of the benchmark, as a JSON-ready dict."""
     specs = [s for s in all_functions() if s.name in COMPARED]

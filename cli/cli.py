@@ -305,6 +305,8 @@ def _bench(args) -> int:
     result["regeneration"] = bench.regeneration_seconds(args.params)
     _say("  closed-loop simulation speed ...")
     result["simulation"] = bench.simulation_speed(args.generated, paths.PAPER_SCENARIO)
+    _say("  Monte Carlo: 1000 runs serially, then on a local cluster of 2 processes ...")
+    result["montecarlo"] = bench.montecarlo_scaling(args.generated, paths.PAPER_SCENARIO)
     write_tree({"bench.json": json.dumps(result, indent=2) + "\n"}, args.out, keep_other_files=args.keep_other_files)
     _say(f"\n  {'function':<24}{'C ns':>8}{'sympy-C':>9}{'SymForce':>9}{'numpy':>10}{'x numpy':>9}"
          f"{'Ir C':>7}{'Ir sympy':>9}{'Ir SymF':>8}{'ops C':>7}{'ops SymF':>9}")
@@ -319,6 +321,9 @@ def _bench(args) -> int:
     _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, unchanged {g['regenerate_unchanged_s']:.2f} s")
     _say(f"  simulation of {sim['scenario']}: {sim['simulated_s']:g} s in {sim['wall_s']:.3f} s wall = "
          f"{sim['real_time_factor']:.0f}x real time")
+    mc = result["montecarlo"]
+    _say(f"  Monte Carlo of {mc['scenario']}, {mc['runs']} runs: serial {mc['serial_s']:.1f} s, {mc['workers']} workers "
+         f"{mc['cluster_s']:.1f} s ({mc['speedup']:.2f}x); a run costs {mc['per_run_over_c_loop']:.2f}x its C closed loop")
     _say(f"wrote {args.out / 'bench.json'}")
     return 0
 

@@ -7,7 +7,9 @@ classical RK4 steps, and the disturbance is sampled at the RK4 stage times
 from __future__ import annotations
 
 import ctypes
+import re
 import tempfile
+import time
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
@@ -30,6 +32,24 @@ if {f for f, _ in SimEffects._fields_} != {f.name for f in fields(Effects)}:
 
 
 @dataclass(frozen=True)
+class Summary:
+    """What sim_harness.c keeps of a run as it flies (enum SUMMARY_*, in order): the largest true
+    attitude error from ``summary_from`` on [rad], the sum of |xi - xi_d|^2 over the steps [m^2],
+    and whether every command was finite."""
+
+    attitude: float
+    position: float
+    finite: float
+
+
+N_SUMMARY = len(fields(Summary))
+_SUMMARY_ENUM = re.search(r"enum \{ (SUMMARY_\w+(?:, SUMMARY_\w+)*) \};", HARNESS.read_text(encoding="utf-8"))
+if _SUMMARY_ENUM is None or [n.removeprefix("SUMMARY_").lower() for n in _SUMMARY_ENUM.group(1).split(", ")] != [
+        f.name for f in fields(Summary)]:
+    raise RuntimeError("the SUMMARY_* enum of sim_harness.c and sim.closed_loop.Summary name different entries")
+
+
+@dataclass(frozen=True)
 class Run:
     """One closed-loop run, the n steps that were flown and nothing else: state x(t_k) for k = 0..n
     (n + 1 rows), the command and status of each step (n rows, columns laid out as COMMAND_FIELDS),
@@ -46,6 +66,7 @@ class Run:
     init_status: int = 0
     saturation: np.ndarray | None = None  # (n,) enum tri_saturation bits of each step
     servo: np.ndarray | None = None  # (n,) the servo's angle [rad] at the end of each step (the plant's)
+    summary: "Summary | None" = None  # sim_harness.c's, of the steps flown (None from the numpy loop)
 
     @property
     def status(self) -> int:
@@ -75,9 +96,11 @@ class Harness:
     """The generated sources, sim_harness.c and sim_controller.c compiled into one library.
 
     ``controller="float"`` builds the controller side in single precision (its tri_* symbols
-    renamed tri_f_* by the preprocessor) while the plant stays double."""
+    renamed tri_f_* by the preprocessor) while the plant stays double.  With ``reuse_logs`` every
+    run writes into the same log arrays, so a Run's arrays hold only until the next run."""
 
-    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double"):
+    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double", reuse_logs: bool = False):
+        self._reuse, self._logs = reuse_logs, None
         if controller not in ("double", "float"):
             raise ValueError(f"controller precision must be 'double' or 'float', not {controller!r}")
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-harness-")
@@ -92,23 +115,37 @@ class Harness:
                                source=src)
                 sources.append(obj)
         self.lib = Library(generated_dir, opt=opt, sources=sources)
+        self.c_seconds = 0.0  # wall time spent in tri_sim_run (the C closed loop alone), for benchmarks
         D, I = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
         fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_int, D,
-                       ctypes.POINTER(SimEffects), D, ctypes.c_long, ctypes.c_int, ctypes.c_double, D, D, D, D, I, I,
-                       ctypes.POINTER(ctypes.c_long)]
+                       ctypes.POINTER(SimEffects), D, ctypes.c_long, ctypes.c_int, ctypes.c_double, ctypes.c_int,
+                       ctypes.c_double, D, D, D, D, I, I, D, ctypes.POINTER(ctypes.c_long)]
 
-    def run(self, s: Scenario) -> Run:
+    def _log_arrays(self, n: int) -> tuple[np.ndarray, ...]:
+        """The logs of an n-step run: new arrays, or with ``reuse_logs`` the last run's when they fit
+        (a campaign reads only Run.summary, and fresh pages cost a fault each, in every process)."""
+        if self._reuse and self._logs is not None and self._logs[0].shape[0] == n + 1:
+            return self._logs
+        logs = (np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3)), np.zeros(n),
+                np.zeros(n, dtype=np.intc), np.zeros(n, dtype=np.intc))
+        if self._reuse:
+            self._logs = logs
+        return logs
+
+    def run(self, s: Scenario, reference: np.ndarray | None = None, summary_from: float = 0.0) -> Run:
+        """Fly ``s``; ``reference`` may pass s.reference_samples() computed once for many runs of the
+        same reference (a Monte Carlo campaign), whose Run.summary then covers the attitude error from
+        ``summary_from`` [s] on."""
         n = s.n_steps
-        refs = np.ascontiguousarray(s.reference_samples())
+        refs = np.ascontiguousarray(s.reference_samples() if reference is None else reference)
         sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
         steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
         forces = np.array([d.row() for d in s.forces]).reshape(-1, 7)
         noise = s.noise.samples(n, s.dt)
-        x_log, cmd_log, tau_log = np.zeros((n + 1, N_STATE)), np.zeros((n, N_COMMAND)), np.zeros((n, 3))
-        servo_log, status_log, sat_log = np.zeros(n), np.zeros(n, dtype=np.intc), np.zeros(n, dtype=np.intc)
-        flown = ctypes.c_long(0)
+        x_log, cmd_log, tau_log, servo_log, status_log, sat_log = self._log_arrays(n)
+        flown, summary = ctypes.c_long(0), np.zeros(N_SUMMARY)
 
         def ptr(a):
             if a is None:
@@ -121,11 +158,14 @@ class Harness:
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
         effects = SimEffects(**{k: float(v) for k, v in asdict(s.effects).items()})
         noise_arr = None if noise is None else np.ascontiguousarray(noise)
+        start = time.perf_counter()
         status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
                                           len(sines), ptr(sines), len(steps), ptr(steps), len(forces), ptr(forces),
                                           ctypes.byref(effects), ptr(noise_arr), n, s.plant_substeps, s.dt,
-                                          ptr(x_log), ptr(cmd_log), ptr(tau_log), ptr(servo_log), iptr(status_log),
-                                          iptr(sat_log), ctypes.byref(flown))
+                                          COMMAND["eta_d"].start, summary_from, ptr(x_log), ptr(cmd_log),
+                                          ptr(tau_log), ptr(servo_log), iptr(status_log), iptr(sat_log), ptr(summary),
+                                          ctypes.byref(flown))
+        self.c_seconds += time.perf_counter() - start
         k = flown.value
         return Run(s.times()[:k], x_log[:k + 1], cmd_log[:k], refs[:k], tau_log[:k], status_log[:k].astype(int), n,
-                   int(status), sat_log[:k].astype(int), servo_log[:k])
+                   int(status), sat_log[:k].astype(int), servo_log[:k], Summary(*summary) if k else None)

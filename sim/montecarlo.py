@@ -9,9 +9,10 @@ U(1 - spread, 1 + spread), spread = 0.2; each disturbance sine's amplitude scale
 its frequency by U(0.5, 2), phases U(0, 2 pi); the initial position offset by U(+-0.5 m) per axis,
 velocity U(+-0.5 m/s), roll and pitch U(+-10 deg), yaw U(+-30 deg), body rates U(+-0.5 rad/s).
 
-The runs go to Dask: a LocalCluster with one single-threaded worker process per core, or the
-cluster whose scheduler address is given.  Each task carries the generated sources, so a remote
-worker needs only tririse installed and gcc; it compiles the closed-loop harness once.
+The runs go to Dask in batches (``batches``): a LocalCluster with one single-threaded worker process
+per core, or the cluster whose scheduler address is given.  The generated sources are scattered to
+every worker, so a remote worker needs only tririse installed and gcc; it compiles the closed-loop
+harness once, and computes the reference once per batch.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ from tririse.core.params import InputError
 from tririse.core.layout import STATE
 
 from .closed_loop import Harness
-from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error
+from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S
 from .scenario import Scenario, Sine
 
 SOURCES = ("tricopter.h", "tricopter.c")
@@ -81,24 +82,48 @@ def _harness(sources: dict[str, str]) -> Harness:
         folder = tempfile.TemporaryDirectory(prefix="tririse-mc-")
         for name, text in sources.items():
             (Path(folder.name) / name).write_text(text, encoding="utf-8")
-        _HARNESS[key] = folder, Harness(Path(folder.name))
+        _HARNESS[key] = folder, Harness(Path(folder.name), reuse_logs=True)
     return _HARNESS[key][1]
+
+
+def run_batch(sources: dict[str, str], base: Scenario, seed: int, indices, how: Perturbation) -> list[dict]:
+    """Runs ``indices`` of the campaign, in one task: the harness compiled once per worker, the
+    reference, which no perturbation changes, computed once per batch, and each run's figures kept
+    by the C loop as it flies (Run.summary), so that no log is read."""
+    harness, reference = _harness(sources), base.reference_samples()
+    out = []
+    for i in indices:
+        s = perturbed(base, seed, i, how)
+        out.append(_record(s, i, seed, harness.run(s, reference, summary_from=ATTITUDE_FROM_S)))
+    return out
 
 
 def run_one(sources: dict[str, str], base: Scenario, seed: int, index: int, how: Perturbation) -> dict:
     """One run: its seed, the perturbed plant, and what it achieved."""
-    s = perturbed(base, seed, index, how)
-    run = _harness(sources).run(s)
-    late = run.t >= ATTITUDE_FROM_S
-    e_deg = np.degrees(run.field("e")[late])
-    finite = bool(np.all(np.isfinite(run.x)) and np.all(np.isfinite(run.command)))
-    ok = run.status == 0 and run.completed and finite
-    worst = float(np.max(np.abs(e_deg))) if ok and e_deg.size else math.inf
+    return run_batch(sources, base, seed, [index], how)[0]
+
+
+def _record(s: Scenario, index: int, seed: int, run) -> dict:
+    """A run's record: the plant's true attitude error after 5 s and the RMS position error."""
+    summary = run.summary
+    finite = bool(summary is not None and summary.finite == 1.0)
+    ok = bool(run.status == 0 and run.completed and finite and run.t[-1] >= ATTITUDE_FROM_S)
+    worst = math.degrees(summary.attitude) if ok else math.inf
     return {"index": index, "seed": seed, "status": run.status, "completed": run.completed, "finite": finite,
             "attitude_error_max_deg_after_5s": worst, "meets_bound": worst <= ATTITUDE_BAND_DEG,
-            "position_error_rms_m": float(np.sqrt(np.mean(np.sum(position_error(run) ** 2, axis=1))))
-            if ok else math.inf,
+            "position_error_rms_m": math.sqrt(summary.position / run.t.size) if ok else math.inf,
             "plant": {"m": s.plant.m, "J": list(s.plant.J), "l": s.plant.l, "l3": s.plant.l3, "k": s.plant.k}}
+
+
+#: Tasks per worker a campaign is cut into: enough to balance the load and show progress, few enough
+#: that the scheduler's cost per task (milliseconds) stays small beside a batch's runs.
+TASKS_PER_WORKER = 8
+
+
+def batches(n: int, workers: int) -> list[range]:
+    """The run indices 0 .. n - 1 in consecutive batches, TASKS_PER_WORKER per worker."""
+    size = max(1, math.ceil(n / (max(workers, 1) * TASKS_PER_WORKER)))
+    return [range(i, min(i + size, n)) for i in range(0, n, size)]
 
 
 #: How long a --scheduler address may take to answer [s].
@@ -133,14 +158,15 @@ def campaign(generated_dir: Path, base: Scenario, n: int, seed: int = 0, how: Pe
     sources = {name: (Path(generated_dir) / name).read_text(encoding="utf-8") for name in SOURCES}
     with client(scheduler, workers) as c:
         sources_f, base_f = c.scatter(sources, broadcast=True), c.scatter(base, broadcast=True)
-        futures = [c.submit(run_one, sources_f, base_f, seed, i, how, pure=False) for i in range(n)]
+        cores = sum(c.nthreads().values()) or 1
+        futures = [c.submit(run_batch, sources_f, base_f, seed, list(b), how, pure=False) for b in batches(n, cores)]
         if progress:
             progress(0, n)  # connected and submitted
         results = []
-        for done, future in enumerate(as_completed(futures), 1):
-            results.append(future.result())
+        for future in as_completed(futures):
+            results.extend(future.result())
             if progress:
-                progress(done, n)
+                progress(len(results), n)
     return sorted(results, key=lambda r: r["index"])
 
 

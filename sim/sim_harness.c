@@ -22,7 +22,10 @@
  * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, x_log n_steps + 1 rows
  * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order), tau_log
  * n_steps rows of 3 (the disturbance at each controller sample time), servo_log n_steps rows of
- * the servo's angle at the end of each step.
+ * the servo's angle at the end of each step.  summary gets, over the steps flown, what a Monte Carlo
+ * campaign keeps of a run without reading the logs: SUMMARY_ATTITUDE the largest true attitude error
+ * |wrap(eta - eta_d)| [rad] from t_from on (eta_d at entry eta_d_at of the command), SUMMARY_POSITION the sum of |xi - xi_d|^2 [m^2], and
+ * SUMMARY_FINITE 1 if every command was finite (the state of a flown step always is).
  */
 #include <math.h>
 
@@ -57,11 +60,15 @@ typedef struct {
   const double *rows;
 } forces;
 
+/* The entries of summary; sim/closed_loop.py reads their names from this line. */
+enum { SUMMARY_ATTITUDE, SUMMARY_POSITION, SUMMARY_FINITE };
+
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
                 const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
-                const double *noise, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log, double *servo_log, int *status_log, int *sat_log, long *flown);
+                const double *noise, long n_steps, int n_sub, double dt, int eta_d_at, double t_from, double *x_log,
+                double *cmd_log, double *tau_log, double *servo_log, int *status_log, int *sat_log,
+                double *summary, long *flown);
 
 /* The force disturbance [N] in {I} at time t [s]. */
 static void force_at(const forces *d, double t, double out[3]) {
@@ -193,8 +200,9 @@ static void rk4(const tri_params *p, double *x, const double F_B[3], const doubl
 int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
                 const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
                 const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
-                const double *noise, long n_steps, int n_sub, double dt, double *x_log, double *cmd_log,
-                double *tau_log, double *servo_log, int *status_log, int *sat_log, long *flown) {
+                const double *noise, long n_steps, int n_sub, double dt, int eta_d_at, double t_from, double *x_log,
+                double *cmd_log, double *tau_log, double *servo_log, int *status_log, int *sat_log,
+                double *summary, long *flown) {
   disturbance d;
   forces fd;
   tri_params p;
@@ -207,6 +215,8 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   long k;
   int i, j, status = sim_controller_init(ctrl_params, gains, law);
   *flown = 0;
+  summary[SUMMARY_ATTITUDE] = summary[SUMMARY_POSITION] = 0.0;
+  summary[SUMMARY_FINITE] = 1.0;
   if (status != TRI_OK) return status;
   d.n_sines = n_sines;
   d.n_steps = n_dsteps;
@@ -222,10 +232,17 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
   for (k = 0; k < n_steps; ++k) {
     double *cmd = cmd_log + k * TRI_N_COMMAND;
     const double *seen = x_log + (k > delay ? k - delay : 0) * TRI_NX;
-    double sum = 0.0;
+    double sum = 0.0, attitude = 0.0, position = 0.0, command = 0.0;
     for (i = 0; i < TRI_NX; ++i) y[i] = seen[i] + (noise ? noise[k * TRI_NX + i] : 0.0);
     status_log[k] = sim_controller_step(y, ref + k * TRI_N_REFERENCE, dt, cmd, sat_log + k);
     for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
+    for (i = 0; i < 3; ++i) { /* this step's errors, from x = x(t_k), counted once the step is flown */
+      double e = x[TRI_X_ETA + i] - cmd[eta_d_at + i], d = x[TRI_X_XI + i] - ref[k * TRI_N_REFERENCE + i];
+      if (i == 2) e -= 2.0 * 3.141592653589793 * ceil((e - 3.141592653589793) / (2.0 * 3.141592653589793));
+      if (fabs(e) > attitude) attitude = fabs(e);
+      position += d * d;
+    }
+    for (i = 0; i < TRI_N_COMMAND; ++i) command += 0.0 * cmd[i];
     if (k == 0) {
       for (i = 0; i < 3; ++i) motor[i] = cmd[i];
       servo = cmd[3];
@@ -246,6 +263,9 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
     if (sum != 0.0) break; /* NaN: the state left the reals, and nothing after this is a flight */
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];
     *flown = k + 1;
+    if ((double)k * dt >= t_from && attitude > summary[SUMMARY_ATTITUDE]) summary[SUMMARY_ATTITUDE] = attitude;
+    summary[SUMMARY_POSITION] += position;
+    if (command != 0.0) summary[SUMMARY_FINITE] = 0.0;
   }
   return TRI_OK;
 }

@@ -2,6 +2,7 @@
 the campaign on a local Dask cluster, and its outputs."""
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -58,3 +59,69 @@ def test_the_command_writes_the_summary_and_the_histogram(generated_dir, tmp_pat
     assert summary["runs"] == 4 and 0 <= summary["fraction_meeting_bound"] <= 1 and len(summary["results"]) == 4
     assert (out / "histogram.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "worst runs" in capsys.readouterr().out
+
+
+def test_a_runs_record_is_what_metrics_json_would_say(generated_dir, paper):
+    """The C loop's running summary (true attitude error after 5 s, RMS position error), which a
+    campaign's records come from, against sim.metrics computed from the logs of the same run."""
+    import math
+
+    from tririse.sim import metrics
+    from tririse.sim.closed_loop import Harness
+
+    s = replace(montecarlo.perturbed(paper, 2, 9), duration=20.0)
+    run = Harness(generated_dir).run(s, summary_from=metrics.ATTITUDE_FROM_S)
+    m = metrics.compute(s, run)
+    assert math.degrees(run.summary.attitude) == pytest.approx(m["true_attitude_error_max_deg_after_5s"], rel=1e-12)
+    assert math.sqrt(run.summary.position / run.t.size) == pytest.approx(m["position_error_rms_m"], rel=1e-12)
+    assert run.summary.finite == 1.0
+
+
+def test_a_campaign_is_cut_into_batches_that_cover_every_run_once():
+    for n, workers in ((1, 2), (7, 2), (1000, 2), (1000, 16), (5, 1)):
+        parts = montecarlo.batches(n, workers)
+        assert [i for b in parts for i in b] == list(range(n))
+        assert len(parts) <= workers * montecarlo.TASKS_PER_WORKER
+
+
+def test_a_campaign_runs_on_a_dask_cluster_of_separate_processes(generated_dir, tmp_path):
+    """A real `dask scheduler` and two `dask worker` processes on localhost, and `tririse montecarlo
+    --scheduler` against them: as on a cluster of machines (README), and the same numbers as a local run."""
+    import shutil
+    import subprocess
+    import sys
+    import time
+
+    dask = shutil.which("dask", path=str(Path(sys.executable).parent)) or shutil.which("dask")
+    assert dask, "the dask command of the montecarlo extra is missing"
+    address_file = tmp_path / "scheduler.json"
+    scheduler = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                  "--scheduler-file", str(address_file)], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+    workers = []
+    try:
+        for _ in range(100):
+            if address_file.exists() and address_file.stat().st_size:
+                break
+            time.sleep(0.1)
+        address = json.loads(address_file.read_text())["address"]
+        workers = [subprocess.Popen([dask, "worker", address, "--nthreads", "1", "--no-dashboard"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
+        scenario = tmp_path / "short.toml"
+        scenario.write_text(STEP.read_text().replace("duration_s = 12.0", "duration_s = 6.0")
+                            .replace('"../params/', f'"{REPO}/params/'))
+        out = tmp_path / "mc"
+        from dask.distributed import Client
+
+        with Client(address, timeout=30) as c:
+            c.wait_for_workers(2, timeout=60)
+        assert cli.main(["montecarlo", str(scenario), "-n", "6", "--seed", "5", "--scheduler", address,
+                         "--out", str(out), "--generated", str(generated_dir)]) == 0
+        remote = json.loads((out / "montecarlo.json").read_text())["results"]
+        local = montecarlo.campaign(generated_dir, load_scenario(scenario), 6, seed=5, workers=1)
+        assert remote == json.loads(json.dumps(local))
+    finally:
+        for p in [*workers, scheduler]:
+            p.terminate()
+        for p in [*workers, scheduler]:
+            p.wait(timeout=30)
