@@ -33,12 +33,17 @@ def _scenario(old, new):
     return make
 
 
-def _on_paper(text):
-    """A scenario that builds on the paper's (top-level ``from``) with ``text`` on top."""
+def _text(text):
+    """A scenario file s.toml of exactly ``text``."""
     def make(d):
-        (d / "s.toml").write_text(f'from = "{PAPER_SCENARIO}"\n{text}')
+        (d / "s.toml").write_text(text)
         return d / "s.toml"
     return make
+
+
+def _on_paper(text):
+    """A scenario that builds on the paper's (top-level ``from``) with ``text`` on top."""
+    return _text(f'from = "{PAPER_SCENARIO}"\n{text}')
 
 
 def _sine_is_5(d):
@@ -139,12 +144,11 @@ ROWS = [
     ("scenario lemniscate standing still", _on_paper('[reference]\nkind = "lemniscate"\namplitude_m = 2.0\n'
                                                      "speed_m_s = 0.0\naltitude_m = 2.0\n"), SIMULATE,
      r"field 'speed_m_s' must be positive, got 0.0"),
-    ("scenario builds on itself", lambda d: (d / "s.toml").write_text('from = "s.toml"\n') and d / "s.toml", SIMULATE,
+    ("scenario builds on itself", _text('from = "s.toml"\n'), SIMULATE,
      r"field 'from' = 's.toml' builds on itself"),
-    ("scenario builds on a number", lambda d: (d / "s.toml").write_text("from = 5\n") and d / "s.toml", SIMULATE,
+    ("scenario builds on a number", _text("from = 5\n"), SIMULATE,
      r"field 'from' must be the path of the scenario it builds on, got 5"),
-    ("scenario builds on a missing file", lambda d: (d / "s.toml").write_text('from = "nowhere.toml"\n') and d / "s.toml",
-     SIMULATE, r"field 'from': .*nowhere.toml: no such file"),
+    ("scenario builds on a missing file", _text('from = "nowhere.toml"\n'), SIMULATE, r"field 'from': .*nowhere.toml: no such file"),
     ("montecarlo no address", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}",
                                                   "--scheduler", "notanaddress"],
      r"--scheduler 'notanaddress': not a Dask scheduler address"),

@@ -157,11 +157,10 @@ class Harness:
 
         vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
         effects = SimEffects(**{k: float(v) for k, v in asdict(s.effects).items()})
-        noise_arr = None if noise is None else np.ascontiguousarray(noise)
         start = time.perf_counter()
         status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
                                           len(sines), ptr(sines), len(steps), ptr(steps), len(forces), ptr(forces),
-                                          ctypes.byref(effects), ptr(noise_arr), n, s.plant_substeps, s.dt,
+                                          ctypes.byref(effects), ptr(noise), n, s.plant_substeps, s.dt,
                                           COMMAND["eta_d"].start, summary_from, ptr(x_log), ptr(cmd_log),
                                           ptr(tau_log), ptr(servo_log), iptr(status_log), iptr(sat_log), ptr(summary),
                                           ctypes.byref(flown))

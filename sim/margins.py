@@ -40,10 +40,8 @@ def _low_pass(s: np.ndarray, cutoff_hz: float) -> np.ndarray:
 def open_loop(sc: Scenario, axis: int, w: np.ndarray) -> np.ndarray:
     """L(j w) of the module docstring for one axis of ``sc``'s gains, motors and sensors."""
     s = 1j * w
-    g = sc.extensions
-    paper = sc.law == LAW_NAMES["paper"]
-    filters = np.zeros(4) if paper else g["filter_hz"]
-    tau_m, tau_f = (0.0, 1.0) if paper else g["motor_lead"]
+    g = sc.flown_extensions()
+    filters, (tau_m, tau_f) = g["filter_hz"], g["motor_lead"]
     lead = (tau_m * s + 1) / (tau_f * s + 1) if tau_m > 0 else 1.0
     k, a, b = sc.k_s[axis] + 1.0, sc.alpha[axis], sc.beta[axis]
     if sc.law == LAW_NAMES["pd"]:

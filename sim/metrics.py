@@ -82,7 +82,8 @@ def compute(s: Scenario, run: Run) -> dict:
     axes = ("roll", "pitch", "yaw")
     codes, counts = np.unique(run.statuses[run.statuses != 0], return_counts=True)
     sat = run.saturation if run.saturation is not None else np.zeros(t.size, int)
-    envelope = s.law != LAW_NAMES["paper"] and s.extensions["envelope"][0] > 0
+    flown = s.flown_extensions()
+    envelope = flown["envelope"][0] > 0
     return {
         "scenario": s.name,
         "law": next(name for name, code in LAW_NAMES.items() if code == s.law),
@@ -103,7 +104,7 @@ def compute(s: Scenario, run: Run) -> dict:
         "true_attitude_error_max_deg_after_5s": _max(true_deg[late]),
         "true_attitude_error_rms_deg_after_5s": _rms(true_deg[late]),
         "tilt_max_deg": _extreme(lambda a: np.degrees(np.max(a)), tilt(run)),
-        "tilt_limit_deg": float(np.degrees(s.extensions["tilt_max"][0])) if envelope else None,
+        "tilt_limit_deg": float(np.degrees(flown["tilt_max"][0])) if envelope else None,
         "position_error_rms_m": _rms(e_pos),
         "position_error_max_after_10s_m": _max(e_pos[t >= POSITION_FROM_S]),
         "servo_delta_max_deg": _extreme(lambda a: np.degrees(np.max(np.abs(a))), delta),

@@ -15,15 +15,16 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.params import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, N_STATE, REFERENCE_FIELDS, STATE,
+from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, N_STATE, PAPER_OFF, REFERENCE_FIELDS, STATE,
                                  gain_violation, layout_size)
 
 LAWS = LAW_NAMES
-#: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, entries,
-#: factor from the file's unit to the struct's).  Each defaults to tri_gains_default()'s.
-EXTENSION_GAINS = (("envelope", "envelope", 1, 1.0), ("tilt_max", "tilt_max_deg", 1, math.pi / 180),
-                   ("thrust_range", "thrust_range", 2, 1.0), ("observer", "observer_rad_s", 1, 1.0),
-                   ("filter_hz", "filter_hz", 4, 1.0), ("motor_lead", "motor_lead_s", 2, 1.0))
+#: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, factor
+#: from the file's unit to the struct's).  Each defaults to tri_gains_default()'s; sizes are GAIN_FIELDS'.
+EXTENSION_GAINS = (("envelope", "envelope", 1.0), ("tilt_max", "tilt_max_deg", math.pi / 180),
+                   ("thrust_range", "thrust_range", 1.0), ("observer", "observer_rad_s", 1.0),
+                   ("filter_hz", "filter_hz", 1.0), ("motor_lead", "motor_lead_s", 1.0))
+_GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
 FORCE_AXES = {"x": 0, "y": 1, "z": 2}  # components of the force disturbance in {I}
 #: Shapes of a force disturbance, as sim_harness.c codes them: a step from at_s; a 1 - cos gust of
@@ -91,7 +92,7 @@ class Noise:
     channel (STATE_FIELDS order), white, or band-limited by a first-order low-pass of
     ``bandwidth_hz`` (same standard deviation), drawn from numpy's PCG64 with ``seed``."""
 
-    sigma: tuple[float, ...] = (0.0,) * 12
+    sigma: tuple[float, ...] = (0.0,) * N_STATE
     bandwidth_hz: float = 0.0  # 0: white at the controller rate
     seed: int = 0
 
@@ -167,6 +168,15 @@ class Scenario:
 
     def with_law(self, law: int) -> "Scenario":
         return replace(self, law=law)
+
+    def flown_extensions(self) -> dict:
+        """The extensions' gains as tri_controller_init keeps them: with law "paper", the entries of
+        core.layout.PAPER_OFF set to 0."""
+        out = {k: np.array(v, float) for k, v in self.extensions.items()}
+        if self.law == LAWS["paper"]:
+            for name, i in PAPER_OFF:
+                out[name][i] = 0.0
+        return out
 
     def times(self) -> np.ndarray:
         """Controller sample times t_k = k dt [s], k = 0 .. n_steps - 1."""
@@ -445,7 +455,8 @@ def _extension_gains(where: str, gains: dict) -> dict:
     """The extensions' gains of a [gains] table, tri_gains_default()'s where absent, checked as
     tri_controller_init checks them (core.layout.GAIN_RELATIONS)."""
     out = {}
-    for name, key, n, unit in EXTENSION_GAINS:
+    for name, key, unit in EXTENSION_GAINS:
+        n = _GAIN_SIZE[name]
         if name == "envelope":
             value = gains.get(key, bool(GAIN_DEFAULTS[name][0]))
             if not isinstance(value, bool):
@@ -457,7 +468,7 @@ def _extension_gains(where: str, gains: dict) -> dict:
             out[name] = _vec(where, gains, key, n, default=GAIN_DEFAULTS[name]) * unit
     broken = gain_violation({k: list(v) if v.size > 1 else float(v[0]) for k, v in out.items()})
     if broken is not None:
-        key = next(k for name, k, _, _ in EXTENSION_GAINS if name == broken.field)
+        key = next(k for name, k, _ in EXTENSION_GAINS if name == broken.field)
         raise ScenarioError(f"{where}: field '{key}' {broken.why}")
     return out
 
@@ -604,7 +615,7 @@ def load_scenario(path: Path | str) -> Scenario:
         raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make no controller step")
 
     gains = _table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h",
-                                              *(key for _, key, _, _ in EXTENSION_GAINS)))
+                                              *(key for _, key, _ in EXTENSION_GAINS)))
     where = f"{path} [gains]"
     law = gains.get("law", "rise")
     if law not in LAWS:
