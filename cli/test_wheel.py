@@ -84,7 +84,8 @@ def downstream(tmp_path):
 def test_the_wheel_ships_data_and_no_tests(installed):
     _, pkg, _, _ = installed
     files = set(_snapshot(pkg))
-    assert {"params/paper.toml", "scenarios/paper.toml", "sim/sim_harness.c", "verify/pil/pil_main.c",
+    assert {"params/paper.toml", "scenarios/paper.toml", "scenarios/suite/hover.toml", "scenarios/suite/combined.toml",
+            "sim/sim_harness.c", "verify/pil/pil_main.c",
             "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c"} <= files
     assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_")]
     assert (pkg.parent / "tririse-0.1.0.dist-info" / "licenses" / "LICENSE").is_file()
@@ -106,6 +107,8 @@ def test_every_command_works_from_the_wheel_outside_the_checkout(installed, down
     assert "all functions agree" in run("verify", "--generated", "firmware/tricopter", "-n", "20").stdout
     run("simulate", "hover.toml", "--out", "sim", "--generated", "firmware/tricopter")
     assert {"metrics.json", "timeseries.csv", "attitude_errors.png"} <= {p.name for p in (downstream / "sim").iterdir()}
+    run("suite", "--out", "suite", "--generated", "generated")  # the shipped suite, found in the installation
+    assert {"suite.json", "suite.md", "suite.png"} <= {p.name for p in (downstream / "suite").iterdir()}
     refused = run("generate", "--out", ".", ok=False)  # the repository itself: refused, nothing deleted
     assert refused.returncode == 2 and "NOTES.md" in refused.stderr
     assert (downstream / "NOTES.md").read_text() == "the user's own notes"
