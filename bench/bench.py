@@ -24,6 +24,8 @@ import timeit
 from collections.abc import Callable
 from pathlib import Path
 
+from dataclasses import dataclass
+
 import numpy as np
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
@@ -31,6 +33,7 @@ from sympy.printing.c import C99CodePrinter
 from tririse.codegen.c_printer import n_operations
 from tririse.codegen.outputs import render
 from tririse.codegen.generate import all_functions, casadi_function
+from tririse.core.layout import SATURATION, STATE
 from tririse.core.params import Vehicle
 from tririse.derive.symbols import PARAMS
 
@@ -168,6 +171,73 @@ def ref_allocation(p) -> np.ndarray:
     return np.column_stack([oracle.allocation_solve(p, e) for e in np.eye(4)]).ravel()
 
 
+@dataclass(frozen=True)
+class StepCase:
+    """A tri_controller_step benchmarked from the controller after one step of the paper's state: the
+    measurement moved by ``edit`` (state index -> offset), and the saturation bits it must give, which
+    select the allocation's path."""
+
+    name: str
+    doc: str
+    edit: tuple[tuple[int, float], ...]
+    bits: tuple[str, ...]
+
+    def measurement(self, y) -> np.ndarray:
+        y = np.array(y, float)
+        for i, dy in self.edit:
+            y[i] += dy
+        return y
+
+
+_ETA, _OMEGA = STATE["eta"].start, STATE["omega_body"].start
+#: The steps measured: unsaturated, and one for each path of the saturating allocation.
+STEP_CASES = (
+    StepCase("controller_step", "unsaturated", (), ()),
+    StepCase("controller_step_yaw", "saturated: yaw beyond the servo's slew (thrust met, yaw on the line)",
+             ((_ETA + 2, 2.0),), ("SAT_SERVO", "SAT_YAW")),
+    StepCase("controller_step_thrust", "saturated: pitch that takes the thrust (the 18 candidates)",
+             ((_ETA + 1, 1.0), (_OMEGA + 1, 8.0)), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
+    StepCase("controller_step_pitch", "saturated: more pitch than the motors give (pitch at its most)",
+             ((_ETA + 1, 1.0), (_OMEGA + 1, 30.0)),
+             ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW")),
+)
+
+
+def check_step_cases(exe: Path) -> None:
+    """Each step case is the step it names: status OK and exactly its saturation bits."""
+    out = subprocess.run([str(exe), "0", "1"], capture_output=True, text=True, check=True).stdout
+    got = {line.split()[0]: line.split()[1:] for line in out.splitlines()}
+    for c in STEP_CASES:
+        status, bits = int(got[f"c_{c.name}"][1]), int(got[f"c_{c.name}"][2])
+        want = sum(SATURATION[b] for b in c.bits)
+        if status != OK or bits != want:
+            raise RuntimeError(f"bench: step case {c.name} gave status {status}, saturation {bits}, not 0, {want}")
+
+
+def step_rows(c_ns: dict, ir: dict, numpy_ns: float) -> list[dict]:
+    """One row per step case: ns and instructions per call without the restore's, and the case's
+    instructions over the unsaturated step's."""
+    def less_restore(table, name):
+        if table.get(name) is None or table.get("c_controller_restore") is None:
+            return None
+        return table[name] - table["c_controller_restore"]
+
+    unsaturated = less_restore(ir, "c_controller_step")
+    rows = []
+    for c in STEP_CASES:
+        ns, count = less_restore(c_ns, f"c_{c.name}"), less_restore(ir, f"c_{c.name}")
+        numpy = numpy_ns if not c.bits else None
+        rows.append({"function": "tri_controller_step", "inputs": f"scenarios/paper.toml at t = 50 s, {c.doc}",
+                     "case": c.name, "saturation": list(c.bits),
+                     "generated_ns": ns, "numpy_ns": numpy, "speedup_vs_numpy": numpy / ns if numpy else None,
+                     "generated_instructions_per_call": count,
+                     "over_unsaturated": count / unsaturated if count is not None and unsaturated else None,
+                     "sympy_c_ns": None, "speedup_vs_sympy_c": None, "sympy_c_instructions_per_call": None,
+                     "casadi_n_instructions": None, "casadi_operations": None, "symforce_ns": None,
+                     "speedup_vs_symforce": None, "symforce_instructions_per_call": None, "symforce_total_ops": None})
+    return rows
+
+
 def step_inputs(generated_dir: Path) -> dict[str, np.ndarray]:
     """tri_controller_step's inputs at t = 50 s of scenarios/paper.toml's closed loop (C in the
     loop): parameters, gains, measurement and reference, as a flight computer would see them."""
@@ -207,11 +277,12 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
                              for a in spec.outputs)})
     table = [f'{{"{impl}_{s.name}", bench_{impl}_{s.name}, dump_{s.name}}}' for s in specs
              for impl in ("c", "sympy", *(("symforce",) if s.name in symforce_names else ()))]
-    table.append('{"c_controller_step", bench_c_controller_step, dump_controller_step}')
+    table.append('{"c_controller_restore", bench_c_controller_restore, dump_controller_restore}')
+    table += [f'{{"c_{c.name}", bench_c_{c.name}, dump_{c.name}}}' for c in STEP_CASES]
+    arrays = [_c_array(f"step_{k}", step[key]) for k, key in (("p", "p"), ("g", "gains"), ("y", "y"), ("r", "r"))]
+    arrays += [_c_array(f"step_y_{c.name}", c.measurement(step["y"])) for c in STEP_CASES]
     return render(TEMPLATE, sympy_c=sympy_c, functions=functions, p_vec=_c_array("p_vec", [0.0] * len(PARAMS)),
-                  step_arrays=[_c_array(f"step_{k}", step[key]) for k, key in (("p", "p"), ("g", "gains"), ("y", "y"),
-                                                                                ("r", "r"))],
-                  table=table)
+                  step_arrays=arrays, step_cases=STEP_CASES, table=table)
 
 
 EIGEN = Path("/usr/include/eigen3")
@@ -375,6 +446,7 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
         step = step_inputs(Path(generated_dir).resolve())
         exe, sf_ops = build(Path(generated_dir).resolve(), tmp, specs, inputs, step)
         agree = agreement(exe)
+        check_step_cases(exe)
         bad = {k: v for k, v in agree.items() if not v < 1e-9}
         if bad:
             raise RuntimeError(f"an alternative computes something else than the generated C: {bad}")
@@ -382,7 +454,8 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
         say(f"  timing C: {REPEATS} repeats of {CALLS} calls, median ...")
         c_ns = time_c(exe)
         say("  counting instructions under callgrind ...")
-        names = [f"{impl}_{s.name}" for s in specs for impl in ("c", "sympy", "symforce")] + ["c_controller_step"]
+        names = [f"{impl}_{s.name}" for s in specs for impl in ("c", "sympy", "symforce")]
+        names += ["c_controller_restore"] + [f"c_{c.name}" for c in STEP_CASES]
         ir = callgrind(exe, tmp, names) if shutil.which("valgrind") else {n: None for n in names}
     say("  timing the numpy reference ...")
     np_ns = time_numpy(vehicle, inputs)
@@ -409,11 +482,5 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
     ctl.step(step["y"], step["r"], 1e-3)
     numpy_step = statistics.median(timeit.repeat(lambda: ctl.step(step["y"], step["r"], 1e-3), number=200,
                                                  repeat=7)) / 200 * 1e9
-    rows.append({"function": "tri_controller_step", "inputs": "scenarios/paper.toml at t = 50 s",
-                 "generated_ns": c_ns["c_controller_step"], "numpy_ns": numpy_step,
-                 "speedup_vs_numpy": numpy_step / c_ns["c_controller_step"],
-                 "generated_instructions_per_call": ir["c_controller_step"],
-                 "sympy_c_ns": None, "speedup_vs_sympy_c": None, "sympy_c_instructions_per_call": None,
-                 "casadi_n_instructions": None, "casadi_operations": None, "symforce_ns": None,
-                 "speedup_vs_symforce": None, "symforce_instructions_per_call": None, "symforce_total_ops": None})
+    rows += step_rows(c_ns, ir, numpy_step)
     return {"functions": rows, "agreement_with_generated": agree}

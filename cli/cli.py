@@ -311,12 +311,17 @@ def _bench(args) -> int:
     _say(f"\n  {'function':<24}{'C ns':>8}{'sympy-C':>9}{'SymForce':>9}{'numpy':>10}{'x numpy':>9}"
          f"{'Ir C':>7}{'Ir sympy':>9}{'Ir SymF':>8}{'ops C':>7}{'ops SymF':>9}")
     for r in result["functions"]:
-        _say(f"  {r['function']:<24}{r['generated_ns']:>8.1f}{_num(r['sympy_c_ns'], '.1f'):>9}{_num(r['symforce_ns'], '.1f'):>9}"
-             f"{r['numpy_ns']:>10.0f}{r['speedup_vs_numpy']:>9.0f}{_num(r['generated_instructions_per_call'], '.0f'):>7}"
+        _say(f"  {r.get('case', r['function']):<24}{r['generated_ns']:>8.1f}{_num(r['sympy_c_ns'], '.1f'):>9}"
+             f"{_num(r['symforce_ns'], '.1f'):>9}{_num(r['numpy_ns'], '.0f'):>10}{_num(r['speedup_vs_numpy'], '.0f'):>9}"
+             f"{_num(r['generated_instructions_per_call'], '.0f'):>7}"
              f"{_num(r['sympy_c_instructions_per_call'], '.0f'):>9}{_num(r['symforce_instructions_per_call'], '.0f'):>8}"
              f"{_num(r['casadi_operations'], 'd'):>7}{_num(r['symforce_total_ops'], 'd'):>9}")
     _say("  ns: median per call at -O2 (ratios from this one run); Ir: instructions per call under callgrind, libm "
          "included; ops: CasADi operations after CSE, SymForce's 'Total ops'")
+    steps = [r for r in result["functions"] if r.get("saturation")]
+    if all(r["over_unsaturated"] is not None for r in steps):
+        _say("  saturated steps over the unsaturated one, in instructions: "
+             + ", ".join(f"{r['case'].removeprefix('controller_step_')} {r['over_unsaturated']:.2f}x" for r in steps))
     g, sim = result["regeneration"], result["simulation"]
     _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, unchanged {g['regenerate_unchanged_s']:.2f} s")
     _say(f"  simulation of {sim['scenario']}: {sim['simulated_s']:g} s in {sim['wall_s']:.3f} s wall = "

@@ -19,7 +19,7 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
+from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
                                  PAPER_OFF, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
                                  SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
 from tririse.core.params import Vehicle
@@ -195,7 +195,7 @@ def input_hash(specs, vehicle: Vehicle) -> str:
         # the core.layout tables rendered into the files (a changed default or code is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
                         GAIN_DEFAULTS, GAIN_RELATIONS, PARAM_RANGES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
-                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX)),
+                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
                       for name in sorted(outputs().values())},
     }
@@ -247,7 +247,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
                                                   "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
-               "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
+               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
                                                  [_c_relation(r.expr, "g", GAIN_FIELDS) for r in GAIN_RELATIONS]),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
@@ -255,7 +255,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",
                "filter_hz": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["filter_hz"]),
                "motor_lead": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["motor_lead"]),
-               "gain_relations": GAIN_RELATIONS, "paper_off_doc": _paper_off_doc(),
+               "gain_relations": GAIN_RELATIONS, "param_relations": PARAM_RELATIONS, "paper_off_doc": _paper_off_doc(),
                "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
                "filter_fields": _filter_fields(),
                "filter_terms": [t for f in _filter_fields() for t in f["terms"]],

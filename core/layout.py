@@ -188,6 +188,12 @@ LAW_NAMES = {c.name.removeprefix("LAW_").lower(): c.value for c in LAW_CODES}
 SATURATION = {c.name: c.value for c in SATURATION_BITS}
 LAW = {c.name: c.value for c in LAW_CODES}
 
+#: What rounding may leave off a limit in the saturating allocation, in units of tri_real's epsilon
+#: times f_max [N] (for thrusts, and for the tail thrust's distance from the window's edges): a point
+#: that far outside still counts as on the limit, and a level that close to its demand as met (the
+#: TRI_SAT_* bits).
+ALLOCATION_ROUNDING = 64.0
+
 #: Longest controller period tri_controller_step accepts [s] (TRI_DT_MAX); a longer one means a
 #: stalled loop.
 DT_MAX = 0.1
@@ -235,7 +241,12 @@ PARAM_RELATIONS: tuple[Relation, ...] = (
     Relation("f_max", "f_max > f_min", "must exceed f_min"),
     Relation("delta_max", "k * sin(delta_max) < l3 * cos(delta_max)",
              "k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts "
-             "(derive.allocation.fixed_servo_inverse)"),
+             "(derive.allocation.pitch_lever)"),
+    # f_min / f_max in [0, 1) keeps every product within two parameters' magnitude (no float overflow)
+    Relation("f_min", "f_min / f_max * 2.0 * l * sin(alpha) <= l3 * cos(delta_max) - k * sin(delta_max) and "
+             "f_min / f_max * (l3 + k) <= 2.0 * l * sin(alpha)",
+             "is so close to f_max that no thrusts balance the pitch torque at some servo angle "
+             "(the saturating allocation needs lambda = 0 to fit)"),
 )
 
 

@@ -131,29 +131,38 @@ def linear_inverse_with(A_inv: sp.Matrix) -> sp.Matrix:
     return structured * sp.Matrix([sym.T, *sym.tau])
 
 
+#: The front motors' collective and differential thrust, u = f_1 + f_2 and v = f_1 - f_2 [N].
+sum_front, diff_front = sp.symbols("u v", real=True)
+
+
 @cache
-def fixed_servo_inverse() -> sp.Matrix:
-    """Eq. (3) rows T, tau_phi, tau_theta solved for (f_1, f_2, f_3) at a given servo angle delta:
-    the 3x3 matrix F(delta) [1, 1/m] with f = F (T, tau_phi, tau_theta).  The saturating allocation
-    of tri_controller_step uses it once delta is at its limit: the three motors then keep thrust,
-    roll and pitch and give up yaw.  Its determinant is
-    -2 l cos(alpha) ((l sin(alpha) + l3) cos(delta) - k sin(delta)); its first column, the thrust
-    direction, is positive while k tan|delta| < l3 (``thrust_direction_is_positive``), which
-    tri_controller_init requires of delta_max (86.3 deg for the paper's vehicle).
-    """
-    rows = wrench()[0:3, 0]
-    B = rows.jacobian(sym.f_rotor)
-    return B.inv(method="ADJ").applyfunc(sp.factor)  # the adjugate: a third faster here than elimination
+def reduced_rows() -> sp.Matrix:
+    """Eq. (3) in the variables of the saturating allocation (u, v, a_3, b_3) [N]: the wrench rows
+    with f_1 = (u + v) / 2, f_2 = (u - v) / 2.  By the mirror symmetry of the front motors,
+    tau_phi depends on v alone and T, tau_theta, tau_psi on (u, a_3, b_3) alone, and T not on b_3
+    (the side force is horizontal): ``reduced_structure_holds``.  tri_controller_step's allocation
+    is built on this: roll fixes v, and the other three rows act on u and the tail's thrust."""
+    at = {sym.f_rotor[0]: (sum_front + diff_front) / 2, sym.f_rotor[1]: (sum_front - diff_front) / 2}
+    return _tail_linear_wrench().subs(at, simultaneous=True).applyfunc(sp.expand)
 
 
-def thrust_direction_is_positive() -> bool:
-    """Not in the paper: with D = (l sin(alpha) + l3) cos(delta) - k sin(delta), the thrust column of
-    ``fixed_servo_inverse`` is ((l3 cos(delta) - k sin(delta)) / 2D, the same, l sin(alpha) / D):
-    positive for 0 <= delta < atan(l3 / k), and for negative delta since sin(delta) < 0 there."""
-    D = (sym.l * sp.sin(sym.alpha) + sym.l3) * sp.cos(sym.delta) - sym.k * sp.sin(sym.delta)
-    expected = sp.Matrix([(sym.l3 * sp.cos(sym.delta) - sym.k * sp.sin(sym.delta)) / (2 * D)] * 2
-                         + [sym.l * sp.sin(sym.alpha) / D])
-    return all(sp.simplify(x - y) == 0 for x, y in zip(fixed_servo_inverse()[:, 0], expected))
+def reduced_structure_holds() -> bool:
+    """Not in the paper: the structure of ``reduced_rows`` that the C allocation relies on, with the
+    signs it uses: tau_phi = l cos(alpha) v; T = u + a_3; tau_theta's u coefficient -l sin(alpha) < 0;
+    and no other dependence."""
+    T, roll, pitch, yaw = reduced_rows()
+    u, v, a3, b3 = sum_front, diff_front, tail_a, tail_b
+    zero = [sp.diff(roll, x) for x in (u, a3, b3)] + [sp.diff(e, v) for e in (T, pitch, yaw)] + [sp.diff(T, b3)]
+    return (all(z == 0 for z in zero) and sp.diff(roll, v) == sym.l * sp.cos(sym.alpha)
+            and sp.diff(T, u) == 1 and sp.diff(T, a3) == 1 and sp.diff(pitch, u) == -sym.l * sp.sin(sym.alpha))
+
+
+def pitch_lever(delta: sp.Expr) -> sp.Expr:
+    """Not in the paper: q(delta) [m], the pitch torque of a unit tail thrust at servo angle delta,
+    l3 cos(delta) - k sin(delta) (the tau_theta row at (a_3, b_3) = (cos, sin)).  It is positive while
+    k tan(delta) < l3, which tri_controller_init requires of delta_max (86.3 deg for the paper's
+    vehicle): then over the servo's window it is concave, its minimum at an end of the window."""
+    return reduced_rows()[2].subs({sum_front: 0, tail_a: sp.cos(delta), tail_b: sp.sin(delta)})
 
 
 def allocation_matrix() -> sp.Matrix:

@@ -56,12 +56,11 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (), (Arg("A_inv", 16, "1, 1/m", "row-major 4x4"),), (),
             (sp.Matrix(list(allocation.inverse_matrix())),)),
         FunctionSpec(
-            "allocation_fixed_servo", "Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle",
-            "the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of "
-            "tri_controller_step uses it once delta is at a limit",
-            (Arg("delta", 1, "rad", "tail servo angle, k tan|delta| < l3", scalar=True),),
-            (Arg("F", 9, "1, 1/m", "row-major 3x3; column 0, the thrust direction, is positive"),),
-            (sp.Matrix([sym.delta]),), (sp.Matrix(list(allocation.fixed_servo_inverse())),)),
+            "allocation_matrix", "Eq. (3), linear part",
+            "the matrix A with (T, tau) = A (f1, f2, f3 cos(delta), f3 sin(delta)); tri_controller_init computes it "
+            "once for the saturating allocation",
+            (), (Arg("A", 16, "1, m", "row-major 4x4"),), (),
+            (sp.Matrix(list(allocation.allocation_matrix())),)),
         FunctionSpec(
             "envelope_limits", "Not in the paper: the thrust and tilt envelope (derive/envelope.py)",
             "the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; "

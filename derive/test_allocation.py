@@ -48,15 +48,18 @@ def test_simplified_wrench_misses_the_yaw_torque_of_the_tilted_tail():
     assert abs(float(lost[2]) + float(PAPER[sym.k]) * 1.5 * np.sin(np.radians(20))) < 1e-12
 
 
-def test_fixed_servo_inverse_solves_the_first_three_rows_of_eq3():
-    B = a.wrench()[0:3, 0].jacobian(sym.f_rotor)
-    assert (a.fixed_servo_inverse() * B).applyfunc(sp.simplify) == sp.eye(3)
+def test_roll_fixes_the_front_difference_and_the_other_rows_act_on_the_sum_and_the_tail():
+    assert a.reduced_structure_holds()
+    back = a.reduced_rows().subs({a.sum_front: sym.f_rotor[0] + sym.f_rotor[1],
+                                  a.diff_front: sym.f_rotor[0] - sym.f_rotor[1]})
+    assert (back - a._tail_linear_wrench()).applyfunc(sp.expand) == sp.zeros(4, 1)
 
 
-def test_thrust_direction_at_a_fixed_servo_is_positive_within_the_travel():
-    assert a.thrust_direction_is_positive()
-    # numerically: positive up to atan(l3 / k) = 86.3 deg for the paper's vehicle, negative beyond
-    column = a.fixed_servo_inverse()[:, 0].subs(PAPER)
+def test_pitch_lever_is_positive_up_to_the_servo_angle_where_the_tail_stops_lifting():
+    q = a.pitch_lever(sym.delta)
+    assert sp.simplify(q - (sym.l3 * sp.cos(sym.delta) - sym.k * sp.sin(sym.delta))) == 0
+    # positive up to atan(l3 / k) = 86.3 deg for the paper's vehicle, negative beyond; concave there
     limit = np.degrees(np.arctan(float(PAPER[sym.l3] / PAPER[sym.k])))
-    assert all(float(x.subs(sym.delta, sp.rad(limit - 0.5))) > 0 for x in column)
-    assert float(column[0].subs(sym.delta, sp.rad(limit + 0.5))) < 0
+    qn = q.subs(PAPER)
+    assert float(qn.subs(sym.delta, sp.rad(limit - 0.5))) > 0 > float(qn.subs(sym.delta, sp.rad(limit + 0.5)))
+    assert sp.simplify(sp.diff(q, sym.delta, 2) + q) == 0  # q'' = -q < 0 where q > 0

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:4f3641e614cd689a1e01007cd6da8f407ce64dd3b30f990f1d753c6a82a8f157
+# Input hash: sha256:018be38bda24e0095e822f9005194d7edcba8bbd2c1909005bd4e553bbc3dd5d
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:4f3641e614cd689a1e01007cd6da8f407ce64dd3b30f990f1d753c6a82a8f157
+ * Input hash: sha256:018be38bda24e0095e822f9005194d7edcba8bbd2c1909005bd4e553bbc3dd5d
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -177,6 +177,7 @@ typedef struct tri_controller {
   tri_real side_force;  /* [N] f3 sin(delta) of the previous command, for the acceleration estimates */
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
+  tri_real A[16];       /* tri_allocation_matrix of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
   tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
@@ -257,11 +258,10 @@ int tri_rigid_body(const tri_params *p, const tri_real x[12], const tri_real F_B
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
 int tri_allocation_inverse(const tri_params *p, tri_real A_inv[16]);
 
-/* Eq. (3) rows T, tau_phi, tau_theta, inverted at a fixed servo angle: the matrix F(delta) with (f1, f2, f3) = F (T, tau_phi, tau_theta); the saturating allocation of tri_controller_step uses it once delta is at a limit.
- *   in  delta [rad] tail servo angle, k tan|delta| < l3
- *   out F[9] [1, 1/m] row-major 3x3; column 0, the thrust direction, is positive
+/* Eq. (3), linear part: the matrix A with (T, tau) = A (f1, f2, f3 cos(delta), f3 sin(delta)); tri_controller_init computes it once for the saturating allocation.
+ *   out A[16] [1, m] row-major 4x4
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL. */
-int tri_allocation_fixed_servo(const tri_params *p, tri_real delta, tri_real F[9]);
+int tri_allocation_matrix(const tri_params *p, tri_real A[16]);
 
 /* Not in the paper: the thrust and tilt envelope (derive/envelope.py): the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; tri_controller_init computes them once.
  *   in  *gains (tri_gains) controller gains
@@ -293,8 +293,12 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
  * c->status: TRI_ERR_ARG if law is unknown; TRI_ERR_PARAMS if a parameter is NaN, infinite, not
  * positive (f_min: negative), non-zero of a magnitude outside [1e-15, 1e+15], alpha or delta_max
- * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
- * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
+ * is not in (0, pi/2), or one of these rules fails:
+ *   J violates the triangle inequality of a rigid body;
+ *   f_max must exceed f_min;
+ *   delta_max k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts (derive.allocation.pitch_lever);
+ *   f_min is so close to f_max that no thrusts balance the pitch torque at some servo angle (the saturating allocation needs lambda = 0 to fit);
+ * TRI_ERR_GAINS if a gain is not
  * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
  *   envelope must be 0 (off) or 1 (on);
  *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
@@ -309,10 +313,10 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
  * tau_theta, tau_psi] [N, N m] to rotor thrusts f[3] [N] within [f_min, f_max] and a servo angle
- * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max), with the priority described at
- * tri_controller_step; *saturation gets the TRI_SAT_* bits.  Returns TRI_ERR_NULL, TRI_ERR_PARAMS
- * (the checks of tri_controller_init), TRI_ERR_ARG if wrench is not finite or the servo range is empty,
- * TRI_ERR_NUMERIC if wrench is so large that a result overflows, else TRI_OK. */
+ * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max): the exact inverse if it fits,
+ * else the allocation described at tri_controller_step; *saturation gets the TRI_SAT_* bits.
+ * Returns TRI_ERR_NULL, TRI_ERR_PARAMS (the checks of tri_controller_init), TRI_ERR_ARG if wrench is
+ * not finite or the servo range is empty, TRI_ERR_NUMERIC if a result is not finite, else TRI_OK. */
 int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation);
 
@@ -327,14 +331,16 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  * from the velocity and the command flown, and removed in the outer loop and in the acceleration
  * estimate of the reference attitude rates, which it would otherwise bias.
  *
- * Saturation.  The servo angle is clamped to +-delta_max and to delta_rate_max dt from the last
- * command (no slew limit on the first step).  If the servo or a motor meets a limit, the motors
- * are solved again at the clamped servo angle for (T, tau_phi, tau_theta) (tri_allocation_fixed_servo):
- * the roll-pitch torque keeps its direction and is scaled by the largest factor in [0, 1] that
- * some collective thrust can carry within [f_min, f_max]; the thrust is then the demand T moved
- * into the range that allows; the yaw torque is what remains.  cmd->saturation says what was given
- * up.  Anti-windup: the RISE roll and pitch integrators are held while TRI_SAT_ROLL_PITCH is set,
- * the yaw integrator while TRI_SAT_YAW is set.
+ * Saturation.  The servo may move within +-delta_max and delta_rate_max dt of the last command (no
+ * slew limit on the first step).  If the exact inverse leaves that window or a motor's [f_min,
+ * f_max], the command is the best one within the limits, over all four of f1, f2, f3 and delta, in
+ * this order: the roll-pitch torque keeps its direction, scaled by the largest factor in [0, 1]
+ * that fits; then the thrust is as close to T as that allows; then the yaw torque as close to its
+ * demand as both allow.  The servo angle is chosen for that, not clamped.  Bounded work, no
+ * iteration (docs/conventions.md).  cmd->saturation says exactly what was given up (to rounding:
+ * 64 epsilon of tri_real times f_max) and which limits the command is on.
+ * Anti-windup: the RISE roll and pitch integrators are held while TRI_SAT_ROLL_PITCH is set, the
+ * yaw integrator while TRI_SAT_YAW is set.
  *
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written).  Otherwise writes *cmd, status
  * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,

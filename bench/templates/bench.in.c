@@ -36,18 +36,33 @@ __attribute__((noinline)) static void bench_symforce_{{ fn.name }}(long n) { lon
 static void dump_{{ fn.name }}(void) { int i; {{ fn.dump }} printf("\n"); }
 {% endfor %}
 {#
-  bench_c_controller_step: tri_controller_step on a controller set up with the paper's gains.  The
-  measurement is held, so the RISE integrator would integrate a constant error and, after thousands of
-  calls, wind up into saturation: each call first restores w (three stores) to its value after the first
-  step, so that every call is the same unsaturated step.
+  bench_c_<case>: tri_controller_step from a saved controller (init, then one step of the paper's state at
+  t = 50 s) on the case's measurement: every call first restores the controller (a struct copy), so that
+  every call is the same step, saturated or not.  bench_c_controller_restore is the copy alone, which
+  the benchmark subtracts.  The empty asm keeps the compiler from moving the copy out of the loop.
 #}
 {% for array in step_arrays %}
 {{ array }}
 {% endfor %}
-static tri_controller CTL; static tri_command CMD; static tri_measurement Y; static tri_reference R; static tri_real W0[3];
-static void step_setup(void) { tri_params p; tri_gains g; memcpy(&p, step_p, sizeof p); memcpy(&g, step_g, sizeof g); memcpy(&Y, step_y, sizeof Y); memcpy(&R, step_r, sizeof R); tri_controller_init(&CTL, &p, &g, TRI_LAW_RISE); tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); memcpy(W0, CTL.w, sizeof W0); }
-__attribute__((noinline)) static void bench_c_controller_step(long n) { long i; for (i = 0; i < n; ++i) { Y.eta[0] += 1e-12; CTL.w[0] = W0[0]; CTL.w[1] = W0[1]; CTL.w[2] = W0[2]; tri_controller_step(&CTL, &Y, &R, 0.001, &CMD); sink += CMD.f[0]; } }
-static void dump_controller_step(void) { printf(" %.17g\n", CMD.f[0]); }
+static tri_controller CTL, CTL0; static tri_command CMD; static tri_reference R;
+{% for case in step_cases %}
+static tri_measurement Y_{{ case.name }};
+{% endfor %}
+static void step_setup(void) {
+  tri_params p; tri_gains g; tri_measurement y;
+  memcpy(&p, step_p, sizeof p); memcpy(&g, step_g, sizeof g); memcpy(&y, step_y, sizeof y); memcpy(&R, step_r, sizeof R);
+{% for case in step_cases %}
+  memcpy(&Y_{{ case.name }}, step_y_{{ case.name }}, sizeof y);
+{% endfor %}
+  tri_controller_init(&CTL0, &p, &g, TRI_LAW_RISE);
+  tri_controller_step(&CTL0, &y, &R, 0.001, &CMD);
+}
+__attribute__((noinline)) static void bench_c_controller_restore(long n) { long i; for (i = 0; i < n; ++i) { CTL = CTL0; __asm__ volatile("" ::: "memory"); sink += CTL.w[0]; } }
+static void dump_controller_restore(void) { printf(" %.17g\n", CTL.w[0]); }
+{% for case in step_cases %}
+__attribute__((noinline)) static void bench_c_{{ case.name }}(long n) { long i; for (i = 0; i < n; ++i) { CTL = CTL0; __asm__ volatile("" ::: "memory"); tri_controller_step(&CTL, &Y_{{ case.name }}, &R, 0.001, &CMD); sink += CMD.f[0]; } }
+static void dump_{{ case.name }}(void) { printf(" %.17g %d %d\n", CMD.f[0], CMD.status, CMD.saturation); }
+{% endfor %}
 static const struct { const char *name; void (*run)(long); void (*dump)(void); } BENCH[] = {{ '{' }}{{ table|join(", ") }}{{ '}' }};
 
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }

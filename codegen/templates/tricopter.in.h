@@ -115,6 +115,7 @@ typedef struct tri_controller {
   tri_real side_force;  /* [N] f3 sin(delta) of the previous command, for the acceleration estimates */
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
+  tri_real A[16];       /* tri_allocation_matrix of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
   tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
@@ -147,8 +148,11 @@ int {{ fn.name }}({{ fn.c_params }});
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
  * c->status: TRI_ERR_ARG if law is unknown; TRI_ERR_PARAMS if a parameter is NaN, infinite, not
  * positive (f_min: negative), non-zero of a magnitude outside [{{ magnitude_min }}, {{ magnitude_max }}], alpha or delta_max
- * is not in (0, pi/2), f_max <= f_min, J violates the triangle inequality, or k tan(delta_max) >= l3
- * (the tilted tail could no longer lift); TRI_ERR_GAINS if a gain is not
+ * is not in (0, pi/2), or one of these rules fails:
+{% for r in param_relations %}
+ *   {{ r.field }} {{ r.why }};
+{% endfor %}
+ * TRI_ERR_GAINS if a gain is not
  * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
 {% for r in gain_relations %}
  *   {{ r.field }} {{ r.why }};
@@ -160,10 +164,10 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
 
 /* The saturating allocation of tri_controller_step on its own: the wrench = [T, tau_phi,
  * tau_theta, tau_psi] [N, N m] to rotor thrusts f[3] [N] within [f_min, f_max] and a servo angle
- * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max), with the priority described at
- * tri_controller_step; *saturation gets the TRI_SAT_* bits.  Returns TRI_ERR_NULL, TRI_ERR_PARAMS
- * (the checks of tri_controller_init), TRI_ERR_ARG if wrench is not finite or the servo range is empty,
- * TRI_ERR_NUMERIC if wrench is so large that a result overflows, else TRI_OK. */
+ * *delta [rad] within [delta_lo, delta_hi] (cut to +-delta_max): the exact inverse if it fits,
+ * else the allocation described at tri_controller_step; *saturation gets the TRI_SAT_* bits.
+ * Returns TRI_ERR_NULL, TRI_ERR_PARAMS (the checks of tri_controller_init), TRI_ERR_ARG if wrench is
+ * not finite or the servo range is empty, TRI_ERR_NUMERIC if a result is not finite, else TRI_OK. */
 int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation);
 
@@ -178,14 +182,16 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  * from the velocity and the command flown, and removed in the outer loop and in the acceleration
  * estimate of the reference attitude rates, which it would otherwise bias.
  *
- * Saturation.  The servo angle is clamped to +-delta_max and to delta_rate_max dt from the last
- * command (no slew limit on the first step).  If the servo or a motor meets a limit, the motors
- * are solved again at the clamped servo angle for (T, tau_phi, tau_theta) (tri_allocation_fixed_servo):
- * the roll-pitch torque keeps its direction and is scaled by the largest factor in [0, 1] that
- * some collective thrust can carry within [f_min, f_max]; the thrust is then the demand T moved
- * into the range that allows; the yaw torque is what remains.  cmd->saturation says what was given
- * up.  Anti-windup: the RISE roll and pitch integrators are held while TRI_SAT_ROLL_PITCH is set,
- * the yaw integrator while TRI_SAT_YAW is set.
+ * Saturation.  The servo may move within +-delta_max and delta_rate_max dt of the last command (no
+ * slew limit on the first step).  If the exact inverse leaves that window or a motor's [f_min,
+ * f_max], the command is the best one within the limits, over all four of f1, f2, f3 and delta, in
+ * this order: the roll-pitch torque keeps its direction, scaled by the largest factor in [0, 1]
+ * that fits; then the thrust is as close to T as that allows; then the yaw torque as close to its
+ * demand as both allow.  The servo angle is chosen for that, not clamped.  Bounded work, no
+ * iteration (docs/conventions.md).  cmd->saturation says exactly what was given up (to rounding:
+ * {{ allocation_rounding|float|int }} epsilon of tri_real times f_max) and which limits the command is on.
+ * Anti-windup: the RISE roll and pitch integrators are held while TRI_SAT_ROLL_PITCH is set, the
+ * yaw integrator while TRI_SAT_YAW is set.
  *
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written).  Otherwise writes *cmd, status
  * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,

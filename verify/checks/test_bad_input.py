@@ -191,12 +191,12 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
 
 def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(lib, paper):
     """The fuzzer's finding: alpha = 5.5e-322 rad (subnormal), with a 211 kg vehicle and a reference 3.5e30 m
-    away, made the re-solve at the clamped servo angle divide by l sin(alpha) = 0: f3 was NaN with status
-    TRI_OK.  tri_controller_init now refuses such parameters (core.layout's magnitude bound), and a step
-    whose saturated command is not finite holds the last good one with TRI_ERR_NUMERIC (here reached by
-    writing the parameters into the plain-data controller after init)."""
+    away, made the re-solve at a clamped servo angle divide by l sin(alpha) = 0: f3 was NaN with status
+    TRI_OK.  tri_controller_init now refuses such parameters (core.layout's magnitude bound).  The
+    allocation uses the matrices init computed, so the same parameters written into the plain-data
+    controller after init do not reach it: every step's command is finite, and a step that fails
+    leaves the controller as it was."""
     from tririse.core.layout import layout_slices
-    from tririse.verify.oracle.controller import Controller
 
     at = layout_slices(PARAM_FIELDS)
     good = np.array(paper.controller.vector())
@@ -211,16 +211,15 @@ def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(
     status, c = lib.controller_init(params_struct(q), to_struct(TriGains, gains), 2)
     assert status == 0
     c.params.alpha = float(p[at["alpha"]][0])
-    py = Controller(p, gains, 2)
     y = np.array([1.5, -0.5, 1.5, 0, 0, 0, 0.0873, -0.0873, 0.1745, 0, 0, 0])
     r = np.array([2, 3.5295369653413445e30, 2, 0, 0.0628, 0, -0.00197, 0, 0, 0, -6.2e-5, 0, 0, 0])
-    statuses = []
+    saturated = 0
     for _ in range(3):
         before = bytes(c)
         cmd = lib.controller_step(c, y, r, 1e-3)
-        statuses.append(cmd.status)
+        assert cmd.status in (lib.status["OK"], lib.status["ERR_NUMERIC"])
         assert all(math.isfinite(v) for v in (*cmd.f, cmd.delta)) and _state_is_finite(c)
         if cmd.status == lib.status["ERR_NUMERIC"]:
             assert bytes(c) == before
-    assert lib.status["ERR_NUMERIC"] in statuses, statuses
-    assert lib.status["ERR_NUMERIC"] in [py.step(y, r, 1e-3)["status"] for _ in range(3)]  # the oracle agrees
+        saturated += cmd.saturation != 0
+    assert saturated  # the allocation was reached

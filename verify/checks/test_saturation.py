@@ -88,10 +88,10 @@ def test_random_demands_respect_the_limits_and_the_priority(lib, p):
             assert np.allclose(achieved[1:3], w[1:3], atol=1e-9), (w, flags)
         if not flags & (sat["SAT_ROLL_PITCH"] | sat["SAT_THRUST"]):
             assert abs(achieved[0] - w[0]) < 1e-9, (w, flags)
-        if not flags:
+        if not flags & (sat["SAT_ROLL_PITCH"] | sat["SAT_THRUST"] | sat["SAT_YAW"]):
             assert np.allclose(achieved, w, atol=1e-9)
         want = cr.saturate(p, w[0], w[1:], oracle.allocation_solve(p, w), servo)
-        assert want[3] == flags and np.allclose(want[0], f, atol=1e-12) and abs(want[1] - delta) < 1e-12
+        assert want[4] == flags and np.allclose(want[0], f, atol=1e-12) and abs(want[1] - delta) < 1e-12
 
 
 def test_allocate_refuses_bad_input(lib, p):

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PAPER_OFF, PITCH_LIMIT_DEG, STATE_FIELDS, REFERENCE_FIELDS, SATURATION, STATE, STATUS, \
+from tririse.core.layout import ALLOCATION_ROUNDING, DT_MAX, GAIN_FIELDS, LAW, PAPER_OFF, PITCH_LIMIT_DEG, STATE_FIELDS, REFERENCE_FIELDS, SATURATION, STATE, STATUS, \
     layout_slices
 
 from . import model
@@ -23,6 +23,7 @@ from . import model
 RISE, PD, PAPER = LAW["LAW_RISE"], LAW["LAW_PD"], LAW["LAW_PAPER"]
 OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERIC = (
     STATUS[n] for n in ("OK", "ERR_DT", "ERR_MEASUREMENT", "ERR_REFERENCE", "ERR_ATTITUDE", "ERR_THRUST", "ERR_NUMERIC"))
+EPS = float(np.finfo(float).eps)
 SAT_MOTOR, SAT_SERVO, SAT_THRUST, SAT_ROLL_PITCH, SAT_YAW = (
     SATURATION[n] for n in ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW"))
 PITCH_LIMIT = math.radians(PITCH_LIMIT_DEG)
@@ -162,47 +163,179 @@ def attitude_loop(p, gains, y, s, s0, nu, T):
     return u, tau, model.allocation_solve(p, np.array([T, *tau])), nu_dot
 
 
-def fixed_servo_solve(p, delta, w3):
-    """(f1, f2, f3) with (T, tau_phi, tau_theta) = w3 at servo angle delta: a numerical solve of the
-    first three rows of Eq. (3), whose columns are the wrenches of unit thrusts."""
-    B = np.column_stack([model.wrench(p, e, delta)[:3] for e in np.eye(3)])
-    return np.linalg.solve(B, np.asarray(w3, float))
+def _line(A, lam_tau_theta, t, box, f_lim, window):
+    """The b-intervals [(lo, hi)] of the tail thrusts (a0 + a1 b, b) with collective thrust t and the pitch
+    demand of level 1, front sum u = t - a in box, |(a, b)| in f_lim, the angle in window (cos, sin
+    pairs); and (a0, a1).  The same sets as tri_saturate's, computed in one pass over the constraints."""
+    det = A[2, 2] - A[2, 0]
+    a0, a1 = (lam_tau_theta - A[2, 0] * t) / det, -A[2, 3] / det
+    tol = ALLOCATION_ROUNDING * EPS * f_lim[1]
+    (c_lo, s_lo), (c_hi, s_hi) = window
+
+    def roots(R):
+        n = a1 * a1 + 1.0
+        disc = R * R * n - a0 * a0
+        if disc < -2.0 * R * tol * math.sqrt(n):
+            return None
+        h = math.sqrt(max(disc, 0.0))
+        return (-a0 * a1 - h) / n, (-a0 * a1 + h) / n
+
+    outer = roots(f_lim[1])
+    if outer is None:
+        return [], (a0, a1)
+    lo, hi = outer
+    # c0 + c1 b >= 0 for u >= u_lo, u <= u_hi, and the two edges of the window
+    for c0, c1 in ((t - a0 - box[0] + tol, -a1), (box[1] - t + a0 + tol, a1),
+                   (-s_lo * a0 + tol, c_lo - s_lo * a1), (s_hi * a0 + tol, s_hi * a1 - c_hi)):
+        if c1 > 0:
+            lo = max(lo, -c0 / c1)
+        elif c1 < 0:
+            hi = min(hi, -c0 / c1)
+        elif c0 < 0:
+            return [], (a0, a1)
+    if lo > hi:
+        return [], (a0, a1)
+    inner = roots(f_lim[0] - tol) if f_lim[0] > 0 else None
+    if inner is None or not (inner[1] > inner[0] and inner[1] > lo and inner[0] < hi):
+        return [(lo, hi)], (a0, a1)
+    r0, r1 = inner  # the inner circle removes (r0, r1)
+    if r0 <= lo:
+        return ([(r1, hi)] if r1 <= hi else []), (a0, a1)
+    return [(lo, r0)] + ([(r1, hi)] if r1 < hi else []), (a0, a1)
+
+
+def _in_window(edges, a, b, tol):
+    """Whether (a, b) lies between the window's edges (rows (cos, sin) of lo and hi), to tol [N]."""
+    return edges[0, 0] * b - edges[0, 1] * a >= -tol and a * edges[1, 1] - b * edges[1, 0] >= -tol
+
+
+def _closest_thrust(A, T, c, box, f_lim, window, tol):
+    """Level 2 when no point has thrust T: the point (a, b, u) of the feasible set whose thrust u + a is
+    closest to T, among its corners and the outer circle's points along the thrust's gradient."""
+    f_min, f_max = f_lim
+    edges = np.array(window)
+
+    def in_window(a, b):
+        return _in_window(edges, a, b, tol)
+
+    def u_of(a, b):
+        return (c - A[2, 2] * a - A[2, 3] * b) / A[2, 0]
+
+    n = A[2, 2:4]  # the strip's edges n . (a, b) = c - A20 u for u at either end of the box
+    cands = []
+    for u in box:
+        G = c - A[2, 0] * u
+        foot, across = G / (n @ n) * n, np.array([-n[1], n[0]]) / np.linalg.norm(n)
+        for e, R in zip(edges, f_lim):
+            r = G / (n @ e)
+            if f_min - tol <= r <= f_max + tol:
+                cands.append((*(r * e), u))
+            h2 = R * R - G * G / (n @ n)
+            if h2 >= -2.0 * R * tol:
+                for k in (-1.0, 1.0):
+                    a, b = foot + k * math.sqrt(max(h2, 0.0)) * across
+                    if in_window(a, b):
+                        cands.append((a, b, u))
+    for R in f_lim:
+        for e in edges:
+            a, b = R * e
+            if box[0] - tol <= u_of(a, b) <= box[1] + tol:
+                cands.append((a, b, u_of(a, b)))
+    grad = np.array([A[2, 0] - A[2, 2], -A[2, 3]])
+    if np.linalg.norm(grad) > 0:
+        for sign in (-1.0, 1.0):
+            a, b = sign * f_max * grad / np.linalg.norm(grad)
+            if in_window(a, b) and box[0] - tol <= u_of(a, b) <= box[1] + tol:
+                cands.append((a, b, u_of(a, b)))
+    if not cands:
+        return 0.0, 0.0, 2.0 * f_min  # rounding only, as in C
+    arr = np.array(cands)
+    return tuple(arr[int(np.argmin(np.abs(arr[:, 2] + arr[:, 0] - T)))])
 
 
 def saturate(p, T, tau, alloc, delta_range):
-    """The saturating allocation of tri_controller_step: roll and pitch first, then thrust, then yaw.
+    """The saturating allocation of tri_controller_step: lexicographically optimal over (f1, f2, f3,
+    delta) in the motor box and the servo window, roll-pitch first, then thrust, then yaw.
     alloc = (f1, f2, a3, b3) of the exact inverse, delta_range = (lo, hi) of the servo this step.
-    Returns f, delta, the side force f3 sin(delta), and the TRI_SAT_* bits."""
+    Returns f, delta, the side force f3 sin(delta), the thrust f1 + f2 + f3 cos(delta), and the
+    TRI_SAT_* bits.
+
+    In (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos, f3 sin) roll fixes v, and the allocation is a 2-D
+    problem in the tail's thrust (a, b) (docs/conventions.md).  Written again from that description
+    in numpy; its rounding conventions (ALLOCATION_ROUNDING) are tri_saturate's, so that the flags agree."""
     f_min, f_max, _, _ = model.limits(p)
     f1, f2, a3, b3 = alloc
     f, delta = np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3) if a3 > 0 else math.nan
     lo, hi = delta_range
-    d = float(np.clip(delta, lo, hi)) if a3 > 0 else (hi if b3 >= 0 else lo)
-    flags = SAT_SERVO if d != delta else 0
-    if not flags and np.all((f >= f_min) & (f <= f_max)):
-        return f, delta, b3, 0
-    flags |= SAT_YAW
-    direction = fixed_servo_solve(p, d, [1.0, 0.0, 0.0])
-    rp = fixed_servo_solve(p, d, [0.0, tau[0], tau[1]])
-    # the largest lambda in [0, 1] for which max_i (f_min - lambda rp_i) / dir_i <= min_j (f_max - ...) / dir_j
+    if a3 > 0 and lo <= delta <= hi and np.all((f >= f_min) & (f <= f_max)):
+        return f, delta, b3, T, 0
+    A = model.allocation_matrix(p)
+    tol = ALLOCATION_ROUNDING * EPS * f_max
+    window = ((math.cos(lo), math.sin(lo)), (math.cos(hi), math.sin(hi)))
+    edges = np.array(window)
+    flags = 0
+    # level 1: the largest lambda for which some u, and (a, b) in the sector annulus, meet roll and pitch
+    v1 = tau[0] / A[1, 0]
+    q = edges @ A[2, 2:4]  # the pitch lever at the window's edges
+    q_max = math.hypot(A[2, 2], A[2, 3]) if _in_window(edges, A[2, 2], A[2, 3], tol) else q.max()
+    g_min, g_max = f_min * q.min(), f_max * q_max
+    m0, M0 = 2.0 * A[2, 0] * f_max, 2.0 * A[2, 0] * f_min
+    kappa = -A[2, 0] * abs(v1)
     lam = 1.0
-    for i in range(3):
-        for j in range(3):
-            slope = rp[j] / direction[j] - rp[i] / direction[i]
-            room = f_max / direction[j] - f_min / direction[i]
-            if slope * lam > room:
-                lam = room / slope if room > 0 else 0.0
-    if lam < 1:
+    if abs(v1) > f_max - f_min:
+        lam = (f_max - f_min) / abs(v1)
+    pitch = None  # "least" / "most" when the pitch torque is at its extreme: one tail thrust left
+    if lam * (tau[1] - kappa) < g_min + m0:
+        lam, pitch = (g_min + m0) / (tau[1] - kappa), "least"
+    if lam * (tau[1] + kappa) > g_max + M0:
+        lam, pitch = (g_max + M0) / (tau[1] + kappa), "most"
+    lam = max(lam, 0.0)
+    if lam < 1.0:
         flags |= SAT_ROLL_PITCH
-    t_lo = np.max((f_min - lam * rp) / direction)
-    t_hi = np.min((f_max - lam * rp) / direction)
-    t = min(max(T, t_lo), t_hi)
-    if t != T:
-        flags |= SAT_THRUST
-    if flags & (SAT_THRUST | SAT_ROLL_PITCH):
+    v = lam * v1
+    box = (2.0 * f_min + abs(v), 2.0 * f_max - abs(v))
+    c = lam * tau[1]
+    det = A[2, 2] - A[2, 0]
+    yaw1 = (A[3, 2] - A[3, 0]) * (-A[2, 3] / det) + A[3, 3]
+    pieces = []
+    if pitch == "most" and _in_window(edges, A[2, 2], A[2, 3], tol):
+        a, b = f_max * A[2, 2:4] / math.hypot(A[2, 2], A[2, 3])
+        u = box[0]
+    elif pitch:
+        # the extreme lever at an edge of the window: the smaller one for the least torque
+        edge = edges[int(np.argmin(q) if pitch == "least" else np.argmax(q))]
+        a, b = (f_min if pitch == "least" else f_max) * edge
+        u = box[1] if pitch == "least" else box[0]
+    else:
+        # level 2: T if its line meets the set; level 3 then moves along it, where the yaw is linear in b
+        pieces, (a0, a1) = _line(A, c, T, box, (f_min, f_max), window)
+        if pieces:
+            yaw0 = A[3, 0] * (T - a0) + A[3, 2] * a0
+            want = (tau[2] - yaw0) / yaw1
+            options = [min(max(want, x), y) for x, y in pieces]
+            b = min(options, key=lambda x: abs(x - want))
+            if abs(b - want) > tol:
+                flags |= SAT_YAW
+            a = a0 + a1 * b
+            u = T - a
+        else:  # the closest of the corners and tangent points: one point, which fixes the yaw too
+            a, b, u = _closest_thrust(A, T, c, box, (f_min, f_max), window, tol)
+    if not pieces:
+        if abs(u + a - T) > tol:
+            flags |= SAT_THRUST
+        if abs(A[3, 0] * u + A[3, 2] * a + A[3, 3] * b - tau[2]) > tol * yaw1:
+            flags |= SAT_YAW
+    f = np.array([0.5 * (u + v), 0.5 * (u - v), math.hypot(a, b)])
+    delta = math.atan2(b, a) if f[2] > 0 else lo
+    at_limit = (f <= f_min + tol) | (f >= f_max - tol)
+    f = np.where(f <= f_min + tol, f_min, np.where(f >= f_max - tol, f_max, f))
+    if np.any(at_limit):
         flags |= SAT_MOTOR
-    f = np.clip(direction * t + lam * rp, f_min, f_max)
-    return f, d, f[2] * math.sin(d), flags
+    on_lo, on_hi = edges[0, 0] * b - edges[0, 1] * a <= tol, a * edges[1, 1] - b * edges[1, 0] <= tol
+    if on_lo or on_hi:  # on an edge of the window, to rounding
+        delta = lo if on_lo else hi
+        flags |= SAT_SERVO
+    return f, delta, b, u + a, flags
 
 
 @dataclass
@@ -273,8 +406,8 @@ class Controller:
         if self.started:
             lo, hi = max(lo, self.delta_last - rate * dt), min(hi, self.delta_last + rate * dt)
         with np.errstate(all="ignore"):
-            f, delta, side_force, flags = saturate(self.p, T, tau, alloc, (lo, hi))
-        if not np.all(np.isfinite([*f, delta, side_force])):  # degenerate parameters, as in C
+            f, delta, side_force, thrust, flags = saturate(self.p, T, tau, alloc, (lo, hi))
+        if not np.all(np.isfinite([*f, delta, side_force, thrust])):  # an overflow, as in C
             return self._hold(ERR_NUMERIC)
         if self.law != PD:
             self.s0 = s0
@@ -283,7 +416,7 @@ class Controller:
             self.nu = np.where(held, self.nu, self.nu + dt * nu_dot)
         self.started = True
         d_hat, self.z, self.d = self.d, z_next, d_next
-        self.thrust_last = T if not flags else float(f[0] + f[1] + f[2] * math.cos(delta))
+        self.thrust_last = float(thrust)
         lead = split_gains(self.gains)["motor_lead"]
         if lead[0] > 0:
             f, self.q = motor_lead(self.p, lead, self.q, f, started, dt)

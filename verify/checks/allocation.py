@@ -1,0 +1,134 @@
+"""tri_allocate against the brute-force priority-optimal allocation (verify/oracle/allocation.py), on
+random demands that the exact inverse cannot meet.
+
+Sampling (``demands``): vehicles in turn the file's, the file's with f_min = 0.1 f_max (the tail's
+thrust set is then a sector of an annulus, not convex), and random ones (equivalence.Sampler,
++-50 % per parameter) with f_min up to 0.2 f_max; demands T in [0, 3.5 f_max], tau within
+(0.4, 0.6, 0.8) f_max (l + l3) / 2 N m per axis, kept only if the exact
+inverse leaves a limit; servo windows half the full travel, half a slew window of rate dt
+(dt in [1, 5] ms) around a random last angle.
+
+What is checked, per demand (``Result``):
+- the command is within every limit, exactly: f in [f_min, f_max], delta in the window;
+- each level of the priority (lambda, -|T - T_d|, -|yaw - yaw_d|) within TOLERANCE (scaled by the
+  demand's size) of the range the oracle allows: its optimum where the earlier levels leave a
+  plateau of servo angles, the level's range over the angles they pin it to otherwise;
+- the flags: TRI_SAT_ROLL_PITCH, _THRUST, _YAW set exactly when the level is given up by more
+  than TOLERANCE, and clear when it is met; TRI_SAT_MOTOR exactly when a thrust is at f_min or
+  f_max, TRI_SAT_SERVO exactly when delta is at an end of the window.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
+from tririse.core.params import Vehicle
+from tririse.verify.bindings.clib import Library, params_struct
+from tririse.verify.oracle import allocation as oracle
+from tririse.verify.oracle import model
+
+from .equivalence import Sampler
+
+#: Agreement per level with the oracle, times max(1, |w|_inf) [N, N m; 1 for lambda].
+TOLERANCE = 1e-9
+#: Below this (times the scale) a level counts as met for the flag check; between it and TOLERANCE
+#: a flag may go either way (the allocation's own rounding allowance is 64 eps f_max).
+MET = 1e-12
+_AT = layout_slices(PARAM_FIELDS)
+_LEVEL_BITS = ("SAT_ROLL_PITCH", "SAT_THRUST", "SAT_YAW")
+
+
+@dataclass(frozen=True)
+class Result:
+    demands: int
+    infeasible: int  # commands outside a limit
+    level_misses: tuple[int, int, int]  # per level, demands outside the oracle's range
+    flag_misses: int  # demands with a flag that does not say what was given up or which limit holds
+    worst: tuple[float, float, float]  # per level, the largest distance outside the range (scaled)
+    pinned_yaw: int  # demands where the earlier levels pin the angle and the yaw's range is wider than TOLERANCE
+
+    @property
+    def ok(self) -> bool:
+        return not (self.infeasible or any(self.level_misses) or self.flag_misses)
+
+
+def _vehicle(kind: int, base: np.ndarray, sampler: Sampler, rng) -> np.ndarray:
+    while True:
+        p = base.copy() if kind < 2 else sampler.params()
+        f_max = p[_AT["f_max"]][0]
+        p[_AT["f_min"]] = 0.0 if kind == 0 else (0.1 * f_max if kind == 1 else rng.uniform(0.0, 0.2) * f_max)
+        if params_valid(p):
+            return p
+
+
+def demands(vehicle: Vehicle, n: int, seed: int):
+    """n infeasible demands: a list of (p, w, lo, hi), in batches of one vehicle."""
+    rng = np.random.default_rng(seed)
+    sampler = Sampler(vehicle, seed)
+    base = np.array(vehicle.vector())
+    out, batch = [], 250
+    while len(out) < n:
+        kind = (len(out) // batch) % 3
+        p = _vehicle(kind, base, sampler, rng)
+        f_min, f_max, delta_max, rate = model.limits(p)
+        l, l3 = model.unpack(p)[3:5]
+        size = f_max * (l + l3) / 2.0  # a torque the motors can give
+        while len(out) < n and sum(1 for q in out[-batch:] if q[0] is p) < batch:
+            w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])
+            if rng.uniform() < 0.5:
+                lo, hi = -delta_max, delta_max
+            else:
+                last, slew = rng.uniform(-delta_max, delta_max), rate * rng.uniform(1e-3, 5e-3)
+                lo, hi = max(-delta_max, last - slew), min(delta_max, last + slew)
+            f, d = model.wrench_inverse(p, w)
+            if lo <= d <= hi and np.all((f >= f_min) & (f <= f_max)) and f[2] * np.cos(d) > 0:
+                continue
+            out.append((p, w, lo, hi))
+    return out
+
+
+def run(lib: Library, vehicle: Vehicle, n: int = 10_000, seed: int = 0, progress=None) -> Result:
+    """tri_allocate on n infeasible demands against the oracle."""
+    cases = demands(vehicle, n, seed)
+    infeasible, flag_misses, pinned_yaw = 0, 0, 0
+    misses, worst = np.zeros(3, int), np.zeros(3)
+    groups: dict[int, list] = {}
+    for case in cases:
+        groups.setdefault(id(case[0]), []).append(case)
+    done = 0
+    for group in groups.values():
+        p = group[0][0]
+        f_min, f_max = model.limits(p)[:2]
+        W = np.array([c[1] for c in group])
+        lo, hi = np.array([c[2] for c in group]), np.array([c[3] for c in group])
+        best = oracle.optimal(p, W, lo, hi)
+        got = [lib.allocate(params_struct(p), w, a, b) for w, a, b in zip(W, lo, hi)]
+        F, D = np.array([g[1] for g in got]), np.array([g[2] for g in got])
+        flags = np.array([g[3] for g in got])
+        if any(g[0] != 0 for g in got):
+            raise RuntimeError("tri_allocate refused a finite demand")
+        infeasible += int(np.count_nonzero(~(np.all((F >= f_min) & (F <= f_max), axis=1) & (D >= lo) & (D <= hi))))
+        levels = oracle.levels_of(p, W, F, D)
+        scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * TOLERANCE
+        below, above = (best.low - levels) / scale, (levels - best.high) / scale
+        out = np.maximum(below, above)
+        misses += np.count_nonzero(out > 1.0, axis=0)
+        worst = np.maximum(worst, np.max(out, axis=0) * TOLERANCE)
+        pinned_yaw += int(np.count_nonzero(best.high[:, 2] - best.low[:, 2] > scale[:, 0]))
+        # the flags: a level given up by more than TOLERANCE is flagged, one met to MET is not
+        gap = np.array([1.0, 0.0, 0.0]) - levels  # >= 0: how far each level is from its demand
+        for k, bit in enumerate(_LEVEL_BITS):
+            on = (flags & SATURATION[bit]) != 0
+            flag_misses += int(np.count_nonzero((gap[:, k] > scale[:, 0]) & ~on))
+            flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / TOLERANCE) & on))
+        at_limit = np.any((F == f_min) | (F == f_max), axis=1)
+        flag_misses += int(np.count_nonzero(at_limit != ((flags & SATURATION["SAT_MOTOR"]) != 0)))
+        at_edge = (D == lo) | (D == hi)
+        flag_misses += int(np.count_nonzero(at_edge != ((flags & SATURATION["SAT_SERVO"]) != 0)))
+        done += len(group)
+        if progress:
+            progress(done, len(cases))
+    return Result(len(cases), infeasible, tuple(int(m) for m in misses), flag_misses, tuple(float(w) for w in worst),
+                  pinned_yaw)
