@@ -140,6 +140,10 @@ def _filter_fields() -> list[dict]:
                         "wrapped": f.name == "eta" and i == 2} for i in range(f.size)]} for j, f in enumerate(STATE_FIELDS)]
 
 
+#: The saturating allocation's constants of the parameters (tri_controller.alloc, TRI_K_* in the C).
+ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
+
+
 def _param_condition(name: str) -> str:
     """C condition on member {x}: core.layout.param_in_range for parameter field ``name``."""
     r = PARAM_RANGES.get(name, POSITIVE)
@@ -247,7 +251,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
                                                   "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
-               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
+               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
                                                  [_c_relation(r.expr, "g", GAIN_FIELDS) for r in GAIN_RELATIONS]),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),

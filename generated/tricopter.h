@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:018be38bda24e0095e822f9005194d7edcba8bbd2c1909005bd4e553bbc3dd5d
+ * Input hash: sha256:fc91e775f4713ef651794245079ee3e62557fe12d916778e3f405a20b256bff1
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -178,11 +178,14 @@ typedef struct tri_controller {
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
   tri_real A[16];       /* tri_allocation_matrix of params, computed once */
+  tri_real alloc[11];    /* the saturating allocation's constants of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
   tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
   tri_real f_last[3];  /* [N] the last good command, held when a step fails */
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
+  tri_real servo_cs[2]; /* cos, sin of delta_last */
+  tri_real slew_cs[3];  /* [rad] delta_rate_max dt of the last saturated step, its cos and sin */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope

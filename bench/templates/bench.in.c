@@ -36,8 +36,8 @@ __attribute__((noinline)) static void bench_symforce_{{ fn.name }}(long n) { lon
 static void dump_{{ fn.name }}(void) { int i; {{ fn.dump }} printf("\n"); }
 {% endfor %}
 {#
-  bench_c_<case>: tri_controller_step from a saved controller (init, then one step of the paper's state at
-  t = 50 s) on the case's measurement: every call first restores the controller (a struct copy), so that
+  bench_c_<case>: tri_controller_step from a saved controller (init, then steps of the paper's state at
+  t = 50 s, one of them saturated) on the case's measurement: every call first restores the controller (a struct copy), so that
   every call is the same step, saturated or not.  bench_c_controller_restore is the copy alone, which
   the benchmark subtracts.  The empty asm keeps the compiler from moving the copy out of the loop.
 #}
@@ -56,6 +56,10 @@ static void step_setup(void) {
 {% endfor %}
   tri_controller_init(&CTL0, &p, &g, TRI_LAW_RISE);
   tri_controller_step(&CTL0, &y, &R, 0.001, &CMD);
+  /* in flight an earlier saturated step has kept the slew's cos and sin for this dt: take them from one */
+  CTL = CTL0;
+  tri_controller_step(&CTL, &Y_{{ step_cases[1].name }}, &R, 0.001, &CMD);
+  memcpy(CTL0.slew_cs, CTL.slew_cs, sizeof CTL.slew_cs);
 }
 __attribute__((noinline)) static void bench_c_controller_restore(long n) { long i; for (i = 0; i < n; ++i) { CTL = CTL0; __asm__ volatile("" ::: "memory"); sink += CTL.w[0]; } }
 static void dump_controller_restore(void) { printf(" %.17g\n", CTL.w[0]); }

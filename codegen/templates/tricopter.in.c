@@ -72,11 +72,258 @@ static int tri_disarm(tri_controller *c, int status) {
   c->started = 0;
   c->side_force = c->thrust_last = TRI_C(0.0);
   c->delta_last = TRI_C(0.0);
-  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = TRI_C(0.0);
+  c->servo_cs[0] = TRI_C(1.0), c->servo_cs[1] = TRI_C(0.0);
+  for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = c->slew_cs[i] = TRI_C(0.0);
 {% for term in filter_terms %}
   {{ term.state }} = TRI_C(0.0);
 {% endfor %}
   return status;
+}
+
+/* Whether the exact inverse (f, delta, tail_a = f3 cos(delta)) is within every limit, the servo
+ * within [lo, hi]; then it is the command.  Inline, so that an unsaturated step pays a few compares
+ * and no call. */
+static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_real tail_a, const tri_real f[3],
+                             tri_real delta) {
+  return tail_a > TRI_C(0.0) && delta >= lo && delta <= hi && f[0] >= p->f_min && f[0] <= p->f_max &&
+         f[1] >= p->f_min && f[1] <= p->f_max && f[2] >= p->f_min && f[2] <= p->f_max;
+}
+
+/* The saturating allocation works on Eq. (3) in (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos(delta),
+ * f3 sin(delta)) (derive.allocation.reduced_rows): tau_phi = A[4] v, T = u + a,
+ * tau_theta = A[8] u + A[10] a + A[11] b, tau_psi = A[12] u + A[14] a + A[15] b.  The tail's thrust
+ * (a, b) lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
+typedef struct {
+  const tri_real *A, *k;              /* tri_allocation_matrix and tri_allocation_constants of the parameters */
+  tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
+  tri_real lo, hi, c_lo, s_lo, c_hi, s_hi; /* the window [rad] and its edges' (cos, sin) */
+  tri_real u_lo, u_hi, c;             /* with the roll-pitch factor: u's range, the pitch demand */
+} tri_alloc;
+
+/* *s for the window [lo, hi] with edges (c_lo, s_lo), (c_hi, s_hi), the limits of *p. */
+static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[16], const tri_real *k, tri_real lo,
+                            tri_real hi, const tri_real edges[4]) {
+  s->A = A, s->k = k, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
+  s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
+  s->u_lo = s->u_hi = s->c = TRI_C(0.0); /* set by tri_saturate's first level */
+}
+
+/* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
+enum { {% for name in allocation_constants %}TRI_K_{{ name }}, {% endfor %}TRI_N_ALLOC };
+
+/* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
+ * delta_max; the point f_max (A[10], A[11]) / rho of the most pitch torque, rho = |(A[10], A[11])|, and its angle;
+ * f_max times the unit gradient of the thrust over (a, b) at fixed pitch, (A[8] - A[10], -A[11]) / A[8]
+ * up to sign; the determinant A[10] - A[8] > 0 of the rows T and tau_theta in (u, a); a1, how a moves
+ * with b at fixed thrust and pitch; yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
+static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real k[TRI_N_ALLOC]) {
+  const tri_real rho = TRI_SQRT(A[10] * A[10] + A[11] * A[11]), ga = A[8] - A[10], gb = -A[11];
+  const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
+  k[TRI_K_COS_MAX] = TRI_COS(p->delta_max);
+  k[TRI_K_SIN_MAX] = TRI_SIN(p->delta_max);
+  k[TRI_K_RHO] = rho;
+  k[TRI_K_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
+  k[TRI_K_MOST_A] = p->f_max * A[10] / rho;
+  k[TRI_K_MOST_B] = p->f_max * A[11] / rho;
+  k[TRI_K_GRAD_A] = p->f_max * ga / gn;
+  k[TRI_K_GRAD_B] = p->f_max * gb / gn;
+  k[TRI_K_DET] = A[10] - A[8];
+  k[TRI_K_A1] = -A[11] / k[TRI_K_DET];
+  k[TRI_K_YAW1] = (A[14] - A[12]) * k[TRI_K_A1] + A[15];
+}
+
+/* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi). */
+static int tri_in_window(const tri_alloc *s, tri_real a, tri_real b) {
+  return s->c_lo * b - s->s_lo * a >= -s->tol && a * s->s_hi - b * s->c_hi >= -s->tol;
+}
+
+/* Narrows [*lo, *hi] to the b with c0 + c1 b >= 0 (to empty, *hi = -inf, if there are none). */
+static void tri_cut(tri_real c0, tri_real c1, tri_real *lo, tri_real *hi) {
+  if (c1 > TRI_C(0.0)) {
+    if (-c0 / c1 > *lo) *lo = -c0 / c1;
+  } else if (c1 < TRI_C(0.0)) {
+    if (-c0 / c1 < *hi) *hi = -c0 / c1;
+  } else if (c0 < TRI_C(0.0)) {
+    *hi = -TRI_INF;
+  }
+}
+
+/* The roots r0 <= r1 of (a0 + a1 b)^2 + b^2 = R^2 in b, n = a1^2 + 1; 0 if the line misses the circle. */
+static int tri_circle(tri_real a0, tri_real a1, tri_real n, tri_real R, tri_real tol, tri_real *r0, tri_real *r1) {
+  const tri_real disc = R * R * n - a0 * a0;
+  tri_real h;
+  if (disc < -TRI_C(2.0) * R * tol * n) return 0;
+  h = disc > TRI_C(0.0) ? TRI_SQRT(disc) : TRI_C(0.0);
+  *r0 = (-a0 * a1 - h) / n;
+  *r1 = (-a0 * a1 + h) / n;
+  return 1;
+}
+
+/* Levels 2 and 3 on the thrust T: the feasible points with thrust T are (a0 + a1 b, b), u = T - a,
+ * from the rows T and tau_theta, for b in up to two intervals iv[0..1], iv[2..3] (the inner circle
+ * f3 = f_min cuts one in two).  Writes *a0; returns the number of intervals. */
+static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real *a0_out, tri_real iv[4]) {
+  const tri_real *A = s->A, a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0);
+  const tri_real a0 = (s->c - A[8] * T) / s->k[TRI_K_DET], u0 = T - a0;
+  tri_real lo, hi, r0, r1, slack = TRI_C(0.0);
+  int pass;
+  *a0_out = a0;
+  if (!tri_circle(a0, a1, n, s->f_max, s->tol, &r0, &r1)) return 0;
+  /* the exact interval; if rounding empties it, the one tol allows, as the point its limits meet at */
+  for (pass = 0; pass < 2; ++pass, slack = s->tol) {
+    lo = r0, hi = r1;
+    tri_cut(u0 - s->u_lo + slack, -a1, &lo, &hi);
+    tri_cut(s->u_hi - u0 + slack, a1, &lo, &hi);
+    tri_cut(-s->s_lo * a0 + slack, s->c_lo - s->s_lo * a1, &lo, &hi);
+    tri_cut(s->s_hi * a0 + slack, s->s_hi * a1 - s->c_hi, &lo, &hi);
+    if (lo <= hi) break;
+  }
+  if (lo > hi) return 0;
+  if (pass) lo = hi = TRI_C(0.5) * (lo + hi);
+  iv[0] = lo, iv[1] = hi;
+  if (s->f_min > TRI_C(0.0) && tri_circle(a0, a1, n, s->f_min, TRI_C(0.0), &r0, &r1) && r1 > r0 && r1 > lo &&
+      r0 < hi) { /* the inner circle removes (r0, r1) */
+    if (r0 <= lo) return r1 <= hi ? (iv[0] = r1, 1) : 0;
+    iv[1] = r0;
+    if (r1 >= hi) return 1;
+    iv[2] = r1, iv[3] = hi;
+    return 2;
+  }
+  return 1;
+}
+
+/* A point (a, b) of S with front sum u, as a candidate of level 2: kept in best = (|thrust - T|,
+ * a, b, u) if its thrust u + a is closer to T than best's. */
+static void tri_candidate(tri_real T, tri_real a, tri_real b, tri_real u, tri_real best[4]) {
+  const tri_real gap = TRI_FABS(u + a - T);
+  if (gap < best[0]) best[0] = gap, best[1] = a, best[2] = b, best[3] = u;
+}
+
+/* Level 2 when no point has T: the thrust closest to T over K = {(a, b) in S: u in [u_lo, u_hi]},
+ * u = (c - g) / A[8] with g = A[10] a + A[11] b, a strip in (a, b).  Over each connected part of K
+ * the thrust is extreme at a corner (strip edge x window edge, strip edge x circle, circle x window
+ * edge) or where the outer circle touches a level line of the thrust; the candidates are those in K.
+ * q[2]: the pitch lever g at the window's edges.  best as in tri_candidate. */
+static void tri_closest_thrust(const tri_alloc *s, tri_real T, const tri_real q[2], tri_real best[4]) {
+  const tri_real *A = s->A, rho = s->k[TRI_K_RHO], na = s->k[TRI_K_MOST_A] / s->f_max, nb = s->k[TRI_K_MOST_B] / s->f_max;
+  const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
+  int i, j, k;
+  for (i = 0; i < 2; ++i) {
+    const tri_real u = i ? s->u_hi : s->u_lo, g = s->c - A[8] * u, G = g / rho; /* the strip edge: g / rho = G */
+    for (j = 0; j < 2; ++j) { /* edge i with window edge j, and with circle j */
+      const tri_real r = g / q[j], h2 = radius[j] * radius[j] - G * G;
+      if (r >= s->f_min - s->tol && r <= s->f_max + s->tol) tri_candidate(T, r * edge_c[j], r * edge_s[j], u, best);
+      if (h2 >= -TRI_C(2.0) * radius[j] * s->tol) {
+        const tri_real h = h2 > TRI_C(0.0) ? TRI_SQRT(h2) : TRI_C(0.0);
+        for (k = 0; k < 2; ++k) { /* both points, foot -+ h along the edge */
+          const tri_real hk = k ? h : -h, a = G * na - hk * nb, b = G * nb + hk * na;
+          if (tri_in_window(s, a, b)) tri_candidate(T, a, b, u, best);
+        }
+      }
+    }
+  }
+  for (i = 0; i < 2; ++i) {
+    for (j = 0; j < 2; ++j) { /* circle i with window edge j */
+      const tri_real u = (s->c - radius[i] * q[j]) / A[8];
+      if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, radius[i] * edge_c[j], radius[i] * edge_s[j], u, best);
+    }
+    { /* both ends of the outer circle's diameter along the thrust's gradient */
+      const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_B];
+      const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
+      if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, a, b, u, best);
+    }
+  }
+}
+
+/* The saturating allocation (documented at tri_controller_step) of the demand (T, tau) over the
+ * window and the motor box of *s: lexicographically optimal over (f1, f2, f3, delta), roll-pitch
+ * first (scaled by the largest lambda in [0, 1]), then thrust, then yaw.  Bounded work: level 1 in
+ * closed form, level 2 on one line or at 18 candidates, level 3 on the line.  Out: the command, its
+ * side force f3 sin(delta), thrust f1 + f2 + f3 cos(delta) and (cos, sin) of delta.  Returns the
+ * TRI_SAT_* bits: exactly what was given up (beyond rounding, tol), and which limits hold. */
+static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_real f[3], tri_real *delta,
+                        tri_real *side_force, tri_real *thrust, tri_real servo_cs[2]) {
+  const tri_real *A = s->A, *k = s->k, yaw1 = k[TRI_K_YAW1];
+  tri_real v1, x, q[2], g_min, g_max, m0, M0, kappa, lambda = TRI_C(1.0), a0, iv[4], u, a, b, v;
+  int flags = 0, n = 0, i, most, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
+  /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
+     for some g = A[10] a + A[11] b over S, whose range is [f_min q_min, f_max q_max] with the pitch
+     lever q over the window (positive, concave: its minimum at an edge). */
+  v1 = tau[0] / A[4];
+  q[0] = A[10] * s->c_lo + A[11] * s->s_lo;
+  q[1] = A[10] * s->c_hi + A[11] * s->s_hi;
+  g_min = s->f_min * (q[0] < q[1] ? q[0] : q[1]);
+  most = s->lo <= k[TRI_K_MOST_DELTA] && k[TRI_K_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
+  g_max = most ? s->f_max * k[TRI_K_RHO] : s->f_max * (q[0] > q[1] ? q[0] : q[1]);
+  m0 = TRI_C(2.0) * A[8] * s->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
+  M0 = TRI_C(2.0) * A[8] * s->f_min;
+  kappa = -A[8] * TRI_FABS(v1);
+  /* lambda (tau_theta - kappa) >= g_min + m0, lambda (tau_theta + kappa) <= g_max + M0,
+     lambda |v1| <= f_max - f_min; each holds at lambda = 0 (tri_controller_init's rule on f_min) */
+  if (TRI_FABS(v1) > s->f_max - s->f_min) lambda = (s->f_max - s->f_min) / TRI_FABS(v1);
+  if (lambda * (tau[1] - kappa) < g_min + m0) lambda = (g_min + m0) / (tau[1] - kappa), pinned = 1;
+  if (lambda * (tau[1] + kappa) > g_max + M0) lambda = (g_max + M0) / (tau[1] + kappa), pinned = 2;
+  if (lambda < TRI_C(0.0)) lambda = TRI_C(0.0);
+  if (lambda < TRI_C(1.0)) flags |= TRI_SAT_ROLL_PITCH;
+  v = lambda * v1;
+  x = TRI_FABS(v);
+  s->u_lo = TRI_C(2.0) * s->f_min + x, s->u_hi = TRI_C(2.0) * s->f_max - x, s->c = lambda * tau[1];
+  if (pinned) {
+    /* The pitch torque at its least (g = g_min) or most (g_max): one tail thrust is left, f_min or
+       f_max along the direction of the extreme lever, which fixes the thrust and the yaw.  Taken as
+       that point, not as a tangency of the candidates below, where it is known only to sqrt(rounding). */
+    const int low = pinned == 1, at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
+    const tri_real R = low ? s->f_min : s->f_max;
+    if (!low && most) {
+      a = k[TRI_K_MOST_A], b = k[TRI_K_MOST_B];
+    } else {
+      a = R * (at_lo ? s->c_lo : s->c_hi), b = R * (at_lo ? s->s_lo : s->s_hi);
+    }
+    u = low ? s->u_hi : s->u_lo;
+  } else if ((n = tri_thrust_line(s, T, &a0, iv)) > 0) {
+    /* Level 2: T itself, as its line meets the feasible set.  Level 3 then moves along that line,
+       where the yaw is linear in b: the b closest to the demand's. */
+    const tri_real want = (tau[2] - A[12] * (T - a0) - A[14] * a0) / yaw1;
+    tri_real gap = TRI_INF;
+    b = want;
+    for (i = 0; i < n; ++i) {
+      const tri_real bi = want < iv[2 * i] ? iv[2 * i] : (want > iv[2 * i + 1] ? iv[2 * i + 1] : want);
+      if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
+    }
+    if (gap > s->tol) flags |= TRI_SAT_YAW;
+    a = a0 + k[TRI_K_A1] * b, u = T - a;
+  } else {
+    /* Else the closest candidate: a single point, as the thrust varies along every edge of the
+       feasible set, so it fixes the yaw too. */
+    tri_real best[4];
+    best[0] = TRI_INF;
+    best[1] = best[2] = TRI_C(0.0), best[3] = TRI_C(2.0) * s->f_min; /* kept if none: rounding only */
+    tri_closest_thrust(s, T, q, best);
+    a = best[1], b = best[2], u = best[3];
+  }
+  if (n == 0) { /* a point chosen for its thrust: what it gives up */
+    if (TRI_FABS(u + a - T) > s->tol) flags |= TRI_SAT_THRUST;
+    if (TRI_FABS(A[12] * u + A[14] * a + A[15] * b - tau[2]) > s->tol * yaw1) flags |= TRI_SAT_YAW;
+  }
+  f[0] = TRI_C(0.5) * (u + v);
+  f[1] = TRI_C(0.5) * (u - v);
+  f[2] = TRI_SQRT(a * a + b * b);
+  for (i = 0; i < 3; ++i) {
+    if (f[i] <= s->f_min + s->tol) f[i] = s->f_min, flags |= TRI_SAT_MOTOR;
+    if (f[i] >= s->f_max - s->tol) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;
+  }
+  /* on an edge of the window, to rounding (as with no tail thrust, where any angle serves), else atan2 */
+  if (s->c_lo * b - s->s_lo * a <= s->tol) {
+    *delta = s->lo, servo_cs[0] = s->c_lo, servo_cs[1] = s->s_lo, flags |= TRI_SAT_SERVO;
+  } else if (a * s->s_hi - b * s->c_hi <= s->tol) {
+    *delta = s->hi, servo_cs[0] = s->c_hi, servo_cs[1] = s->s_hi, flags |= TRI_SAT_SERVO;
+  } else {
+    const tri_real f3 = TRI_SQRT(a * a + b * b);
+    *delta = TRI_ATAN2(b, a), servo_cs[0] = a / f3, servo_cs[1] = b / f3;
+  }
+  *side_force = b;
+  *thrust = u + a;
+  return flags;
 }
 
 {% macro checker(name, ctype, ptr, checks) %}
@@ -110,224 +357,13 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
   (void)tri_allocation_matrix_body(p, c->A);
+  tri_allocation_constants(p, c->A, c->alloc);
   (void)tri_envelope_limits_body(p, &c->gains, c->limits);
   return TRI_OK;
 }
 
-/* Whether the exact inverse (f, delta, tail_a = f3 cos(delta)) is within every limit, the servo
- * within [lo, hi]; then it is the command.  Inline, so that an unsaturated step pays a few compares
- * and no call. */
-static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_real tail_a, const tri_real f[3],
-                             tri_real delta) {
-  return tail_a > TRI_C(0.0) && delta >= lo && delta <= hi && f[0] >= p->f_min && f[0] <= p->f_max &&
-         f[1] >= p->f_min && f[1] <= p->f_max && f[2] >= p->f_min && f[2] <= p->f_max;
-}
-
-/* The saturating allocation works on Eq. (3) in (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos(delta),
- * f3 sin(delta)) (derive.allocation.reduced_rows): tau_phi = A[4] v, T = u + a,
- * tau_theta = A[8] u + A[10] a + A[11] b, tau_psi = A[12] u + A[14] a + A[15] b.  The tail's thrust
- * (a, b) lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
-typedef struct {
-  const tri_real *A;                  /* tri_allocation_matrix of the parameters */
-  tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
-  tri_real c_lo, s_lo, c_hi, s_hi;    /* the window's edges, (cos, sin) */
-  tri_real u_lo, u_hi, c;             /* with the roll-pitch factor: u's range, the pitch demand */
-} tri_alloc;
-
-/* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi). */
-static int tri_in_window(const tri_alloc *s, tri_real a, tri_real b) {
-  return s->c_lo * b - s->s_lo * a >= -s->tol && a * s->s_hi - b * s->c_hi >= -s->tol;
-}
-
-/* Narrows [*lo, *hi] to the b with c0 + c1 b >= 0 (to empty, *hi = -inf, if there are none). */
-static void tri_cut(tri_real c0, tri_real c1, tri_real *lo, tri_real *hi) {
-  if (c1 > TRI_C(0.0)) {
-    if (-c0 / c1 > *lo) *lo = -c0 / c1;
-  } else if (c1 < TRI_C(0.0)) {
-    if (-c0 / c1 < *hi) *hi = -c0 / c1;
-  } else if (c0 < TRI_C(0.0)) {
-    *hi = -TRI_INF;
-  }
-}
-
-/* The roots r0 <= r1 of (a0 + a1 b)^2 + b^2 = R^2 in b; 0 if the line misses the circle. */
-static int tri_circle(tri_real a0, tri_real a1, tri_real R, tri_real tol, tri_real *r0, tri_real *r1) {
-  const tri_real n = a1 * a1 + TRI_C(1.0), disc = R * R * n - a0 * a0;
-  tri_real h;
-  if (disc < -TRI_C(2.0) * R * tol * TRI_SQRT(n)) return 0;
-  h = disc > TRI_C(0.0) ? TRI_SQRT(disc) : TRI_C(0.0);
-  *r0 = (-a0 * a1 - h) / n;
-  *r1 = (-a0 * a1 + h) / n;
-  return 1;
-}
-
-/* Levels 2 and 3 on one thrust t: the feasible points with T = t are (a0 + a1 b, b), u = u0 + u1 b,
- * from the rows T and tau_theta, for b in up to two intervals iv[0..1], iv[2..3] (the inner circle
- * f3 = f_min cuts one in two).  Writes line = (a0, a1, u0, u1); returns the number of intervals. */
-static int tri_thrust_line(const tri_alloc *s, tri_real t, tri_real line[4], tri_real iv[4]) {
-  const tri_real *A = s->A, det = A[10] - A[8]; /* T = u + a, so the rows' determinant is A[10] - A[8] > 0 */
-  const tri_real a0 = (s->c - A[8] * t) / det, a1 = -A[11] / det, u0 = t - a0, u1 = -a1;
-  tri_real lo, hi, r0, r1;
-  line[0] = a0, line[1] = a1, line[2] = u0, line[3] = u1;
-  if (!tri_circle(a0, a1, s->f_max, s->tol, &lo, &hi)) return 0;
-  tri_cut(u0 - s->u_lo + s->tol, u1, &lo, &hi);
-  tri_cut(s->u_hi - u0 + s->tol, -u1, &lo, &hi);
-  tri_cut(-s->s_lo * a0 + s->tol, s->c_lo - s->s_lo * a1, &lo, &hi);
-  tri_cut(s->s_hi * a0 + s->tol, s->s_hi * a1 - s->c_hi, &lo, &hi);
-  if (lo > hi) return 0;
-  iv[0] = lo, iv[1] = hi;
-  if (s->f_min > TRI_C(0.0) && tri_circle(a0, a1, s->f_min - s->tol, TRI_C(0.0), &r0, &r1) && r1 > r0 &&
-      r1 > lo && r0 < hi) {
-    if (r0 <= lo) return r1 <= hi ? (iv[0] = r1, 1) : 0;
-    iv[1] = r0;
-    if (r1 >= hi) return 1;
-    iv[2] = r1, iv[3] = hi;
-    return 2;
-  }
-  return 1;
-}
-
-/* A point (a, b) of S with front sum u, as a candidate of level 2: kept in best = (|thrust - T|,
- * a, b, u) if its thrust u + a is closer to T than best's. */
-static void tri_candidate(tri_real T, tri_real a, tri_real b, tri_real u, tri_real best[4]) {
-  const tri_real gap = TRI_FABS(u + a - T);
-  if (gap < best[0]) best[0] = gap, best[1] = a, best[2] = b, best[3] = u;
-}
-
-/* Level 2 when no point has T: the thrust closest to T over K = {(a, b) in S: u in [u_lo, u_hi]},
- * u = (c - A[10] a - A[11] b) / A[8], a strip in (a, b).  Over each connected part of K the thrust
- * is extreme at a corner (strip edge x window edge, strip edge x circle, circle x window edge) or
- * where the outer circle touches a level line of the thrust; the candidates are those in K.
- * best as in tri_candidate. */
-static void tri_closest_thrust(const tri_alloc *s, tri_real T, tri_real best[4]) {
-  const tri_real *A = s->A, rho2 = A[10] * A[10] + A[11] * A[11], rho = TRI_SQRT(rho2);
-  const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
-  /* the thrust u + a = (c - A[10] a - A[11] b) / A[8] + a has the gradient (A[8] - A[10], -A[11]) / A[8] */
-  const tri_real ga = A[8] - A[10], gb = -A[11], gn = TRI_SQRT(ga * ga + gb * gb);
-  int i, j, k;
-  for (i = 0; i < 2; ++i) {
-    const tri_real u = i ? s->u_hi : s->u_lo, G = s->c - A[8] * u; /* the strip edge A[10] a + A[11] b = G */
-    for (j = 0; j < 2; ++j) { /* edge i with window edge j, and with circle j */
-      const tri_real q = A[10] * edge_c[j] + A[11] * edge_s[j], r = G / q; /* q > 0: the pitch lever */
-      const tri_real h2 = radius[j] * radius[j] - G * G / rho2;
-      if (r >= s->f_min - s->tol && r <= s->f_max + s->tol) tri_candidate(T, r * edge_c[j], r * edge_s[j], u, best);
-      if (h2 >= -TRI_C(2.0) * radius[j] * s->tol) {
-        const tri_real h = h2 > TRI_C(0.0) ? TRI_SQRT(h2) / rho : TRI_C(0.0);
-        for (k = -1; k <= 1; k += 2) {
-          const tri_real a = G / rho2 * A[10] - k * h * A[11], b = G / rho2 * A[11] + k * h * A[10];
-          if (tri_in_window(s, a, b)) tri_candidate(T, a, b, u, best);
-        }
-      }
-    }
-  }
-  for (i = 0; i < 2; ++i) {
-    for (j = 0; j < 2; ++j) {
-      const tri_real a = radius[i] * edge_c[j], b = radius[i] * edge_s[j], u = (s->c - A[10] * a - A[11] * b) / A[8];
-      if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, a, b, u, best);
-    }
-    if (gn > TRI_C(0.0)) { /* both ends of the outer circle's diameter along the thrust's gradient */
-      const tri_real a = (i ? s->f_max : -s->f_max) * ga / gn, b = (i ? s->f_max : -s->f_max) * gb / gn;
-      const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
-      if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, a, b, u, best);
-    }
-  }
-}
-
-/* The saturating allocation (documented at tri_controller_step) of the demand (T, tau) for servo
- * angles in [lo, hi]: lexicographically optimal over (f1, f2, f3, delta) within [f_min, f_max] and
- * [lo, hi], roll-pitch first (scaled by the largest lambda in [0, 1]), then thrust, then yaw.
- * Bounded work: level 1 in closed form, level 2 on one line or 18 candidates, level 3 on the line.
- * Out: the command, its side force f3 sin(delta) and thrust f1 + f2 + f3 cos(delta).  Returns the
- * TRI_SAT_* bits: exactly what was given up (beyond rounding, tol), and which limits hold. */
-static int tri_saturate(const tri_params *p, const tri_real A[16], tri_real lo, tri_real hi, tri_real T,
-                        const tri_real tau[3], tri_real f[3], tri_real *delta, tri_real *side_force, tri_real *thrust) {
-  tri_alloc s;
-  tri_real v1, yaw1, x, q_lo, q_hi, q_max, g_min, g_max, m0, M0, kappa, lambda = TRI_C(1.0), line[4], iv[4], u, a, b, v;
-  tri_real best[4];
-  int flags = 0, n = 0, i, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
-  s.A = A, s.f_min = p->f_min, s.f_max = p->f_max, s.tol = TRI_ALLOC_TOL * p->f_max;
-  s.c_lo = TRI_COS(lo), s.s_lo = TRI_SIN(lo), s.c_hi = TRI_COS(hi), s.s_hi = TRI_SIN(hi);
-  /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
-     for some g = A[10] a + A[11] b over S, whose range is [f_min q_min, f_max q_max] with the pitch
-     lever q over the window (positive, concave: its minimum at an edge). */
-  v1 = tau[0] / A[4];
-  /* how the yaw moves with b along a line of constant thrust (tri_thrust_line): l3 + 2 k^2 / (l3 + l sin(alpha)) > 0 */
-  yaw1 = (A[14] - A[12]) * (-A[11] / (A[10] - A[8])) + A[15];
-  q_lo = A[10] * s.c_lo + A[11] * s.s_lo;
-  q_hi = A[10] * s.c_hi + A[11] * s.s_hi;
-  q_max = tri_in_window(&s, A[10], A[11]) ? TRI_SQRT(A[10] * A[10] + A[11] * A[11]) : (q_lo > q_hi ? q_lo : q_hi);
-  g_min = p->f_min * (q_lo < q_hi ? q_lo : q_hi);
-  g_max = p->f_max * q_max;
-  m0 = TRI_C(2.0) * A[8] * p->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
-  M0 = TRI_C(2.0) * A[8] * p->f_min;
-  kappa = -A[8] * TRI_FABS(v1);
-  /* lambda (tau_theta - kappa) >= g_min + m0, lambda (tau_theta + kappa) <= g_max + M0,
-     lambda |v1| <= f_max - f_min; each holds at lambda = 0 (tri_controller_init's rule on f_min) */
-  if (TRI_FABS(v1) > p->f_max - p->f_min) lambda = (p->f_max - p->f_min) / TRI_FABS(v1);
-  if (lambda * (tau[1] - kappa) < g_min + m0) lambda = (g_min + m0) / (tau[1] - kappa), pinned = 1;
-  if (lambda * (tau[1] + kappa) > g_max + M0) lambda = (g_max + M0) / (tau[1] + kappa), pinned = 2;
-  if (lambda < TRI_C(0.0)) lambda = TRI_C(0.0);
-  if (lambda < TRI_C(1.0)) flags |= TRI_SAT_ROLL_PITCH;
-  v = lambda * v1;
-  x = TRI_FABS(v);
-  s.u_lo = TRI_C(2.0) * p->f_min + x, s.u_hi = TRI_C(2.0) * p->f_max - x, s.c = lambda * tau[1];
-  if (pinned) {
-    /* The pitch torque at its least (g = g_min) or most (g_max): one tail thrust is left, f_min or
-       f_max along the direction of the extreme lever, which fixes the thrust and the yaw.  Taken as
-       that point, not as a tangency of the candidates below, where it is known only to sqrt(rounding). */
-    const int low = pinned == 1, at_lo = low ? q_lo <= q_hi : q_lo >= q_hi;
-    const tri_real R = low ? p->f_min : p->f_max;
-    if (!low && tri_in_window(&s, A[10], A[11])) {
-      const tri_real rho = TRI_SQRT(A[10] * A[10] + A[11] * A[11]);
-      a = R * A[10] / rho, b = R * A[11] / rho;
-    } else {
-      a = R * (at_lo ? s.c_lo : s.c_hi), b = R * (at_lo ? s.s_lo : s.s_hi);
-    }
-    u = low ? s.u_hi : s.u_lo;
-  } else if ((n = tri_thrust_line(&s, T, line, iv)) > 0) {
-    /* Level 2: T itself, as its line meets the feasible set.  Level 3 then moves along that line,
-       where the yaw, yaw0 + yaw1 b, is linear: the b closest to the demand's. */
-    const tri_real yaw0 = A[12] * line[2] + A[14] * line[0];
-    const tri_real want = (tau[2] - yaw0) / yaw1;
-    tri_real gap = TRI_INF;
-    b = want;
-    for (i = 0; i < n; ++i) {
-      const tri_real bi = want < iv[2 * i] ? iv[2 * i] : (want > iv[2 * i + 1] ? iv[2 * i + 1] : want);
-      if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
-    }
-    if (gap > s.tol) flags |= TRI_SAT_YAW;
-    a = line[0] + line[1] * b, u = line[2] + line[3] * b;
-  } else {
-    /* Else the closest candidate: a single point, as the thrust varies along every edge of the
-       feasible set, so it fixes the yaw too. */
-    best[0] = TRI_INF;
-    best[1] = best[2] = TRI_C(0.0), best[3] = TRI_C(2.0) * p->f_min; /* kept if none: rounding only */
-    tri_closest_thrust(&s, T, best);
-    a = best[1], b = best[2], u = best[3];
-  }
-  if (n == 0) { /* a point chosen for its thrust: what it gives up */
-    if (TRI_FABS(u + a - T) > s.tol) flags |= TRI_SAT_THRUST;
-    if (TRI_FABS(A[12] * u + A[14] * a + A[15] * b - tau[2]) > s.tol * yaw1) flags |= TRI_SAT_YAW;
-  }
-  f[0] = TRI_C(0.5) * (u + v);
-  f[1] = TRI_C(0.5) * (u - v);
-  f[2] = TRI_SQRT(a * a + b * b);
-  *delta = f[2] > TRI_C(0.0) ? TRI_ATAN2(b, a) : lo; /* with no tail thrust, any angle: the window's */
-  for (i = 0; i < 3; ++i) {
-    if (f[i] <= p->f_min + s.tol) f[i] = p->f_min, flags |= TRI_SAT_MOTOR;
-    if (f[i] >= p->f_max - s.tol) f[i] = p->f_max, flags |= TRI_SAT_MOTOR;
-  }
-  /* on an edge of the window, to rounding */
-  if (s.c_lo * b - s.s_lo * a <= s.tol) *delta = lo, flags |= TRI_SAT_SERVO;
-  else if (a * s.s_hi - b * s.c_hi <= s.tol) *delta = hi, flags |= TRI_SAT_SERVO;
-  *side_force = b;
-  *thrust = u + a;
-  return flags;
-}
-
 int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_lo, tri_real delta_hi, tri_real f[3],
                  tri_real *delta, int *saturation) {
-  tri_real side_force, thrust, A[16];
   int status;
   if (!p || !wrench || !f || !delta || !saturation) return TRI_ERR_NULL;
   status = tri_check_params(p);
@@ -340,8 +376,13 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
   if (tri_within_limits(p, delta_lo, delta_hi, f[2] * TRI_COS(*delta), f, *delta)) {
     *saturation = 0;
   } else {
+    tri_alloc s;
+    tri_real side_force, thrust, servo_cs[2], A[16], k[TRI_N_ALLOC];
+    const tri_real edges[4] = {TRI_COS(delta_lo), TRI_SIN(delta_lo), TRI_COS(delta_hi), TRI_SIN(delta_hi)};
     (void)tri_allocation_matrix_body(p, A);
-    *saturation = tri_saturate(p, A, delta_lo, delta_hi, wrench[0], wrench + 1, f, delta, &side_force, &thrust);
+    tri_allocation_constants(p, A, k);
+    tri_alloc_setup(&s, p, A, k, delta_lo, delta_hi, edges);
+    *saturation = tri_saturate(&s, wrench[0], wrench + 1, f, delta, &side_force, &thrust, servo_cs);
   }
   if (!{{ all_finite(["f[0]", "f[1]", "f[2]", "*delta"]) }}) return TRI_ERR_NUMERIC;
   return TRI_OK;
@@ -444,17 +485,38 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
+    /* no step fails from here on: *c may change */
     if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
       cmd->saturation = 0;
       c->thrust_last = cmd->T;
+      c->servo_cs[0] = upd.tail_a / cmd->f[2], c->servo_cs[1] = upd.side_force / cmd->f[2]; /* f3 >= tail_a > 0 */
     } else {
-      tri_real thrust;
-      cmd->saturation = tri_saturate(&c->params, c->A, lo, hi, cmd->T, cmd->tau, cmd->f, &cmd->delta,
-                                     &upd.side_force, &thrust);
-      /* a demand so large that the allocation overflows is never returned */
+      /* The window's edges: +-delta_max's from init; a slew edge is the last command's direction
+         turned by the slew, whose cos and sin are kept for the last dt (a loop's dt rarely changes). */
+      tri_alloc s;
+      tri_real thrust, servo_cs[2], fresh[3], edges[4];
+      const tri_real *slew_cs = c->slew_cs;
+      if (slew != slew_cs[0]) fresh[0] = slew, fresh[1] = TRI_COS(slew), fresh[2] = TRI_SIN(slew), slew_cs = fresh;
+      if (lo == -c->params.delta_max) {
+        edges[0] = c->alloc[TRI_K_COS_MAX], edges[1] = -c->alloc[TRI_K_SIN_MAX];
+      } else {
+        edges[0] = c->servo_cs[0] * slew_cs[1] + c->servo_cs[1] * slew_cs[2];
+        edges[1] = c->servo_cs[1] * slew_cs[1] - c->servo_cs[0] * slew_cs[2];
+      }
+      if (hi == c->params.delta_max) {
+        edges[2] = c->alloc[TRI_K_COS_MAX], edges[3] = c->alloc[TRI_K_SIN_MAX];
+      } else {
+        edges[2] = c->servo_cs[0] * slew_cs[1] - c->servo_cs[1] * slew_cs[2];
+        edges[3] = c->servo_cs[1] * slew_cs[1] + c->servo_cs[0] * slew_cs[2];
+      }
+      tri_alloc_setup(&s, &c->params, c->A, c->alloc, lo, hi, edges);
+      cmd->saturation = tri_saturate(&s, cmd->T, cmd->tau, cmd->f, &cmd->delta, &upd.side_force, &thrust, servo_cs);
+      /* a command that overflowed (extreme parameters) is never returned */
       if (!(TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + upd.side_force + thrust) == TRI_C(0.0)))
         return tri_hold(c, cmd, TRI_ERR_NUMERIC);
       c->thrust_last = thrust;
+      c->servo_cs[0] = servo_cs[0], c->servo_cs[1] = servo_cs[1];
+      if (slew_cs == fresh) for (i = 0; i < 3; ++i) c->slew_cs[i] = fresh[i];
     }
   }
   if (c->law != TRI_LAW_PD) {

@@ -181,6 +181,25 @@ def _ptr(a: np.ndarray):
     return a.ctypes.data_as(_D)
 
 
+class FloatAllocate:
+    """tri_allocate of the generated C built in float (TRI_SINGLE_PRECISION), called on a flat parameter
+    vector (core.layout.PARAM_FIELDS) and rounded inputs: (status, f, delta, saturation bits)."""
+
+    def __init__(self, source_dir: Path, compiler: str = "gcc"):
+        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-float-")
+        so = _compile(compiler, source_dir, Path(self._tmp.name) / "libtricopter_float.so",
+                      ("-O2", "-fPIC", "-shared", "-DTRI_SINGLE_PRECISION"), libs=("-lm",))
+        self.fn = ctypes.CDLL(str(so)).tri_allocate
+        self.fn.restype = ctypes.c_int
+
+    def __call__(self, p, w, delta_lo: float, delta_hi: float) -> tuple[int, np.ndarray, float, int]:
+        F = ctypes.c_float
+        params, wrench = (F * len(p))(*map(float, p)), (F * 4)(*map(float, w))
+        f, delta, flags = (F * 3)(), F(), ctypes.c_int(0)
+        status = self.fn(params, wrench, F(delta_lo), F(delta_hi), f, ctypes.byref(delta), ctypes.byref(flags))
+        return status, np.array(f[:], float), float(delta.value), flags.value
+
+
 class Library:
     """The generated model compiled at -O2 (double precision) and loaded with ctypes."""
 

@@ -8,10 +8,13 @@ thrust set is then a sector of an annulus, not convex), and random ones (equival
 inverse leaves a limit; servo windows half the full travel, half a slew window of rate dt
 (dt in [1, 5] ms) around a random last angle.
 
+In float (``FloatAllocate``, TRI_SINGLE_PRECISION) the same checks run at FLOAT_TOLERANCE: the
+command is computed from float inputs, so it matches the double optimum to float's rounding.
+
 What is checked, per demand (``Result``):
 - the command is within every limit, exactly: f in [f_min, f_max], delta in the window;
-- each level of the priority (lambda, -|T - T_d|, -|yaw - yaw_d|) within TOLERANCE (scaled by the
-  demand's size) of the range the oracle allows: its optimum where the earlier levels leave a
+- each level of the priority (the roll-pitch torque lambda |(tau_phi, tau_theta)| it keeps,
+  -|T - T_d|, -|yaw - yaw_d|) within TOLERANCE (times max(1, |w|_inf)) of the range the oracle allows: its optimum where the earlier levels leave a
   plateau of servo angles, the level's range over the angles they pin it to otherwise;
 - the flags: TRI_SAT_ROLL_PITCH, _THRUST, _YAW set exactly when the level is given up by more
   than TOLERANCE, and clear when it is met; TRI_SAT_MOTOR exactly when a thrust is at f_min or
@@ -31,8 +34,8 @@ from tririse.verify.oracle import model
 
 from .equivalence import Sampler
 
-#: Agreement per level with the oracle, times max(1, |w|_inf) [N, N m; 1 for lambda].
-TOLERANCE = 1e-9
+#: Agreement per level with the oracle, times max(1, |w|_inf) [N, N m; 1 for lambda], per precision.
+TOLERANCE = {"double": 1e-9, "float": 2e-4}
 #: Below this (times the scale) a level counts as met for the flag check; between it and TOLERANCE
 #: a flag may go either way (the allocation's own rounding allowance is 64 eps f_max).
 MET = 1e-12
@@ -55,10 +58,19 @@ class Result:
 
 
 def _vehicle(kind: int, base: np.ndarray, sampler: Sampler, rng) -> np.ndarray:
+    """The file's vehicle with f_min = 0 (kind 0) or 0.1 f_max (1), or a random one with f_min up to
+    0.2 f_max (2); an f_min that tri_controller_init refuses (the rule on f_min: a tiny l sin(alpha)
+    allows only a tiny f_min) is divided by 10 until it is accepted."""
     while True:
         p = base.copy() if kind < 2 else sampler.params()
         f_max = p[_AT["f_max"]][0]
-        p[_AT["f_min"]] = 0.0 if kind == 0 else (0.1 * f_max if kind == 1 else rng.uniform(0.0, 0.2) * f_max)
+        fraction = 0.0 if kind == 0 else (0.1 if kind == 1 else rng.uniform(0.0, 0.2))
+        while fraction > 1e-12:
+            p[_AT["f_min"]] = fraction * f_max
+            if params_valid(p):
+                return p
+            fraction /= 10.0
+        p[_AT["f_min"]] = 0.0
         if params_valid(p):
             return p
 
@@ -89,8 +101,15 @@ def demands(vehicle: Vehicle, n: int, seed: int):
     return out
 
 
-def run(lib: Library, vehicle: Vehicle, n: int = 10_000, seed: int = 0, progress=None) -> Result:
-    """tri_allocate on n infeasible demands against the oracle."""
+def double_allocate(lib: Library):
+    """tri_allocate of a double Library on a flat parameter vector."""
+    return lambda p, w, lo, hi: lib.allocate(params_struct(p), w, lo, hi)
+
+
+def run(allocate, vehicle: Vehicle, n: int = 10_000, seed: int = 0, precision: str = "double",
+        progress=None) -> Result:
+    """``allocate`` (double_allocate, or clib.FloatAllocate) on n infeasible demands against the oracle."""
+    tolerance = TOLERANCE[precision]
     cases = demands(vehicle, n, seed)
     infeasible, flag_misses, pinned_yaw = 0, 0, 0
     misses, worst = np.zeros(3, int), np.zeros(3)
@@ -100,32 +119,39 @@ def run(lib: Library, vehicle: Vehicle, n: int = 10_000, seed: int = 0, progress
     done = 0
     for group in groups.values():
         p = group[0][0]
-        f_min, f_max = model.limits(p)[:2]
+        f_min, f_max, delta_max, _ = model.limits(p)
         W = np.array([c[1] for c in group])
         lo, hi = np.array([c[2] for c in group]), np.array([c[3] for c in group])
+        # the limits as the C has them: in float, the parameters and the window rounded
+        limit = np.float32 if precision == "float" else np.float64
+        f_lim = (float(limit(f_min)), float(limit(f_max)))
+        window = (np.maximum(limit(lo), -limit(delta_max)).astype(float), np.minimum(limit(hi), limit(delta_max)).astype(float))
         best = oracle.optimal(p, W, lo, hi)
-        got = [lib.allocate(params_struct(p), w, a, b) for w, a, b in zip(W, lo, hi)]
+        got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi)]
         F, D = np.array([g[1] for g in got]), np.array([g[2] for g in got])
         flags = np.array([g[3] for g in got])
         if any(g[0] != 0 for g in got):
             raise RuntimeError("tri_allocate refused a finite demand")
-        infeasible += int(np.count_nonzero(~(np.all((F >= f_min) & (F <= f_max), axis=1) & (D >= lo) & (D <= hi))))
-        levels = oracle.levels_of(p, W, F, D)
-        scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * TOLERANCE
-        below, above = (best.low - levels) / scale, (levels - best.high) / scale
+        infeasible += int(np.count_nonzero(~(np.all((F >= f_lim[0]) & (F <= f_lim[1]), axis=1)
+                                             & (D >= window[0]) & (D <= window[1]))))
+        # lambda as the roll-pitch torque it keeps [N m], so that every level is in N or N m
+        rho = np.hypot(W[:, 1], W[:, 2])[:, None] * np.array([1.0, 0.0, 0.0]) + np.array([0.0, 1.0, 1.0])
+        levels, low, high = oracle.levels_of(p, W, F, D) * rho, best.low * rho, best.high * rho
+        scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * tolerance
+        below, above = (low - levels) / scale, (levels - high) / scale
         out = np.maximum(below, above)
         misses += np.count_nonzero(out > 1.0, axis=0)
-        worst = np.maximum(worst, np.max(out, axis=0) * TOLERANCE)
-        pinned_yaw += int(np.count_nonzero(best.high[:, 2] - best.low[:, 2] > scale[:, 0]))
+        worst = np.maximum(worst, np.max(out, axis=0) * tolerance)
+        pinned_yaw += int(np.count_nonzero(high[:, 2] - low[:, 2] > scale[:, 0]))
         # the flags: a level given up by more than TOLERANCE is flagged, one met to MET is not
-        gap = np.array([1.0, 0.0, 0.0]) - levels  # >= 0: how far each level is from its demand
+        gap = np.array([1.0, 0.0, 0.0]) * rho - levels  # >= 0: how far each level is from its demand
         for k, bit in enumerate(_LEVEL_BITS):
             on = (flags & SATURATION[bit]) != 0
             flag_misses += int(np.count_nonzero((gap[:, k] > scale[:, 0]) & ~on))
-            flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / TOLERANCE) & on))
-        at_limit = np.any((F == f_min) | (F == f_max), axis=1)
+            flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / tolerance) & on))
+        at_limit = np.any((F == f_lim[0]) | (F == f_lim[1]), axis=1)
         flag_misses += int(np.count_nonzero(at_limit != ((flags & SATURATION["SAT_MOTOR"]) != 0)))
-        at_edge = (D == lo) | (D == hi)
+        at_edge = (D == window[0]) | (D == window[1])
         flag_misses += int(np.count_nonzero(at_edge != ((flags & SATURATION["SAT_SERVO"]) != 0)))
         done += len(group)
         if progress:

@@ -11,8 +11,9 @@ from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
 from tririse.sim.scenario import load_scenario
 
-#: Budgets for the library on the Cortex-M4F (-O2): flash, static RAM, and stack of one call.
-TEXT_BUDGET, STACK_BUDGET = 16 * 1024, 1024
+#: Budgets for the library on the Cortex-M4F (-O2): flash, static RAM, and stack of one call (flash: the
+#: exact saturating allocation of issue 15 took the library from 13.2 to 16.7 KB).
+TEXT_BUDGET, STACK_BUDGET = 20 * 1024, 1024
 
 
 @pytest.fixture(scope="module")

@@ -175,7 +175,7 @@ def _line(A, lam_tau_theta, t, box, f_lim, window):
     def roots(R):
         n = a1 * a1 + 1.0
         disc = R * R * n - a0 * a0
-        if disc < -2.0 * R * tol * math.sqrt(n):
+        if disc < -2.0 * R * tol * n:
             return None
         h = math.sqrt(max(disc, 0.0))
         return (-a0 * a1 - h) / n, (-a0 * a1 + h) / n
@@ -183,19 +183,24 @@ def _line(A, lam_tau_theta, t, box, f_lim, window):
     outer = roots(f_lim[1])
     if outer is None:
         return [], (a0, a1)
-    lo, hi = outer
-    # c0 + c1 b >= 0 for u >= u_lo, u <= u_hi, and the two edges of the window
-    for c0, c1 in ((t - a0 - box[0] + tol, -a1), (box[1] - t + a0 + tol, a1),
-                   (-s_lo * a0 + tol, c_lo - s_lo * a1), (s_hi * a0 + tol, s_hi * a1 - c_hi)):
-        if c1 > 0:
-            lo = max(lo, -c0 / c1)
-        elif c1 < 0:
-            hi = min(hi, -c0 / c1)
-        elif c0 < 0:
-            return [], (a0, a1)
-    if lo > hi:
+    exact, relaxed = list(outer), list(outer)
+    # c0 + c1 b >= 0 for u >= u_lo, u <= u_hi, and the two edges of the window; relaxed by tol
+    for c0, c1 in ((t - a0 - box[0], -a1), (box[1] - t + a0, a1),
+                   (-s_lo * a0, c_lo - s_lo * a1), (s_hi * a0, s_hi * a1 - c_hi)):
+        for bounds, slack in ((exact, 0.0), (relaxed, tol)):
+            if c1 > 0:
+                bounds[0] = max(bounds[0], -(c0 + slack) / c1)
+            elif c1 < 0:
+                bounds[1] = min(bounds[1], -(c0 + slack) / c1)
+            elif c0 + slack < 0:
+                bounds[1] = -math.inf
+    if exact[0] <= exact[1]:
+        lo, hi = exact
+    elif relaxed[0] <= relaxed[1]:  # rounding emptied it: the point the limits meet at
+        lo = hi = 0.5 * (relaxed[0] + relaxed[1])
+    else:
         return [], (a0, a1)
-    inner = roots(f_lim[0] - tol) if f_lim[0] > 0 else None
+    inner = roots(f_lim[0]) if f_lim[0] > 0 else None
     if inner is None or not (inner[1] > inner[0] and inner[1] > lo and inner[0] < hi):
         return [(lo, hi)], (a0, a1)
     r0, r1 = inner  # the inner circle removes (r0, r1)
@@ -253,12 +258,13 @@ def _closest_thrust(A, T, c, box, f_lim, window, tol):
     return tuple(arr[int(np.argmin(np.abs(arr[:, 2] + arr[:, 0] - T)))])
 
 
-def saturate(p, T, tau, alloc, delta_range):
+def saturate(p, T, tau, alloc, delta_range, edges=None):
     """The saturating allocation of tri_controller_step: lexicographically optimal over (f1, f2, f3,
     delta) in the motor box and the servo window, roll-pitch first, then thrust, then yaw.
-    alloc = (f1, f2, a3, b3) of the exact inverse, delta_range = (lo, hi) of the servo this step.
-    Returns f, delta, the side force f3 sin(delta), the thrust f1 + f2 + f3 cos(delta), and the
-    TRI_SAT_* bits.
+    alloc = (f1, f2, a3, b3) of the exact inverse, delta_range = (lo, hi) of the servo this step,
+    edges its edges' ((cos, sin) of lo, (cos, sin) of hi), by default of lo and hi.  Returns f, delta,
+    the side force f3 sin(delta), the thrust f1 + f2 + f3 cos(delta), the TRI_SAT_* bits, and
+    (cos, sin) of delta.
 
     In (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos, f3 sin) roll fixes v, and the allocation is a 2-D
     problem in the tail's thrust (a, b) (docs/conventions.md).  Written again from that description
@@ -268,16 +274,19 @@ def saturate(p, T, tau, alloc, delta_range):
     f, delta = np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3) if a3 > 0 else math.nan
     lo, hi = delta_range
     if a3 > 0 and lo <= delta <= hi and np.all((f >= f_min) & (f <= f_max)):
-        return f, delta, b3, T, 0
+        return f, delta, b3, T, 0, (a3 / f[2], b3 / f[2])
     A = model.allocation_matrix(p)
     tol = ALLOCATION_ROUNDING * EPS * f_max
-    window = ((math.cos(lo), math.sin(lo)), (math.cos(hi), math.sin(hi)))
+    if edges is None:
+        edges = ((math.cos(lo), math.sin(lo)), (math.cos(hi), math.sin(hi)))
+    window = tuple(tuple(e) for e in edges)
     edges = np.array(window)
+    most = lo <= math.atan2(A[2, 3], A[2, 2]) <= hi  # the pitch lever's maximum is in the window
     flags = 0
     # level 1: the largest lambda for which some u, and (a, b) in the sector annulus, meet roll and pitch
     v1 = tau[0] / A[1, 0]
     q = edges @ A[2, 2:4]  # the pitch lever at the window's edges
-    q_max = math.hypot(A[2, 2], A[2, 3]) if _in_window(edges, A[2, 2], A[2, 3], tol) else q.max()
+    q_max = math.hypot(A[2, 2], A[2, 3]) if most else q.max()
     g_min, g_max = f_min * q.min(), f_max * q_max
     m0, M0 = 2.0 * A[2, 0] * f_max, 2.0 * A[2, 0] * f_min
     kappa = -A[2, 0] * abs(v1)
@@ -298,7 +307,7 @@ def saturate(p, T, tau, alloc, delta_range):
     det = A[2, 2] - A[2, 0]
     yaw1 = (A[3, 2] - A[3, 0]) * (-A[2, 3] / det) + A[3, 3]
     pieces = []
-    if pitch == "most" and _in_window(edges, A[2, 2], A[2, 3], tol):
+    if pitch == "most" and most:
         a, b = f_max * A[2, 2:4] / math.hypot(A[2, 2], A[2, 3])
         u = box[0]
     elif pitch:
@@ -326,16 +335,18 @@ def saturate(p, T, tau, alloc, delta_range):
         if abs(A[3, 0] * u + A[3, 2] * a + A[3, 3] * b - tau[2]) > tol * yaw1:
             flags |= SAT_YAW
     f = np.array([0.5 * (u + v), 0.5 * (u - v), math.hypot(a, b)])
-    delta = math.atan2(b, a) if f[2] > 0 else lo
+    f3 = f[2]
     at_limit = (f <= f_min + tol) | (f >= f_max - tol)
     f = np.where(f <= f_min + tol, f_min, np.where(f >= f_max - tol, f_max, f))
     if np.any(at_limit):
         flags |= SAT_MOTOR
     on_lo, on_hi = edges[0, 0] * b - edges[0, 1] * a <= tol, a * edges[1, 1] - b * edges[1, 0] <= tol
     if on_lo or on_hi:  # on an edge of the window, to rounding
-        delta = lo if on_lo else hi
+        delta, servo_cs = (lo, window[0]) if on_lo else (hi, window[1])
         flags |= SAT_SERVO
-    return f, delta, b, u + a, flags
+    else:
+        delta, servo_cs = math.atan2(b, a), (a / f3, b / f3)
+    return f, delta, b, u + a, flags, servo_cs
 
 
 @dataclass
@@ -357,6 +368,7 @@ class Controller:
     side_force: float = 0.0
     f_last: np.ndarray | None = None
     delta_last: float = 0.0
+    servo_cs: tuple = (1.0, 0.0)  # cos, sin of delta_last
 
     def __post_init__(self):
         if self.f_last is None:
@@ -405,8 +417,14 @@ class Controller:
         lo, hi = -delta_max, delta_max
         if self.started:
             lo, hi = max(lo, self.delta_last - rate * dt), min(hi, self.delta_last + rate * dt)
+        # the window's edges as tri_controller_step makes them: +-delta_max's, or the last command's
+        # direction turned by the slew
+        (cl, sl), slew = self.servo_cs, rate * dt
+        cs, ss = math.cos(slew), math.sin(slew)
+        edges = ((math.cos(delta_max), -math.sin(delta_max)) if lo == -delta_max else (cl * cs + sl * ss, sl * cs - cl * ss),
+                 (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max else (cl * cs - sl * ss, sl * cs + cl * ss))
         with np.errstate(all="ignore"):
-            f, delta, side_force, thrust, flags = saturate(self.p, T, tau, alloc, (lo, hi))
+            f, delta, side_force, thrust, flags, servo_cs = saturate(self.p, T, tau, alloc, (lo, hi), edges)
         if not np.all(np.isfinite([*f, delta, side_force, thrust])):  # an overflow, as in C
             return self._hold(ERR_NUMERIC)
         if self.law != PD:
@@ -422,5 +440,6 @@ class Controller:
             f, self.q = motor_lead(self.p, lead, self.q, f, started, dt)
         self.y_f = y
         self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
+        self.servo_cs = tuple(float(x) for x in servo_cs)
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
                 "e": e, "s": s, "u": u, "d_hat": d_hat, "status": OK, "saturation": flags}
