@@ -87,7 +87,8 @@ def demands(vehicle: Vehicle, n: int, seed: int):
         f_min, f_max, delta_max, rate = model.limits(p)
         l, l3 = model.unpack(p)[3:5]
         size = f_max * (l + l3) / 2.0  # a torque the motors can give
-        while len(out) < n and sum(1 for q in out[-batch:] if q[0] is p) < batch:
+        target = min(n, len(out) + batch)
+        while len(out) < target:
             w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])
             if rng.uniform() < 0.5:
                 lo, hi = -delta_max, delta_max
