@@ -212,8 +212,10 @@ def all_functions() -> tuple[FunctionSpec, ...]:
     return model_functions() + controller_functions()
 
 
-def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None) -> Generated:
-    """Every file of generated/, as {relative path: text}; ``progress`` hears each stage."""
+def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None,
+             errata_rows: list[dict] | None = None) -> Generated:
+    """Every file of generated/, as {relative path: text}; ``progress`` hears each stage.  ``errata_rows``:
+    derive.errata.table() if the caller has it (codegen.cache keeps it across vehicles), else evaluated."""
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle)
@@ -239,7 +241,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     for f in STATE_FIELDS:
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
         offset += f.size
-    progress("checking the paper's equations (errata)")
+    if errata_rows is None:
+        progress("checking the paper's equations (errata)")
+        errata_rows = errata.table()
     context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
                "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
@@ -259,6 +263,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",
                "filter_hz": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["filter_hz"]),
                "motor_lead": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["motor_lead"]),
+               "servo_lag": f"{GAIN_DEFAULTS['servo_lag'][0]:g}",
                "gain_relations": GAIN_RELATIONS, "param_relations": PARAM_RELATIONS, "paper_off_doc": _paper_off_doc(),
                "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
                "filter_fields": _filter_fields(),
@@ -271,7 +276,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
                "dt_max": c_literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
                "saturation_enum": _enum_lines(SATURATION_BITS), "law_enum": _enum_lines(LAW_CODES),
-               "report": report.sections(), "errata": errata.table()}
+               "report": report.sections(), "errata": errata_rows}
     env = environment(TEMPLATE_DIR)
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
              for out, tpl in outputs().items()}

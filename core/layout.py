@@ -86,6 +86,8 @@ GAIN_FIELDS: tuple[Field, ...] = (
           "omega_body) before the step uses it; 0 passes that field through"),
     Field("motor_lead", 2, "s", "(tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a "
           "first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off"),
+    Field("servo_lag", 1, "s", "time constant of the tail servo, modelled as a first-order lag behind its command no faster "
+          "than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous"),
 )
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
 #: -2 rad/s, alpha 5, beta 2, k_s 19, h from Eq. (44) for its disturbance) and the extensions on.
@@ -109,11 +111,13 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     "filter_hz": (2.0, 2.0, 30.0, 15.0),
     # a 30 ms motor (a 10-inch propeller's) made to answer in 5 ms; harmless on faster motors
     "motor_lead": (0.03, 0.005),
+    # off: the controller cannot know the servo's time constant (docs/scenarios.md, tririse servo)
+    "servo_lag": (0.0,),
 }
 #: The gain entries TRI_LAW_PAPER sets to 0 at init (field, entry), which switches every extension
 #: off and leaves the paper's controller exactly.
 PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0), *(("filter_hz", i) for i in range(len(STATE_FIELDS))),
-                                          ("motor_lead", 0))
+                                          ("motor_lead", 0), ("servo_lag", 0))
 #: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
 #: sim/sim_harness.c reads the command (f, delta) from the first four entries.
 COMMAND_FIELDS: tuple[Field, ...] = (
@@ -256,9 +260,11 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
     Relation("envelope", "envelope == 0.0 or envelope == 1.0", "must be 0 (off) or 1 (on)"),
     Relation("tilt_max", "tilt_max > 0.0 and tilt_max < 1.5707963267948966",
              "must lie strictly between 0 and pi/2 (90 deg)"),
-    Relation("thrust_range", "thrust_range[0] > 0.0 and thrust_range[1] <= 1.0 and "
+    # T_min >= 0.001 keeps the lowest vertical acceleration T_min / m a normal number for every
+    # vehicle (a subnormal T_min made it 0, and a level descent a refused thrust: the fuzzer)
+    Relation("thrust_range", "thrust_range[0] >= 0.001 and thrust_range[1] <= 1.0 and "
              "thrust_range[0] < thrust_range[1] * cos(tilt_max)",
-             "must satisfy 0 < T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
+             "must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
     # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
     Relation("observer", "observer >= 0.0 and observer <= 1000.0", "must lie in [0, 1000] rad/s"),
     # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
@@ -267,6 +273,7 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
     # tau_f >= 0.1 ms bounds the lead's gain tau_m / tau_f to 10^4 (a subnormal tau_f made it Inf: the fuzzer)
     Relation("motor_lead", "motor_lead[0] >= 0.0 and motor_lead[0] <= 1.0 and motor_lead[1] >= 0.0001 and "
              "motor_lead[1] <= 1.0", "must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s"),
+    Relation("servo_lag", "servo_lag >= 0.0 and servo_lag <= 1.0", "must lie in [0, 1] s"),
 )
 
 

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:fc91e775f4713ef651794245079ee3e62557fe12d916778e3f405a20b256bff1
+# Input hash: sha256:131d6cdc16122107752e1fa724494d3f8c955ba89e89fe94ef790d1cce4fd8ba
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:fc91e775f4713ef651794245079ee3e62557fe12d916778e3f405a20b256bff1
+ * Input hash: sha256:131d6cdc16122107752e1fa724494d3f8c955ba89e89fe94ef790d1cce4fd8ba
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -117,6 +117,7 @@ void tri_gains_default(tri_gains *g) {
   g->filter_hz[3] = TRI_C(15.0);
   g->motor_lead[0] = TRI_C(0.03);
   g->motor_lead[1] = TRI_C(0.005);
+  g->servo_lag = TRI_C(0.0);
 }
 
 /* Eq. (1): R_inertial_body(eta): maps body vectors to {I}.  CasADi: 35 instructions, 23 operations.
@@ -1625,6 +1626,7 @@ static int tri_disarm(tri_controller *c, int status) {
   c->side_force = c->thrust_last = TRI_C(0.0);
   c->delta_last = TRI_C(0.0);
   c->servo_cs[0] = TRI_C(1.0), c->servo_cs[1] = TRI_C(0.0);
+  c->servo_est = c->servo_end[0] = c->servo_end[1] = TRI_C(0.0);
   for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = c->slew_cs[i] = TRI_C(0.0);
   c->y_f.xi[0] = TRI_C(0.0);
   c->y_f.xi[1] = TRI_C(0.0);
@@ -1869,9 +1871,12 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   f[0] = TRI_C(0.5) * (u + v);
   f[1] = TRI_C(0.5) * (u - v);
   f[2] = TRI_SQRT(a * a + b * b);
-  for (i = 0; i < 3; ++i) {
-    if (f[i] <= s->f_min + s->tol) f[i] = s->f_min, flags |= TRI_SAT_MOTOR;
-    if (f[i] >= s->f_max - s->tol) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;
+  {
+    const tri_real at_min = s->f_min + s->tol, at_max = s->f_max - s->tol;
+    for (i = 0; i < 3; ++i) {
+      if (f[i] <= at_min) f[i] = s->f_min, flags |= TRI_SAT_MOTOR;
+      if (f[i] >= at_max) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;
+    }
   }
   /* on an edge of the window, to rounding (as with no tail thrust, where any angle serves), else atan2 */
   if (s->c_lo * b - s->s_lo * a <= s->tol) {
@@ -1881,6 +1886,10 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   } else {
     const tri_real f3 = TRI_SQRT(a * a + b * b);
     *delta = TRI_ATAN2(b, a), servo_cs[0] = a / f3, servo_cs[1] = b / f3;
+    /* the slew edges are turned from the last direction, not from delta_last: the angle is kept
+       within [lo, hi] exactly whatever rounding the turns accumulate */
+    if (*delta < s->lo) *delta = s->lo;
+    if (*delta > s->hi) *delta = s->hi;
   }
   *side_force = b;
   *thrust = u + a;
@@ -1922,12 +1931,14 @@ static int tri_check_gains(const tri_gains *g) {
   if (!(isfinite(g->observer))) return TRI_ERR_GAINS;
   for (i = 0; i < 4; ++i) if (!(isfinite(g->filter_hz[i]))) return TRI_ERR_GAINS;
   for (i = 0; i < 2; ++i) if (!(isfinite(g->motor_lead[i]))) return TRI_ERR_GAINS;
+  if (!(isfinite(g->servo_lag))) return TRI_ERR_GAINS;
   if (!(g->envelope == TRI_C(0.0) || g->envelope == TRI_C(1.0))) return TRI_ERR_GAINS;
   if (!(g->tilt_max > TRI_C(0.0) && g->tilt_max < TRI_C(1.5707963267948966))) return TRI_ERR_GAINS;
-  if (!(g->thrust_range[0] > TRI_C(0.0) && g->thrust_range[1] <= TRI_C(1.0) && g->thrust_range[0] < g->thrust_range[1] * TRI_COS(g->tilt_max))) return TRI_ERR_GAINS;
+  if (!(g->thrust_range[0] >= TRI_C(0.001) && g->thrust_range[1] <= TRI_C(1.0) && g->thrust_range[0] < g->thrust_range[1] * TRI_COS(g->tilt_max))) return TRI_ERR_GAINS;
   if (!(g->observer >= TRI_C(0.0) && g->observer <= TRI_C(1000.0))) return TRI_ERR_GAINS;
   if (!(g->filter_hz[0] >= TRI_C(0.0) && g->filter_hz[0] <= TRI_C(10000.0) && g->filter_hz[1] >= TRI_C(0.0) && g->filter_hz[1] <= TRI_C(10000.0) && g->filter_hz[2] >= TRI_C(0.0) && g->filter_hz[2] <= TRI_C(10000.0) && g->filter_hz[3] >= TRI_C(0.0) && g->filter_hz[3] <= TRI_C(10000.0))) return TRI_ERR_GAINS;
   if (!(g->motor_lead[0] >= TRI_C(0.0) && g->motor_lead[0] <= TRI_C(1.0) && g->motor_lead[1] >= TRI_C(0.0001) && g->motor_lead[1] <= TRI_C(1.0))) return TRI_ERR_GAINS;
+  if (!(g->servo_lag >= TRI_C(0.0) && g->servo_lag <= TRI_C(1.0))) return TRI_ERR_GAINS;
   return TRI_OK;
 }
 
@@ -1949,6 +1960,7 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
     c->gains.filter_hz[2] = TRI_C(0.0);
     c->gains.filter_hz[3] = TRI_C(0.0);
     c->gains.motor_lead[0] = TRI_C(0.0);
+    c->gains.servo_lag = TRI_C(0.0);
   }
   c->law = law;
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
@@ -2114,6 +2126,46 @@ static void tri_lead(tri_controller *c, tri_real dt, tri_real f[3]) {
   }
 }
 
+/* Whether a saturating allocation's command, side force and thrust are finite: one that overflowed
+ * (extreme parameters) is never returned.  The exact inverse's are (tri_controller_update's test). */
+static int tri_allocated(const tri_command *cmd, tri_real side_force, tri_real thrust) {
+  return TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + side_force + thrust) == TRI_C(0.0);
+}
+
+/* The servo-aware thrusts (servo_lag = tau > 0).  The servo is modelled as a first-order lag of tau
+ * behind its command u, no faster than delta_rate_max, from its estimate d0 (the first command at the
+ * first step): over the step it moves by (u - d0) (1 - exp(-dt / tau)), or by delta_rate_max dt at
+ * most, and its mean angle is u + (d0 - u) tau / dt (1 - exp(-dt / tau)), or d0 + half the step at
+ * the rate limit.  The thrusts are allocated again for that mean angle held (a window of one angle)
+ * while delta stays commanded for the demand: roll, pitch and thrust come as demanded from where the
+ * servo is.  What that gives up of roll-pitch and thrust is flagged, and the motors' limits; the yaw
+ * the lagging servo cannot give is not (it would hold the yaw integrator through every turn).
+ * Returns the estimate at the end of the step; c keeps only exp(-dt / tau) for dt. */
+static tri_real tri_servo_aware(tri_controller *c, tri_real dt, tri_command *cmd, tri_real *side_force,
+                                tri_real *thrust) {
+  const tri_real tau = c->gains.servo_lag, u = cmd->delta, d0 = c->started ? c->servo_est : u;
+  const tri_real most = c->params.delta_rate_max * dt;
+  tri_real step, mean;
+  if (dt != c->servo_end[0]) c->servo_end[0] = dt, c->servo_end[1] = TRI_EXP(-dt / tau);
+  step = (u - d0) * (TRI_C(1.0) - c->servo_end[1]);
+  if (TRI_FABS(step) > most) {
+    step = step > TRI_C(0.0) ? most : -most;
+    mean = d0 + TRI_C(0.5) * step;
+  } else {
+    mean = u + (d0 - u) * (tau / dt) * (TRI_C(1.0) - c->servo_end[1]);
+  }
+  if (mean != u) { /* else the servo is where it is commanded */
+    tri_real edges[4], delta, cs[2];
+    tri_alloc s;
+    edges[0] = edges[2] = TRI_COS(mean);
+    edges[1] = edges[3] = TRI_SIN(mean);
+    tri_alloc_setup(&s, &c->params, c->A, c->alloc, mean, mean, edges);
+    cmd->saturation |= tri_saturate(&s, cmd->T, cmd->tau, cmd->f, &delta, side_force, thrust, cs) &
+                       (TRI_SAT_ROLL_PITCH | TRI_SAT_THRUST | TRI_SAT_MOTOR);
+  }
+  return d0 + step;
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_update upd;
@@ -2136,26 +2188,26 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
-    if (!(upd.lift > TRI_C(0.0))) return tri_hold(c, cmd, TRI_ERR_THRUST);
+    /* a NaN lift is an overflow (TRI_ERR_NUMERIC below), not a demand for downward thrust */
+    if (upd.lift <= TRI_C(0.0)) return tri_hold(c, cmd, TRI_ERR_THRUST);
     if (!finite) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
   }
   {
     /* the servo's travel, and from the second step its slew from the last command */
     const tri_real slew = c->params.delta_rate_max * dt;
-    tri_real lo = -c->params.delta_max, hi = c->params.delta_max;
+    const tri_real *slew_cs = c->slew_cs;
+    tri_real lo = -c->params.delta_max, hi = c->params.delta_max, thrust, servo_cs[2], fresh[3], servo_est;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
-    /* no step fails from here on: *c may change */
     if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
       cmd->saturation = 0;
-      c->thrust_last = cmd->T;
-      c->servo_cs[0] = upd.tail_a / cmd->f[2], c->servo_cs[1] = upd.side_force / cmd->f[2]; /* f3 >= tail_a > 0 */
+      thrust = cmd->T;
+      servo_cs[0] = upd.tail_a / cmd->f[2], servo_cs[1] = upd.side_force / cmd->f[2]; /* f3 >= tail_a > 0 */
     } else {
       /* The window's edges: +-delta_max's from init; a slew edge is the last command's direction
          turned by the slew, whose cos and sin are kept for the last dt (a loop's dt rarely changes). */
       tri_alloc s;
-      tri_real thrust, servo_cs[2], fresh[3], edges[4];
-      const tri_real *slew_cs = c->slew_cs;
+      tri_real edges[4];
       if (slew != slew_cs[0]) fresh[0] = slew, fresh[1] = TRI_COS(slew), fresh[2] = TRI_SIN(slew), slew_cs = fresh;
       if (lo == -c->params.delta_max) {
         edges[0] = c->alloc[TRI_K_COS_MAX], edges[1] = -c->alloc[TRI_K_SIN_MAX];
@@ -2171,13 +2223,18 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
       }
       tri_alloc_setup(&s, &c->params, c->A, c->alloc, lo, hi, edges);
       cmd->saturation = tri_saturate(&s, cmd->T, cmd->tau, cmd->f, &cmd->delta, &upd.side_force, &thrust, servo_cs);
-      /* a command that overflowed (extreme parameters) is never returned */
-      if (!(TRI_C(0.0) * (cmd->f[0] + cmd->f[1] + cmd->f[2] + cmd->delta + upd.side_force + thrust) == TRI_C(0.0)))
-        return tri_hold(c, cmd, TRI_ERR_NUMERIC);
-      c->thrust_last = thrust;
-      c->servo_cs[0] = servo_cs[0], c->servo_cs[1] = servo_cs[1];
-      if (slew_cs == fresh) for (i = 0; i < 3; ++i) c->slew_cs[i] = fresh[i];
+      if (!tri_allocated(cmd, upd.side_force, thrust)) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
     }
+    servo_est = cmd->delta;
+    if (c->gains.servo_lag > TRI_C(0.0)) {
+      servo_est = tri_servo_aware(c, dt, cmd, &upd.side_force, &thrust);
+      if (!tri_allocated(cmd, upd.side_force, thrust)) return tri_hold(c, cmd, TRI_ERR_NUMERIC);
+    }
+    /* no step fails from here on: *c changes */
+    c->thrust_last = thrust;
+    c->servo_cs[0] = servo_cs[0], c->servo_cs[1] = servo_cs[1];
+    c->servo_est = servo_est;
+    if (slew_cs == fresh) for (i = 0; i < 3; ++i) c->slew_cs[i] = fresh[i];
   }
   if (c->law != TRI_LAW_PD) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;

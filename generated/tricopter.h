@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:fc91e775f4713ef651794245079ee3e62557fe12d916778e3f405a20b256bff1
+ * Input hash: sha256:131d6cdc16122107752e1fa724494d3f8c955ba89e89fe94ef790d1cce4fd8ba
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -90,7 +90,7 @@ enum tri_state_layout {
 /* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
 enum tri_layout_size {
   TRI_N_PARAMS = 13,
-  TRI_N_GAINS = 41,
+  TRI_N_GAINS = 42,
   TRI_N_REFERENCE = 14,
   TRI_N_COMMAND = 26
 };
@@ -108,6 +108,7 @@ typedef struct tri_gains {
   tri_real observer; /* [rad/s] bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off */
   tri_real filter_hz[4]; /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
   tri_real motor_lead[2]; /* [s] (tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off */
+  tri_real servo_lag; /* [s] time constant of the tail servo, modelled as a first-order lag behind its command no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous */
 } tri_gains;
 
 /* What the controller measures: the plant state, laid out as x[TRI_NX]. */
@@ -186,11 +187,13 @@ typedef struct tri_controller {
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
   tri_real servo_cs[2]; /* cos, sin of delta_last */
   tri_real slew_cs[3];  /* [rad] delta_rate_max dt of the last saturated step, its cos and sin */
+  tri_real servo_est;   /* [rad] the servo's estimated angle at the end of the last good step (servo_lag) */
+  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and exp(-dt / servo_lag) */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
  * with tilt_max 40 deg and thrust 0.15..0.9 of 3 f_max, observer at 4 rad/s,
- * measurement filter at 2, 2, 30, 15 Hz, motor lead 0.03, 0.005 s).
+ * measurement filter at 2, 2, 30, 15 Hz, motor lead 0.03, 0.005 s; the servo-aware allocation off, servo_lag 0 s).
  * A user who sets only the paper's gains keeps these. */
 void tri_gains_default(tri_gains *g);
 
@@ -305,11 +308,12 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
  *   envelope must be 0 (off) or 1 (on);
  *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
- *   thrust_range must satisfy 0 < T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
+ *   thrust_range must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
  *   observer must lie in [0, 1000] rad/s;
  *   filter_hz must each lie in [0, 10000] Hz;
  *   motor_lead must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s;
- * else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0] to 0 (every extension
+ *   servo_lag must lie in [0, 1] s;
+ * else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0], servo_lag to 0 (every extension
  * off: the paper's controller).  After a failure the controller is disarmed: every step
  * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

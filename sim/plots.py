@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 from tririse.core.layout import STATE  # noqa: E402
 
 from .closed_loop import Run  # noqa: E402
-from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error  # noqa: E402
+from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error, true_attitude_error  # noqa: E402
 
 _METADATA = {"Software": None}
 _ATTITUDE_LABELS = ["$e_\\phi$ [deg]", "$e_\\theta$ [deg]", "$e_\\psi$ [deg]"]
@@ -99,6 +99,18 @@ def comparison(runs: dict[str, Run], title: str) -> bytes:
     t = runs[names[0]].t
     series = [[(np.degrees(runs[n].field("e")[:, i]), n, "-") for n in names] for i in range(3)]
     return _stack(t, series, _ATTITUDE_LABELS, title, band=ATTITUDE_BAND_DEG, zoom_from=ATTITUDE_FROM_S)
+
+
+def servo_comparison(runs: dict[str, Run], span: tuple[float, float], title: str) -> bytes:
+    """True attitude errors [deg] of several runs of one scenario overlaid over the time span [s] (the
+    servo-aware allocation against the unaware one, bench/servo.py)."""
+    names = list(runs)
+    styles = ["k:", "C3-", "C0-", "C2--"]
+    series = [[(np.degrees(true_attitude_error(runs[n])[:, i]), n, styles[j % len(styles)]) for j, n in enumerate(names)]
+              for i in range(3)]
+    t = runs[names[0]].t
+    window = (t >= span[0]) & (t <= span[1])
+    return _stack(t[window], [[(v[window], n, st) for v, n, st in row] for row in series], _ATTITUDE_LABELS, title)
 
 
 def montecarlo_histogram(summary: dict) -> bytes:

@@ -23,7 +23,8 @@ LAWS = LAW_NAMES
 #: from the file's unit to the struct's).  Each defaults to tri_gains_default()'s; sizes are GAIN_FIELDS'.
 EXTENSION_GAINS = (("envelope", "envelope", 1.0), ("tilt_max", "tilt_max_deg", math.pi / 180),
                    ("thrust_range", "thrust_range", 1.0), ("observer", "observer_rad_s", 1.0),
-                   ("filter_hz", "filter_hz", 1.0), ("motor_lead", "motor_lead_s", 1.0))
+                   ("filter_hz", "filter_hz", 1.0), ("motor_lead", "motor_lead_s", 1.0),
+                   ("servo_lag", "servo_lag_s", 1.0))
 _GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
 FORCE_AXES = {"x": 0, "y": 1, "z": 2}  # components of the force disturbance in {I}

@@ -124,11 +124,13 @@ typedef struct tri_controller {
   tri_real delta_last; /* [rad] its servo angle: the start of the slew-rate limit */
   tri_real servo_cs[2]; /* cos, sin of delta_last */
   tri_real slew_cs[3];  /* [rad] delta_rate_max dt of the last saturated step, its cos and sin */
+  tri_real servo_est;   /* [rad] the servo's estimated angle at the end of the last good step (servo_lag) */
+  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and exp(-dt / servo_lag) */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
  * with tilt_max {{ "%.0f"|format(tilt_max_deg) }} deg and thrust {{ thrust_range }} of 3 f_max, observer at {{ observer }} rad/s,
- * measurement filter at {{ filter_hz }} Hz, motor lead {{ motor_lead }} s).
+ * measurement filter at {{ filter_hz }} Hz, motor lead {{ motor_lead }} s; the servo-aware allocation off, servo_lag {{ servo_lag }} s).
  * A user who sets only the paper's gains keeps these. */
 void tri_gains_default(tri_gains *g);
 

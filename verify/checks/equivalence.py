@@ -105,7 +105,8 @@ class Sampler:
         """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30];
         the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in [0.5, 1] (drawn
         again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s, each measurement
-        filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in [2, 20] ms."""
+        filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in [2, 20] ms,
+        the servo-aware allocation off or servo_lag in [5, 80] ms."""
         K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
         K += self.rng.uniform(-0.3, 0.3, K.shape)
         while True:
@@ -115,9 +116,10 @@ class Sampler:
         observer = 0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.5, 10)
         filters = np.where(self.rng.random(4) < 0.25, 0.0, self.rng.uniform(0.5, 100, 4))
         lead = [0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.005, 0.08), self.rng.uniform(0.002, 0.02)]
+        servo_lag = 0.0 if self.rng.random() < 0.5 else self.rng.uniform(0.005, 0.08)
         return np.concatenate([K.ravel(), self.rng.uniform(1, 10, 6), self.rng.uniform(1, 40, 3),
                                self.rng.uniform(0, 30, 3), [float(self.rng.integers(0, 2)), tilt], thrust, [observer],
-                               filters, lead])
+                               filters, lead, [servo_lag]])
 
     def reference(self):
         """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""

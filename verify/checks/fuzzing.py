@@ -16,7 +16,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size
+from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
 
 from tririse.verify.bindings.clib import find_compiler
 
@@ -88,6 +88,7 @@ N_V = sum(layout_size(f) for f in (PARAM_FIELDS, GAIN_FIELDS, STATE_FIELDS, REFE
 MEASUREMENT = layout_size(PARAM_FIELDS) + layout_size(GAIN_FIELDS)
 REFERENCE = MEASUREMENT + layout_size(STATE_FIELDS)
 STEP = bytes([N_V]) + bytes(8)
+SERVO_LAG = layout_size(PARAM_FIELDS) + layout_slices(GAIN_FIELDS)["servo_lag"].start
 
 
 def raw(index: int, value: float) -> bytes:
@@ -112,6 +113,7 @@ def controller_seeds() -> dict[str, bytes]:
         "bad_gain": raw(layout_size(PARAM_FIELDS) + 20, -1.0) + STEP,
         "tiny_f_max": raw(10, 0.5) + STEP * 4,
         "long_dt": raw(N_V - 1, 5.0) + STEP,
+        "servo_lag_turns": raw(SERVO_LAG, 0.05) + b"".join(nudge(REFERENCE + 12, 2.0) + STEP * 4 for _ in range(4)),
     }
 
 

@@ -71,6 +71,24 @@ def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(
         assert lib.controller_update(c, bad, r, 1e-3, first=0.0)[0] == numeric, (field, value)
 
 
+def test_a_vertical_demand_that_overflows_is_numeric_not_a_refused_thrust(lib, paper):
+    """With the envelope on no demand is refused for its thrust: a height error and a climb rate that
+    overflow with opposite signs make the vertical demand NaN, which is TRI_ERR_NUMERIC (found by the
+    fuzzer, which had seen TRI_ERR_THRUST); a finite overflow of the same kind is clamped and flies."""
+    y, r = _hover(paper)
+    gains = lib.gains_default()
+    assert gains.envelope == 1.0
+    status, c = lib.controller_init(params_struct(paper.controller.vector()), gains, cr.RISE)
+    assert status == 0
+    bad = y.copy()
+    bad[2], bad[5] = 1e308, -1e308
+    assert lib.controller_step(c, bad, r, 1e-3).status == lib.status["ERR_NUMERIC"]
+    py = cr.Controller(np.array(paper.controller.vector()), np.concatenate(list(from_struct(gains).values())))
+    assert py.step(bad, r, 1e-3)["status"] == lib.status["ERR_NUMERIC"]
+    bad[5] = 0.0
+    assert lib.controller_step(c, bad, r, 1e-3).status == 0
+
+
 def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
     y, r = _hover(paper)
     c = _init(lib, paper, cr.RISE)
@@ -146,3 +164,37 @@ def test_hover_command_is_the_trim(lib, paper):
     p = np.array(paper.controller.vector())
     f, delta = reference.wrench_inverse(p, [p[0] * p[1], 0, 0, 0])
     assert np.allclose(cmd.f[:], f, rtol=1e-12) and abs(cmd.delta - delta) < 1e-12 and abs(cmd.T - p[0] * p[1]) < 1e-12
+
+
+def test_servo_aware_thrusts_meet_roll_pitch_and_thrust_where_the_servo_is_estimated(lib, paper):
+    """With servo_lag, the thrusts are allocated for the servo's mean angle over the step (the lag's
+    model, oracle.controller.servo_estimate) while delta is still commanded for the demand: at that
+    angle they give the demanded thrust, roll and pitch torque, which the commanded angle does not."""
+    from tririse.core.layout import GAIN_FIELDS, layout_slices
+
+    from tririse.verify.oracle import model
+
+    lag, dt = 0.05, 1e-3
+    gains = paper.gains_vector().copy()
+    gains[layout_slices(GAIN_FIELDS)["servo_lag"]] = lag
+    gains[layout_slices(GAIN_FIELDS)["motor_lead"].start] = 0.0  # the command is then the allocation's
+    c, p = _init(lib, paper, cr.RISE, gains), np.array(paper.controller.vector())
+    y, r = _hover(paper)
+    first = lib.controller_step(c, y, r, dt)
+    assert c.servo_est == first.delta  # the servo starts at the first command
+    turned = r.copy()
+    turned[12] += 0.5  # a heading step: the tail servo swings
+    checked = 0
+    for _ in range(20):
+        est = c.servo_est
+        cmd = lib.controller_step(c, y, turned, dt)
+        mean, end = cr.servo_estimate(p, lag, est, cmd.delta, dt)
+        assert cmd.status == 0 and c.servo_est == end and mean != cmd.delta
+        if cmd.saturation & (lib.saturation["SAT_THRUST"] | lib.saturation["SAT_ROLL_PITCH"]):
+            continue
+        demand = np.array([cmd.T, *cmd.tau[:]])
+        at_mean, at_command = model.wrench(p, cmd.f[:], mean), model.wrench(p, cmd.f[:], cmd.delta)
+        assert np.allclose(at_mean[:3], demand[:3], rtol=0, atol=1e-12), (at_mean, demand)
+        assert np.max(np.abs(at_command[:3] - demand[:3])) > 1e-4
+        checked += 1
+    assert checked >= 10

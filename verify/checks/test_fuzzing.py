@@ -30,10 +30,10 @@ def test_the_controller_harness_catches_a_command_beyond_the_limits(generated_di
     broken = tmp_path / "generated"
     shutil.copytree(generated_dir, broken)
     src = (broken / "tricopter.c").read_text()
-    clamp = "    if (f[i] >= s->f_max - s->tol) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;\n"
+    clamp = "      if (f[i] >= at_max) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;\n"
     tail = "  f[2] = TRI_SQRT(a * a + b * b);\n"
     assert clamp in src and tail in src
-    (broken / "tricopter.c").write_text(src.replace(clamp, "").replace(
+    (broken / "tricopter.c").write_text(src.replace(clamp, "      (void)at_max;\n").replace(
         tail, "  f[2] = TRI_SQRT(a * a + b * b) + TRI_C(1e-3);\n"))
     run = fuzzing.run("controller_step", broken, 30)
     assert not run.ok and "deadly signal" in run.log

@@ -14,7 +14,7 @@
  *     init failed);
  *   - with the envelope on, no step is refused for its thrust (TRI_ERR_THRUST), and a good step's
  *     thrust demand T is within T_max and its reference attitude tilts at most tilt_max (to 1e-9);
- *   - the controller state (w, z, d, q, y_f, side_force, thrust_last, f_last, delta_last) is finite. */
+ *   - the controller state (w, z, d, q, y_f, side_force, thrust_last, f_last, delta_last, servo_est) is finite. */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
@@ -108,7 +108,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     for (i = 0; i < 3; ++i)
       check(is_finite(c.w[i]) && is_finite(c.z[i]) && is_finite(c.d[i]) && is_finite(c.q[i]) && is_finite(c.f_last[i]));
     for (i = 0; i < TRI_NX; ++i) check(is_finite(((const tri_real *)&c.y_f)[i]));
-    check(is_finite(c.side_force) && is_finite(c.thrust_last) && is_finite(c.delta_last));
+    check(is_finite(c.side_force) && is_finite(c.thrust_last) && is_finite(c.delta_last) && is_finite(c.servo_est));
     if (status == TRI_OK) {
       last_ok = 1;
       last_delta = cmd.delta;

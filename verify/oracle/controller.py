@@ -275,6 +275,14 @@ def saturate(p, T, tau, alloc, delta_range, edges=None):
     lo, hi = delta_range
     if a3 > 0 and lo <= delta <= hi and np.all((f >= f_min) & (f <= f_max)):
         return f, delta, b3, T, 0, (a3 / f[2], b3 / f[2])
+    return allocate_in_window(p, T, tau, delta_range, edges)
+
+
+def allocate_in_window(p, T, tau, delta_range, edges=None):
+    """tri_saturate: the lexicographic optimum of saturate() over the window delta_range = (lo, hi),
+    without first trying the exact inverse; returns as saturate() does."""
+    f_min, f_max, _, _ = model.limits(p)
+    lo, hi = delta_range
     A = model.allocation_matrix(p)
     tol = ALLOCATION_ROUNDING * EPS * f_max
     if edges is None:
@@ -344,9 +352,21 @@ def saturate(p, T, tau, alloc, delta_range, edges=None):
     if on_lo or on_hi:  # on an edge of the window, to rounding
         delta, servo_cs = (lo, window[0]) if on_lo else (hi, window[1])
         flags |= SAT_SERVO
-    else:
-        delta, servo_cs = math.atan2(b, a), (a / f3, b / f3)
+    else:  # kept within [lo, hi] exactly, as the edges were turned from the last direction
+        delta, servo_cs = min(max(math.atan2(b, a), lo), hi), (a / f3, b / f3)
     return f, delta, b, u + a, flags, servo_cs
+
+
+def servo_estimate(p, tau_servo, d0, u, dt):
+    """tri_servo_aware's model of the servo (servo_lag = tau_servo > 0 [s]): a first-order lag behind
+    the command u [rad] from d0 [rad], no faster than delta_rate_max; (its mean angle over the step,
+    its angle at the end) [rad]."""
+    most, decay = model.limits(p)[3] * dt, math.exp(-dt / tau_servo)
+    step = (u - d0) * (1.0 - decay)
+    if abs(step) > most:
+        step = most if step > 0 else -most
+        return d0 + 0.5 * step, d0 + step
+    return u + (d0 - u) * (tau_servo / dt) * (1.0 - decay), d0 + step
 
 
 @dataclass
@@ -369,6 +389,7 @@ class Controller:
     f_last: np.ndarray | None = None
     delta_last: float = 0.0
     servo_cs: tuple = (1.0, 0.0)  # cos, sin of delta_last
+    servo_est: float = 0.0  # the servo's estimated angle (servo_lag)
 
     def __post_init__(self):
         if self.f_last is None:
@@ -406,7 +427,7 @@ class Controller:
             eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
                                                 self.side_force, not self.started, dt)
             T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force, self.d, eps)
-            if not lift > 0:
+            if lift <= 0:  # a NaN lift is an overflow: ERR_NUMERIC below, as in C
                 return self._hold(ERR_THRUST)
             e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
             s0 = s.copy() if self.law != PD and not self.started else self.s0
@@ -425,6 +446,13 @@ class Controller:
                  (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max else (cl * cs - sl * ss, sl * cs + cl * ss))
         with np.errstate(all="ignore"):
             f, delta, side_force, thrust, flags, servo_cs = saturate(self.p, T, tau, alloc, (lo, hi), edges)
+            servo_est, tau_servo = delta, split_gains(self.gains)["servo_lag"][0]
+            if tau_servo > 0:  # the thrusts for where the servo is estimated to be over this step
+                mean, servo_est = servo_estimate(self.p, tau_servo, self.servo_est if self.started else delta, delta, dt)
+                if mean != delta:
+                    held = (math.cos(mean), math.sin(mean))
+                    f, _, side_force, thrust, at_mean, _ = allocate_in_window(self.p, T, tau, (mean, mean), (held, held))
+                    flags |= at_mean & (SAT_ROLL_PITCH | SAT_THRUST | SAT_MOTOR)
         if not np.all(np.isfinite([*f, delta, side_force, thrust])):  # an overflow, as in C
             return self._hold(ERR_NUMERIC)
         if self.law != PD:
@@ -440,6 +468,6 @@ class Controller:
             f, self.q = motor_lead(self.p, lead, self.q, f, started, dt)
         self.y_f = y
         self.side_force, self.f_last, self.delta_last = float(side_force), f, float(delta)
-        self.servo_cs = tuple(float(x) for x in servo_cs)
+        self.servo_cs, self.servo_est = tuple(float(x) for x in servo_cs), float(servo_est)
         return {"f": f, "delta": delta, "T": T, "tau": tau, "eta_d": eta_d, "eta_d_dot": eta_d_dot,
                 "e": e, "s": s, "u": u, "d_hat": d_hat, "status": OK, "saturation": flags}
