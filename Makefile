@@ -1,7 +1,7 @@
 # make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
 # make figures: the paper scenario with each law, into docs/figures/paper, the scenario suite into
-#               docs/figures/suite, and the 1000-run Monte Carlo
+#               docs/figures/suite, the servo-aware comparison into docs/figures/servo, and the 1000-run Monte Carlo
 #               campaign into docs/figures/montecarlo (the README's figures)
 # make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv, and Debian's Eigen first)
 PYTHON ?= python3
@@ -18,6 +18,7 @@ test: $(STAMP) system-deps
 figures: $(STAMP)
 	$(VENV)/bin/tririse compare scenarios/paper.toml --out docs/figures/paper
 	$(VENV)/bin/tririse suite --out docs/figures/suite
+	$(VENV)/bin/tririse servo --out docs/figures/servo
 	$(VENV)/bin/tririse montecarlo scenarios/paper.toml -n 1000 --out docs/figures/montecarlo
 
 bench: $(STAMP)

@@ -375,17 +375,24 @@ def time_numpy(vehicle: Vehicle, inputs) -> dict[str, float]:
 
 def regeneration_seconds(params: Path, repeats: int = 2) -> dict[str, float]:
     """Wall time of `tririse generate` in a new process: cold (an empty cache and folder, so it
-    derives), then again with nothing changed (it reuses the cached generation)."""
+    derives and checks the paper), again with nothing changed (it reuses the cached generation), and
+    for a new vehicle (m 1 % heavier: it derives, and reads the errata table from the cache)."""
     import sys
     import time
+
+    from tririse.core.params import read_toml
 
     out = {}
     with tempfile.TemporaryDirectory(prefix="tririse-regen-") as tmp:
         target = Path(tmp) / "generated"
         env = {**os.environ, "TRIRISE_CACHE": str(Path(tmp) / "cache")}
-        for label in ("cold", "unchanged"):
+        heavier = Path(tmp) / "heavier.toml"
+        mass = read_toml(Path(params))["vehicle"]["m"]
+        heavier.write_text(re.sub(r"^m = \S+", f"m = {1.01 * mass!r}", Path(params).read_text(), count=1,
+                                  flags=re.MULTILINE))
+        for label, file in (("cold", params), ("unchanged", params), ("new_vehicle", heavier)):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "tririse.cli", "generate", "--params", str(params), "--out",
+            subprocess.run([sys.executable, "-m", "tririse.cli", "generate", "--params", str(file), "--out",
                             str(target)], check=True, capture_output=True, env=env)
             out[f"regenerate_{label}_s"] = time.perf_counter() - t0
     return out

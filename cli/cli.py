@@ -85,7 +85,7 @@ def _generated_c(folder: Path) -> Path:
 
 def _verify(args) -> int:
     from tririse.verify.bindings.clib import Library, strict_builds
-    from tririse.verify.checks import equivalence
+    from tririse.verify.checks import allocation, equivalence
 
     vehicle = load_vehicle(args.params)
     strict_builds(_generated_c(args.generated), progress=_say)
@@ -98,6 +98,14 @@ def _verify(args) -> int:
         _say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>14.3e}{r.tolerance:>11.0e}  {'ok' if r.ok else 'FAIL'}")
     failed = [r.function for r in results if not r.ok]
     _say(f"error: {equivalence.ERROR_METRIC}; " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
+    _say(f"\nthe saturating allocation (tri_allocate) against the brute-force optimum, {args.n} infeasible demands ...")
+    alloc = allocation.run(allocation.double_allocate(lib), vehicle, n=args.n, seed=args.seed,
+                           progress=lambda done, n: (done % 2500 == 0 or done == n) and _say(f"  {done}/{n}"))
+    _say(f"  levels outside the oracle's range (roll-pitch, thrust, yaw): {list(alloc.level_misses)}, worst "
+         f"{', '.join(f'{w:.1e}' for w in alloc.worst)} (tolerance {allocation.TOLERANCE['double']:g}); "
+         f"flags wrong: {alloc.flag_misses}; outside a limit: {alloc.infeasible}  {'ok' if alloc.ok else 'FAIL'}")
+    if not alloc.ok:
+        failed.append("tri_allocate")
     gap, agreement = _closed_loop_gap(args.generated)
     if gap > agreement:
         failed.append("closed loop")
@@ -107,6 +115,10 @@ def _verify(args) -> int:
                         "functions": [{"function": r.function, "samples": r.samples, "worst_error": r.worst_error,
                                        "worst_sample": r.worst_index, "tolerance": r.tolerance, "ok": r.ok}
                                       for r in results],
+                        "allocation": {"demands": alloc.demands, "level_misses": list(alloc.level_misses),
+                                       "worst": list(alloc.worst), "flag_misses": alloc.flag_misses,
+                                       "outside_limits": alloc.infeasible, "tolerance": allocation.TOLERANCE["double"],
+                                       "ok": alloc.ok},
                         "closed_loop": {"seconds": CLOSED_LOOP_SECONDS, "largest_difference": gap,
                                         "tolerance": agreement, "ok": gap <= agreement}})
     return 1 if failed else 0
@@ -283,8 +295,18 @@ def _embedded(args) -> int:
              f"{r.stack[fn]['worst_in_library']:>12} B{r.target.stack[fn]:>8} B")
     _say(f"  error |c - ref| / (1 + |ref|) against the double numpy reference, tolerance {embedded.TOLERANCE:g}; "
          "static stack excludes libm, measured includes it")
+    _say(f"\n  cost on the emulated Cortex-M4F (float, -O2): instructions counted, cycles by the model of "
+         f"verify/pil/m4_timing.c\n  (zero wait states, a taken branch {embedded.REFILL_CYCLES} cycles of refill), "
+         f"µs at {embedded.CLOCK_MHZ:g} MHz")
+    _say(f"  {'function':<24}{'inputs':<16}{'calls':>6}{'instr. typical':>15}{'worst':>7}{'cycles typical':>15}"
+         f"{'worst':>7}{'µs worst':>9}")
+    for row in r.cost:
+        _say(f"  {row['function']:<24}{row['cases']:<16}{row['calls']:>6}{row['instructions_typical']:>15,}"
+             f"{row['instructions_worst']:>7,}{row['cycles_typical']:>15,}{row['cycles_worst']:>7,}"
+             f"{row['us_worst_at_168MHz']:>9.1f}" + (f"  ({', '.join(row['statuses'])})" if "statuses" in row else ""))
     _say("\nfloat controller, double plant, closed loop of the paper scenario:")
     _print_metrics(r.closed_loop)
+    _report(args.json, {"command": "embedded", **r.summary()})
     _say("embedded target: " + ("all checks pass" if r.ok else "FAILED " + "; ".join(r.failures)))
     return 0 if r.ok else 1
 
@@ -323,7 +345,8 @@ def _bench(args) -> int:
         _say("  saturated steps over the unsaturated one, in instructions: "
              + ", ".join(f"{r['case'].removeprefix('controller_step_')} {r['over_unsaturated']:.2f}x" for r in steps))
     g, sim = result["regeneration"], result["simulation"]
-    _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, unchanged {g['regenerate_unchanged_s']:.2f} s")
+    _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, new vehicle {g['regenerate_new_vehicle_s']:.2f} s, "
+         f"unchanged {g['regenerate_unchanged_s']:.2f} s")
     _say(f"  simulation of {sim['scenario']}: {sim['simulated_s']:g} s in {sim['wall_s']:.3f} s wall = "
          f"{sim['real_time_factor']:.0f}x real time")
     mc = result["montecarlo"]
@@ -344,6 +367,19 @@ def _suite(args) -> int:
     missed = [row["case"] for row in result["cases"] if row["misses"]]
     _say(f"the default controller meets its bounds in {len(result['cases']) - len(missed)} of {len(result['cases'])} "
          "cases" + (f"; misses: {', '.join(missed)}" if missed else ""))
+    _say(f"wrote {', '.join(sorted(files))} to {args.out}")
+    return 0
+
+
+def _servo(args) -> int:
+    from tririse.bench import servo
+
+    harness = _harness(args)
+    _say(f"the servo-aware allocation: {servo.CASE}, {len(servo.RUNS)} runs of a lagging servo and the "
+         "controller's model of it ...")
+    result, traces = servo.run(harness, _say)
+    files = servo.outputs(result, traces)
+    write_tree(files, args.out, keep_other_files=args.keep_other_files)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
     return 0
 
@@ -467,11 +503,14 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--law", choices=tuple(LAW_NAMES), help="override the scenario's law (paper: the paper's controller "
                    "exactly, every extension off)")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
-    add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, and run the PIL test on QEMU")
+    p = add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, cost, and run the PIL test on QEMU")
+    p.add_argument("--json", type=Path, metavar="FILE", help="also write the result (sizes, stacks, cost table) as JSON")
     add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
         out=paths.RESULTS / "bench")
     add("suite", _suite, "fly the scenario suite (scenarios/suite/) with each law; table and figure (a benchmark)",
         params=False, out=paths.RESULTS / "suite")
+    add("servo", _servo, "fly a heading turn with a lagging servo, servo-aware allocation against unaware (a benchmark)",
+        params=False, out=paths.RESULTS / "servo")
     p = add("montecarlo", _montecarlo, "closed-loop runs with the plant, disturbance and start perturbed, on Dask",
             params=False, out=True)
     p.add_argument("scenario", type=Path)

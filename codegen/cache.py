@@ -1,8 +1,8 @@
 """A cache of generations keyed by everything the output is a function of, so that regenerating
 (or checking) with nothing changed costs a hash of the sources instead of a derivation.
 
-The key is sha256 over the derivation and generator sources (the installed tririse.derive and
-tririse.codegen: *.py and the templates), the parameter vector, and the versions of tririse,
+The key is sha256 over the derivation and generator sources (the installed tririse.core,
+tririse.derive and tririse.codegen: *.py and the templates), the parameter vector, and the versions of tririse,
 casadi, sympy and jinja2 (from the installed metadata, without importing them).  An entry is one
 JSON file ``<key>.json`` in the user's cache directory (``$TRIRISE_CACHE``, else
 ``$XDG_CACHE_HOME/tririse``, else ``~/.cache/tririse``), never in the installation.
@@ -43,7 +43,8 @@ def cache_dir() -> Path:
 
 
 def _sources() -> list[Path]:
-    return [Path(str(resources.files(pkg))) for pkg in ("tririse.derive", "tririse.codegen")]
+    # core too: its layout tables (fields, relations, defaults, codes) are rendered into the output
+    return [Path(str(resources.files(pkg))) for pkg in ("tririse.core", "tririse.derive", "tririse.codegen")]
 
 
 def key(vehicle_vector, sources=None) -> str:
@@ -112,6 +113,46 @@ def load(digest: str, warn: Callable[[str], None] = lambda msg: None) -> Generat
         return None
 
 
+#: The key material of the errata table, which depends on the sources alone (not on the vehicle).
+_ERRATA = ("errata table",)
+
+
+def _errata_entry(digest: str) -> Path:
+    return cache_dir() / f"errata-{digest}.json"
+
+
+def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg: None) -> list[dict]:
+    """derive.errata.table(): from a verified cache entry keyed by the sources alone, or evaluated (and
+    cached).  Every generation needs it and no parameter changes it: a new vehicle re-derives the
+    model but does not re-check the paper (the table's symbolic checks are a third of a derivation)."""
+    from tririse.derive import errata
+
+    digest = key(_ERRATA)
+    path = _errata_entry(digest)
+    if use_cache:
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            rows = data.get("rows") if isinstance(data, dict) else None
+            if not (isinstance(data, dict) and data.get("schema") == SCHEMA and data.get("key") == digest
+                    and isinstance(rows, list) and all(isinstance(r, dict) for r in rows)
+                    and hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest() == data.get("sha256")):
+                raise BadEntry("malformed, stored under another key, or its rows do not match their sha256")
+            return rows
+        except FileNotFoundError:
+            pass
+        except (OSError, ValueError) as exc:
+            warn(f"ignoring the cache entry {path}: {exc}; checking the paper afresh")
+    rows = errata.table()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, "rows": rows,
+                                            "sha256": hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest()},
+                                           sort_keys=True))
+    except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
+        warn(f"could not store the errata table in the cache: {exc}")
+    return rows
+
+
 def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] = lambda msg: None,
                warn: Callable[[str], None] = lambda msg: None) -> Generation:
     """Every generated file for ``vehicle``: from a verified cache entry, or derived (and cached)."""
@@ -121,7 +162,8 @@ def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] 
         return hit
     from .generate import generate
 
-    out = generate(vehicle, progress=progress)
+    progress("checking the paper's equations (errata), or reading them from the cache")
+    out = generate(vehicle, progress=progress, errata_rows=errata_rows(use_cache, warn))
     g = Generation(out.files, tuple((s.name, s.n_instructions, s.n_operations) for s in out.stats),
                    out.input_hash, cached=False)
     try:

@@ -1,11 +1,13 @@
 """Regeneration with nothing changed reuses the cached generation, byte for byte; a bad entry never
 reaches the output."""
 import json
+from pathlib import Path
 
 import pytest
 
 from tririse.cli import main
-from tririse.codegen import cache
+from tririse.codegen import cache, generate
+from tririse.core.paths import DEFAULT_PARAMS
 
 
 @pytest.fixture
@@ -34,7 +36,7 @@ def test_unchanged_regeneration_reuses_the_cache_and_is_identical(tmp_path, cach
     assert "derived from" in capsys.readouterr().out
     for name in ("tricopter.h", "tricopter.c", "CMakeLists.txt", "derivation.md"):
         assert (a / name).read_bytes() == (b / name).read_bytes() == (c / name).read_bytes()
-    assert [p.suffix for p in cache_home.iterdir()] == [".json"]
+    assert sorted(p.name.startswith("errata-") for p in cache_home.iterdir()) == [False, True]
 
 
 def test_the_cache_lives_in_the_users_cache_directory(tmp_path, monkeypatch):
@@ -103,3 +105,38 @@ def test_check_uses_the_cache(tmp_path, stored, capsys, monkeypatch):
     monkeypatch.setattr(generate, "generate", lambda *a, **k: pytest.fail("check derived although cached"))
     assert main(["check", "--generated", str(out)]) == 0
     assert "up to date" in capsys.readouterr().out
+
+
+def test_the_key_covers_every_package_whose_tables_are_rendered():
+    """core.layout's fields, relations and codes are rendered into generated/: a change there must miss
+    the cache (it once did not, and `tririse generate` kept a stale rule on thrust_range)."""
+    from tririse.core import layout
+
+    covered = {Path(str(p)).resolve() for p in cache._sources()}
+    assert Path(layout.__file__).resolve().parent in covered
+    assert Path(generate.__file__).resolve().parent in covered
+
+
+def test_a_new_vehicle_reuses_the_cached_errata_table_and_generates_the_same_text(tmp_path, cache_home,
+                                                                                   monkeypatch, capsys):
+    """The errata table depends on the sources alone: after one generation, another vehicle derives its
+    model but does not check the paper again, and its files are those of a generation without cache."""
+    from tririse.derive import errata
+
+    heavy = tmp_path / "heavy.toml"
+    heavy.write_text(DEFAULT_PARAMS.read_text().replace("m = 0.5 ", "m = 0.6 "))
+    assert main(["generate", "--out", str(tmp_path / "paper")]) == 0
+    assert main(["generate", "--no-cache", "--params", str(heavy), "--out", str(tmp_path / "fresh")]) == 0
+    table = errata.table
+    monkeypatch.setattr(errata, "table", lambda: pytest.fail("the errata table was checked again"))
+    assert main(["generate", "--params", str(heavy), "--out", str(tmp_path / "cached")]) == 0
+    for name in ("tricopter.h", "tricopter.c", "derivation.md"):
+        assert (tmp_path / "fresh" / name).read_bytes() == (tmp_path / "cached" / name).read_bytes()
+    entry = next(cache_home.glob("errata-*.json"))
+    data = json.loads(entry.read_text())
+    data["rows"][0]["status"] = "reproduced" if data["rows"][0]["status"] != "reproduced" else "differs"
+    entry.write_text(json.dumps(data))
+    monkeypatch.setattr(errata, "table", table)
+    capsys.readouterr()
+    assert cache.errata_rows(warn=print) == errata.table()
+    assert "ignoring the cache entry" in capsys.readouterr().out

@@ -49,9 +49,11 @@ def R_inertial_body() -> sp.Matrix:
 
 @cache
 def body_rate_skew() -> sp.Matrix:
-    """Eq. (8), its premise: R^T dR/dt, which equals S(Omega) for the body angular velocity Omega [rad/s] in {B}."""
+    """Eq. (8), its premise: R^T dR/dt, which equals S(Omega) for the body angular velocity Omega [rad/s] in {B}.
+
+    As multiplied out: Psi reduces the three entries it reads, and the skew test decides W + W^T = 0 as is."""
     R = R_inertial_body()
-    return (R.T * time_derivative(R, sym.eta, sym.eta_dot)).applyfunc(lambda e: trig_reduce(e, sym.eta))
+    return R.T * time_derivative(R, sym.eta, sym.eta_dot)
 
 
 @cache

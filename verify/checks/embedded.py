@@ -10,6 +10,10 @@ stack-measured, and run processor-in-the-loop on QEMU's mps2-an386 against the d
   inputs of ``Cases`` compiled in, run on QEMU (or on the host in float); it prints output bits and
   the stack depth of each public function measured by painting the stack, libm included; ``parse``
   compares them with the double reference.
+- ``build_plugin`` / ``run_qemu(..., plugin)`` / ``parse_cost``: the same program run with the QEMU
+  plugin verify/pil/insn_count.c, which counts the instructions of every public function's calls on
+  the emulated Cortex-M4F and their cycles under the timing model of verify/pil/m4_timing.c (Cortex-M4
+  TRM timings at zero wait states, a taken branch's refill M4_REFILL = 2 cycles); ``cost_table``.
 - ``run``: all of it, and the float controller in the closed loop (``tririse embedded``).
 """
 from __future__ import annotations
@@ -146,7 +150,10 @@ def _f32(x) -> np.ndarray:
 
 
 def _lit(x: float) -> str:
-    return float(np.float32(x)).hex() + "f"
+    x = float(np.float32(x))
+    if not np.isfinite(x):
+        return "NAN" if np.isnan(x) else ("INFINITY" if x > 0 else "-INFINITY")  # <math.h>, pil_cases.in.h
+    return x.hex() + "f"
 
 
 def _init(fields, vector) -> str:
@@ -168,7 +175,8 @@ def _array(name: str, rows, width: int | None) -> str:
 
 @dataclass
 class Cases:
-    """Inputs of the PIL program, float-rounded, and what the double reference says of them."""
+    """Inputs of the PIL program, float-rounded, and what the double reference says of them; and the
+    inputs of its cost measurement (tri_allocate's demands and windows, the step's states)."""
 
     model: dict[str, np.ndarray]
     params: np.ndarray
@@ -177,6 +185,7 @@ class Cases:
     y: np.ndarray
     r: np.ndarray
     dt: np.ndarray
+    cost: dict[str, np.ndarray]
 
     def header(self) -> str:
         """pil_cases.h, from verify/pil/pil_cases.in.h."""
@@ -188,7 +197,17 @@ class Cases:
                       params=_init(PARAM_FIELDS, self.params), gains=_init(GAIN_FIELDS, self.gains), law=self.law,
                       measurements=[_init(STATE_FIELDS, y) for y in self.y],
                       references=[_init(REFERENCE_FIELDS, r) for r in self.r],
-                      dt=_array("CTRL_DT", self.dt, None), command_fields=COMMAND_FIELDS)
+                      dt=_array("CTRL_DT", self.dt, None), command_fields=COMMAND_FIELDS,
+                      alloc_w=self.cost["alloc_w"],
+                      alloc_arrays="\n".join([_array("ALLOC_W", self.cost["alloc_w"], 4),
+                                              _array("ALLOC_LO", self.cost["alloc_lo"], None),
+                                              _array("ALLOC_HI", self.cost["alloc_hi"], None)]),
+                      step_y=[_init(STATE_FIELDS, y) for y in self.cost["step_y"]],
+                      step_r=[_init(REFERENCE_FIELDS, r) for r in self.cost["step_r"]],
+                      step_dt=_array("STEP_DT", self.cost["step_dt"], None),
+                      step_law=[str(int(x)) for x in self.cost["step_law"]],
+                      flight_y=[_init(STATE_FIELDS, y) for y in self.cost["flight_y"]],
+                      flight_r=[_init(REFERENCE_FIELDS, r) for r in self.cost["flight_r"]])
 
     def reference(self) -> dict[str, list[np.ndarray]]:
         """The double reference's outputs, in the order the PIL program prints them."""
@@ -215,9 +234,12 @@ class Cases:
         return out
 
 
-def make_cases(vehicle: Vehicle, scenario: Scenario, n_model: int = 200, n_steps: int = 300, seed: int = 0) -> Cases:
+def make_cases(vehicle: Vehicle, scenario: Scenario, flight, n_model: int = 200, n_steps: int = 300,
+               seed: int = 0) -> Cases:
     """Model inputs as tririse verify draws them; a controller run of n_steps with the scenario's
-    parameters and gains on measurements scattered around its start and its reference."""
+    parameters and gains on measurements scattered around its start and its reference; and the cost
+    measurement's inputs (cost_inputs), with the first COST_FLIGHT steps of ``flight``, the scenario's
+    closed loop (a sim.closed_loop.Run)."""
     s = Sampler(vehicle, seed)
     model = {"p": [], "eta": [], "eta_dot": [], "f": [], "delta": [], "w": [], "x": [], "tau_d": []}
     for _ in range(n_model):
@@ -235,7 +257,76 @@ def make_cases(vehicle: Vehicle, scenario: Scenario, n_model: int = 200, n_steps
     rng = np.random.default_rng(seed)
     y = scenario.x0 + rng.normal(0.0, 0.02, (n_steps, scenario.x0.size))
     return Cases(model, _f32(scenario.controller.vector()), _f32(scenario.gains_vector()), scenario.law,
-                 _f32(y), _f32(refs), _f32(np.full(n_steps, scenario.dt)))
+                 _f32(y), _f32(refs), _f32(np.full(n_steps, scenario.dt)),
+                 {k: _f32(v) if k != "step_law" else v for k, v in cost_inputs(scenario, s, rng, flight).items()})
+
+
+#: The controller step's sampled states for the cost measurement: near the scenario's reference, far
+#: from it (saturating), and tririse verify's random ones; besides them the failure cases of STEP_FAILURES.
+COST_STEPS = 1200
+#: Of the far states, how many the cost measurement flies again with servo_lag = 30 ms (controller 3).
+SERVO_AWARE_STEPS = 200
+#: The steps of the scenario's closed loop the cost measurement replays in order (its typical steps).
+COST_FLIGHT = 800
+#: tri_allocate's demands for the cost measurement: verify/checks/allocation.py's infeasible ones and
+#: feasible ones, half with a slew window.
+COST_ALLOCATIONS = 300
+
+
+def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight) -> dict[str, np.ndarray]:
+    """Inputs of the cost measurement: demands and windows of tri_allocate; the step's sampled
+    measurements, references, periods and controller (0: the scenario's law, 1: the paper's, the one
+    law that can refuse a thrust, 2: one init refused, 3: the scenario's with servo_lag = 30 ms), each
+    from a controller that has flown a few steps; and the first COST_FLIGHT states and references of
+    ``flight``, replayed in order."""
+    from tririse.core.layout import DT_MAX, STATE
+    from tririse.verify.checks import allocation
+
+    p = np.array(scenario.controller.vector())
+    f_max, delta_max = oracle.limits(p)[1:3]
+    # the first batch of allocation.demands is the vehicle's own (scenario.controller, as CTRL_P)
+    infeasible = [case for case in allocation.demands(scenario.controller, COST_ALLOCATIONS // 2, 0)]
+    n_feasible = COST_ALLOCATIONS - len(infeasible)
+    hover = oracle.wrench(p, np.full(3, 0.4 * f_max), 0.0)
+    w = np.vstack([[case[1] for case in infeasible], hover + rng.normal(0.0, [0.5, 0.02, 0.02, 0.02], (n_feasible, 4))])
+    lo = np.concatenate([[case[2] for case in infeasible], np.full(n_feasible, -delta_max)])
+    hi = np.concatenate([[case[3] for case in infeasible], np.full(n_feasible, delta_max)])
+    refs = scenario.reference_samples()
+    ys, rs, dts = [], [], []
+    eta, xi, xi_dot = STATE["eta"], STATE["xi"], STATE["xi_dot"]
+    for i in range(COST_STEPS):
+        kind = i % 3
+        if kind == 2:
+            y, r, dt = s.measurement(), s.reference(), rng.uniform(0.5e-3, 5e-3)
+        else:
+            r = refs[rng.integers(len(refs))]
+            spread = (0.05, 0.05, np.radians(2.0), 0.1) if kind == 0 else (3.0, 3.0, np.radians(35.0), 3.0)
+            y = np.concatenate([r[0:3], r[3:6], [0.0, 0.0, r[12]], np.zeros(3)])
+            y += np.concatenate([rng.normal(0.0, spread[0], 3), rng.normal(0.0, spread[1], 3),
+                                 rng.normal(0.0, spread[2], 3), rng.normal(0.0, spread[3], 3)])
+            dt = scenario.dt
+        ys.append(y), rs.append(r), dts.append(dt)
+    laws = [0] * len(ys)
+    y0, r0 = ys[0], rs[0]
+    overflow = np.where(np.arange(y0.size) == xi.start + 2, 3e38, np.where(np.arange(y0.size) == xi_dot.start + 2, -3e38, y0))
+    for law in (0, 1):  # every failure status: each refusal's path through the step
+        for y_bad, r_bad, dt in (
+                (y0, r0, 0.0), (y0, r0, 2 * DT_MAX),                                        # TRI_ERR_DT
+                (np.where(np.arange(y0.size) == eta.start, np.nan, y0), r0, scenario.dt),   # TRI_ERR_MEASUREMENT
+                (y0, np.where(np.arange(r0.size) == 0, np.inf, r0), scenario.dt),           # TRI_ERR_REFERENCE
+                (np.where(np.arange(y0.size) == eta.start + 1, 1.55, y0), r0, scenario.dt),  # TRI_ERR_ATTITUDE
+                (np.where(np.arange(y0.size) == xi.start + 2, 1e30, y0), r0, scenario.dt),  # a huge height error
+                (overflow, r0, scenario.dt),                                                # TRI_ERR_NUMERIC
+                (y0, np.where(np.arange(r0.size) == 8, -30.0, r0), scenario.dt),            # a dive faster than g
+                (np.where(np.arange(y0.size) == xi_dot.start + 2, 40.0, y0), r0, scenario.dt)):
+            ys.append(y_bad), rs.append(r_bad), dts.append(dt), laws.append(law)
+    ys.append(y0), rs.append(r0), dts.append(scenario.dt), laws.append(2)  # a controller init refused
+    far = [k for k in range(COST_STEPS) if k % 3 == 1][:SERVO_AWARE_STEPS]
+    for k in far:  # the far states again with the servo-aware allocation on
+        ys.append(ys[k]), rs.append(rs[k]), dts.append(dts[k]), laws.append(3)
+    return {"alloc_w": w, "alloc_lo": lo, "alloc_hi": hi, "step_y": np.array(ys), "step_r": np.array(rs),
+            "step_dt": np.array(dts), "step_law": np.array(laws), "flight_y": flight.x[:COST_FLIGHT],
+            "flight_r": flight.reference[:COST_FLIGHT]}
 
 
 @dataclass(frozen=True)
@@ -279,8 +370,109 @@ def run_host(exe: Path) -> str:
     return _run([exe])
 
 
-def run_qemu(elf: Path, timeout: float = 300.0) -> str:
-    return _run([*QEMU, "-kernel", elf], timeout=timeout)
+def run_qemu(elf: Path, timeout: float = 300.0, plugin: Path | None = None) -> str:
+    """The PIL program's output on QEMU; with ``plugin`` (build_plugin), the plugin's snapshot lines
+    follow it, after a line "plugin"."""
+    if plugin is None:
+        return _run([*QEMU, "-kernel", elf], timeout=timeout)
+    marker = re.search(r"^([0-9a-f]+) \w pil_mark$", _run(["arm-none-eabi-nm", elf]), flags=re.MULTILINE)
+    if not marker:
+        raise RuntimeError(f"{elf} has no pil_mark for the instruction-counting plugin")
+    log = Path(elf).with_suffix(".marks")
+    out = _run([*QEMU, "-kernel", elf, "-plugin", f"{plugin},marker=0x{marker.group(1)}", "-d", "plugin", "-D", log],
+               timeout=timeout)
+    return out + "plugin\n" + log.read_text()
+
+
+# --- cost on the target ------------------------------------------------------------------------
+
+#: The plugin's sources (verify/pil): the QEMU plugin and its Cortex-M4F cycle model.
+PLUGIN_SOURCES = ("insn_count.c", "m4_timing.c")
+#: Cycles of a taken branch's pipeline refill (verify/pil/m4_timing.h M4_REFILL), and the clock the
+#: table's times are for (an STM32F4's 168 MHz).
+REFILL_CYCLES = 2
+CLOCK_MHZ = 168.0
+#: The instruction classes of the plugin's snapshots (m4_timing.h enum m4_class), in order.
+CLASSES = ("alu", "mul", "div", "load", "store", "branch", "fp_arith", "fp_mac", "fp_div_sqrt", "fp_load",
+           "fp_store", "fp_move", "fp_other")
+
+
+def build_plugin(build: Path) -> Path:
+    """The instruction-counting QEMU plugin (a host shared object)."""
+    build.mkdir(parents=True, exist_ok=True)
+    out = build / "insn_count.so"
+    _run([find_compiler("gcc"), *STRICT_FLAGS, "-O2", "-shared", "-fPIC", "-fvisibility=hidden", f"-I{PIL_DIR}",
+          *(PIL_DIR / src for src in PLUGIN_SOURCES), "-o", out])
+    return out
+
+
+@dataclass(frozen=True)
+class Call:
+    """One measured call on the target: its inputs' case, the status and saturation it returned, and
+    what it executed (the marker pair's own part subtracted)."""
+
+    function: str
+    case: int
+    status: int
+    saturation: int
+    instructions: int
+    cycles: int  # the model's, taken branches' refills included
+    classes: dict[str, int]
+
+
+def parse_cost(output: str) -> list[Call]:
+    """The measured calls of a plugin run (run_qemu with a plugin): each "cost" line of the program
+    paired with two consecutive snapshots, less the empty pair's difference."""
+    program, _, log = output.partition("plugin\n")
+    marks = [[int(x) for x in line.split()[1:]] for line in log.splitlines() if line.startswith("mark ")]
+    lines = [line.split() for line in program.splitlines() if line.startswith("cost ")]
+    if len(marks) != 2 * len(lines) or not lines or lines[0][1] != "empty":
+        raise RuntimeError(f"the cost run printed {len(lines)} calls and {len(marks)} snapshots, not two per call "
+                           "after an empty pair")
+    diff = np.diff(np.array(marks, dtype=np.int64).reshape(len(lines), 2, -1), axis=1)[:, 0, :]
+    diff -= diff[0]
+    calls = []
+    for (_, name, case, status, saturation), d in zip(lines[1:], diff[1:]):
+        calls.append(Call(name, int(case), int(status), int(saturation), int(d[0]), int(d[1] + REFILL_CYCLES * d[2]),
+                          dict(zip(CLASSES, (int(x) for x in d[3:])))))
+    return calls
+
+
+def _row(function: str, calls: list[Call], cases: str) -> dict:
+    insns = np.array([c.instructions for c in calls])
+    cycles = np.array([c.cycles for c in calls])
+    worst = calls[int(np.argmax(cycles))]
+    return {"function": function, "cases": cases, "calls": len(calls),
+            "instructions_typical": int(np.median(insns)), "instructions_worst": int(insns.max()),
+            "cycles_typical": int(np.median(cycles)), "cycles_worst": int(cycles.max()),
+            "us_worst_at_168MHz": float(cycles.max() / CLOCK_MHZ), "worst_status": worst.status,
+            "worst_saturation": worst.saturation}
+
+
+def cost_table(calls: list[Call], step_law=()) -> list[dict]:
+    """One row per public function (typical = median over its calls, worst = the maximum), and the
+    controller step split into unsaturated, saturated and refused steps, and the steps with the
+    servo-aware allocation on (``step_law``: cost_inputs' controller of each sampled step case)."""
+    from tririse.core.layout import STATUS_CODES
+
+    by: dict[str, list[Call]] = {}
+    for c in calls:
+        by.setdefault(c.function, []).append(c)
+    rows = [_row(name, group, "sampled inputs") for name, group in by.items()]
+    step = by.get("tri_controller_step", [])
+    names = {code.value: code.name for code in STATUS_CODES}
+    aware = lambda c: c.case < len(step_law) and step_law[c.case] == 3  # noqa: E731
+    for label, keep in (("unsaturated", lambda c: c.status == 0 and c.saturation == 0 and not aware(c)),
+                        ("saturated", lambda c: c.status == 0 and c.saturation != 0 and not aware(c)),
+                        ("refused", lambda c: c.status != 0),
+                        ("servo_lag 30 ms", aware)):
+        group = [c for c in step if keep(c)]
+        if group:
+            row = _row("tri_controller_step", group, label)
+            if label == "refused":
+                row["statuses"] = sorted({names[c.status] for c in group})
+            rows.append(row)
+    return rows
 
 
 def parse(output: str, cases: Cases) -> PilResult:
@@ -320,6 +512,16 @@ class EmbeddedReport:
     stack: dict[str, dict]
     closed_loop: dict
     failures: list[str]
+    cost: list[dict]  # cost_table of the target run
+
+    def summary(self) -> dict:
+        """What a JSON report holds: sizes, stacks, the PIL errors, the cost table, the closed loop's failures."""
+        return {"sizes": self.sizes, "double_helpers": sorted(self.double_helpers),
+                "pil_worst_error": self.target.worst, "host_float_worst_error": self.host.worst,
+                "stack_measured": self.target.stack, "stack_static": self.stack, "cost": self.cost,
+                "timing_model": {"clock_MHz": CLOCK_MHZ, "wait_states": 0, "taken_branch_refill_cycles": REFILL_CYCLES,
+                                 "source": "verify/pil/m4_timing.c"},
+                "closed_loop_failures": self.failures, "ok": self.ok}
 
     @property
     def ok(self) -> bool:
@@ -337,13 +539,16 @@ def run(generated_dir: Path, vehicle: Vehicle, scenario: Scenario,
         tmp = Path(tmp)
         obj = cross_compile(generated_dir, tmp / "lib")
         cppcheck(generated_dir)
-        cases = make_cases(vehicle, scenario)
+        cases = make_cases(vehicle, scenario, Harness(generated_dir).run(scenario))
         progress(f"processor in the loop on qemu-system-arm -M mps2-an386 ({cases.y.shape[0]} controller steps, "
-                 f"{len(cases.model['p'])} cases per model function) ...")
-        target = parse(run_qemu(build_target(generated_dir, tmp / "pil", cases)), cases)
+                 f"{len(cases.model['p'])} cases per model function), instructions counted by the plugin "
+                 f"verify/pil/insn_count.c ({len(cases.cost['step_y']) + len(cases.cost['flight_y'])} step inputs) ...")
+        output = run_qemu(build_target(generated_dir, tmp / "pil", cases), plugin=build_plugin(tmp / "plugin"))
+        target = parse(output.partition("plugin\n")[0], cases)
+        cost = cost_table(parse_cost(output), cases.cost["step_law"])
         host = parse(run_host(build_host(generated_dir, tmp / "host", cases)), cases)
         undefined, helpers, sizes, stack = undefined_symbols(obj), double_helpers(obj), section_sizes(obj), \
             static_stack(obj)
     progress(f"float controller, double plant, closed loop of {scenario.name} ...")
     m = metrics.compute(scenario, Harness(generated_dir, controller="float").run(scenario))
-    return EmbeddedReport(undefined, helpers, sizes, target, host, stack, m, metrics.passes_paper_claims(m))
+    return EmbeddedReport(undefined, helpers, sizes, target, host, stack, m, metrics.passes_paper_claims(m), cost)

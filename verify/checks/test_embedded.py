@@ -22,8 +22,9 @@ def cross_object(generated_dir, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def cases(paper_vehicle):
-    return embedded.make_cases(paper_vehicle, load_scenario(PAPER_SCENARIO))
+def cases(paper_vehicle, generated_dir):
+    s = load_scenario(PAPER_SCENARIO)
+    return embedded.make_cases(paper_vehicle, s, Harness(generated_dir).run(s))
 
 
 def test_cross_build_references_no_double_helpers(cross_object):
@@ -57,9 +58,20 @@ def test_static_stack_of_every_public_function(cross_object):
 
 
 @pytest.fixture(scope="module")
-def pil_target(generated_dir, cases, tmp_path_factory):
+def target_output(generated_dir, cases, tmp_path_factory):
+    """One run of the PIL program on QEMU with the instruction-counting plugin."""
     elf = embedded.build_target(generated_dir, tmp_path_factory.mktemp("pil"), cases)
-    return embedded.parse(embedded.run_qemu(elf), cases)
+    return embedded.run_qemu(elf, plugin=embedded.build_plugin(tmp_path_factory.mktemp("plugin")))
+
+
+@pytest.fixture(scope="module")
+def pil_target(target_output, cases):
+    return embedded.parse(target_output.partition("plugin\n")[0], cases)
+
+
+@pytest.fixture(scope="module")
+def cost(target_output, cases):
+    return embedded.cost_table(embedded.parse_cost(target_output), cases.cost["step_law"])
 
 
 def test_pil_on_qemu_matches_the_double_reference(pil_target):
@@ -70,6 +82,74 @@ def test_pil_on_qemu_matches_the_double_reference(pil_target):
 def test_measured_stack_on_the_target_fits(pil_target):
     assert set(pil_target.stack) == set(embedded.measured_functions())
     assert all(0 < d < STACK_BUDGET for d in pil_target.stack.values()), pil_target.stack
+
+
+def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, generated_dir):
+    """Every public function of the header is counted; the step's worst is over >= 1,000 inputs,
+    which include saturated steps and every refusal the step has (its tri_status codes but TRI_OK and
+    init's TRI_ERR_ARG and TRI_ERR_GAINS: a refused init is one kind of refusal, TRI_ERR_PARAMS)."""
+    import re
+
+    from tririse.core.layout import STATUS_CODES
+
+    public = set(re.findall(r"^(?:int|void) (tri_\w+)\(", (generated_dir / "tricopter.h").read_text(), re.M))
+    rows = {(r["function"], r["cases"]): r for r in cost}
+    assert {f for f, _ in rows} == public
+    step = rows["tri_controller_step", "sampled inputs"]
+    assert step["calls"] >= 1000
+    unsaturated, saturated = rows["tri_controller_step", "unsaturated"], rows["tri_controller_step", "saturated"]
+    assert unsaturated["calls"] >= 500 and saturated["calls"] >= 500
+    assert step["cycles_worst"] == max(rows["tri_controller_step", kind]["cycles_worst"]
+                                       for kind in ("unsaturated", "saturated", "refused", "servo_lag 30 ms"))
+    assert unsaturated["instructions_typical"] < saturated["instructions_typical"]
+    refusals = {c.name for c in STATUS_CODES} - {"OK", "ERR_ARG", "ERR_GAINS"}
+    assert set(rows["tri_controller_step", "refused"]["statuses"]) == refusals
+    aware = rows["tri_controller_step", "servo_lag 30 ms"]
+    assert aware["calls"] == embedded.SERVO_AWARE_STEPS and aware["instructions_typical"] > saturated["instructions_typical"]
+    for r in cost:
+        assert 0 < r["instructions_typical"] <= r["instructions_worst"] < r["cycles_worst"], r
+        assert r["us_worst_at_168MHz"] == pytest.approx(r["cycles_worst"] / 168.0)
+
+
+def test_the_cycle_model_times_each_kind_of_instruction(tmp_path):
+    """m4_timing.c on instructions assembled by arm-none-eabi-as: class and cycles as the Cortex-M4
+    TRM's tables give them (the choices of its header where they give a range)."""
+    import ctypes
+
+    from tririse.verify.bindings.clib import STRICT_FLAGS, find_compiler
+
+    expected = [("adds r0, r1, r2", "alu", 1), ("add.w r0, r1, r2, lsl #2", "alu", 1), ("mul r0, r1, r0", "mul", 1),
+                ("mla r0, r1, r2, r3", "mul", 2), ("sdiv r0, r1, r2", "div", 12), ("udiv r0, r1, r2", "div", 12),
+                ("umull r0, r1, r2, r3", "mul", 1), ("ldr r0, [r1]", "load", 2), ("ldr.w r0, [r1, #1024]", "load", 2),
+                ("str r0, [r1, #4]", "store", 2), ("str.w r0, [r1, #1024]", "store", 2), ("ldrd r0, r1, [r2]", "load", 3),
+                ("push {r4, r5, r6, lr}", "store", 5), ("pop {r4, r5, r6, pc}", "load", 5),
+                ("ldmia.w r0, {r1, r2, r3, r4, r5}", "load", 6), ("b .", "branch", 1), ("bl .", "branch", 1),
+                ("bx lr", "branch", 1), ("vadd.f32 s0, s1, s2", "fp_arith", 1), ("vmul.f32 s0, s1, s2", "fp_arith", 1),
+                ("vmla.f32 s0, s1, s2", "fp_mac", 3), ("vfma.f32 s0, s1, s2", "fp_mac", 3),
+                ("vdiv.f32 s0, s1, s2", "fp_div_sqrt", 14), ("vsqrt.f32 s0, s1", "fp_div_sqrt", 14),
+                ("vabs.f32 s0, s1", "fp_other", 1), ("vcvt.s32.f32 s0, s1", "fp_other", 1), ("vldr s0, [r0]", "fp_load", 2),
+                ("vstr s0, [r0, #8]", "fp_store", 2), ("vpush {s16-s19}", "fp_store", 5), ("vpop {s16-s19}", "fp_load", 5),
+                ("vmov r0, s0", "fp_move", 1), ("vmov.f32 s0, s1", "fp_other", 1), ("vmov r0, r1, d0", "fp_move", 2),
+                ("vmrs APSR_nzcv, fpscr", "fp_move", 1), ("vcmp.f32 s0, s1", "fp_other", 1)]
+    src = tmp_path / "insns.s"
+    src.write_text(".syntax unified\n.thumb\n.fpu fpv4-sp-d16\n" + "\n".join(i for i, _, _ in expected) + "\n")
+    subprocess.run(["arm-none-eabi-as", "-mcpu=cortex-m4", "-mthumb", str(src), "-o", str(tmp_path / "insns.o")],
+                   check=True)
+    subprocess.run(["arm-none-eabi-objcopy", "-O", "binary", "-j", ".text", str(tmp_path / "insns.o"),
+                    str(tmp_path / "insns.bin")], check=True)
+    code = (tmp_path / "insns.bin").read_bytes()
+    lib_path = tmp_path / "m4_timing.so"
+    subprocess.run([find_compiler("gcc"), *STRICT_FLAGS, "-shared", "-fPIC", f"-I{embedded.PIL_DIR}",
+                    str(embedded.PIL_DIR / "m4_timing.c"), "-o", str(lib_path)], check=True)
+    lib = ctypes.CDLL(str(lib_path))
+    got, at = [], 0
+    for _ in expected:
+        size = 4 if (code[at + 1] >> 3) in (0x1D, 0x1E, 0x1F) else 2  # a 32-bit Thumb-2 instruction
+        klass = ctypes.c_int()
+        cycles = lib.m4_cycles(code[at:at + size], size, ctypes.byref(klass))
+        got.append((embedded.CLASSES[klass.value], cycles))
+        at += size
+    assert got == [(k, c) for _, k, c in expected]
 
 
 def test_same_program_on_the_host_in_float_agrees(generated_dir, cases, tmp_path):

@@ -1,8 +1,10 @@
 /* Processor-in-the-loop program: runs every public function of generated/ on the input vectors of
  * pil_cases.h (written by verify/checks/embedded.py) and prints each output as the hex bits of its
  * floats, one line per call: "<function> <case> <hex> <hex> ...".  On the Cortex-M4 it also
- * measures each function's stack depth by painting the stack below it ("stack <function> <bytes>").
- * Built in single precision only. */
+ * measures each function's stack depth by painting the stack below it ("stack <function> <bytes>"),
+ * and calls every public function between two calls of pil_mark, whose executions the QEMU plugin
+ * verify/pil/insn_count.c snapshots, printing "cost <function> <case> <status> <saturation>" after
+ * each (the host pairs the snapshots with these lines in order).  Built in single precision only. */
 #include "tricopter.h"
 
 #include "pil_io.h"
@@ -153,10 +155,100 @@ static void measure_stack(void) {
   MEASURE("tri_controller_step", tri_controller_step(&c, &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd));
 }
 
+#ifdef __arm__
+/* The marker the plugin watches: its first instruction's executions are the snapshots. */
+__attribute__((noinline)) void pil_mark(void) { __asm__ volatile("" ::: "memory"); }
+
+static void report_cost(const char *name, int index, int status, int saturation) {
+  used = 0;
+  put("cost ");
+  put(name);
+  put_int(index);
+  put_int(status);
+  put_int(saturation);
+  end();
+}
+
+/* One measured call: the marker, the call, the marker; then its line, outside the pair. */
+#define COST(name, index, status_of_call, saturation)       \
+  do {                                                      \
+    int status_;                                            \
+    pil_mark();                                             \
+    status_ = (status_of_call);                             \
+    pil_mark();                                             \
+    report_cost(name, index, status_, saturation);          \
+  } while (0)
+
+static void measure_cost(void) {
+  tri_controller saved[4], c;
+  tri_command cmd;
+  tri_update upd;
+  tri_params p;
+  tri_gains g;
+  tri_real out[16], f[3], delta;
+  int i, k, saturation = 0;
+  COST("empty", 0, TRI_OK, 0); /* the marker pair's own instructions */
+  for (i = 0; i < PIL_N_MODEL; ++i) {
+    const tri_params *mp = &MODEL_P[i];
+    COST("tri_rotation", i, tri_rotation(mp, MODEL_ETA[i], out), 0);
+    COST("tri_mass_matrix", i, tri_mass_matrix(mp, MODEL_ETA[i], out), 0);
+    COST("tri_coriolis", i, tri_coriolis(mp, MODEL_ETA[i], MODEL_ETA_DOT[i], out), 0);
+    COST("tri_wrench", i, tri_wrench(mp, MODEL_F[i], MODEL_DELTA[i], out), 0);
+    COST("tri_wrench_inverse", i, tri_wrench_inverse(mp, MODEL_W[i], f, &delta), 0);
+    COST("tri_dynamics", i, tri_dynamics(mp, MODEL_X[i], MODEL_F[i], MODEL_DELTA[i], MODEL_TAU_D[i], out), 0);
+    COST("tri_rotor_forces", i, tri_rotor_forces(mp, MODEL_F[i], MODEL_DELTA[i], out, out + 3), 0);
+    COST("tri_rigid_body", i, tri_rigid_body(mp, MODEL_X[i], MODEL_F[i], MODEL_TAU_D[i], out), 0);
+    COST("tri_allocation_inverse", i, tri_allocation_inverse(mp, out), 0);
+    COST("tri_allocation_matrix", i, tri_allocation_matrix(mp, out), 0);
+    COST("tri_envelope_limits", i, tri_envelope_limits(mp, &CTRL_GAINS, out), 0);
+    COST("tri_controller_init", i, tri_controller_init(&c, mp, &CTRL_GAINS, CTRL_LAW), 0);
+  }
+  COST("tri_params_default", 0, (tri_params_default(&p), TRI_OK), 0);
+  COST("tri_gains_default", 0, (tri_gains_default(&g), TRI_OK), 0);
+  for (i = 0; i < COST_N_ALLOCATE; ++i) {
+    COST("tri_allocate", i, tri_allocate(&CTRL_P, ALLOC_W[i], ALLOC_LO[i], ALLOC_HI[i], f, &delta, &saturation),
+         saturation);
+  }
+  /* the step from a controller that has flown a few steps (the slew limit and the integrators on), for
+     the scenario's law and for the paper's (which alone can refuse a thrust); and from one that init
+     refused (every step then returns init's status) */
+  for (k = 0; k < 2; ++k) {
+    (void)tri_controller_init(&saved[k], &CTRL_P, &CTRL_GAINS, k ? TRI_LAW_PAPER : CTRL_LAW);
+    for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[k], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
+  }
+  p = CTRL_P;
+  p.m = -p.m;
+  (void)tri_controller_init(&saved[2], &p, &CTRL_GAINS, CTRL_LAW);
+  g = CTRL_GAINS; /* and the servo-aware allocation on (its second allocation at the estimated angle) */
+  g.servo_lag = TRI_C(0.03);
+  (void)tri_controller_init(&saved[3], &CTRL_P, &g, CTRL_LAW);
+  for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[3], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
+  for (i = 0; i < COST_N_STEPS; ++i) {
+    c = saved[STEP_LAW[i]];
+    COST("tri_controller_step", i, tri_controller_step(&c, &STEP_Y[i], &STEP_R[i], STEP_DT[i], &cmd), cmd.saturation);
+    c = saved[STEP_LAW[i]];
+    COST("tri_controller_update", i,
+         tri_controller_update(&c.params, &c.gains, &STEP_Y[i], &STEP_R[i], c.A_inv, c.limits, c.side_force,
+                               c.thrust_last, c.w, c.z, c.d, TRI_C(0.0), TRI_C(0.0), STEP_DT[i], &cmd, &upd), 0);
+  }
+  c = saved[0];
+  COST("tri_controller_step", COST_N_STEPS, tri_controller_step(&c, NULL, &STEP_R[0], STEP_DT[0], &cmd), 0);
+  /* a flight: the scenario's closed loop replayed, each step on the controller the last one left */
+  (void)tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW);
+  for (i = 0; i < COST_N_FLIGHT; ++i) {
+    COST("tri_controller_step", COST_N_STEPS + 1 + i, tri_controller_step(&c, &FLIGHT_Y[i], &FLIGHT_R[i], CTRL_DT[0], &cmd),
+         cmd.saturation);
+  }
+}
+#else
+static void measure_cost(void) {}
+#endif
+
 int main(void) {
   run_model();
   run_controller();
   measure_stack();
+  measure_cost();
   pil_write("done\n");
   return 0;
 }
