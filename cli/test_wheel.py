@@ -113,7 +113,8 @@ def test_every_command_works_from_the_wheel_outside_the_checkout(installed, down
     assert refused.returncode == 2 and "NOTES.md" in refused.stderr
     assert (downstream / "NOTES.md").read_text() == "the user's own notes"
     assert _snapshot(pkg) == before  # nothing written into the installation
-    assert len(list(cache.glob("*.json"))) == 2  # the two generations, cached in the user's cache folder
+    # the two generations and the errata table they share, cached in the user's cache folder
+    assert len(list(cache.glob("errata-*.json"))) == 1 and len(list(cache.glob("*.json"))) == 3
 
 
 def test_the_documented_downstream_ci_job_passes_and_fails_when_it_should(installed, downstream):

@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from importlib import metadata, resources
@@ -121,10 +122,46 @@ def _errata_entry(digest: str) -> Path:
     return cache_dir() / f"errata-{digest}.json"
 
 
-def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg: None) -> list[dict]:
-    """derive.errata.table(): from a verified cache entry keyed by the sources alone, or evaluated (and
-    cached).  Every generation needs it and no parameter changes it: a new vehicle re-derives the
-    model but does not re-check the paper (the table's symbolic checks are a third of a derivation)."""
+def _evaluated_beside(table: Callable[[], list[dict]]) -> Callable[[], list[dict]]:
+    """``table`` evaluated in a forked process while the caller goes on deriving (Linux, two cores or
+    more: the checks and the derivation then share the wall time), or here when it is asked for.  The
+    returned function waits for the rows; if the process failed, it evaluates them here, so that a
+    failing check raises in this process as it would have."""
+    import multiprocessing
+
+    if sys.platform != "linux" or (os.cpu_count() or 1) < 2:
+        return table
+    ctx = multiprocessing.get_context("fork")
+    receive, send = ctx.Pipe(duplex=False)
+
+    def work() -> None:
+        try:
+            send.send(table())
+        except BaseException:  # noqa: BLE001 - reported by evaluating again in the parent
+            send.send(None)
+        finally:
+            send.close()
+
+    process = ctx.Process(target=work, daemon=True)
+    process.start()
+    send.close()
+
+    def rows() -> list[dict]:
+        try:
+            out = receive.recv()
+        except EOFError:
+            out = None
+        process.join()
+        return out if out is not None else table()
+
+    return rows
+
+
+def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg: None) -> Callable[[], list[dict]]:
+    """derive.errata.table(), as a function that returns it: from a verified cache entry keyed by the
+    sources alone, or evaluated beside the derivation (and cached when asked for).  Every generation
+    needs it and no parameter changes it: a new vehicle re-derives the model but does not re-check the
+    paper (the table's symbolic checks are a third of a cold generation)."""
     from tririse.derive import errata
 
     digest = key(_ERRATA)
@@ -137,20 +174,24 @@ def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg
                     and isinstance(rows, list) and all(isinstance(r, dict) for r in rows)
                     and hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest() == data.get("sha256")):
                 raise BadEntry("malformed, stored under another key, or its rows do not match their sha256")
-            return rows
+            return lambda: rows
         except FileNotFoundError:
             pass
         except (OSError, ValueError) as exc:
             warn(f"ignoring the cache entry {path}: {exc}; checking the paper afresh")
-    rows = errata.table()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, "rows": rows,
-                                            "sha256": hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest()},
-                                           sort_keys=True))
-    except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
-        warn(f"could not store the errata table in the cache: {exc}")
-    return rows
+    pending = _evaluated_beside(errata.table)
+
+    def stored() -> list[dict]:
+        rows = pending()
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, "rows": rows, "sha256": hashlib.sha256(
+                json.dumps(rows, sort_keys=True).encode()).hexdigest()}, sort_keys=True))
+        except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
+            warn(f"could not store the errata table in the cache: {exc}")
+        return rows
+
+    return stored
 
 
 def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] = lambda msg: None,
@@ -162,7 +203,7 @@ def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] 
         return hit
     from .generate import generate
 
-    progress("checking the paper's equations (errata), or reading them from the cache")
+    progress("checking the paper's equations (errata) beside the derivation, or reading them from the cache")
     out = generate(vehicle, progress=progress, errata_rows=errata_rows(use_cache, warn))
     g = Generation(out.files, tuple((s.name, s.n_instructions, s.n_operations) for s in out.stats),
                    out.input_hash, cached=False)

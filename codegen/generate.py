@@ -213,9 +213,10 @@ def all_functions() -> tuple[FunctionSpec, ...]:
 
 
 def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None,
-             errata_rows: list[dict] | None = None) -> Generated:
+             errata_rows: Callable[[], list[dict]] | None = None) -> Generated:
     """Every file of generated/, as {relative path: text}; ``progress`` hears each stage.  ``errata_rows``:
-    derive.errata.table() if the caller has it (codegen.cache keeps it across vehicles), else evaluated."""
+    a function that returns derive.errata.table(), asked for when the files are rendered (codegen.cache's
+    keeps the table across vehicles, or evaluates it beside the derivation); by default evaluated here."""
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle)
@@ -243,7 +244,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         offset += f.size
     if errata_rows is None:
         progress("checking the paper's equations (errata)")
-        errata_rows = errata.table()
+        errata_rows = errata.table
     context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
                "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
@@ -276,7 +277,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
                "dt_max": c_literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
                "saturation_enum": _enum_lines(SATURATION_BITS), "law_enum": _enum_lines(LAW_CODES),
-               "report": report.sections(), "errata": errata_rows}
+               "report": report.sections(), "errata": errata_rows()}
     env = environment(TEMPLATE_DIR)
     files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
              for out, tpl in outputs().items()}

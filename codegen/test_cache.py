@@ -138,5 +138,15 @@ def test_a_new_vehicle_reuses_the_cached_errata_table_and_generates_the_same_tex
     entry.write_text(json.dumps(data))
     monkeypatch.setattr(errata, "table", table)
     capsys.readouterr()
-    assert cache.errata_rows(warn=print) == errata.table()
+    assert cache.errata_rows(warn=print)() == errata.table()
     assert "ignoring the cache entry" in capsys.readouterr().out
+
+
+def test_the_table_evaluated_beside_the_derivation_is_the_same_and_a_failure_raises_here():
+    assert cache._evaluated_beside(lambda: [{"eq": "1", "status": "reproduced"}])() == [{"eq": "1", "status": "reproduced"}]
+
+    def failing():
+        raise ValueError("a check that cannot be decided")
+
+    with pytest.raises(ValueError, match="cannot be decided"):
+        cache._evaluated_beside(failing)()

@@ -99,7 +99,10 @@ class Harness:
     renamed tri_f_* by the preprocessor) while the plant stays double.  With ``reuse_logs`` every
     run writes into the same log arrays, so a Run's arrays hold only until the next run."""
 
-    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double", reuse_logs: bool = False):
+    def __init__(self, generated_dir: Path, opt: str = "-O2", controller: str = "double", reuse_logs: bool = False,
+                 prebuilt: Path | None = None):
+        """``prebuilt``: the library of a Harness of the same sources and options (its ``lib.path``), loaded
+        instead of compiled (a Monte Carlo worker on the client's platform)."""
         self._reuse, self._logs = reuse_logs, None
         if controller not in ("double", "float"):
             raise ValueError(f"controller precision must be 'double' or 'float', not {controller!r}")
@@ -114,7 +117,7 @@ class Harness:
                 compile_object(generated_dir, obj, extra=(opt, "-fPIC", "-DTRI_SINGLE_PRECISION", *renames),
                                source=src)
                 sources.append(obj)
-        self.lib = Library(generated_dir, opt=opt, sources=sources)
+        self.lib = Library(generated_dir, opt=opt, sources=sources, prebuilt=prebuilt)
         self.c_seconds = 0.0  # wall time spent in tri_sim_run (the C closed loop alone), for benchmarks
         D, I = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
         fn = self.lib.lib.tri_sim_run

@@ -11,8 +11,9 @@ velocity U(+-0.5 m/s), roll and pitch U(+-10 deg), yaw U(+-30 deg), body rates U
 
 The runs go to Dask in batches (``batches``): a LocalCluster with one single-threaded worker process
 per core, or the cluster whose scheduler address is given.  The generated sources are scattered to
-every worker, so a remote worker needs only tririse installed and gcc; it compiles the closed-loop
-harness once, and computes the reference once per batch.
+every worker, so a remote worker needs only tririse installed and gcc.  The client compiles the
+closed-loop harness while the cluster starts and scatters the library too: a worker on the client's
+platform loads it, any other compiles its own, once.  Each worker computes the reference once.
 """
 from __future__ import annotations
 
@@ -20,8 +21,11 @@ import hashlib
 import json
 import math
 import os
+import platform
 import re
+import sys
 import tempfile
+import threading
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -75,22 +79,45 @@ def perturbed(s: Scenario, seed: int, index: int, how: Perturbation = Perturbati
 _HARNESS: dict[str, tuple[tempfile.TemporaryDirectory, Harness]] = {}
 
 
-def _harness(sources: dict[str, str]) -> Harness:
-    """The closed-loop harness of these generated sources, compiled once per worker process."""
+def platform_tag() -> str:
+    """Where a compiled harness library can be loaded: the OS, the machine and the C library."""
+    return json.dumps([sys.platform, platform.machine(), *platform.libc_ver()])
+
+
+def _harness(sources: dict[str, str], library: tuple[str, bytes] | None = None) -> Harness:
+    """The closed-loop harness of these generated sources, once per worker process: ``library`` (the
+    platform_tag and bytes of one the client compiled from them) loaded where the platform matches,
+    else compiled here."""
     key = hashlib.sha256(json.dumps(sources, sort_keys=True).encode()).hexdigest()
     if key not in _HARNESS:
         folder = tempfile.TemporaryDirectory(prefix="tririse-mc-")
         for name, text in sources.items():
             (Path(folder.name) / name).write_text(text, encoding="utf-8")
-        _HARNESS[key] = folder, Harness(Path(folder.name), reuse_logs=True)
+        prebuilt = None
+        if library is not None and library[0] == platform_tag():
+            prebuilt = Path(folder.name) / "harness.so"
+            prebuilt.write_bytes(library[1])
+        _HARNESS[key] = folder, Harness(Path(folder.name), reuse_logs=True, prebuilt=prebuilt)
     return _HARNESS[key][1]
 
 
-def run_batch(sources: dict[str, str], base: Scenario, seed: int, indices, how: Perturbation) -> list[dict]:
-    """Runs ``indices`` of the campaign, in one task: the harness compiled once per worker, the
-    reference, which no perturbation changes, computed once per batch, and each run's figures kept
-    by the C loop as it flies (Run.summary), so that no log is read."""
-    harness, reference = _harness(sources), base.reference_samples()
+_REFERENCE: dict[str, np.ndarray] = {}
+
+
+def _reference(base: Scenario) -> np.ndarray:
+    """base.reference_samples(), once per worker process and reference."""
+    key = json.dumps([base.reference, base.n_steps, base.dt], sort_keys=True, default=repr)
+    if key not in _REFERENCE:
+        _REFERENCE[key] = base.reference_samples()
+    return _REFERENCE[key]
+
+
+def run_batch(sources: dict[str, str], base: Scenario, seed: int, indices, how: Perturbation,
+              library: tuple[str, bytes] | None = None) -> list[dict]:
+    """Runs ``indices`` of the campaign, in one task: the harness built once per worker (``library``:
+    as _harness), the reference, which no perturbation changes, computed once per worker, and each
+    run's figures kept by the C loop as it flies (Run.summary), so that no log is read."""
+    harness, reference = _harness(sources, library), _reference(base)
     out = []
     for i in indices:
         s = perturbed(base, seed, i, how)
@@ -117,7 +144,7 @@ def _record(s: Scenario, index: int, seed: int, run) -> dict:
 
 #: Tasks per worker a campaign is cut into: enough to balance the load and show progress, few enough
 #: that the scheduler's cost per task (milliseconds) stays small beside a batch's runs.
-TASKS_PER_WORKER = 8
+TASKS_PER_WORKER = 16
 
 
 def batches(n: int, workers: int) -> list[range]:
@@ -156,10 +183,26 @@ def campaign(generated_dir: Path, base: Scenario, n: int, seed: int = 0, how: Pe
     from dask.distributed import as_completed
 
     sources = {name: (Path(generated_dir) / name).read_text(encoding="utf-8") for name in SOURCES}
-    with client(scheduler, workers) as c:
+    built: list[tuple[str, bytes]] = []
+
+    def build() -> None:  # while the cluster starts; a client without a compiler leaves it to the workers
+        try:
+            built.append((platform_tag(), _harness(sources).lib.path.read_bytes()))
+        except (OSError, RuntimeError):
+            pass
+
+    builder = threading.Thread(target=build)
+    builder.start()
+    try:
+        c = client(scheduler, workers)
+    finally:
+        builder.join()
+    with c:
         sources_f, base_f = c.scatter(sources, broadcast=True), c.scatter(base, broadcast=True)
+        library_f = c.scatter(built[0], broadcast=True) if built else None
         cores = sum(c.nthreads().values()) or 1
-        futures = [c.submit(run_batch, sources_f, base_f, seed, list(b), how, pure=False) for b in batches(n, cores)]
+        futures = [c.submit(run_batch, sources_f, base_f, seed, list(b), how, library_f, pure=False)
+                   for b in batches(n, cores)]
         if progress:
             progress(0, n)  # connected and submitted
         results = []

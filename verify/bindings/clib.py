@@ -203,9 +203,13 @@ class FloatAllocate:
 class Library:
     """The generated model compiled at -O2 (double precision) and loaded with ctypes."""
 
-    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=()):
+    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=(), prebuilt: Path | None = None):
+        """``prebuilt``: a shared library compiled from exactly these sources (``path`` of another Library),
+        loaded instead of compiling."""
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
-        so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
+        so = prebuilt or compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
+        #: the shared library loaded
+        self.path = Path(so)
         self.lib = ctypes.CDLL(str(so))
         #: enum tri_status and enum tri_saturation, by name without the TRI_ prefix.
         self.status = header_enum(source_dir, "tri_status")
