@@ -276,9 +276,9 @@ COST_ALLOCATIONS = 300
 def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight) -> dict[str, np.ndarray]:
     """Inputs of the cost measurement: demands and windows of tri_allocate; the step's sampled
     measurements, references, periods and controller (0: the scenario's law, 1: the paper's, the one
-    law that can refuse a thrust, 2: one init refused, 3: the scenario's with servo_lag = 30 ms), each
-    from a controller that has flown a few steps; and the first COST_FLIGHT states and references of
-    ``flight``, replayed in order."""
+    law that can refuse a thrust, 3: the scenario's with servo_lag = 30 ms, each having flown a few
+    steps; 2, 4, 5: controllers init refused for their parameters, gains and law); and the first
+    COST_FLIGHT states and references of ``flight``, replayed in order."""
     from tririse.core.layout import DT_MAX, STATE
     from tririse.verify.checks import allocation
 
@@ -320,7 +320,8 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
                 (y0, np.where(np.arange(r0.size) == 8, -30.0, r0), scenario.dt),            # a dive faster than g
                 (np.where(np.arange(y0.size) == xi_dot.start + 2, 40.0, y0), r0, scenario.dt)):
             ys.append(y_bad), rs.append(r_bad), dts.append(dt), laws.append(law)
-    ys.append(y0), rs.append(r0), dts.append(scenario.dt), laws.append(2)  # a controller init refused
+    for refused in (2, 4, 5):  # controllers init refused: for their parameters, gains, law
+        ys.append(y0), rs.append(r0), dts.append(scenario.dt), laws.append(refused)
     far = [k for k in range(COST_STEPS) if k % 3 == 1][:SERVO_AWARE_STEPS]
     for k in far:  # the far states again with the servo-aware allocation on
         ys.append(ys[k]), rs.append(rs[k]), dts.append(dts[k]), laws.append(3)

@@ -86,8 +86,8 @@ def test_measured_stack_on_the_target_fits(pil_target):
 
 def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, generated_dir):
     """Every public function of the header is counted; the step's worst is over >= 1,000 inputs,
-    which include saturated steps and every refusal the step has (its tri_status codes but TRI_OK and
-    init's TRI_ERR_ARG and TRI_ERR_GAINS: a refused init is one kind of refusal, TRI_ERR_PARAMS)."""
+    which include saturated steps and every status the step can refuse with (after a refused init,
+    init's)."""
     import re
 
     from tririse.core.layout import STATUS_CODES
@@ -102,7 +102,7 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
     assert step["cycles_worst"] == max(rows["tri_controller_step", kind]["cycles_worst"]
                                        for kind in ("unsaturated", "saturated", "refused", "servo_lag 30 ms"))
     assert unsaturated["instructions_typical"] < saturated["instructions_typical"]
-    refusals = {c.name for c in STATUS_CODES} - {"OK", "ERR_ARG", "ERR_GAINS"}
+    refusals = {c.name for c in STATUS_CODES} - {"OK"}
     assert set(rows["tri_controller_step", "refused"]["statuses"]) == refusals
     aware = rows["tri_controller_step", "servo_lag 30 ms"]
     assert aware["calls"] == embedded.SERVO_AWARE_STEPS and aware["instructions_typical"] > saturated["instructions_typical"]

@@ -180,7 +180,7 @@ static void report_cost(const char *name, int index, int status, int saturation)
   } while (0)
 
 static void measure_cost(void) {
-  tri_controller saved[4], c;
+  tri_controller saved[6], c;
   tri_command cmd;
   tri_update upd;
   tri_params p;
@@ -210,8 +210,8 @@ static void measure_cost(void) {
          saturation);
   }
   /* the step from a controller that has flown a few steps (the slew limit and the integrators on), for
-     the scenario's law and for the paper's (which alone can refuse a thrust); and from one that init
-     refused (every step then returns init's status) */
+     the scenario's law and for the paper's (which alone can refuse a thrust); and from ones that init
+     refused for their parameters, gains and law (every step then returns init's status) */
   for (k = 0; k < 2; ++k) {
     (void)tri_controller_init(&saved[k], &CTRL_P, &CTRL_GAINS, k ? TRI_LAW_PAPER : CTRL_LAW);
     for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[k], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
@@ -223,6 +223,10 @@ static void measure_cost(void) {
   g.servo_lag = TRI_C(0.03);
   (void)tri_controller_init(&saved[3], &CTRL_P, &g, CTRL_LAW);
   for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[3], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
+  g = CTRL_GAINS;
+  g.alpha[0] = -g.alpha[0];
+  (void)tri_controller_init(&saved[4], &CTRL_P, &g, CTRL_LAW);
+  (void)tri_controller_init(&saved[5], &CTRL_P, &CTRL_GAINS, -1);
   for (i = 0; i < COST_N_STEPS; ++i) {
     c = saved[STEP_LAW[i]];
     COST("tri_controller_step", i, tri_controller_step(&c, &STEP_Y[i], &STEP_R[i], STEP_DT[i], &cmd), cmd.saturation);
