@@ -65,23 +65,37 @@ def entry(digest: str) -> Path:
     return cache_dir() / f"{digest}.json"
 
 
-def store(digest: str, g: Generation) -> None:
-    body = {"schema": SCHEMA, "key": digest, "input_hash": g.input_hash, "files": g.files,
-            "sha256": {n: hashlib.sha256(t.encode()).hexdigest() for n, t in g.files.items()},
-            "stats": [list(s) for s in g.stats]}
-    entry(digest).parent.mkdir(parents=True, exist_ok=True)
-    writer.write_file(entry(digest), json.dumps(body, sort_keys=True))
+def _sha256(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _write_entry(path: Path, digest: str, body: dict) -> None:
+    """A cache entry: ``body`` with the schema and the key it is stored under."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, **body}, sort_keys=True))
 
 
 class BadEntry(ValueError):
     """A cache entry that fails its checks; the message says which."""
 
 
-def _verified(data, digest: str) -> Generation:
+def _read_entry(path: Path, digest: str) -> dict:
+    """A cache entry's data, if it has this schema and key (FileNotFoundError if there is none)."""
+    data = json.loads(path.read_text(encoding="utf-8"))
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
         raise BadEntry("unknown schema")
     if data.get("key") != digest:
         raise BadEntry("stored under another key")
+    return data
+
+
+def store(digest: str, g: Generation) -> None:
+    _write_entry(entry(digest), digest, {"input_hash": g.input_hash, "files": g.files,
+                                         "sha256": {n: _sha256(t) for n, t in g.files.items()},
+                                         "stats": [list(s) for s in g.stats]})
+
+
+def _verified(data: dict) -> Generation:
     files, hashes, stats = data.get("files"), data.get("sha256"), data.get("stats")
     expected = sorted(outputs())
     if not isinstance(files, dict) or sorted(files) != expected:
@@ -90,7 +104,7 @@ def _verified(data, digest: str) -> Generation:
         raise BadEntry("no sha256 table")
     for name, text in files.items():
         writer.check_name(name)
-        if not isinstance(text, str) or hashlib.sha256(text.encode()).hexdigest() != hashes.get(name):
+        if not isinstance(text, str) or _sha256(text) != hashes.get(name):
             raise BadEntry(f"{name} does not match its sha256")
     if not isinstance(stats, list) or not all(
             isinstance(s, list) and len(s) == 3 and isinstance(s[0], str) and all(type(x) is int for x in s[1:])
@@ -105,8 +119,7 @@ def load(digest: str, warn: Callable[[str], None] = lambda msg: None) -> Generat
     """The verified cached generation, or None (``warn`` hears why an existing entry was ignored)."""
     path = entry(digest)
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-        return _verified(data, digest)
+        return _verified(_read_entry(path, digest))
     except FileNotFoundError:
         return None
     except (OSError, ValueError, writer.OutputError) as exc:
@@ -168,12 +181,11 @@ def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg
     path = _errata_entry(digest)
     if use_cache:
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-            rows = data.get("rows") if isinstance(data, dict) else None
-            if not (isinstance(data, dict) and data.get("schema") == SCHEMA and data.get("key") == digest
-                    and isinstance(rows, list) and all(isinstance(r, dict) for r in rows)
-                    and hashlib.sha256(json.dumps(rows, sort_keys=True).encode()).hexdigest() == data.get("sha256")):
-                raise BadEntry("malformed, stored under another key, or its rows do not match their sha256")
+            data = _read_entry(path, digest)
+            rows = data.get("rows")
+            if not (isinstance(rows, list) and all(isinstance(r, dict) for r in rows)
+                    and _sha256(json.dumps(rows, sort_keys=True)) == data.get("sha256")):
+                raise BadEntry("its rows are malformed or do not match their sha256")
             return lambda: rows
         except FileNotFoundError:
             pass
@@ -184,9 +196,7 @@ def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg
     def stored() -> list[dict]:
         rows = pending()
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, "rows": rows, "sha256": hashlib.sha256(
-                json.dumps(rows, sort_keys=True).encode()).hexdigest()}, sort_keys=True))
+            _write_entry(path, digest, {"rows": rows, "sha256": _sha256(json.dumps(rows, sort_keys=True))})
         except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
             warn(f"could not store the errata table in the cache: {exc}")
         return rows

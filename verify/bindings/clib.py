@@ -206,7 +206,7 @@ class Library:
     def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=(), prebuilt: Path | None = None):
         """``prebuilt``: a shared library compiled from exactly these sources (``path`` of another Library),
         loaded instead of compiling."""
-        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-")
+        self._tmp = None if prebuilt else tempfile.TemporaryDirectory(prefix="tririse-clib-")
         so = prebuilt or compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
         #: the shared library loaded
         self.path = Path(so)

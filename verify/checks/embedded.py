@@ -205,7 +205,7 @@ class Cases:
                       step_y=[_init(STATE_FIELDS, y) for y in self.cost["step_y"]],
                       step_r=[_init(REFERENCE_FIELDS, r) for r in self.cost["step_r"]],
                       step_dt=_array("STEP_DT", self.cost["step_dt"], None),
-                      step_law=[str(int(x)) for x in self.cost["step_law"]],
+                      step_law=[str(int(x)) for x in self.cost["step_law"]], controllers=CONTROLLERS,
                       flight_y=[_init(STATE_FIELDS, y) for y in self.cost["flight_y"]],
                       flight_r=[_init(REFERENCE_FIELDS, r) for r in self.cost["flight_r"]])
 
@@ -262,9 +262,9 @@ def make_cases(vehicle: Vehicle, scenario: Scenario, flight, n_model: int = 200,
 
 
 #: The controller step's sampled states for the cost measurement: near the scenario's reference, far
-#: from it (saturating), and tririse verify's random ones; besides them the failure cases of STEP_FAILURES.
+#: from it (saturating), and tririse verify's random ones; besides them a case for each refusal.
 COST_STEPS = 1200
-#: Of the far states, how many the cost measurement flies again with servo_lag = 30 ms (controller 3).
+#: Of the far states, how many the cost measurement flies again with servo_lag = 30 ms.
 SERVO_AWARE_STEPS = 200
 #: The steps of the scenario's closed loop the cost measurement replays in order (its typical steps).
 COST_FLIGHT = 800
@@ -275,9 +275,7 @@ COST_ALLOCATIONS = 300
 
 def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight) -> dict[str, np.ndarray]:
     """Inputs of the cost measurement: demands and windows of tri_allocate; the step's sampled
-    measurements, references, periods and controller (0: the scenario's law, 1: the paper's, the one
-    law that can refuse a thrust, 3: the scenario's with servo_lag = 30 ms, each having flown a few
-    steps; 2, 4, 5: controllers init refused for their parameters, gains and law); and the first
+    measurements, references, periods and controller (an index of CONTROLLERS); and the first
     COST_FLIGHT states and references of ``flight``, replayed in order."""
     from tririse.core.layout import DT_MAX, STATE
     from tririse.verify.checks import allocation
@@ -285,7 +283,7 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
     p = np.array(scenario.controller.vector())
     f_max, delta_max = oracle.limits(p)[1:3]
     # the first batch of allocation.demands is the vehicle's own (scenario.controller, as CTRL_P)
-    infeasible = [case for case in allocation.demands(scenario.controller, COST_ALLOCATIONS // 2, 0)]
+    infeasible = allocation.demands(scenario.controller, COST_ALLOCATIONS // 2, 0)
     n_feasible = COST_ALLOCATIONS - len(infeasible)
     hover = oracle.wrench(p, np.full(3, 0.4 * f_max), 0.0)
     w = np.vstack([[case[1] for case in infeasible], hover + rng.normal(0.0, [0.5, 0.02, 0.02, 0.02], (n_feasible, 4))])
@@ -306,10 +304,11 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
                                  rng.normal(0.0, spread[2], 3), rng.normal(0.0, spread[3], 3)])
             dt = scenario.dt
         ys.append(y), rs.append(r), dts.append(dt)
-    laws = [0] * len(ys)
+    at = CONTROLLERS.index
+    laws = [at("scenario")] * len(ys)
     y0, r0 = ys[0], rs[0]
     overflow = np.where(np.arange(y0.size) == xi.start + 2, 3e38, np.where(np.arange(y0.size) == xi_dot.start + 2, -3e38, y0))
-    for law in (0, 1):  # every failure status: each refusal's path through the step
+    for law in (at("scenario"), at("paper")):  # every failure status: each refusal's path through the step
         for y_bad, r_bad, dt in (
                 (y0, r0, 0.0), (y0, r0, 2 * DT_MAX),                                        # TRI_ERR_DT
                 (np.where(np.arange(y0.size) == eta.start, np.nan, y0), r0, scenario.dt),   # TRI_ERR_MEASUREMENT
@@ -320,11 +319,11 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
                 (y0, np.where(np.arange(r0.size) == 8, -30.0, r0), scenario.dt),            # a dive faster than g
                 (np.where(np.arange(y0.size) == xi_dot.start + 2, 40.0, y0), r0, scenario.dt)):
             ys.append(y_bad), rs.append(r_bad), dts.append(dt), laws.append(law)
-    for refused in (2, 4, 5):  # controllers init refused: for their parameters, gains, law
-        ys.append(y0), rs.append(r0), dts.append(scenario.dt), laws.append(refused)
+    for refused in ("params_refused", "gains_refused", "law_refused"):
+        ys.append(y0), rs.append(r0), dts.append(scenario.dt), laws.append(at(refused))
     far = [k for k in range(COST_STEPS) if k % 3 == 1][:SERVO_AWARE_STEPS]
     for k in far:  # the far states again with the servo-aware allocation on
-        ys.append(ys[k]), rs.append(rs[k]), dts.append(dts[k]), laws.append(3)
+        ys.append(ys[k]), rs.append(rs[k]), dts.append(dts[k]), laws.append(at("servo_lag"))
     return {"alloc_w": w, "alloc_lo": lo, "alloc_hi": hi, "step_y": np.array(ys), "step_r": np.array(rs),
             "step_dt": np.array(dts), "step_law": np.array(laws), "flight_y": flight.x[:COST_FLIGHT],
             "flight_r": flight.reference[:COST_FLIGHT]}
@@ -389,13 +388,18 @@ def run_qemu(elf: Path, timeout: float = 300.0, plugin: Path | None = None) -> s
 
 #: The plugin's sources (verify/pil): the QEMU plugin and its Cortex-M4F cycle model.
 PLUGIN_SOURCES = ("insn_count.c", "m4_timing.c")
-#: Cycles of a taken branch's pipeline refill (verify/pil/m4_timing.h M4_REFILL), and the clock the
-#: table's times are for (an STM32F4's 168 MHz).
-REFILL_CYCLES = 2
+#: The clock the table's times are for (an STM32F4's 168 MHz).
 CLOCK_MHZ = 168.0
-#: The instruction classes of the plugin's snapshots (m4_timing.h enum m4_class), in order.
-CLASSES = ("alu", "mul", "div", "load", "store", "branch", "fp_arith", "fp_mac", "fp_div_sqrt", "fp_load",
-           "fp_store", "fp_move", "fp_other")
+_TIMING = (PIL_DIR / "m4_timing.h").read_text(encoding="utf-8")
+#: Cycles of a taken branch's pipeline refill, which the plugin adds (m4_timing.h M4_REFILL).
+REFILL_CYCLES = int(re.search(r"#define M4_REFILL (\d+)", _TIMING).group(1))
+#: The instruction classes of the plugin's snapshots, in order (m4_timing.h enum m4_class).
+CLASSES = tuple(n.lower() for n in re.findall(r"M4_(\w+),", re.search(r"enum m4_class \{(.*?)\};", _TIMING,
+                                                                         re.DOTALL).group(1)))
+#: The step's controllers in the cost measurement, in pil_main.c's order (rendered as COST_<NAME>):
+#: the scenario's law and the paper's (the one law that can refuse a thrust), each having flown a few
+#: steps; the scenario's with servo_lag = 30 ms; and three that init refused.
+CONTROLLERS = ("scenario", "paper", "servo_lag", "params_refused", "gains_refused", "law_refused")
 
 
 def build_plugin(build: Path) -> Path:
@@ -434,7 +438,7 @@ def parse_cost(output: str) -> list[Call]:
     diff -= diff[0]
     calls = []
     for (_, name, case, status, saturation), d in zip(lines[1:], diff[1:]):
-        calls.append(Call(name, int(case), int(status), int(saturation), int(d[0]), int(d[1] + REFILL_CYCLES * d[2]),
+        calls.append(Call(name, int(case), int(status), int(saturation), int(d[0]), int(d[1]),
                           dict(zip(CLASSES, (int(x) for x in d[3:])))))
     return calls
 
@@ -462,7 +466,7 @@ def cost_table(calls: list[Call], step_law=()) -> list[dict]:
     rows = [_row(name, group, "sampled inputs") for name, group in by.items()]
     step = by.get("tri_controller_step", [])
     names = {code.value: code.name for code in STATUS_CODES}
-    aware = lambda c: c.case < len(step_law) and step_law[c.case] == 3  # noqa: E731
+    aware = lambda c: c.case < len(step_law) and step_law[c.case] == CONTROLLERS.index("servo_lag")  # noqa: E731
     for label, keep in (("unsaturated", lambda c: c.status == 0 and c.saturation == 0 and not aware(c)),
                         ("saturated", lambda c: c.status == 0 and c.saturation != 0 and not aware(c)),
                         ("refused", lambda c: c.status != 0),

@@ -1,6 +1,6 @@
 /* A QEMU TCG plugin for tririse embedded's cost measurement: it counts the instructions the emulated
- * Cortex-M4F executes, their cycles under the model of m4_timing.c, and the taken branches (each a
- * pipeline refill, M4_REFILL cycles).  Every execution of the marker's first instruction (plugin
+ * Cortex-M4F executes, their cycles under the model of m4_timing.c, taken branches' pipeline refills
+ * (M4_REFILL cycles each) included, and the taken branches.  Every execution of the marker's first instruction (plugin
  * argument marker=<hex address>, the guest's pil_mark) takes a snapshot; at exit each snapshot is one
  * line through qemu_plugin_outs (run QEMU with -d plugin -D <file>):
  *     mark <instructions> <cycles> <taken branches> <instructions of each m4_class ...>
@@ -64,7 +64,7 @@ static uint64_t expected = UINT64_MAX; /* where the last block falls through to 
 static void on_block(unsigned int vcpu, void *data) {
   const block *b = data;
   (void)vcpu;
-  if (expected != UINT64_MAX && b->start != expected) ++totals[TAKEN];
+  if (expected != UINT64_MAX && b->start != expected) ++totals[TAKEN], totals[CYCLES] += M4_REFILL;
   expected = b->next;
 }
 

@@ -25,6 +25,8 @@ static const tri_measurement STEP_Y[COST_N_STEPS] = {
 static const tri_reference STEP_R[COST_N_STEPS] = {
   {{ step_r|join(",\n  ") }}};
 {{ step_dt }}
+/* the controller each step starts from (verify/checks/embedded.py CONTROLLERS) */
+enum { {% for name in controllers %}COST_{{ name|upper }}, {% endfor %}COST_N_CONTROLLERS };
 static const unsigned char STEP_LAW[COST_N_STEPS] = { {{ step_law|join(", ") }} };
 #define COST_N_FLIGHT {{ flight_y|length }}
 static const tri_measurement FLIGHT_Y[COST_N_FLIGHT] = {

@@ -180,7 +180,7 @@ static void report_cost(const char *name, int index, int status, int saturation)
   } while (0)
 
 static void measure_cost(void) {
-  tri_controller saved[6], c;
+  tri_controller saved[COST_N_CONTROLLERS], c;
   tri_command cmd;
   tri_update upd;
   tri_params p;
@@ -209,24 +209,22 @@ static void measure_cost(void) {
     COST("tri_allocate", i, tri_allocate(&CTRL_P, ALLOC_W[i], ALLOC_LO[i], ALLOC_HI[i], f, &delta, &saturation),
          saturation);
   }
-  /* the step from a controller that has flown a few steps (the slew limit and the integrators on), for
-     the scenario's law and for the paper's (which alone can refuse a thrust); and from ones that init
-     refused for their parameters, gains and law (every step then returns init's status) */
-  for (k = 0; k < 2; ++k) {
-    (void)tri_controller_init(&saved[k], &CTRL_P, &CTRL_GAINS, k ? TRI_LAW_PAPER : CTRL_LAW);
+  /* the step from controllers that have flown a few steps (the slew limit and the integrators on), and
+     from ones that init refused (every step then returns init's status): embedded.py CONTROLLERS */
+  g = CTRL_GAINS;
+  g.servo_lag = TRI_C(0.03);
+  (void)tri_controller_init(&saved[COST_SCENARIO], &CTRL_P, &CTRL_GAINS, CTRL_LAW);
+  (void)tri_controller_init(&saved[COST_PAPER], &CTRL_P, &CTRL_GAINS, TRI_LAW_PAPER);
+  (void)tri_controller_init(&saved[COST_SERVO_LAG], &CTRL_P, &g, CTRL_LAW);
+  for (k = COST_SCENARIO; k <= COST_SERVO_LAG; ++k)
     for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[k], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
-  }
   p = CTRL_P;
   p.m = -p.m;
-  (void)tri_controller_init(&saved[2], &p, &CTRL_GAINS, CTRL_LAW);
-  g = CTRL_GAINS; /* and the servo-aware allocation on (its second allocation at the estimated angle) */
-  g.servo_lag = TRI_C(0.03);
-  (void)tri_controller_init(&saved[3], &CTRL_P, &g, CTRL_LAW);
-  for (i = 0; i < 5; ++i) (void)tri_controller_step(&saved[3], &CTRL_Y[0], &CTRL_R[0], CTRL_DT[0], &cmd);
+  (void)tri_controller_init(&saved[COST_PARAMS_REFUSED], &p, &CTRL_GAINS, CTRL_LAW);
   g = CTRL_GAINS;
   g.alpha[0] = -g.alpha[0];
-  (void)tri_controller_init(&saved[4], &CTRL_P, &g, CTRL_LAW);
-  (void)tri_controller_init(&saved[5], &CTRL_P, &CTRL_GAINS, -1);
+  (void)tri_controller_init(&saved[COST_GAINS_REFUSED], &CTRL_P, &g, CTRL_LAW);
+  (void)tri_controller_init(&saved[COST_LAW_REFUSED], &CTRL_P, &CTRL_GAINS, -1);
   for (i = 0; i < COST_N_STEPS; ++i) {
     c = saved[STEP_LAW[i]];
     COST("tri_controller_step", i, tri_controller_step(&c, &STEP_Y[i], &STEP_R[i], STEP_DT[i], &cmd), cmd.saturation);
@@ -235,7 +233,7 @@ static void measure_cost(void) {
          tri_controller_update(&c.params, &c.gains, &STEP_Y[i], &STEP_R[i], c.A_inv, c.limits, c.side_force,
                                c.thrust_last, c.w, c.z, c.d, TRI_C(0.0), TRI_C(0.0), STEP_DT[i], &cmd, &upd), 0);
   }
-  c = saved[0];
+  c = saved[COST_SCENARIO];
   COST("tri_controller_step", COST_N_STEPS, tri_controller_step(&c, NULL, &STEP_R[0], STEP_DT[0], &cmd), 0);
   /* a flight: the scenario's closed loop replayed, each step on the controller the last one left */
   (void)tri_controller_init(&c, &CTRL_P, &CTRL_GAINS, CTRL_LAW);
