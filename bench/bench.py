@@ -189,29 +189,73 @@ class StepCase:
         return y
 
 
-_ETA, _OMEGA = STATE["eta"].start, STATE["omega_body"].start
-#: The steps measured: unsaturated, and one for each path of the saturating allocation.
+_OMEGA = STATE["omega_body"].start
+#: The steps measured: unsaturated, and one for each path of the saturating allocation.  The saturated
+#: ones differ from it in body rates only, so that the trigonometry of the attitude takes the same path
+#: in libm and the ratios are the allocation's.
 STEP_CASES = (
     StepCase("controller_step", "unsaturated", (), ()),
     StepCase("controller_step_yaw", "saturated: yaw beyond the servo's slew (thrust met, yaw on the line)",
-             ((_ETA + 2, 2.0),), ("SAT_SERVO", "SAT_YAW")),
-    StepCase("controller_step_thrust", "saturated: pitch that takes the thrust (the 18 candidates)",
-             ((_ETA + 1, 1.0), (_OMEGA + 1, 8.0)), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
+             ((_OMEGA + 2, 2.0),), ("SAT_SERVO", "SAT_YAW")),
+    StepCase("controller_step_thrust", "saturated: pitch that takes the thrust (a corner of the bounds)",
+             ((_OMEGA + 1, 30.0),), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
     StepCase("controller_step_pitch", "saturated: more pitch than the motors give (pitch at its most)",
-             ((_ETA + 1, 1.0), (_OMEGA + 1, 30.0)),
-             ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW")),
+             ((_OMEGA + 1, 60.0),), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW")),
+)
+
+
+@dataclass(frozen=True)
+class AllocateCase:
+    """A tri_allocate benchmarked on the file's vehicle: a demand ``wrench`` = (T, tau_phi, tau_theta,
+    tau_psi) [N, N m] over the servo window [lo, hi] [rad], and the saturation bits it must give.  The
+    demands are of verify/checks/allocation.py's random infeasible ones, one per path of the allocation
+    (found by counting the paths in a copy of the C)."""
+
+    name: str
+    doc: str
+    wrench: tuple[float, float, float, float]
+    window: tuple[float, float]
+    bits: tuple[str, ...]
+
+
+_TRAVEL = (-0.5235987755982988, 0.5235987755982988)  # +-delta_max of params/paper.toml
+#: tri_allocate on the exact inverse, and on each path of the saturating allocation, from the cheapest.
+ALLOCATE_CASES = (
+    AllocateCase("allocate", "the exact inverse (the demand fits)", (4.9, 0.0, 0.05, 0.01), _TRAVEL, ()),
+    AllocateCase("allocate_pinned", "pitch at its most (one tail thrust left)",
+                 (8.431348469314761, 0.303349549089594, -0.42089097871860126, -3.5655359892523115e-05),
+                 (-0.3647346437276718, -0.31128009020569064),
+                 ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_ROLL_PITCH", "SAT_YAW")),
+    AllocateCase("allocate_line", "thrust met, yaw on the line",
+                 (5.371485759666368, 0.3261697178777225, 0.4731419733558104, 0.24343108363867147),
+                 (0.17057787676097502, 0.22410403280881186), ("SAT_SERVO", "SAT_YAW")),
+    AllocateCase("allocate_least", "thrust below the least: a corner of the bounds, without the line",
+                 (4.195966467523387, -0.05071718289433606, -0.46413344359286446, -0.49294034123257213),
+                 (0.11788732929897144, 0.19038566286578457), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
+    AllocateCase("allocate_most", "thrust above the most: the line, then a corner of the bounds",
+                 (11.657018067147568, 0.1883364897125763, -0.25646046809493506, 0.4939473108236435), _TRAVEL,
+                 ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
+    AllocateCase("allocate_candidates", "thrust above the most: the line, the corners, then the 18 candidates",
+                 (11.517887922541027, -0.05550807148447664, 0.3245271215136531, -0.6429396162208331), _TRAVEL,
+                 ("SAT_MOTOR", "SAT_THRUST", "SAT_YAW")),
 )
 
 
 def check_step_cases(exe: Path) -> None:
-    """Each step case is the step it names: status OK and exactly its saturation bits."""
+    """Each step and allocation case is the one it names: status OK and exactly its saturation bits."""
     out = subprocess.run([str(exe), "0", "1"], capture_output=True, text=True, check=True).stdout
     got = {line.split()[0]: line.split()[1:] for line in out.splitlines()}
-    for c in STEP_CASES:
+    for c in (*STEP_CASES, *ALLOCATE_CASES):
         status, bits = int(got[f"c_{c.name}"][1]), int(got[f"c_{c.name}"][2])
         want = sum(SATURATION[b] for b in c.bits)
         if status != OK or bits != want:
-            raise RuntimeError(f"bench: step case {c.name} gave status {status}, saturation {bits}, not 0, {want}")
+            raise RuntimeError(f"bench: case {c.name} gave status {status}, saturation {bits}, not 0, {want}")
+
+
+#: The columns of the alternatives, which the step's and the allocation's rows do not have.
+_NOT_COMPARED = {"sympy_c_ns": None, "speedup_vs_sympy_c": None, "sympy_c_instructions_per_call": None,
+                 "casadi_n_instructions": None, "casadi_operations": None, "symforce_ns": None,
+                 "speedup_vs_symforce": None, "symforce_instructions_per_call": None, "symforce_total_ops": None}
 
 
 def step_rows(c_ns: dict, ir: dict, numpy_ns: float) -> list[dict]:
@@ -232,9 +276,22 @@ def step_rows(c_ns: dict, ir: dict, numpy_ns: float) -> list[dict]:
                      "generated_ns": ns, "numpy_ns": numpy, "speedup_vs_numpy": numpy / ns if numpy else None,
                      "generated_instructions_per_call": count,
                      "over_unsaturated": count / unsaturated if count is not None and unsaturated else None,
-                     "sympy_c_ns": None, "speedup_vs_sympy_c": None, "sympy_c_instructions_per_call": None,
-                     "casadi_n_instructions": None, "casadi_operations": None, "symforce_ns": None,
-                     "speedup_vs_symforce": None, "symforce_instructions_per_call": None, "symforce_total_ops": None})
+                     **_NOT_COMPARED})
+    return rows
+
+
+def allocate_rows(c_ns: dict, ir: dict) -> list[dict]:
+    """One row per allocation case: ns and instructions per call, and the instructions more than the
+    line's path (the path of the yaw step case), which a step on the case's path adds to that step."""
+    line = ir.get("c_allocate_line")
+    rows = []
+    for c in ALLOCATE_CASES:
+        count = ir.get(f"c_{c.name}")
+        rows.append({"function": "tri_allocate", "inputs": f"params/paper.toml, {c.doc}", "case": c.name,
+                     "saturation": list(c.bits), "generated_ns": c_ns[f"c_{c.name}"],
+                     "generated_instructions_per_call": count,
+                     "over_line_instructions": count - line if count is not None and line is not None else None,
+                     "numpy_ns": None, "speedup_vs_numpy": None, **_NOT_COMPARED})
     return rows
 
 
@@ -278,11 +335,13 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
     table = [f'{{"{impl}_{s.name}", bench_{impl}_{s.name}, dump_{s.name}}}' for s in specs
              for impl in ("c", "sympy", *(("symforce",) if s.name in symforce_names else ()))]
     table.append('{"c_controller_restore", bench_c_controller_restore, dump_controller_restore}')
-    table += [f'{{"c_{c.name}", bench_c_{c.name}, dump_{c.name}}}' for c in STEP_CASES]
+    table += [f'{{"c_{c.name}", bench_c_{c.name}, dump_{c.name}}}' for c in (*STEP_CASES, *ALLOCATE_CASES)]
     arrays = [_c_array(f"step_{k}", step[key]) for k, key in (("p", "p"), ("g", "gains"), ("y", "y"), ("r", "r"))]
     arrays += [_c_array(f"step_y_{c.name}", c.measurement(step["y"])) for c in STEP_CASES]
+    allocate = [{"name": c.name, "wrench": _c_array(f"alloc_w_{c.name}", c.wrench), "lo": repr(c.window[0]),
+                 "hi": repr(c.window[1])} for c in ALLOCATE_CASES]
     return render(TEMPLATE, sympy_c=sympy_c, functions=functions, p_vec=_c_array("p_vec", [0.0] * len(PARAMS)),
-                  step_arrays=arrays, step_cases=STEP_CASES, table=table)
+                  step_arrays=arrays, step_cases=STEP_CASES, allocate_cases=allocate, table=table)
 
 
 EIGEN = Path("/usr/include/eigen3")
@@ -462,7 +521,7 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
         c_ns = time_c(exe)
         say("  counting instructions under callgrind ...")
         names = [f"{impl}_{s.name}" for s in specs for impl in ("c", "sympy", "symforce")]
-        names += ["c_controller_restore"] + [f"c_{c.name}" for c in STEP_CASES]
+        names += ["c_controller_restore"] + [f"c_{c.name}" for c in (*STEP_CASES, *ALLOCATE_CASES)]
         ir = callgrind(exe, tmp, names) if shutil.which("valgrind") else {n: None for n in names}
     say("  timing the numpy reference ...")
     np_ns = time_numpy(vehicle, inputs)
@@ -489,5 +548,5 @@ def run(generated_dir: Path, vehicle: Vehicle, say: Callable[[str], None]) -> di
     ctl.step(step["y"], step["r"], 1e-3)
     numpy_step = statistics.median(timeit.repeat(lambda: ctl.step(step["y"], step["r"], 1e-3), number=200,
                                                  repeat=7)) / 200 * 1e9
-    rows += step_rows(c_ns, ir, numpy_step)
+    rows += step_rows(c_ns, ir, numpy_step) + allocate_rows(c_ns, ir)
     return {"functions": rows, "agreement_with_generated": agree}

@@ -340,10 +340,14 @@ def _bench(args) -> int:
              f"{_num(r['casadi_operations'], 'd'):>7}{_num(r['symforce_total_ops'], 'd'):>9}")
     _say("  ns: median per call at -O2 (ratios from this one run); Ir: instructions per call under callgrind, libm "
          "included; ops: CasADi operations after CSE, SymForce's 'Total ops'")
-    steps = [r for r in result["functions"] if r.get("saturation")]
+    steps = [r for r in result["functions"] if r["function"] == "tri_controller_step" and r["saturation"]]
     if all(r["over_unsaturated"] is not None for r in steps):
         _say("  saturated steps over the unsaturated one, in instructions: "
-             + ", ".join(f"{r['case'].removeprefix('controller_step_')} {r['over_unsaturated']:.2f}x" for r in steps))
+             + ", ".join(f"{r['case'].removeprefix('controller_step_')} {r['over_unsaturated']:.3f}x" for r in steps))
+    allocations = [r for r in result["functions"] if r["function"] == "tri_allocate" and r["saturation"]]
+    if all(r["over_line_instructions"] is not None for r in allocations):
+        _say("  tri_allocate's paths against the line's (the yaw step's), in instructions: "
+             + ", ".join(f"{r['case'].removeprefix('allocate_')} {r['over_line_instructions']:+.0f}" for r in allocations))
     g, sim = result["regeneration"], result["simulation"]
     _say(f"  regeneration: cold {g['regenerate_cold_s']:.2f} s, new vehicle {g['regenerate_new_vehicle_s']:.2f} s, "
          f"unchanged {g['regenerate_unchanged_s']:.2f} s")

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:131d6cdc16122107752e1fa724494d3f8c955ba89e89fe94ef790d1cce4fd8ba
+ * Input hash: sha256:f0a493139f9e472b88fab3a71496a36b75e1bfc646445d77480c8a1a56d2f05e
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -53,6 +53,13 @@
 #endif
 #define TRI_INF ((tri_real)HUGE_VAL)
 #define TRI_ALLOC_TOL (TRI_C(64.0) * TRI_EPS) /* core.layout.ALLOCATION_ROUNDING */
+/* Out of line: the allocation's rare last resort, whose registers would otherwise be saved on its
+   common paths too. */
+#if defined(__GNUC__)
+#define TRI_NOINLINE __attribute__((noinline))
+#else
+#define TRI_NOINLINE
+#endif
 
 /* 0 x is 0 for every finite x and NaN for NaN and +-Inf, so one comparison of the sum tests a
  * whole struct for finiteness (all_finite below), at two flops a member. */
@@ -1660,7 +1667,7 @@ typedef struct {
   const tri_real *A, *k;              /* tri_allocation_matrix and tri_allocation_constants of the parameters */
   tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
   tri_real lo, hi, c_lo, s_lo, c_hi, s_hi; /* the window [rad] and its edges' (cos, sin) */
-  tri_real u_lo, u_hi, c;             /* with the roll-pitch factor: u's range, the pitch demand */
+  tri_real u_lo, u_hi, c;             /* set by tri_saturate's level 1: u's range, the pitch demand */
 } tri_alloc;
 
 /* *s for the window [lo, hi] with edges (c_lo, s_lo), (c_hi, s_hi), the limits of *p. */
@@ -1668,7 +1675,6 @@ static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[
                             tri_real hi, const tri_real edges[4]) {
   s->A = A, s->k = k, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
   s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
-  s->u_lo = s->u_hi = s->c = TRI_C(0.0); /* set by tri_saturate's first level */
 }
 
 /* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
@@ -1695,9 +1701,10 @@ static void tri_allocation_constants(const tri_params *p, const tri_real A[16], 
   k[TRI_K_YAW1] = (A[14] - A[12]) * k[TRI_K_A1] + A[15];
 }
 
-/* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi). */
+/* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
+ * ahead (a >= 0: |delta| < pi/2), which a window of one angle, whose edges bound a line, needs. */
 static int tri_in_window(const tri_alloc *s, tri_real a, tri_real b) {
-  return s->c_lo * b - s->s_lo * a >= -s->tol && a * s->s_hi - b * s->c_hi >= -s->tol;
+  return s->c_lo * b - s->s_lo * a >= -s->tol && a * s->s_hi - b * s->c_hi >= -s->tol && a >= -s->tol;
 }
 
 /* Narrows [*lo, *hi] to the b with c0 + c1 b >= 0 (to empty, *hi = -inf, if there are none). */
@@ -1723,14 +1730,12 @@ static int tri_circle(tri_real a0, tri_real a1, tri_real n, tri_real R, tri_real
 }
 
 /* Levels 2 and 3 on the thrust T: the feasible points with thrust T are (a0 + a1 b, b), u = T - a,
- * from the rows T and tau_theta, for b in up to two intervals iv[0..1], iv[2..3] (the inner circle
- * f3 = f_min cuts one in two).  Writes *a0; returns the number of intervals. */
-static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real *a0_out, tri_real iv[4]) {
-  const tri_real *A = s->A, a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0);
-  const tri_real a0 = (s->c - A[8] * T) / s->k[TRI_K_DET], u0 = T - a0;
+ * from the rows T and tau_theta, a0 = (c - A[8] T) / (A[10] - A[8]), for b in up to two intervals
+ * iv[0..1], iv[2..3] (the inner circle f3 = f_min cuts one in two).  Returns the number of intervals. */
+static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real a0, tri_real iv[4]) {
+  const tri_real a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
   tri_real lo, hi, r0, r1, slack = TRI_C(0.0);
   int pass;
-  *a0_out = a0;
   if (!tri_circle(a0, a1, n, s->f_max, s->tol, &r0, &r1)) return 0;
   /* the exact interval; if rounding empties it, the one tol allows, as the point its limits meet at */
   for (pass = 0; pass < 2; ++pass, slack = s->tol) {
@@ -1767,7 +1772,8 @@ static void tri_candidate(tri_real T, tri_real a, tri_real b, tri_real u, tri_re
  * the thrust is extreme at a corner (strip edge x window edge, strip edge x circle, circle x window
  * edge) or where the outer circle touches a level line of the thrust; the candidates are those in K.
  * q[2]: the pitch lever g at the window's edges.  best as in tri_candidate. */
-static void tri_closest_thrust(const tri_alloc *s, tri_real T, const tri_real q[2], tri_real best[4]) {
+TRI_NOINLINE static void tri_closest_thrust(const tri_alloc *s, tri_real T, const tri_real q[2],
+                                            tri_real best[4]) {
   const tri_real *A = s->A, rho = s->k[TRI_K_RHO], na = s->k[TRI_K_MOST_A] / s->f_max, nb = s->k[TRI_K_MOST_B] / s->f_max;
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
   int i, j, k;
@@ -1798,41 +1804,90 @@ static void tri_closest_thrust(const tri_alloc *s, tri_real T, const tri_real q[
   }
 }
 
+/* Level 2 for a T below (most = 0) or above (most = 1) every thrust of the feasible set K, when its
+ * closest point is a corner that bounds find without the line or the other candidates; else 0.  In polar
+ * form (a, b) = r (cos d, sin d) has g = r q(d), u = (c - r q) / A[8] and thrust c / A[8] + r mu(d),
+ * mu = cos d - q / A[8] > 0 (A[8] < 0 < q): the thrust grows along every ray of the window.  The strip
+ * g in [g_lo, g_hi] = c - A[8] [u_lo, u_hi] and the annulus leave a ray r in [max(f_min, g_lo / q),
+ * min(f_max, g_hi / q)].  Where one bound is the nearer at every ray (q in [q_min, q_max] over the window),
+ * the extreme over the rays' ends, a superset of K, is at an edge of the window: mu is a positive
+ * sinusoid, so concave, and mu / q = 1 / (A[10] + A[11] tan d) - 1 / A[8] is monotone; only the outer
+ * circle's most thrust can lie inside the window, along the thrust's gradient.  That point, computed as
+ * tri_closest_thrust's candidate of the same corner, is K's extreme when it lies in K.  best as there. */
+static int tri_corner(const tri_alloc *s, tri_real T, const tri_real q[2], tri_real q_min, tri_real q_max,
+                      int most, tri_real best[4]) {
+  /* sign: the thrust's side of T; the extreme's strip edge u_e and radius R */
+  const tri_real *A = s->A, sign = most ? TRI_C(1.0) : -TRI_C(1.0), u_e = most ? s->u_hi : s->u_lo;
+  const tri_real g = s->c - A[8] * u_e, R = most ? s->f_max : s->f_min;
+  const tri_real r_lo = s->f_min - s->tol, r_hi = s->f_max + s->tol;
+  tri_real r[2], u[2], t[2], gap;
+  int on_circle, j;
+  /* the strip's edge is the nearer bound at every ray: g_hi <= f_max q_min (most), g_lo >= f_min q_max */
+  if (sign * g <= sign * R * (most ? q_min : q_max)) {
+    r[0] = g / q[0], r[1] = g / q[1], u[0] = u[1] = u_e;
+    on_circle = 0;
+  } else if (sign * g >= sign * R * (most ? q_max : q_min)) { /* the circle is */
+    if (most) { /* the outer circle's most thrust, along the gradient, when it is in the window */
+      const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
+      if (tri_in_window(s, a, b)) {
+        if (!(ug >= s->u_lo - s->tol && ug <= s->u_hi + s->tol && T > ug + a + s->tol)) return 0;
+        best[0] = T - ug - a, best[1] = a, best[2] = b, best[3] = ug;
+        return 1;
+      }
+    }
+    r[0] = r[1] = R, u[0] = (s->c - R * q[0]) / A[8], u[1] = (s->c - R * q[1]) / A[8];
+    on_circle = 1;
+  } else {
+    return 0;
+  }
+  t[0] = u[0] + r[0] * s->c_lo, t[1] = u[1] + r[1] * s->c_hi;
+  j = sign * (t[1] - t[0]) > TRI_C(0.0); /* the edge of the extreme thrust (on a tie the first, as there) */
+  /* in K: on the circle u in the box, on the strip the radius in the annulus */
+  if (on_circle ? u[j] < s->u_lo - s->tol || u[j] > s->u_hi + s->tol : r[j] < r_lo || r[j] > r_hi) return 0;
+  gap = sign * (T - t[j]);
+  if (!(gap > s->tol)) return 0;
+  best[0] = gap, best[1] = r[j] * (j ? s->c_hi : s->c_lo), best[2] = r[j] * (j ? s->s_hi : s->s_lo), best[3] = u[j];
+  return 1;
+}
+
 /* The saturating allocation (documented at tri_controller_step) of the demand (T, tau) over the
  * window and the motor box of *s: lexicographically optimal over (f1, f2, f3, delta), roll-pitch
  * first (scaled by the largest lambda in [0, 1]), then thrust, then yaw.  Bounded work: level 1 in
- * closed form, level 2 on one line or at 18 candidates, level 3 on the line.  Out: the command, its
- * side force f3 sin(delta), thrust f1 + f2 + f3 cos(delta) and (cos, sin) of delta.  Returns the
- * TRI_SAT_* bits: exactly what was given up (beyond rounding, tol), and which limits hold. */
+ * closed form, level 2 at a corner found by bounds, on one line, or at 18 candidates, level 3 on
+ * the line.  Out: the command, its side force f3 sin(delta), thrust f1 + f2 + f3 cos(delta) and
+ * (cos, sin) of delta.  Returns the TRI_SAT_* bits: exactly what was given up (beyond rounding, tol),
+ * and which limits hold. */
 static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_real f[3], tri_real *delta,
                         tri_real *side_force, tri_real *thrust, tri_real servo_cs[2]) {
   const tri_real *A = s->A, *k = s->k, yaw1 = k[TRI_K_YAW1];
-  tri_real v1, x, q[2], g_min, g_max, m0, M0, kappa, lambda = TRI_C(1.0), a0, iv[4], u, a, b, v;
+  tri_real v1, x, q[2], q_min, q_max, m0, M0, kappa, lambda = TRI_C(1.0), u, a, b, v, miss = TRI_C(0.0);
   int flags = 0, n = 0, i, most, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
   /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
      for some g = A[10] a + A[11] b over S, whose range is [f_min q_min, f_max q_max] with the pitch
-     lever q over the window (positive, concave: its minimum at an edge). */
+     lever q over the window in [q_min, q_max] (positive, concave: its minimum at an edge). */
   v1 = tau[0] / A[4];
   q[0] = A[10] * s->c_lo + A[11] * s->s_lo;
   q[1] = A[10] * s->c_hi + A[11] * s->s_hi;
-  g_min = s->f_min * (q[0] < q[1] ? q[0] : q[1]);
+  q_min = q[0] < q[1] ? q[0] : q[1];
   most = s->lo <= k[TRI_K_MOST_DELTA] && k[TRI_K_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
-  g_max = most ? s->f_max * k[TRI_K_RHO] : s->f_max * (q[0] > q[1] ? q[0] : q[1]);
+  q_max = most ? k[TRI_K_RHO] : (q[0] > q[1] ? q[0] : q[1]);
   m0 = TRI_C(2.0) * A[8] * s->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
   M0 = TRI_C(2.0) * A[8] * s->f_min;
   kappa = -A[8] * TRI_FABS(v1);
-  /* lambda (tau_theta - kappa) >= g_min + m0, lambda (tau_theta + kappa) <= g_max + M0,
+  /* lambda (tau_theta - kappa) >= f_min q_min + m0, lambda (tau_theta + kappa) <= f_max q_max + M0,
      lambda |v1| <= f_max - f_min; each holds at lambda = 0 (tri_controller_init's rule on f_min) */
   if (TRI_FABS(v1) > s->f_max - s->f_min) lambda = (s->f_max - s->f_min) / TRI_FABS(v1);
-  if (lambda * (tau[1] - kappa) < g_min + m0) lambda = (g_min + m0) / (tau[1] - kappa), pinned = 1;
-  if (lambda * (tau[1] + kappa) > g_max + M0) lambda = (g_max + M0) / (tau[1] + kappa), pinned = 2;
+  if (lambda * (tau[1] - kappa) < s->f_min * q_min + m0)
+    lambda = (s->f_min * q_min + m0) / (tau[1] - kappa), pinned = 1;
+  if (lambda * (tau[1] + kappa) > s->f_max * q_max + M0)
+    lambda = (s->f_max * q_max + M0) / (tau[1] + kappa), pinned = 2;
   if (lambda < TRI_C(0.0)) lambda = TRI_C(0.0);
   if (lambda < TRI_C(1.0)) flags |= TRI_SAT_ROLL_PITCH;
   v = lambda * v1;
   x = TRI_FABS(v);
   s->u_lo = TRI_C(2.0) * s->f_min + x, s->u_hi = TRI_C(2.0) * s->f_max - x, s->c = lambda * tau[1];
   if (pinned) {
-    /* The pitch torque at its least (g = g_min) or most (g_max): one tail thrust is left, f_min or
+    /* The pitch torque at its least (f_min q_min) or most (f_max q_max): one tail thrust is left, f_min or
        f_max along the direction of the extreme lever, which fixes the thrust and the yaw.  Taken as
        that point, not as a tangency of the candidates below, where it is known only to sqrt(rounding). */
     const int low = pinned == 1, at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
@@ -1843,29 +1898,40 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
       a = R * (at_lo ? s->c_lo : s->c_hi), b = R * (at_lo ? s->s_lo : s->s_hi);
     }
     u = low ? s->u_hi : s->u_lo;
-  } else if ((n = tri_thrust_line(s, T, &a0, iv)) > 0) {
-    /* Level 2: T itself, as its line meets the feasible set.  Level 3 then moves along that line,
-       where the yaw is linear in b: the b closest to the demand's. */
-    const tri_real want = (tau[2] - A[12] * (T - a0) - A[14] * a0) / yaw1;
-    tri_real gap = TRI_INF;
-    b = want;
-    for (i = 0; i < n; ++i) {
-      const tri_real bi = want < iv[2 * i] ? iv[2 * i] : (want > iv[2 * i + 1] ? iv[2 * i + 1] : want);
-      if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
-    }
-    if (gap > s->tol) flags |= TRI_SAT_YAW;
-    a = a0 + k[TRI_K_A1] * b, u = T - a;
+    miss = TRI_FABS(u + a - T);
   } else {
-    /* Else the closest candidate: a single point, as the thrust varies along every edge of the
-       feasible set, so it fixes the yaw too. */
-    tri_real best[4];
-    best[0] = TRI_INF;
-    best[1] = best[2] = TRI_C(0.0), best[3] = TRI_C(2.0) * s->f_min; /* kept if none: rounding only */
-    tri_closest_thrust(s, T, q, best);
-    a = best[1], b = best[2], u = best[3];
+    /* Level 2: T itself, if its line meets the feasible set; it does not if a0 < 0, as T is then below
+       c / A[8], the thrust at the apex of the window's cone and the least in it (tri_corner).  (The
+       line would meet the window's edges behind the apex, which for a window of one angle are a line:
+       a tail thrust reversed.) */
+    const tri_real a0 = (s->c - A[8] * T) / k[TRI_K_DET];
+    tri_real iv[4];
+    if (a0 >= TRI_C(0.0)) n = tri_thrust_line(s, T, a0, iv);
+    if (n > 0) {
+      /* Level 3 then moves along that line, where the yaw is linear in b: the b closest to the demand's. */
+      const tri_real want = (tau[2] - A[12] * (T - a0) - A[14] * a0) / yaw1;
+      tri_real gap = TRI_INF;
+      b = want;
+      for (i = 0; i < n; ++i) {
+        const tri_real bi = want < iv[2 * i] ? iv[2 * i] : (want > iv[2 * i + 1] ? iv[2 * i + 1] : want);
+        if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
+      }
+      if (gap > s->tol) flags |= TRI_SAT_YAW;
+      a = a0 + k[TRI_K_A1] * b, u = T - a;
+    } else {
+      /* Else the closest point to T: a single one, as the thrust varies along every edge of the
+         feasible set, so it fixes the yaw too; a corner the bounds find, or the closest candidate. */
+      tri_real best[4];
+      best[0] = TRI_INF;
+      best[1] = best[2] = TRI_C(0.0), best[3] = TRI_C(2.0) * s->f_min; /* kept if none: rounding only */
+      if (!tri_corner(s, T, q, q_min, q_max, 0, best) &&
+          (a0 < TRI_C(0.0) || !tri_corner(s, T, q, q_min, q_max, 1, best)))
+        tri_closest_thrust(s, T, q, best);
+      miss = best[0], a = best[1], b = best[2], u = best[3];
+    }
   }
-  if (n == 0) { /* a point chosen for its thrust: what it gives up */
-    if (TRI_FABS(u + a - T) > s->tol) flags |= TRI_SAT_THRUST;
+  if (n == 0) { /* a point chosen for its thrust: what it gives up (miss = |u + a - T|) */
+    if (miss > s->tol) flags |= TRI_SAT_THRUST;
     if (TRI_FABS(A[12] * u + A[14] * a + A[15] * b - tau[2]) > s->tol * yaw1) flags |= TRI_SAT_YAW;
   }
   f[0] = TRI_C(0.5) * (u + v);
@@ -2207,19 +2273,19 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
       /* The window's edges: +-delta_max's from init; a slew edge is the last command's direction
          turned by the slew, whose cos and sin are kept for the last dt (a loop's dt rarely changes). */
       tri_alloc s;
-      tri_real edges[4];
+      tri_real edges[4], cc, ss, sc, cs;
       if (slew != slew_cs[0]) fresh[0] = slew, fresh[1] = TRI_COS(slew), fresh[2] = TRI_SIN(slew), slew_cs = fresh;
+      cc = c->servo_cs[0] * slew_cs[1], ss = c->servo_cs[1] * slew_cs[2]; /* the turns' products, shared */
+      sc = c->servo_cs[1] * slew_cs[1], cs = c->servo_cs[0] * slew_cs[2];
       if (lo == -c->params.delta_max) {
         edges[0] = c->alloc[TRI_K_COS_MAX], edges[1] = -c->alloc[TRI_K_SIN_MAX];
       } else {
-        edges[0] = c->servo_cs[0] * slew_cs[1] + c->servo_cs[1] * slew_cs[2];
-        edges[1] = c->servo_cs[1] * slew_cs[1] - c->servo_cs[0] * slew_cs[2];
+        edges[0] = cc + ss, edges[1] = sc - cs;
       }
       if (hi == c->params.delta_max) {
         edges[2] = c->alloc[TRI_K_COS_MAX], edges[3] = c->alloc[TRI_K_SIN_MAX];
       } else {
-        edges[2] = c->servo_cs[0] * slew_cs[1] - c->servo_cs[1] * slew_cs[2];
-        edges[3] = c->servo_cs[1] * slew_cs[1] + c->servo_cs[0] * slew_cs[2];
+        edges[2] = cc - ss, edges[3] = sc + cs;
       }
       tri_alloc_setup(&s, &c->params, c->A, c->alloc, lo, hi, edges);
       cmd->saturation = tri_saturate(&s, cmd->T, cmd->tau, cmd->f, &cmd->delta, &upd.side_force, &thrust, servo_cs);

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:131d6cdc16122107752e1fa724494d3f8c955ba89e89fe94ef790d1cce4fd8ba
+ * Input hash: sha256:f0a493139f9e472b88fab3a71496a36b75e1bfc646445d77480c8a1a56d2f05e
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -67,6 +67,15 @@ static void dump_controller_restore(void) { printf(" %.17g\n", CTL.w[0]); }
 __attribute__((noinline)) static void bench_c_{{ case.name }}(long n) { long i; for (i = 0; i < n; ++i) { CTL = CTL0; __asm__ volatile("" ::: "memory"); tri_controller_step(&CTL, &Y_{{ case.name }}, &R, 0.001, &CMD); sink += CMD.f[0]; } }
 static void dump_{{ case.name }}(void) { printf(" %.17g %d %d\n", CMD.f[0], CMD.status, CMD.saturation); }
 {% endfor %}
+{#
+  bench_c_allocate_<case>: tri_allocate of the file's vehicle (P) on the case's demand and window.
+#}
+static tri_real AF[3], AD; static int AS, AST;
+{% for case in allocate_cases %}
+{{ case.wrench }}
+__attribute__((noinline)) static void bench_c_{{ case.name }}(long n) { long i; for (i = 0; i < n; ++i) { AST = tri_allocate(&P, alloc_w_{{ case.name }}, {{ case.lo }}, {{ case.hi }}, AF, &AD, &AS); __asm__ volatile("" ::: "memory"); sink += AF[0]; } }
+static void dump_{{ case.name }}(void) { printf(" %.17g %d %d\n", AF[0], AST, AS); }
+{% endfor %}
 static const struct { const char *name; void (*run)(long); void (*dump)(void); } BENCH[] = {{ '{' }}{{ table|join(", ") }}{{ '}' }};
 
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }

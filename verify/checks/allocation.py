@@ -5,8 +5,8 @@ Sampling (``demands``): vehicles in turn the file's, the file's with f_min = 0.1
 thrust set is then a sector of an annulus, not convex), and random ones (equivalence.Sampler,
 +-50 % per parameter) with f_min up to 0.2 f_max; demands T in [0, 3.5 f_max], tau within
 (0.4, 0.6, 0.8) f_max (l + l3) / 2 N m per axis, kept only if the exact
-inverse leaves a limit; servo windows half the full travel, half a slew window of rate dt
-(dt in [1, 5] ms) around a random last angle.
+inverse leaves a limit; servo windows 40 % the full travel, 40 % a slew window of rate dt
+(dt in [1, 5] ms) around a random last angle, 20 % one random angle (the servo-aware allocation's).
 
 In float (``FloatAllocate``, TRI_SINGLE_PRECISION) the same checks run at FLOAT_TOLERANCE: the
 command is computed from float inputs, so it matches the double optimum to float's rounding.
@@ -90,11 +90,14 @@ def demands(vehicle: Vehicle, n: int, seed: int):
         target = min(n, len(out) + batch)
         while len(out) < target:
             w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])
-            if rng.uniform() < 0.5:
+            kind_of_window = rng.uniform()
+            if kind_of_window < 0.4:
                 lo, hi = -delta_max, delta_max
-            else:
+            elif kind_of_window < 0.8:
                 last, slew = rng.uniform(-delta_max, delta_max), rate * rng.uniform(1e-3, 5e-3)
                 lo, hi = max(-delta_max, last - slew), min(delta_max, last + slew)
+            else:  # the servo-aware allocation's: the servo's estimated angle held
+                lo = hi = rng.uniform(-delta_max, delta_max)
             f, d = model.wrench_inverse(p, w)
             if lo <= d <= hi and np.all((f >= f_min) & (f <= f_max)) and f[2] * np.cos(d) > 0:
                 continue

@@ -181,7 +181,9 @@ def _line(A, lam_tau_theta, t, box, f_lim, window):
         return (-a0 * a1 - h) / n, (-a0 * a1 + h) / n
 
     outer = roots(f_lim[1])
-    if outer is None:
+    # a0 < 0: t is below the thrust c / A20 at the apex of the window's cone, the least in it; the line
+    # meets the window's edges only behind the apex (for a window of one angle, a reversed tail thrust)
+    if outer is None or a0 < 0:
         return [], (a0, a1)
     exact, relaxed = list(outer), list(outer)
     # c0 + c1 b >= 0 for u >= u_lo, u <= u_hi, and the two edges of the window; relaxed by tol
@@ -210,8 +212,9 @@ def _line(A, lam_tau_theta, t, box, f_lim, window):
 
 
 def _in_window(edges, a, b, tol):
-    """Whether (a, b) lies between the window's edges (rows (cos, sin) of lo and hi), to tol [N]."""
-    return edges[0, 0] * b - edges[0, 1] * a >= -tol and a * edges[1, 1] - b * edges[1, 0] >= -tol
+    """Whether (a, b) lies between the window's edges (rows (cos, sin) of lo and hi), to tol [N], and
+    ahead, a >= 0 (|delta| < pi/2): the edges of a window of one angle bound a whole line."""
+    return edges[0, 0] * b - edges[0, 1] * a >= -tol and a * edges[1, 1] - b * edges[1, 0] >= -tol and a >= -tol
 
 
 def _closest_thrust(A, T, c, box, f_lim, window, tol):
