@@ -271,7 +271,9 @@ def saturate(p, T, tau, alloc, delta_range, edges=None):
 
     In (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos, f3 sin) roll fixes v, and the allocation is a 2-D
     problem in the tail's thrust (a, b) (docs/conventions.md).  Written again from that description
-    in numpy; its rounding conventions (ALLOCATION_ROUNDING) are tri_saturate's, so that the flags agree."""
+    in numpy; its rounding conventions (ALLOCATION_ROUNDING) are tri_saturate's, so that the flags agree.
+    It does not take tri_corner's shortcut: when the line misses, it searches all 18 candidates, among
+    them the corner the C finds from its bounds, so that agreeing checks the shortcut."""
     f_min, f_max, _, _ = model.limits(p)
     f1, f2, a3, b3 = alloc
     f, delta = np.array([f1, f2, math.hypot(a3, b3)]), math.atan(b3 / a3) if a3 > 0 else math.nan
