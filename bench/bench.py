@@ -34,7 +34,8 @@ from tririse.codegen.c_printer import n_operations
 from tririse.codegen.outputs import render
 from tririse.codegen.generate import all_functions, casadi_function
 from tririse.core.layout import SATURATION, STATE
-from tririse.core.params import Vehicle
+from tririse.core.params import Vehicle, load_vehicle
+from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive.symbols import PARAMS
 
 from tririse.verify.oracle import model as oracle
@@ -207,21 +208,21 @@ STEP_CASES = (
 @dataclass(frozen=True)
 class AllocateCase:
     """A tri_allocate benchmarked on the file's vehicle: a demand ``wrench`` = (T, tau_phi, tau_theta,
-    tau_psi) [N, N m] over the servo window [lo, hi] [rad], and the saturation bits it must give.  The
+    tau_psi) [N, N m] over the servo window [lo, hi] [rad] (None: the vehicle's whole travel,
+    +-delta_max), and the saturation bits it must give.  The
     demands are of verify/checks/allocation.py's random infeasible ones, one per path of the allocation
     (found by counting the paths in a copy of the C)."""
 
     name: str
     doc: str
     wrench: tuple[float, float, float, float]
-    window: tuple[float, float]
+    window: tuple[float, float] | None
     bits: tuple[str, ...]
 
 
-_TRAVEL = (-0.5235987755982988, 0.5235987755982988)  # +-delta_max of params/paper.toml
 #: tri_allocate on the exact inverse, and on each path of the saturating allocation, from the cheapest.
 ALLOCATE_CASES = (
-    AllocateCase("allocate", "the exact inverse (the demand fits)", (4.9, 0.0, 0.05, 0.01), _TRAVEL, ()),
+    AllocateCase("allocate", "the exact inverse (the demand fits)", (4.9, 0.0, 0.05, 0.01), None, ()),
     AllocateCase("allocate_pinned", "pitch at its most (one tail thrust left)",
                  (8.431348469314761, 0.303349549089594, -0.42089097871860126, -3.5655359892523115e-05),
                  (-0.3647346437276718, -0.31128009020569064),
@@ -233,10 +234,10 @@ ALLOCATE_CASES = (
                  (4.195966467523387, -0.05071718289433606, -0.46413344359286446, -0.49294034123257213),
                  (0.11788732929897144, 0.19038566286578457), ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
     AllocateCase("allocate_most", "thrust above the most: the line, then a corner of the bounds",
-                 (11.657018067147568, 0.1883364897125763, -0.25646046809493506, 0.4939473108236435), _TRAVEL,
+                 (11.657018067147568, 0.1883364897125763, -0.25646046809493506, 0.4939473108236435), None,
                  ("SAT_MOTOR", "SAT_SERVO", "SAT_THRUST", "SAT_YAW")),
     AllocateCase("allocate_candidates", "thrust above the most: the line, the corners, then the 18 candidates",
-                 (11.517887922541027, -0.05550807148447664, 0.3245271215136531, -0.6429396162208331), _TRAVEL,
+                 (11.517887922541027, -0.05550807148447664, 0.3245271215136531, -0.6429396162208331), None,
                  ("SAT_MOTOR", "SAT_THRUST", "SAT_YAW")),
 )
 
@@ -338,8 +339,10 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
     table += [f'{{"c_{c.name}", bench_c_{c.name}, dump_{c.name}}}' for c in (*STEP_CASES, *ALLOCATE_CASES)]
     arrays = [_c_array(f"step_{k}", step[key]) for k, key in (("p", "p"), ("g", "gains"), ("y", "y"), ("r", "r"))]
     arrays += [_c_array(f"step_y_{c.name}", c.measurement(step["y"])) for c in STEP_CASES]
-    allocate = [{"name": c.name, "wrench": _c_array(f"alloc_w_{c.name}", c.wrench), "lo": repr(c.window[0]),
-                 "hi": repr(c.window[1])} for c in ALLOCATE_CASES]
+    travel = load_vehicle(DEFAULT_PARAMS).delta_max  # tri_params_default's, the driver's P
+    allocate = [{"name": c.name, "wrench": _c_array(f"alloc_w_{c.name}", c.wrench),
+                 "lo": repr(c.window[0] if c.window else -travel),
+                 "hi": repr(c.window[1] if c.window else travel)} for c in ALLOCATE_CASES]
     return render(TEMPLATE, sympy_c=sympy_c, functions=functions, p_vec=_c_array("p_vec", [0.0] * len(PARAMS)),
                   step_arrays=arrays, step_cases=STEP_CASES, allocate_cases=allocate, table=table)
 
