@@ -316,10 +316,10 @@ def _bench(args) -> int:
 
     import importlib.util
 
-    missing = [m for m in ("symforce",) if importlib.util.find_spec(m) is None]
+    missing = [m for m in ("symforce", "dask") if importlib.util.find_spec(m) is None]
     if missing:
-        print("tririse bench: SymForce is not installed; install it with  .venv/bin/pip install -e '.[bench]'  "
-              "(or run  make bench)", file=sys.stderr)
+        print(f"tririse bench: {' and '.join(missing)} not installed; install the bench extra:  pip install "
+              "'tririse[bench]'  (in a checkout:  .venv/bin/pip install -e '.[bench]', or  make bench)", file=sys.stderr)
         return 2
     _say("benchmark (medians; ratios measured side by side in this run) ...")
     result = bench.run(_generated_c(args.generated), load_vehicle(args.params), _say)

@@ -233,3 +233,17 @@ def test_a_missing_tool_exits_2_naming_it_and_its_package(tmp_path, capsys, monk
     assert main(["verify", "--generated", str(generated_dir), "-n", "1"]) == 2
     err = capsys.readouterr().err
     assert "'gcc' is not installed" in err and "apt-get install gcc" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("module", ["symforce", "dask"])
+def test_bench_without_its_extra_names_what_is_missing(tmp_path, capsys, monkeypatch, module):
+    """tririse bench needs the bench extra (SymForce, and Dask for the Monte Carlo timing): without one it
+    stops before measuring anything, naming it, instead of failing minutes later with a traceback."""
+    import importlib.util
+
+    find_spec = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == module else find_spec(name, *a))
+    assert main(["bench", "--out", str(tmp_path / "b")]) == 2
+    err = capsys.readouterr().err
+    assert module in err and "tririse[bench]" in err and "Traceback" not in err
+    assert not (tmp_path / "b").exists()
