@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from importlib import metadata, resources
 from pathlib import Path
 
+from tririse.core.files import Unreadable, read_regular
+
 from . import writer
 from .outputs import outputs
 
@@ -70,8 +72,18 @@ def _sha256(text: str) -> str:
 
 
 def _write_entry(path: Path, digest: str, body: dict) -> None:
-    """A cache entry: ``body`` with the schema and the key it is stored under."""
+    """A cache entry: ``body`` with the schema and the key it is stored under, replacing whatever is
+    there: the cache folder is tririse's, so a FIFO, a device or a link at an entry's name is removed
+    first (write_file replaces only a regular file), and so is an empty folder; a full one is left and
+    the write fails."""
     path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        if path.is_dir() and not path.is_symlink():
+            path.rmdir()
+        elif path.is_symlink() or path.exists() and not path.is_file():
+            path.unlink()
+    except OSError:
+        pass
     writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, **body}, sort_keys=True))
 
 
@@ -80,8 +92,18 @@ class BadEntry(ValueError):
 
 
 def _read_entry(path: Path, digest: str) -> dict:
-    """A cache entry's data, if it has this schema and key (FileNotFoundError if there is none)."""
-    data = json.loads(path.read_text(encoding="utf-8"))
+    """A cache entry's data, if it has this schema and key (FileNotFoundError if there is none; a
+    FIFO, device or folder in its place is a BadEntry, reported at once instead of read)."""
+    try:
+        raw = read_regular(path)
+    except Unreadable as exc:
+        if exc.missing:
+            raise FileNotFoundError(str(path)) from None
+        raise BadEntry(str(exc).removeprefix(f"{path}: ")) from None
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except RecursionError:
+        raise BadEntry("its JSON nests too deep") from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
         raise BadEntry("unknown schema")
     if data.get("key") != digest:

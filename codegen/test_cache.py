@@ -150,3 +150,20 @@ def test_the_table_evaluated_beside_the_derivation_is_the_same_and_a_failure_rai
 
     with pytest.raises(ValueError, match="cannot be decided"):
         cache._evaluated_beside(failing)()
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder"])
+def test_a_fifo_or_folder_in_place_of_an_entry_is_reported_at_once_and_replaced(tmp_path, stored, capsys, kind):
+    """A FIFO would block a plain open forever; the entry is refused at once by its kind, and replaced."""
+    import os
+    import time
+
+    stored.unlink()
+    os.mkfifo(stored) if kind == "fifo" else stored.mkdir()
+    t0 = time.perf_counter()
+    assert cache.load(stored.stem, warn=print) is None
+    assert time.perf_counter() - t0 < 1.0
+    assert "is a FIFO (named pipe), not a regular file" in capsys.readouterr().out if kind == "fifo" else \
+        "is a folder, not a regular file" in capsys.readouterr().out
+    assert main(["generate", "--out", str(tmp_path / "out")]) == 0
+    assert stored.is_file() and cache.load(stored.stem) is not None
