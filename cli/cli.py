@@ -5,14 +5,16 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
 import tririse
 from tririse.core import paths
 from tririse.core.layout import LAW_NAMES
-from tririse.codegen.writer import OutputError, write_file, write_tree
+from tririse.codegen.writer import OutputError, preflight, report_text, write_report, write_tree
 from tririse.core.params import InputError, load_vehicle
 
 
@@ -28,21 +30,32 @@ def _report(path: Path | None, report: dict) -> None:
     """The machine-readable result of a command: into the file ``path`` ('-': standard output)."""
     if path is None:
         return
-    text = json.dumps(report, indent=1, sort_keys=True) + "\n"
     if str(path) == "-":
-        sys.stdout.write(text)
-    else:
-        write_file(path, text)
+        sys.stdout.write(report_text(report))
+    else:  # replaces only an earlier report, never a file of the user's or of an output folder
+        write_report(path, report)
+
+
+def _preflight(args) -> None:
+    """Refuse --out before the work starts, as writing into it after the work would be refused."""
+    preflight(args.out, args.keep_other_files, args.overwrite_edited)
+
+
+def _write(files: dict[str, str | bytes], args) -> None:
+    write_tree(files, args.out, keep_other_files=args.keep_other_files, overwrite_edited=args.overwrite_edited)
 
 
 def _generate(args) -> int:
     from tririse.codegen.cache import generation
 
     vehicle = load_vehicle(args.params)
+    # foreign files refused now; an edit is refused by the write, which knows the new text and so shows
+    # the first line that differs
+    preflight(args.out, args.keep_other_files, overwrite_edited=True)
     t0 = time.perf_counter()
     g = generation(vehicle, use_cache=not args.no_cache, warn=_warn,
                    progress=lambda msg: _say(f"  {msg} ..."))
-    write_tree(g.files, args.out, keep_other_files=args.keep_other_files)
+    _write(g.files, args)
     how = "sources, parameters and versions unchanged: wrote the cached generation" if g.cached else \
         f"derived from {args.params} and wrote"
     _say(f"{how} ({len(g.files)} files, input hash {g.input_hash[:12]}) to {args.out} "
@@ -56,9 +69,14 @@ def _generate(args) -> int:
 def _check(args) -> int:
     from tririse.codegen.drift import check
 
-    drift = check(args.generated, load_vehicle(args.params), use_cache=not args.no_cache, warn=_warn)
+    vehicle = load_vehicle(args.params)
+    if not args.generated.is_dir():  # a typo in the folder's name, not an out-of-date folder
+        raise InputError(f"--generated {args.generated}: " + ("is not a folder" if args.generated.exists() else
+                         "no such folder") + "; name the folder of the generated C, or make it with "
+                         f"`tririse generate --out {args.generated}`")
+    drift = check(args.generated, vehicle, use_cache=not args.no_cache, warn=_warn)
     _report(args.json, {"command": "check", "folder": str(args.generated), "params": str(args.params),
-                        "up_to_date": drift.clean, "stale": list(drift.stale), "missing": list(drift.missing),
+                        "ok": drift.clean, "up_to_date": drift.clean, "stale": list(drift.stale), "missing": list(drift.missing),
                         "no_longer_generated": list(drift.extra)})
     out = sys.stderr if str(args.json) == "-" else sys.stdout  # keep a JSON report on stdout parseable
     if drift.clean:
@@ -187,9 +205,10 @@ def _simulate(args) -> int:
     s = load_scenario(args.scenario)
     if args.law:
         s = s.with_law(LAWS[args.law])
+    _preflight(args)
     _warn_gains(s)
     m, files = simulate.simulate(s, _harness(args), _say)
-    write_tree(files, args.out, keep_other_files=args.keep_other_files)
+    _write(files, args)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
     _print_metrics(m)
     limits = metrics.flight_limits(m)
@@ -210,13 +229,14 @@ def _montecarlo(args) -> int:
 
     s = load_scenario(args.scenario)
     how = montecarlo.Perturbation(spread=args.spread)
+    _preflight(args)
     if args.run is not None:  # replay one run of a campaign, with the figures of `simulate`
         one = montecarlo.perturbed(s, args.seed, args.run, how)
         _say(f"run {args.run} of campaign seed {args.seed}: plant m = {one.plant.m:.4g} kg, J = "
              f"{', '.join(f'{j:.4g}' for j in one.plant.J)} kg m^2, l = {one.plant.l:.4g} m, l3 = {one.plant.l3:.4g} m, "
              f"k = {one.plant.k:.4g} m")
         m, files = simulate.simulate(one, _harness(args), _say)
-        write_tree(files, args.out, keep_other_files=args.keep_other_files)
+        _write(files, args)
         _print_metrics(m)
         return 0
     _generated_c(args.generated)
@@ -246,8 +266,8 @@ def _montecarlo(args) -> int:
     out = montecarlo.summary(results, s.name, how)
     out["wall_s"] = wall
     head = {k: v for k, v in out.items() if k != "results"}
-    write_tree({"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
-                "histogram.png": plots.montecarlo_histogram(out)}, args.out, keep_other_files=args.keep_other_files)
+    _write({"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
+            "histogram.png": plots.montecarlo_histogram(out)}, args)
     a = out["attitude_error_max_deg_after_5s"]
     _say(f"{out['fraction_meeting_bound']:.1%} of {args.n} runs keep the attitude within "
          f"+-{metrics.ATTITUDE_BAND_DEG:g} deg after {metrics.ATTITUDE_FROM_S:g} s "
@@ -268,9 +288,10 @@ def _compare(args) -> int:
     from tririse.sim.scenario import load_scenario
 
     s = load_scenario(args.scenario)
+    _preflight(args)
     _warn_gains(s)
     by_law, files = simulate.compare(s, _harness(args), _say)
-    write_tree(files, args.out, keep_other_files=args.keep_other_files)
+    _write(files, args)
     _say(f"wrote {len(files)} files to {args.out}\n")
     sys.stdout.write(simulate.comparison_table(by_law))
     return 0
@@ -321,6 +342,7 @@ def _bench(args) -> int:
         print(f"tririse bench: {' and '.join(missing)} not installed; install the bench extra:  pip install "
               "'tririse[bench]'  (in a checkout:  .venv/bin/pip install -e '.[bench]', or  make bench)", file=sys.stderr)
         return 2
+    _preflight(args)
     _say("benchmark (medians; ratios measured side by side in this run) ...")
     result = bench.run(_generated_c(args.generated), load_vehicle(args.params), _say)
     _say("  regeneration, cold and unchanged (new processes) ...")
@@ -329,7 +351,7 @@ def _bench(args) -> int:
     result["simulation"] = bench.simulation_speed(args.generated, paths.PAPER_SCENARIO)
     _say("  Monte Carlo: 1000 runs serially, then on a local cluster of 2 processes ...")
     result["montecarlo"] = bench.montecarlo_scaling(args.generated, paths.PAPER_SCENARIO)
-    write_tree({"bench.json": json.dumps(result, indent=2) + "\n"}, args.out, keep_other_files=args.keep_other_files)
+    _write({"bench.json": json.dumps(result, indent=2) + "\n"}, args)
     _say(f"\n  {'function':<24}{'C ns':>8}{'sympy-C':>9}{'SymForce':>9}{'numpy':>10}{'x numpy':>9}"
          f"{'Ir C':>7}{'Ir sympy':>9}{'Ir SymF':>8}{'ops C':>7}{'ops SymF':>9}")
     for r in result["functions"]:
@@ -363,11 +385,12 @@ def _bench(args) -> int:
 def _suite(args) -> int:
     from tririse.bench import suite
 
+    _preflight(args)
     harness = _harness(args)
     _say(f"the scenario suite: {len(suite.SUITE)} cases, each with {', '.join(l.upper() for l in suite.SUITE_LAWS)} ...")
     result = suite.run(harness, _say)
     files = suite.outputs(result)
-    write_tree(files, args.out, keep_other_files=args.keep_other_files)
+    _write(files, args)
     missed = [row["case"] for row in result["cases"] if row["misses"]]
     _say(f"the default controller meets its bounds in {len(result['cases']) - len(missed)} of {len(result['cases'])} "
          "cases" + (f"; misses: {', '.join(missed)}" if missed else ""))
@@ -378,12 +401,13 @@ def _suite(args) -> int:
 def _servo(args) -> int:
     from tririse.bench import servo
 
+    _preflight(args)
     harness = _harness(args)
     _say(f"the servo-aware allocation: {servo.CASE}, {len(servo.RUNS)} runs of a lagging servo and the "
          "controller's model of it ...")
     result, traces = servo.run(harness, _say)
     files = servo.outputs(result, traces)
-    write_tree(files, args.out, keep_other_files=args.keep_other_files)
+    _write(files, args)
     _say(f"wrote {', '.join(sorted(files))} to {args.out}")
     return 0
 
@@ -440,17 +464,34 @@ def _all(args) -> int:
     return 0
 
 
-def _count(minimum: int):
-    """argparse type: a whole number >= ``minimum``."""
+def _count(minimum: int, maximum: int | None = None, why: str = ""):
+    """argparse type: a whole number >= ``minimum`` (and <= ``maximum``, for ``why``)."""
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+            raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a whole number") from None
         if value < minimum:
             raise argparse.ArgumentTypeError(f"{value} is below {minimum}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"{value:.3g} is above {maximum:,}, {why}" if value > 10**15 else
+                                             f"{value:,} is above {maximum:,}, {why}")
         return value
     return parse
+
+
+#: verify -n: the allocation check holds every one of its demands (about 0.5 KB each) and the
+#: equivalence check an error per sample, so that the bound keeps verify within about 0.5 GB.
+VERIFY_MAX_N = 1_000_000
+#: montecarlo -n: a campaign keeps every run's record (about 1.5 KB, with its line of montecarlo.json).
+MONTECARLO_MAX_N = 100_000
+
+
+def _path(text: str) -> Path:
+    """argparse type: a path, not empty (Path("") would silently be the current folder)."""
+    if not text:
+        raise argparse.ArgumentTypeError("an empty path; name a file or folder ('.' for the current folder)")
+    return Path(text)
 
 
 def _seconds(text: str) -> float:
@@ -471,17 +512,19 @@ def parser() -> argparse.ArgumentParser:
     def add(name, fn, help_, params=True, generated=True, out=None):
         p = sub.add_parser(name, help=help_)
         if params:  # a scenario names its own parameter files
-            p.add_argument("--params", type=Path, default=paths.DEFAULT_PARAMS,
+            p.add_argument("--params", type=_path, default=paths.DEFAULT_PARAMS,
                            help="vehicle parameter file (TOML; default: the paper's vehicle)")
         if generated:
-            p.add_argument("--generated", type=Path, default=paths.GENERATED,
+            p.add_argument("--generated", type=_path, default=paths.GENERATED,
                            help="folder of the generated C (default: ./generated)")
         if out is not None:
-            p.add_argument("--out", type=Path, required=out is True, default=None if out is True else out,
+            p.add_argument("--out", type=_path, required=out is True, default=None if out is True else out,
                            help="output folder; tririse replaces only the files it wrote there"
                            + ("" if out is True else f" (default: ./{out})"))
             p.add_argument("--keep-other-files", action="store_true",
                            help="write beside files in --out that tririse did not write (never over them)")
+            p.add_argument("--overwrite-edited", action="store_true",
+                           help="replace generated files in --out that were edited since tririse wrote them")
         p.set_defaults(func=fn)
         return p
 
@@ -490,25 +533,26 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--no-cache", action="store_true", help="derive again even if nothing changed")
     p = add("check", _check, "fail if a folder of generated C differs from a fresh generation")
     p.add_argument("--no-cache", action="store_true", help="derive again instead of using the cache")
-    p.add_argument("--json", type=Path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
+    p.add_argument("--json", type=_path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
     for name, fn, help_ in (("verify", _verify, "compile the generated C and compare it with the numpy reference"),
                             ("all", _all, "the main job: generate, check, verify, simulate, embedded, with a summary")):
         p = add(name, fn, help_)
-        p.add_argument("-n", type=_count(1), default=10_000, help="random samples per function (default 10000)")
+        p.add_argument("-n", type=_count(1, VERIFY_MAX_N, "the most the checks hold in memory (about 0.5 GB)"),
+                       default=10_000, help=f"random samples per function (default 10000, at most {VERIFY_MAX_N:,})")
         p.add_argument("--seed", type=_count(0), default=0)
         if name == "verify":
-            p.add_argument("--json", type=Path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
+            p.add_argument("--json", type=_path, metavar="FILE", help="also write the result as JSON ('-': stdout)")
         else:
-            p.add_argument("--results", type=Path, default=paths.RESULTS / "paper",
+            p.add_argument("--results", type=_path, default=paths.RESULTS / "paper",
                            help="where the paper scenario's metrics and figures go (default ./results/paper)")
     p = add("simulate", _simulate, "run a closed-loop scenario with the generated C controller in the loop",
             params=False, out=True)
-    p.add_argument("scenario", type=Path, help="scenario file (TOML, docs/scenarios.md)")
+    p.add_argument("scenario", type=_path, help="scenario file (TOML, docs/scenarios.md)")
     p.add_argument("--law", choices=tuple(LAW_NAMES), help="override the scenario's law (paper: the paper's controller "
                    "exactly, every extension off)")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
     p = add("embedded", _embedded, "cross-compile for the Cortex-M4F, size, stack, cost, and run the PIL test on QEMU")
-    p.add_argument("--json", type=Path, metavar="FILE", help="also write the result (sizes, stacks, cost table) as JSON")
+    p.add_argument("--json", type=_path, metavar="FILE", help="also write the result (sizes, stacks, cost table) as JSON")
     add("bench", _bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
         out=paths.RESULTS / "bench")
     add("suite", _suite, "fly the scenario suite (scenarios/suite/) with each law; table and figure (a benchmark)",
@@ -517,8 +561,10 @@ def parser() -> argparse.ArgumentParser:
         params=False, out=paths.RESULTS / "servo")
     p = add("montecarlo", _montecarlo, "closed-loop runs with the plant, disturbance and start perturbed, on Dask",
             params=False, out=True)
-    p.add_argument("scenario", type=Path)
-    p.add_argument("-n", type=_count(1), default=1000, help="number of runs (default 1000)")
+    p.add_argument("scenario", type=_path)
+    p.add_argument("-n", type=_count(1, MONTECARLO_MAX_N, "the most runs whose records a campaign holds in "
+                                       "memory (about 0.2 GB)"),
+                   default=1000, help=f"number of runs (default 1000, at most {MONTECARLO_MAX_N:,})")
     p.add_argument("--seed", type=_count(0), default=0, help="campaign seed: run i draws from default_rng([seed, i])")
     p.add_argument("--spread", type=float, default=0.2,
                    help="relative perturbation of m, J, l, l3, k, in [0, 1) (default 0.2)")
@@ -533,17 +579,81 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--write-seeds", action="store_true", help="rewrite the corpus's hand-made seeds first")
     p = add("compare", _compare, "run a scenario with each law (RISE, PD, the paper's); tabulate attitude errors",
             params=False, out=True)
-    p.add_argument("scenario", type=Path)
+    p.add_argument("scenario", type=_path)
     return ap
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+def _error_report(args, error: str) -> None:
+    """The --json report of a command that ended on an error: which command, ok false, the error."""
+    path = getattr(args, "json", None)
+    if path is None:
+        return
+    try:
+        _report(path, {"command": args.command, "ok": False, "error": error})
+    except OutputError as exc:
+        if str(exc) != error:  # not the error just said, of writing this report
+            print(f"tririse: --json: {exc}", file=sys.stderr)
+
+
+def _run(args) -> int:
+    """The command's exit code, with every error as one line on stderr: bad input or output 2,
+    Ctrl-C 130; a bug 1, with its traceback (it is not the user's to fix, and must not be hidden)."""
     try:
         return args.func(args)
     except (InputError, OutputError) as exc:
-        print(f"tririse: {exc}", file=sys.stderr)
-        return 2
+        error, code = str(exc), 2
+    except OSError as exc:  # one the command did not name itself: a path of an argument
+        error, code = f"{exc.filename or 'input/output'}: {exc.strerror or exc}", 2
+    except Terminated:
+        error, code = "terminated", 143
+    except KeyboardInterrupt:
+        error, code = "interrupted", 130
+    except Exception as exc:  # noqa: BLE001 - a bug: said as such, with its traceback
+        import traceback
+
+        print(f"tririse: internal error (a bug in tririse, not in the input): {type(exc).__name__}: {exc}\n"
+              "please report it with the command line; the traceback follows", file=sys.stderr)
+        traceback.print_exc()
+        error, code = f"internal error: {type(exc).__name__}: {exc}", 1
+    if code != 1:
+        print(f"tririse: {error}", file=sys.stderr, flush=True)
+    _error_report(args, error)
+    return code
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that the same clean-up runs (the writer drops its staging)."""
+
+
+_signalled: list[int] = []  # the signals received, also those a library swallowed (casadi polls SIGINT)
+
+
+def _on_signal(signum, frame):
+    _signalled.append(signum)
+    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """The command line's exit code: 0, 1 (a check failed, or a bug), 2 (bad input or output),
+    130 (Ctrl-C) or 143 (SIGTERM)."""
+    previous = {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)} \
+        if threading.current_thread() is threading.main_thread() else {}
+    _signalled.clear()
+    try:
+        args = parser().parse_args(argv)
+        code = _run(args)
+        if _signalled and code not in (130, 143):  # the signal was caught below us: say it all the same
+            raise Terminated() if signal.SIGTERM in _signalled else KeyboardInterrupt()
+        return code
+    except KeyboardInterrupt as exc:  # while parsing, or while reporting, or swallowed by a library
+        terminated = isinstance(exc, Terminated) or signal.SIGTERM in _signalled
+        print(f"tririse: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
+        return 143 if terminated else 130
+    finally:
+        for s, handler in previous.items():
+            # the command line's process exits now: a late signal must not kill it without a word (with
+            # Python's handler back, a Ctrl-C after the commit died of SIGINT, its output whole)
+            signal.signal(s, signal.SIG_IGN if argv is None else handler)
 
 
 if __name__ == "__main__":

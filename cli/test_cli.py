@@ -63,3 +63,14 @@ def test_bad_scenario_fails_with_the_field_named(tmp_path, capsys):
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "o")]) == 2
     assert "[gains]: field 'law' must be one of rise, pd" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_compare_of_a_flight_shorter_than_5_s_says_n_a(tmp_path, generated_dir, capsys):
+    """The after-5-s figures of a 2 s flight are None: the table says n/a instead of failing on them."""
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(PAPER_SCENARIO.read_text().replace("duration_s = 100.0", "duration_s = 2.0")
+                        .replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"'))
+    assert main(["compare", str(scenario), "--out", str(tmp_path / "c"), "--generated", str(generated_dir)]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith(("| RISE", "| PD", "| PAPER"))]
+    assert len(rows) == 3 and all(row.count("n/a") == 7 for row in rows), rows
+    assert "| RISE | n/a" in (tmp_path / "c" / "comparison.md").read_text()

@@ -1,12 +1,16 @@
 """Every bad input a user can give ends in exit 2 with a message naming the field or argument, no
 traceback, and nothing written: one row per case."""
+import os
 import subprocess
 import sys
 
 import pytest
 
 from tririse.cli import main
+from tririse.core.files import MAX_FILE_BYTES, MAX_FROM_CHAIN, MAX_TOML_NESTING
+from tririse.core.params import InputError
 from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
+from tririse.sim.scenario import MAX_SINES
 
 PARAMS = DEFAULT_PARAMS.read_text()
 SCENARIO = PAPER_SCENARIO.read_text().replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"')
@@ -61,6 +65,41 @@ def _vehicle_is_5(d):
     return _scenario('from = "' + str(DEFAULT_PARAMS) + '"', f'from = "{d / "five.toml"}"')(d)
 
 
+def _fifo(d):
+    os.mkfifo(d / "fifo.toml")
+    return d / "fifo.toml"
+
+
+def _large(d):
+    """A parameter file one byte over the cap, sparse (it costs no disk)."""
+    with open(d / "big.toml", "wb") as fh:
+        fh.truncate(MAX_FILE_BYTES + 1)
+    return d / "big.toml"
+
+
+def _from_fifo(d):
+    _fifo(d)
+    return _scenario('from = "' + str(DEFAULT_PARAMS) + '"', f'from = "{d / "fifo.toml"}"')(d)
+
+
+def _chain(n):
+    """A chain of n scenario files, each building on the next, the last the paper's."""
+    def make(d):
+        for i in range(n):
+            (d / f"c{i}.toml").write_text(f'from = "c{i + 1}.toml"\n' if i < n - 1 else SCENARIO)
+        return d / "c0.toml"
+    return make
+
+
+def _deep(opening, closing, inner="1"):
+    return _params(f"[vehicle]\nm = {opening * 2000}{inner}{closing * 2000}\n")
+
+
+def _sines(n):
+    entry = '[[disturbance.sine]]\naxis = "roll"\namplitude_Nm = 0.001\nfrequency_hz = 0.1\n'
+    return _text(SCENARIO[:SCENARIO.index("[[disturbance")] + entry * n)
+
+
 def _from_folder(d):
     _folder(d)
     return _scenario('from = "' + str(DEFAULT_PARAMS) + '"', f'from = "{d / "folder.toml"}"')(d)
@@ -70,7 +109,69 @@ def _from_folder(d):
 GENERATE = ["generate", "--params", "{f}", "--out", "{o}"]
 SIMULATE = ["simulate", "{f}", "--out", "{o}"]
 ROWS = [
-    ("params is a folder", _folder, GENERATE, r"folder.toml: is a folder, not a TOML file"),
+    ("params is a folder", _folder, GENERATE, r"folder.toml: is a folder, not a regular file"),
+    ("params a FIFO", _fifo, GENERATE, r"fifo.toml: is a FIFO \(named pipe\), not a regular file"),
+    ("params /dev/zero", lambda d: "/dev/zero", GENERATE, r"/dev/zero: is a character device, not a regular file"),
+    ("params over the size cap", _large, GENERATE, rf"big.toml: larger than {MAX_FILE_BYTES:,} bytes"),
+    ("params nested arrays", _deep("[", "]"), GENERATE, rf"v.toml: .*nest deeper than {MAX_TOML_NESTING} levels"),
+    ("params nested inline tables", _deep("{a = ", "}"), GENERATE, rf"nest deeper than {MAX_TOML_NESTING} levels"),
+    ("params nested dotted keys", _params("[vehicle]\nm" + ".a" * 2000 + " = 1\n"), GENERATE,
+     rf"nest deeper than {MAX_TOML_NESTING} levels"),
+    ("scenario a FIFO", _fifo, SIMULATE, r"fifo.toml: is a FIFO"),
+    ("scenario from a FIFO", _from_fifo, SIMULATE, r"\[plant\]: field 'from': .*fifo.toml: is a FIFO"),
+    ("scenario nested arrays", _text("x = " + "[" * 2000 + "]" * 2000 + "\n"), SIMULATE,
+     rf"s.toml: .*nest deeper than {MAX_TOML_NESTING} levels"),
+    ("scenario a chain of 1200 from", _chain(1200), SIMULATE,
+     rf"c0.toml: field 'from': more than {MAX_FROM_CHAIN} scenario files build on each other"),
+    ("scenario law a list", _scenario('law = "rise"', 'law = ["rise"]'), SIMULATE,
+     r"field 'law' must be one of rise, pd, paper, got \['rise'\]"),
+    ("scenario axis a list", _scenario('axis = "roll"', 'axis = ["roll"]'), SIMULATE,
+     r"#1: field 'axis' must be one of roll, pitch, yaw, got \['roll'\]"),
+    ("scenario axis a table", _scenario('axis = "roll"', 'axis = {a = 1}'), SIMULATE,
+     r"#1: field 'axis' must be one of roll, pitch, yaw, got \{'a': 1\}"),
+    ("scenario reference kind a list", _scenario('kind = "circle"', 'kind = ["circle"]'), SIMULATE,
+     r"\[reference\]: field 'kind' must be one of circle"),
+    ("scenario force kind a table", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
+                                             'kind = {a = 1}\namplitude_N = 1.0\n[[disturbance.sine]]'),
+     SIMULATE, r"\[\[disturbance.force\]\] #1: field 'kind' must be one of step, gust, sine"),
+    (f"scenario {MAX_SINES + 1} sines", _sines(MAX_SINES + 1), SIMULATE,
+     rf"{MAX_SINES + 1} \[\[disturbance.sine\]\] entries; the simulator holds at most {MAX_SINES}"),
+    ("scenario delay of 10^12 samples", _on_paper("[sensors]\ndelay_samples = 1000000000000\n"), SIMULATE,
+     r"field 'delay_samples' = 1000000000000 must be below the run's 100000 controller steps"),
+    ("scenario delay of 2^63 samples", _on_paper(f"[sensors]\ndelay_samples = {2**63 - 1}\n"), SIMULATE,
+     r"field 'delay_samples' must lie within \+-1e\+15, got 9223372036854775807"),
+    ("scenario a 500-digit seed", _on_paper("[sensors]\nseed = " + "7" * 500 + "\n"), SIMULATE,
+     r"\[sensors\]: field 'seed' must lie within \+-1e\+15, got 7777.*\(500 characters\)"),
+    ("scenario a 500-digit duration", _scenario("duration_s = 100.0", "duration_s = " + "1" * 500), SIMULATE,
+     r"field 'duration_s' must lie within \+-1e\+15, got 1111.*\(500 characters\)"),
+    ("scenario a 500-digit vector entry", _on_paper("[initial]\nxi_dot_m_s = [" + "9" * 500 + ", 0.0, 0.0]\n"),
+     SIMULATE, r"field 'xi_dot_m_s\[0\]' must lie within \+-1e\+15"),
+    ("scenario a key of 30000 dotted parts", _on_paper("a" + ".a" * 30000 + " = 1\n"), SIMULATE,
+     rf"nest deeper than {MAX_TOML_NESTING} levels"),
+    ("scenario circle radius 1e200", _scenario("radius_m = 2.0", "radius_m = 1e200"), SIMULATE,
+     r"\[reference\]: field 'radius_m' must lie within \+-1e\+15, got 1e\+200"),
+    ("scenario circle rate 1e200", _scenario("angular_rate_rad_s = 0.031415926535897934", "angular_rate_rad_s = 1e200"),
+     SIMULATE, r"field 'angular_rate_rad_s' must lie within"),
+    ("scenario circle too fast", _scenario("angular_rate_rad_s = 0.031415926535897934", "angular_rate_rad_s = 1e4"),
+     SIMULATE, r"\[reference\]: the reference's velocity reaches 2e\+04 m/s, beyond the 1000 m/s"),
+    ("scenario duration 1e300 x rate 1e300", _scenario("duration_s = 100.0\ncontroller_rate_hz = 1000.0",
+                                                       "duration_s = 1e300\ncontroller_rate_hz = 1e300"), SIMULATE,
+     r"field 'duration_s' must lie within \+-1e\+15, got 1e\+300"),
+    ("scenario controller rate 1e9", _scenario("controller_rate_hz = 1000.0", "controller_rate_hz = 1e9"), SIMULATE,
+     r"field 'controller_rate_hz' = 1e\+09 must lie in \[1, 100000\] Hz"),
+    ("scenario a 400-digit substeps", _scenario("plant_substeps = 1", "plant_substeps = " + "9" * 400), SIMULATE,
+     r"field 'plant_substeps' = 9999.*makes 1e\+300 RK4 steps"),
+    ("scenario waypoint jerk", _on_paper('[reference]\nkind = "waypoints"\nwaypoints_m = [[0.0, 0.0, 1.0], '
+                                         "[1.0, 0.0, 1.0]]\nsegment_s = 1e-3\n"), SIMULATE,
+     r"the reference's velocity reaches 2.19e\+03 m/s"),
+    ("check a missing folder", lambda d: d / "nowhere", ["check", "--generated", "{f}"],
+     r"--generated .*nowhere: no such folder"),
+    ("compare over user files", _user_files, ["compare", str(PAPER_SCENARIO), "--out", "{o}"],
+     r"holds files tririse did not write \(NOTES.md\)"),
+    ("simulate over user files", _user_files, ["simulate", str(PAPER_SCENARIO), "--out", "{o}"],
+     r"holds files tririse did not write \(NOTES.md\)"),
+    ("montecarlo over user files", _user_files, ["montecarlo", str(PAPER_SCENARIO), "-n", "2", "--out", "{o}"],
+     r"holds files tririse did not write \(NOTES.md\)"),
     ("params not UTF-8", _params(b"m = 0.5 # \xff\xfe\n"), GENERATE, r"not UTF-8 text \(byte 10\)"),
     ("params a 400-digit integer", _params(PARAMS.replace("m = 0.5 ", "m = " + "9" * 400 + " ")), GENERATE,
      r"field 'm' must be finite, got 9999.*\(400 characters\)"),
@@ -156,6 +257,8 @@ ROWS = [
      r"--scheduler 'notanaddress': not a Dask scheduler address"),
     ("montecarlo negative masses", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}", "--spread", "5"],
      r"--spread 5: the relative perturbation must lie in \[0, 1\)"),
+    ("suite over user files", _user_files, ["suite", "--out", "{o}"], r"holds files tririse did not write"),
+    ("servo over user files", _user_files, ["servo", "--out", "{o}"], r"holds files tririse did not write"),
     ("verify without generated C", _folder, ["verify", "--generated", "{f}"], r"no generated C \(tricopter.h, tricopter.c"),
     ("generate over user files", _user_files,
      ["generate", "--out", "{o}"], r"holds files tririse did not write \(NOTES.md\)"),
@@ -177,13 +280,11 @@ def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, make, 
 
 
 def test_an_unreadable_parameter_file_is_named(tmp_path, capsys, monkeypatch):
-    from pathlib import Path
-
     f = tmp_path / "v.toml"
     f.write_text(PARAMS)
-    real = Path.read_text
-    monkeypatch.setattr(Path, "read_text", lambda self, *a, **k: (_ for _ in ()).throw(PermissionError(13, "denied"))
-                        if self == f else real(self, *a, **k))
+    real = os.open
+    monkeypatch.setattr(os, "open", lambda path, *a, **k: (_ for _ in ()).throw(PermissionError(13, "denied"))
+                        if str(path) == str(f) else real(path, *a, **k))
     assert main(["generate", "--params", str(f), "--out", str(tmp_path / "o")]) == 2
     assert "v.toml: not readable (permission denied)" in capsys.readouterr().err
 
@@ -204,6 +305,8 @@ def test_a_scheduler_that_does_not_answer_is_named_quickly(tmp_path, capsys, mon
     (["verify", "-n", "0"], "argument -n: 0 is below 1"),
     (["fuzz", "--seconds", "-3"], "argument --seconds: -3 is not a positive number"),
     (["generate", "--frobnicate"], "unrecognized arguments: --frobnicate"),
+    (["simulate", "s.toml", "--out", ""], "argument --out: an empty path"),
+    (["check", "--generated", ""], "argument --generated: an empty path"),
 ])
 def test_bad_arguments_exit_2_with_usage(argv, message):
     proc = subprocess.run([sys.executable, "-m", "tririse", *argv], capture_output=True, text=True)
@@ -247,3 +350,149 @@ def test_bench_without_its_extra_names_what_is_missing(tmp_path, capsys, monkeyp
     err = capsys.readouterr().err
     assert module in err and "tririse[bench]" in err and "Traceback" not in err
     assert not (tmp_path / "b").exists()
+
+
+@pytest.mark.parametrize("argv", [["simulate", str(PAPER_SCENARIO)], ["compare", str(PAPER_SCENARIO)],
+                                  ["montecarlo", str(PAPER_SCENARIO), "-n", "2"], ["suite"], ["servo"]])
+def test_a_folder_of_user_files_is_refused_before_the_work(tmp_path, capsys, monkeypatch, argv):
+    """--out holding a user's file is refused before the harness is built or anything flies."""
+    from tririse.sim import closed_loop
+
+    monkeypatch.setattr(closed_loop, "Harness", lambda *a, **k: pytest.fail("the work started before --out was checked"))
+    _user_files(tmp_path)
+    assert main([*argv, "--out", str(tmp_path / "o")]) == 2
+    assert "holds files tririse did not write (NOTES.md)" in capsys.readouterr().err
+
+
+def test_ctrl_c_says_one_line_and_exits_130(tmp_path, capsys, monkeypatch):
+    from tririse.sim import scenario
+
+    def interrupted(path):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(scenario, "load_scenario", interrupted)
+    assert main(["simulate", str(PAPER_SCENARIO), "--out", str(tmp_path / "o"), "--law", "pd"]) == 130
+    assert capsys.readouterr().err == "tririse: interrupted\n"
+    assert not (tmp_path / "o").exists()
+
+
+def test_ctrl_c_of_a_running_command_exits_130_at_once(tmp_path, generated_dir):
+    """SIGINT to a real process while it compiles and flies: one line, exit 130, no output folder."""
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO), "--out",
+                             str(tmp_path / "o"), "--generated", str(generated_dir)], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+                            cwd=tmp_path)
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    err = proc.communicate(timeout=20)[1]
+    assert proc.returncode == 130 and err.strip().splitlines()[-1] == "tririse: interrupted", err
+    assert "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+def test_sigterm_of_a_running_command_exits_143_and_leaves_no_half_written_folder(tmp_path, generated_dir):
+    """SIGTERM (what a CI runner or systemd sends) ends like Ctrl-C: one line, exit 143, no output folder;
+    without a handler Python dies at once with the staging folder of an unfinished write left behind."""
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO), "--out",
+                             str(tmp_path / "o"), "--generated", str(generated_dir)], stderr=subprocess.PIPE,
+                            stdout=subprocess.DEVNULL, text=True, cwd=tmp_path)
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGTERM)
+    err = proc.communicate(timeout=20)[1]
+    assert proc.returncode == 143 and err.strip().splitlines()[-1] == "tririse: terminated", err
+    assert "Traceback" not in err and not (tmp_path / "o").exists()
+
+
+def test_ctrl_c_swallowed_by_a_library_still_exits_130(tmp_path, capsys, monkeypatch):
+    """casadi polls SIGINT inside its own calls and may clear the KeyboardInterrupt: the signal, once
+    received, still decides the exit code."""
+    import signal
+
+    from tririse.codegen import cache
+
+    def swallowed(*args, **kwargs):
+        try:
+            signal.raise_signal(signal.SIGINT)
+        except KeyboardInterrupt:
+            pass
+        raise InputError("stop here")  # the command then ends on its own terms
+
+    monkeypatch.setattr(cache, "generation", swallowed)
+    assert main(["generate", "--out", str(tmp_path / "o")]) == 130
+    assert capsys.readouterr().err.strip().splitlines()[-1] == "tririse: interrupted"
+
+
+@pytest.mark.parametrize("kind", ["fifo", "symlink"])
+def test_a_json_report_never_replaces_a_device_a_fifo_or_a_symlink(tmp_path, capsys, kind):
+    """--json /dev/full once replaced the device by a file: a report is written only as a regular file."""
+    target = tmp_path / "report.json"
+    if kind == "fifo":
+        os.mkfifo(target)
+    else:
+        (tmp_path / "mine.json").write_text("mine")
+        target.symlink_to(tmp_path / "mine.json")
+    assert main(["check", "--generated", str(tmp_path / "nowhere"), "--json", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "report.json: is a " in err and "not a regular file" in err, err
+    assert (target.is_fifo() if kind == "fifo" else target.is_symlink() and (tmp_path / "mine.json").read_text() == "mine")
+
+
+@pytest.mark.parametrize("how", ["truncated C", "a file size limit"])
+def test_c_that_does_not_compile_exits_2_with_the_compilers_words(tmp_path, generated_dir, how):
+    """A --generated folder whose C was cut short, or a compiler that cannot write its output (ulimit -f,
+    a full TMPDIR), is said with the compiler's output and exit 2, not as a bug."""
+    import resource
+    import shutil
+
+    gen = tmp_path / "gen"
+    shutil.copytree(generated_dir, gen)
+    prefix = []
+    if how == "truncated C":
+        src = gen / "tricopter.c"
+        src.write_text(src.read_text()[:5000])
+    else:
+        def limit():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
+        prefix = [limit]
+    proc = subprocess.run([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO), "--out", str(tmp_path / "o"),
+                           "--generated", str(gen)], capture_output=True, text=True, cwd=tmp_path, timeout=120,
+                          preexec_fn=prefix[0] if prefix else None)
+    assert proc.returncode == 2, proc.stderr
+    assert "failed:" in proc.stderr and "does not compile as it stands" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_bug_is_reported_as_an_internal_error_with_exit_1(tmp_path, capsys, monkeypatch):
+    """The last-resort handler does not pass a bug off as bad input: exit 1, said as a bug, traceback kept."""
+    from tririse.sim import scenario
+
+    monkeypatch.setattr(scenario, "load_scenario", lambda path: {}["no such key"])
+    assert main(["simulate", str(PAPER_SCENARIO), "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("tririse: internal error (a bug in tririse, not in the input): KeyError") and "Traceback" in err
+
+
+@pytest.mark.parametrize("argv, error", [
+    (["check", "--generated", "{d}/nowhere"], "no such folder"),
+    (["check", "--params", "{d}/nowhere.toml"], "nowhere.toml: no such file"),
+    (["verify", "--generated", "{d}"], "no generated C"),
+    (["embedded", "--generated", "{d}"], "no generated C"),
+])
+def test_the_json_report_is_written_on_exit_2_with_the_error(tmp_path, capsys, argv, error):
+    import json
+
+    report = tmp_path / "report.json"
+    assert main([a.format(d=tmp_path) for a in argv] + ["--json", str(report)]) == 2
+    data = json.loads(report.read_text())
+    assert data["command"] == argv[0] and data["ok"] is False and error in data["error"]
+    assert error in capsys.readouterr().err
+
+
+def test_an_unwritable_json_report_is_one_message(tmp_path, capsys):
+    assert main(["check", "--generated", str(tmp_path / "nowhere"), "--json", str(tmp_path / "no" / "r.json")]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "no such folder" in err[0] and "r.json" in err[1] and "Traceback" not in "".join(err)

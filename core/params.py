@@ -12,6 +12,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from tririse.core.files import MAX_TOML_NESTING, Unreadable, read_regular, toml_nesting, tree_depth
 from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, POSITIVE, \
     Relation, first_violation
 
@@ -59,20 +60,21 @@ _DEGREES = {"alpha": "alpha_deg", "delta_max": "delta_max_deg", "delta_rate_max"
 _TOML_KEY = {f.name: _DEGREES.get(f.name, f.name) for f in PARAM_FIELDS}
 
 
-def _short(value) -> str:
+def short(value) -> str:
+    """repr(value), cut to about 40 characters for a message."""
     text = repr(value)
     return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
 
 
 def _number(where: str, key: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {_short(value)}")
+        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {short(value)}")
     try:
         x = float(value)
     except OverflowError:  # an integer too large for a float
-        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}") from None
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {short(value)}") from None
     if not math.isfinite(x):
-        raise ConfigError(f"{where}: field '{key}' must be finite, got {_short(value)}")
+        raise ConfigError(f"{where}: field '{key}' must be finite, got {short(value)}")
     return x
 
 
@@ -110,7 +112,7 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
             values[f.name] = _number(where, key, raw)
         else:
             if not isinstance(raw, list) or len(raw) != f.size:
-                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {_short(raw)}")
+                raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {short(raw)}")
             values[f.name] = tuple(_number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
     shown = dict(values)  # in the file's units, for the messages
     for key in _DEGREES:
@@ -129,22 +131,30 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
 
 
 def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
-    """The parsed file; ``error`` names the file when it cannot be read or is not TOML."""
+    """The parsed file; ``error`` names the file when it cannot be read (core.files.read_regular: a
+    regular file of at most MAX_FILE_BYTES), is not UTF-8 TOML, or nests deeper than MAX_TOML_NESTING."""
     path = Path(path)
-    if path.is_dir():
-        raise error(f"{path}: is a folder, not a TOML file")
     try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise error(f"{path}: no such file") from None
-    except PermissionError:
-        raise error(f"{path}: not readable (permission denied)") from None
+        raw = read_regular(path)
+    except Unreadable as exc:
+        raise error(str(exc)) from None
+    try:
+        text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise error(f"{path}: not UTF-8 text (byte {exc.start}); TOML files are UTF-8") from None
-    except OSError as exc:
-        raise error(f"{path}: cannot be read: {exc.strerror}") from None
+    too_deep = error(f"{path}: arrays, tables or dotted keys nest deeper than {MAX_TOML_NESTING} levels, "
+                     "the most tririse reads")
+    if toml_nesting(text) > MAX_TOML_NESTING:
+        raise too_deep
+    try:
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:  # what the scan above did not count, should tomllib recurse on it
+        raise too_deep from None
+    if tree_depth(data) > MAX_TOML_NESTING:
+        raise too_deep
+    return data
 
 
 def load_vehicle(path: Path | str) -> Vehicle:
@@ -161,5 +171,5 @@ def vehicle_table(path: Path, data: dict, error: type[ConfigError] = ConfigError
     if "vehicle" not in data:
         raise error(f"{path}: missing table [vehicle]")
     if not isinstance(data["vehicle"], dict):
-        raise error(f"{path}: 'vehicle' must be the table [vehicle], got {_short(data['vehicle'])}")
+        raise error(f"{path}: 'vehicle' must be the table [vehicle], got {short(data['vehicle'])}")
     return data["vehicle"]

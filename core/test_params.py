@@ -55,3 +55,39 @@ def test_bad_file_names_the_field(tmp_path, text, field):
 def test_missing_file_is_named(tmp_path):
     with pytest.raises(ConfigError, match="no such file"):
         load_vehicle(tmp_path / "nope.toml")
+
+
+def test_only_regular_files_of_bounded_size_are_read(tmp_path):
+    import os
+    import time
+
+    from tririse.core.files import MAX_FILE_BYTES
+
+    os.mkfifo(tmp_path / "fifo.toml")
+    with open(tmp_path / "big.toml", "wb") as fh:
+        fh.truncate(MAX_FILE_BYTES + 1)
+    t0 = time.perf_counter()
+    for path, message in ((tmp_path / "fifo.toml", "is a FIFO"), ("/dev/zero", "is a character device"),
+                          (tmp_path, "is a folder"), (tmp_path / "big.toml", f"larger than {MAX_FILE_BYTES:,} bytes")):
+        with pytest.raises(ConfigError, match=message):
+            load_vehicle(path)
+    assert time.perf_counter() - t0 < 2.0  # at once: nothing waits for a writer or reads the whole file
+
+
+def test_the_nesting_scan_ignores_brackets_in_strings_and_comments():
+    from tririse.core.files import toml_nesting
+
+    assert toml_nesting('a = "[[[[" # {{{{\nb = \'[[\'\nc = """\n[[[\n"""\n[[t]]\nd = [[1], {e = [2]}]\n') == 3
+    assert toml_nesting("a = " + "[" * 40 + "]" * 40) == 40
+
+
+def test_a_file_nested_up_to_the_cap_is_read_and_one_deeper_is_refused(tmp_path):
+    from tririse.core.files import MAX_TOML_NESTING
+    from tririse.core.params import read_toml
+
+    ok, deep = tmp_path / "ok.toml", tmp_path / "deep.toml"
+    ok.write_text("a = " + "[" * MAX_TOML_NESTING + "]" * MAX_TOML_NESTING + "\n")
+    deep.write_text("a = " + "[" * (MAX_TOML_NESTING + 1) + "]" * (MAX_TOML_NESTING + 1) + "\n")
+    assert read_toml(ok)
+    with pytest.raises(ConfigError, match=f"deeper than {MAX_TOML_NESTING} levels"):
+        read_toml(deep)

@@ -19,9 +19,8 @@ from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_sli
 
 from tririse.verify.bindings.clib import Library, compile_object, header_struct, public_functions
 
-from .scenario import Effects, Scenario
+from .scenario import HARNESS, Effects, Scenario
 
-HARNESS = Path(__file__).with_name("sim_harness.c")
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
 N_COMMAND = layout_size(COMMAND_FIELDS)

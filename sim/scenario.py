@@ -9,14 +9,16 @@ is one line.  Every error names the file, the table and the field.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import ConfigError, Vehicle, read_toml, vehicle_from_table, vehicle_table
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, N_STATE, PAPER_OFF, REFERENCE_FIELDS, STATE,
-                                 gain_violation, layout_size)
+from tririse.core.files import MAX_FROM_CHAIN
+from tririse.core.params import ConfigError, Vehicle, read_toml, short, vehicle_from_table, vehicle_table
+from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, MAGNITUDE_MAX, MAGNITUDE_MIN, N_STATE, PAPER_OFF,
+                                 REFERENCE_FIELDS, STATE, gain_violation, layout_size)
 
 LAWS = LAW_NAMES
 #: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, factor
@@ -38,6 +40,22 @@ N_REF = layout_size(REFERENCE_FIELDS)
 #: MAX_RK4_STEPS plant steps in all.
 MAX_STEPS = 1_000_000
 MAX_RK4_STEPS = 10_000_000
+#: [Hz] the controller rates simulated: below 1 Hz or above 100 kHz no tricopter is flown.
+CONTROLLER_RATE_RANGE = (1.0, 100_000.0)
+#: The reference's bounds, per component of xi_d and its derivatives: far beyond any tricopter (so
+#: that no flyable path is refused), and finite in float; a path past them is a typo.
+REFERENCE_LIMITS = {"position": (1e5, "m"), "velocity": (1e3, "m/s"), "acceleration": (1e4, "m/s^2"),
+                    "jerk": (1e6, "m/s^3")}
+#: The C harness's own limits, read from sim_harness.c (it holds the sines' phasors in arrays of
+#: MAX_SINES): the loader refuses a scenario the harness could not fly.
+HARNESS = Path(__file__).with_name("sim_harness.c")
+_MAX_SINES = re.search(r"^#define MAX_SINES (\d+)$", HARNESS.read_text(encoding="utf-8"), re.M)
+if _MAX_SINES is None:
+    raise RuntimeError("sim_harness.c no longer defines MAX_SINES")
+MAX_SINES = int(_MAX_SINES.group(1))
+#: At most this many entries of each [[disturbance.*]] array: the harness's sines, and the same for
+#: steps and forces, which it evaluates at every RK4 stage, so that a run's cost stays bounded.
+MAX_DISTURBANCES = MAX_SINES
 
 
 class ScenarioError(ConfigError):
@@ -308,10 +326,17 @@ def gain_warnings(s: Scenario) -> list[str]:
 # --- loading ---------------------------------------------------------------------------------
 
 def _num(where, key, value, positive=False, nonneg=False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScenarioError(f"{where}: field '{key}' must be a finite number, got {value!r}")
+    """A number of a scenario: finite, within +-MAGNITUDE_MAX (so that products of a few stay finite),
+    and a positive one at least MAGNITUDE_MIN (so that dividing by it does too)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not abs(value) <= MAGNITUDE_MAX:
+        # an int is never NaN (and math.isnan would overflow on one of 400 digits)
+        if isinstance(value, int) and not isinstance(value, bool) or isinstance(value, float) and not math.isnan(value):
+            raise ScenarioError(f"{where}: field '{key}' must lie within +-{MAGNITUDE_MAX:g}, got {short(value)}")
+        raise ScenarioError(f"{where}: field '{key}' must be a finite number, got {short(value)}")
     if positive and value <= 0:
         raise ScenarioError(f"{where}: field '{key}' must be positive, got {value}")
+    if positive and value < MAGNITUDE_MIN:
+        raise ScenarioError(f"{where}: field '{key}' must be at least {MAGNITUDE_MIN:g}, got {value}")
     if nonneg and value < 0:
         raise ScenarioError(f"{where}: field '{key}' must not be negative, got {value}")
     return float(value)
@@ -324,7 +349,7 @@ def _vec(where, table, key, n, default=None, **kw) -> np.ndarray:
         return np.array(default, float)
     raw = table[key]
     if not isinstance(raw, list) or len(raw) != n:
-        raise ScenarioError(f"{where}: field '{key}' must be a list of {n} numbers, got {raw!r}")
+        raise ScenarioError(f"{where}: field '{key}' must be a list of {n} numbers, got {short(raw)}")
     return np.array([_num(where, f"{key}[{i}]", x, **kw) for i, x in enumerate(raw)])
 
 
@@ -348,8 +373,8 @@ def _vehicle(path: Path, data: dict, key: str) -> Vehicle:
     if "from" in table:
         name = table.pop("from")
         if not isinstance(name, str):
-            raise ScenarioError(f"{where}: field 'from' must be the path of a parameter file, got {name!r}")
-        source = (path.parent / name).resolve()
+            raise ScenarioError(f"{where}: field 'from' must be the path of a parameter file, got {short(name)}")
+        source = _resolved(where, path, name)
         try:
             base = vehicle_table(source, read_toml(source, ScenarioError), ScenarioError)
         except ScenarioError as exc:
@@ -366,8 +391,8 @@ REFERENCE_SCHEMA = {"circle": ("radius_m", "angular_rate_rad_s", "center_m", "al
 
 def _reference(where: str, table: dict) -> dict:
     kind = table.get("kind")
-    if kind not in REFERENCE_KINDS:
-        raise ScenarioError(f"{where}: field 'kind' must be one of {', '.join(REFERENCE_KINDS)}, got {kind!r}")
+    if not isinstance(kind, str) or kind not in REFERENCE_KINDS:
+        raise ScenarioError(f"{where}: field 'kind' must be one of {', '.join(REFERENCE_KINDS)}, got {short(kind)}")
     allowed = ("kind", "psi_deg", *REFERENCE_SCHEMA[kind])
     unknown = sorted(set(table) - set(allowed))
     if unknown:
@@ -389,7 +414,41 @@ def _reference(where: str, table: dict) -> dict:
         out["at_s"] = _num(where, "at_s", table.get("at_s"), nonneg=True)
     if kind == "waypoints":
         out.update(_waypoints(where, table, out["psi_deg"]))
+    _check_reference_bounds(where, out)
     return out
+
+
+#: max |d^n sigma / d tau^n| on [0, 1] of the septic smoothstep, n = 0 .. 3.
+_SEPTIC_PEAKS = [float(np.max(np.abs(d))) for d in septic(np.linspace(0.0, 1.0, 100_001))]
+
+
+def reference_bounds(spec: dict) -> list[float]:
+    """Upper bounds on |component| of xi_d and of its first three derivatives over all time, from the
+    reference's parameters (analytic, so that no sample is needed)."""
+    kind = spec["kind"]
+    if kind == "circle":
+        R, w = spec["radius_m"], abs(spec["angular_rate_rad_s"])
+        return [max(float(np.max(np.abs(spec["center_m"]))) + R, abs(spec["altitude_m"])), R * w, R * w**2, R * w**3]
+    if kind == "lemniscate":
+        A = spec["amplitude_m"]
+        w = spec["speed_m_s"] / (math.sqrt(2.0) * A)
+        return [max(float(np.max(np.abs(spec["center_m"]))) + A, abs(spec["altitude_m"])),
+                *(max(A * w**n, A / 2 * (2 * w)**n) for n in (1, 2, 3))]
+    if kind == "hover":
+        return [float(np.max(np.abs(spec["position_m"]))), 0.0, 0.0, 0.0]
+    if kind == "step":
+        return [float(max(np.max(np.abs(spec["position_m"])), np.max(np.abs(spec["position_m"] + spec["step_m"])))),
+                0.0, 0.0, 0.0]
+    points = spec["waypoints_m"]
+    steps, T = np.max(np.abs(np.diff(points, axis=0)), axis=1), spec["segment_s"]
+    return [float(np.max(np.abs(points))), *(float(np.max(_SEPTIC_PEAKS[n] * steps / T**n)) for n in (1, 2, 3))]
+
+
+def _check_reference_bounds(where: str, spec: dict) -> None:
+    for bound, (name, (limit, unit)) in zip(reference_bounds(spec), REFERENCE_LIMITS.items()):
+        if not bound <= limit:
+            raise ScenarioError(f"{where}: the reference's {name} reaches {bound:.3g} {unit}, beyond the {limit:g} "
+                                f"{unit} tririse simulates (docs/scenarios.md#limits)")
 
 
 def _waypoints(where: str, table: dict, psi_deg: float) -> dict:
@@ -399,7 +458,7 @@ def _waypoints(where: str, table: dict, psi_deg: float) -> dict:
     points = table.get("waypoints_m")
     if not isinstance(points, list) or len(points) < 2:
         raise ScenarioError(f"{where}: field 'waypoints_m' must be a list of at least 2 points [x, y, z], "
-                            f"got {points!r}")
+                            f"got {short(points)}")
     n = len(points)
     segments = table.get("segment_s")
     return {"waypoints_m": np.array([_vec(where, {f"waypoints_m[{i}]": q}, f"waypoints_m[{i}]", 3)
@@ -416,7 +475,10 @@ def _entries(path: Path, data: dict, kind: str) -> list[dict]:
     entries = data.get("disturbance", {}).get(kind, [])
     if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
         raise ScenarioError(f"{path} [disturbance]: '{kind}' must be an array of tables [[disturbance.{kind}]], "
-                            f"got {entries!r}")
+                            f"got {short(entries)}")
+    if len(entries) > MAX_DISTURBANCES:
+        raise ScenarioError(f"{path} [disturbance]: {len(entries)} [[disturbance.{kind}]] entries; the simulator "
+                            f"holds at most {MAX_DISTURBANCES} of each kind (MAX_SINES of sim/sim_harness.c)")
     return entries
 
 
@@ -426,8 +488,8 @@ def _choice(where: str, entry: dict, key: str, options: dict, allowed=(), what: 
     if unknown:
         raise ScenarioError(f"{where}: unknown field '{unknown[0]}'{what} (expected {', '.join(allowed)})")
     value = entry.get(key)
-    if value not in options:
-        raise ScenarioError(f"{where}: field '{key}' must be one of {', '.join(options)}, got {value!r}")
+    if not isinstance(value, str) or value not in options:
+        raise ScenarioError(f"{where}: field '{key}' must be one of {', '.join(options)}, got {short(value)}")
     return options[value]
 
 
@@ -461,7 +523,7 @@ def _extension_gains(where: str, gains: dict) -> dict:
         if name == "envelope":
             value = gains.get(key, bool(GAIN_DEFAULTS[name][0]))
             if not isinstance(value, bool):
-                raise ScenarioError(f"{where}: field '{key}' must be true or false, got {value!r}")
+                raise ScenarioError(f"{where}: field '{key}' must be true or false, got {short(value)}")
             out[name] = np.array([float(value)])
         elif n == 1:
             out[name] = np.array([_num(where, key, gains[key]) * unit if key in gains else GAIN_DEFAULTS[name][0]])
@@ -499,8 +561,9 @@ def _optional_table(path: Path, data: dict, key: str, allowed) -> tuple[str, dic
     return f"{path} [{key}]", (_table(str(path), data, key, allowed) if key in data else {})
 
 
-def _effects(path: Path, data: dict) -> Effects:
-    """[actuators], [aerodynamics] and [sensors]' delay: each effect 0 (off) where absent."""
+def _effects(path: Path, data: dict, n_steps: int) -> Effects:
+    """[actuators], [aerodynamics] and [sensors]' delay (below the run's n_steps): each effect 0 (off)
+    where absent."""
     where, act = _optional_table(path, data, "actuators", ("motor_time_constant_s", "motor_time_constant_down_s",
                                                             "servo_rate_deg_s", "servo_time_constant_s"))
     up = _num(where, "motor_time_constant_s", act.get("motor_time_constant_s", 0.0), nonneg=True)
@@ -513,12 +576,17 @@ def _effects(path: Path, data: dict) -> Effects:
     out["rotor_drag"] = _num(where, "rotor_drag_N_s_m", aero.get("rotor_drag_N_s_m", 0.0), nonneg=True)
     where, sensors = _optional_table(path, data, "sensors", SENSOR_FIELDS)
     out["delay"] = _count(where, "delay_samples", sensors.get("delay_samples", 0))
+    if out["delay"] >= n_steps:
+        raise ScenarioError(f"{where}: field 'delay_samples' = {short(out['delay'])} must be below the run's "
+                            f"{n_steps} controller steps (the controller would never measure the flight)")
     return Effects(**out)
 
 
 def _count(where: str, key: str, value) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise ScenarioError(f"{where}: field '{key}' must be a whole number >= 0, got {value!r}")
+        raise ScenarioError(f"{where}: field '{key}' must be a whole number >= 0, got {short(value)}")
+    if value > MAGNITUDE_MAX:
+        raise ScenarioError(f"{where}: field '{key}' must lie within +-{MAGNITUDE_MAX:g}, got {short(value)}")
     return value
 
 
@@ -555,20 +623,38 @@ def _noise(path: Path, data: dict, rate: float) -> Noise:
 _REPLACED_TABLES = ("reference",)
 
 
+class _ChainTooLong(ScenarioError):
+    """A chain of ``from`` files longer than MAX_FROM_CHAIN: said once, for the first file."""
+
+
+def _resolved(where: str, path: Path, name: str) -> Path:
+    """The file ``name`` names, relative to the folder of ``path``."""
+    try:
+        return (path.parent / name).resolve()
+    except (OSError, RuntimeError, ValueError) as exc:  # a symlink loop, a NUL byte
+        raise ScenarioError(f"{where}: field 'from' = {short(name)} is not a usable path: {exc}") from None
+
+
 def _inherit(path: Path, data: dict, seen: tuple[Path, ...] = ()) -> dict:
     """The scenario's tables on top of those of the scenario its top-level ``from`` names (relative
-    to it, itself perhaps inheriting): each table field by field, [reference] and each array of
-    [[disturbance.*]] whole.  The base's vehicle ``from`` paths stay relative to the base."""
+    to it, itself perhaps inheriting, at most MAX_FROM_CHAIN files in all): each table field by field,
+    [reference] and each array of [[disturbance.*]] whole.  The base's vehicle ``from`` paths stay
+    relative to the base."""
     if "from" not in data:
         return data
     name = data["from"]
     if not isinstance(name, str):
-        raise ScenarioError(f"{path}: field 'from' must be the path of the scenario it builds on, got {name!r}")
-    base_path = (path.parent / name).resolve()
+        raise ScenarioError(f"{path}: field 'from' must be the path of the scenario it builds on, got {short(name)}")
+    base_path = _resolved(str(path), path, name)
     if base_path in seen or base_path == path.resolve():
         raise ScenarioError(f"{path}: field 'from' = {name!r} builds on itself through {base_path}")
+    if len(seen) + 2 > MAX_FROM_CHAIN:
+        raise _ChainTooLong(f"{seen[0] if seen else path}: field 'from': more than {MAX_FROM_CHAIN} scenario files "
+                            f"build on each other (the {MAX_FROM_CHAIN}th is {path}), the most tririse follows")
     try:
         base = _inherit(base_path, read_toml(base_path, ScenarioError), (*seen, path.resolve()))
+    except _ChainTooLong:
+        raise
     except ScenarioError as exc:
         raise ScenarioError(f"{path}: field 'from': {exc}") from None
     merged = {}
@@ -601,16 +687,20 @@ def load_scenario(path: Path | str) -> Scenario:
     rate = _num(where, "controller_rate_hz", sim.get("controller_rate_hz", 1000.0), positive=True)
     substeps = sim.get("plant_substeps", 2)
     if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
-        raise ScenarioError(f"{where}: field 'plant_substeps' must be a positive integer, got {substeps!r}")
+        raise ScenarioError(f"{where}: field 'plant_substeps' must be a positive integer, got {short(substeps)}")
+    lo, hi = CONTROLLER_RATE_RANGE
+    if not lo <= rate <= hi:
+        raise ScenarioError(f"{where}: field 'controller_rate_hz' = {rate:g} must lie in [{lo:g}, {hi:g}] Hz")
     log_rate = _num(where, "log_rate_hz", sim.get("log_rate_hz", 100.0), positive=True)
     if log_rate > rate:
         raise ScenarioError(f"{where}: field 'log_rate_hz' ({log_rate}) exceeds controller_rate_hz ({rate})")
-    n_steps = round(duration * rate)
+    n_steps = round(duration * rate)  # finite: both are within the magnitudes _num allows
     if n_steps > MAX_STEPS:
         raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make {n_steps:.3g} controller steps; "
                             f"at most {MAX_STEPS:,} are simulated")
     if n_steps * substeps > MAX_RK4_STEPS:
-        raise ScenarioError(f"{where}: field 'plant_substeps' = {substeps} makes {n_steps * substeps:.3g} RK4 steps; "
+        raise ScenarioError(f"{where}: field 'plant_substeps' = {short(substeps)} makes "
+                            f"{float(min(n_steps * substeps, 10**300)):.3g} RK4 steps; "
                             f"at most {MAX_RK4_STEPS:,} are simulated")
     if n_steps < 1:
         raise ScenarioError(f"{where}: fields 'duration_s' x 'controller_rate_hz' make no controller step")
@@ -619,8 +709,8 @@ def load_scenario(path: Path | str) -> Scenario:
                                               *(key for _, key, _ in EXTENSION_GAINS)))
     where = f"{path} [gains]"
     law = gains.get("law", "rise")
-    if law not in LAWS:
-        raise ScenarioError(f"{where}: field 'law' must be one of {', '.join(LAWS)}, got {law!r}")
+    if not isinstance(law, str) or law not in LAWS:
+        raise ScenarioError(f"{where}: field 'law' must be one of {', '.join(LAWS)}, got {short(law)}")
     if ("K_xi" in gains) == ("position_poles" in gains):
         raise ScenarioError(f"{where}: give exactly one of 'K_xi' (3 rows of 6) or 'position_poles' (3 pairs)")
     if "K_xi" in gains:
@@ -657,4 +747,4 @@ def load_scenario(path: Path | str) -> Scenario:
         K_xi=K_xi, alpha=_vec(where := f"{path} [gains]", gains, "alpha", 3, positive=True),
         beta=_vec(where, gains, "beta", 3, positive=True), k_s=_vec(where, gains, "k_s", 3, positive=True),
         h=_vec(where, gains, "h", 3, nonneg=True), extensions=extensions, x0=x0, reference=reference, sines=sines,
-        steps=steps, forces=_forces(path, data), effects=_effects(path, data), noise=_noise(path, data, rate))
+        steps=steps, forces=_forces(path, data), effects=_effects(path, data, n_steps), noise=_noise(path, data, rate))

@@ -65,14 +65,20 @@ def simulate(s: Scenario, harness: Harness, say: Callable[[str], None]) -> tuple
     return m, run_outputs(s, run, m)
 
 
+def _degrees(x: float | None) -> str:
+    """A table cell: the angle, or n/a for a figure the run did not fly (shorter than 5 s)."""
+    return "n/a" if x is None else f"{x:.4f}°"
+
+
 def comparison_table(by_law: dict[str, dict]) -> str:
-    """Markdown: RMS and maximum attitude error per axis after 5 s, one row per law."""
+    """Markdown: RMS and maximum attitude error per axis after 5 s, one row per law (n/a where the
+    run did not fly past 5 s)."""
     lines = ["| law | RMS roll | RMS pitch | RMS yaw | max roll | max pitch | max yaw | max any |",
              "|---|---|---|---|---|---|---|---|"]
     for law, m in by_law.items():
         rms, mx = m["attitude_error_rms_deg_after_5s_per_axis"], m["attitude_error_max_deg_after_5s_per_axis"]
-        cells = [f"{rms[a]:.4f}°" for a in ("roll", "pitch", "yaw")] + [f"{mx[a]:.4f}°" for a in ("roll", "pitch", "yaw")]
-        lines.append(f"| {law.upper()} | " + " | ".join(cells) + f" | {m['attitude_error_max_deg_after_5s']:.4f}° |")
+        cells = [_degrees(rms[a]) for a in ("roll", "pitch", "yaw")] + [_degrees(mx[a]) for a in ("roll", "pitch", "yaw")]
+        lines.append(f"| {law.upper()} | " + " | ".join([*cells, _degrees(m["attitude_error_max_deg_after_5s"])]) + " |")
     return "\n".join(lines) + "\n"
 
 

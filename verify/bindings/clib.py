@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import ToolMissing
+from tririse.core.params import InputError, ToolMissing
 from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
@@ -26,6 +26,11 @@ def _sanitize() -> tuple[str, ...]:
 
 class CompilerMissing(ToolMissing, RuntimeError):
     """The C compiler (or another tool) a check needs is not installed; the CLI exits 2 with the message."""
+
+
+class CompileFailed(InputError, RuntimeError):
+    """The compiler refused the C or could not write its output; the message holds its output, and the
+    CLI exits 2 with it (a folder of C that does not compile is bad input, a full disk the machine's)."""
 
 
 #: Debian packages of the tools whose package is not named like the tool.
@@ -51,7 +56,9 @@ def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources
            "-o", str(out), *libs]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode:
-        raise RuntimeError(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+        raise CompileFailed(f"{' '.join(cmd)} failed:\n{proc.stderr.rstrip()}\n(the C in {source_dir} does not compile "
+                            "as it stands: edited or truncated, or the compiler could not write its output: a full "
+                            "disk or TMPDIR, a file size limit)")
     return out
 
 
