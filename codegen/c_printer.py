@@ -17,7 +17,7 @@ import casadi as ca
 
 #: C99 <math.h> functions the printed code may call, as TRI_<NAME>: the double name, or the
 #: name with suffix f in single precision (the template defines the macros from this list).
-MATH_FUNCTIONS = ("sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "pow",
+MATH_FUNCTIONS = ("sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "expm1", "log", "pow",
                   "fabs", "fmin", "fmax", "floor", "ceil", "tanh")
 
 # C expression of each CasADi operation; {0}, {1} are the operands.
@@ -78,16 +78,25 @@ def n_operations(fn: ca.Function) -> int:
 
 
 def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
-               indent: str = "  ", sum_into: str = "", summed: Collection[tuple[int, int]] = ()) -> PrintedBody:
+               indent: str = "  ", sum_into: str = "", summed: Collection[tuple[int, int]] = (),
+               summed_inputs: Collection[tuple[int, int]] = ()) -> PrintedBody:
     """The statements of ``fn``'s algorithm, reading and writing through the given ports.
 
     ``summed`` (output index, element) are also added up into the caller's variable ``sum_into``
-    as they are written, while they are still in registers (for a finiteness test)."""
+    as they are written, while they are still in registers (for a finiteness test), and so are
+    ``summed_inputs`` (input index, element) as they are read."""
     if fn.n_in() != len(inputs) or fn.n_out() != len(outputs):
         raise ValueError(f"{fn.name()}: ports do not match the function's inputs and outputs")
-    if summed and not sum_into:
+    if (summed or summed_inputs) and not sum_into:
         raise ValueError(f"{fn.name()}: summed outputs need a variable to sum into")
     statements, used, read, first_term = [], set(), set(), True
+    pending = set(summed_inputs)
+
+    def add(term: str) -> None:
+        nonlocal first_term
+        statements.append(f"{sum_into} {'=' if first_term else '+='} {term};")
+        first_term = False
+
     for k in range(fn.n_instructions()):
         op = fn.instruction_id(k)
         args, res = fn.instruction_input(k), fn.instruction_output(k)
@@ -95,11 +104,13 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
             statements.append(f"a{res[0]} = {inputs[args[0]].access[args[1]]};")
             used.add(res[0])
             read.add(args[0])
+            if (args[0], args[1]) in pending:
+                pending.discard((args[0], args[1]))
+                add(f"a{res[0]}")
         elif op == ca.OP_OUTPUT:
             statements.append(f"{outputs[res[0]].access[res[1]]} = a{args[0]};")
             if (res[0], res[1]) in summed:
-                statements.append(f"{sum_into} {'=' if first_term else '+='} a{args[0]};")
-                first_term = False
+                add(f"a{args[0]}")
         elif op == ca.OP_CONST:
             statements.append(f"a{res[0]} = {c_literal(fn.instruction_constant(k))};")
             used.add(res[0])
@@ -110,6 +121,8 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
                     f"{fn.name()}: no C form for CasADi operation {_OP_NAMES.get(op, op)}")
             statements.append(f"a{res[0]} = {template.format(*(f'a{a}' for a in args))};")
             used.add(res[0])
+    if pending:
+        raise ValueError(f"{fn.name()}: summed inputs {sorted(pending)} are never read")
     decl = [f"tri_real {', '.join(f'a{i}' for i in sorted(used))};"] if used else []
     return PrintedBody(tuple(indent + line for line in decl + statements),
                        fn.n_instructions(), n_operations(fn), frozenset(read))

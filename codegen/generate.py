@@ -29,7 +29,7 @@ from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import PARAMS
 
 from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
-from .nonfinite import outputs_to_test
+from .nonfinite import inputs_to_test, outputs_to_test
 from .outputs import TEMPLATE_DIR, environment, outputs
 from .sympy_casadi import to_casadi
 
@@ -226,7 +226,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         progress(f"CasADi CSE and C for tri_{spec.name}")
         fn = casadi_function(spec)
         body = print_body(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
-                          sum_into="probe", summed=outputs_to_test(fn) if spec.checked else ())
+                          sum_into="probe", summed=outputs_to_test(fn) if spec.checked else (),
+                          summed_inputs=inputs_to_test(fn) if spec.checked else ())
         pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
         inputs = ["p", *(a.name for a in spec.inputs)]
         functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,

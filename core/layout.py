@@ -170,7 +170,8 @@ STATUS_CODES: tuple[Code, ...] = (
     Code("ERR_REFERENCE", 7, "a tri_reference field is NaN or +-Inf"),
     Code("ERR_ATTITUDE", 8, "|pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular"),
     Code("ERR_THRUST", 9, "envelope off: the position loop demands g + v_z <= 0, zero or downward thrust"),
-    Code("ERR_NUMERIC", 10, "a finite input overflowed inside the step (a result is not finite)"),
+    Code("ERR_NUMERIC", 10, "a finite input overflowed inside the step (a result is not finite); from "
+                            "tri_controller_init: this build does not honour NaN (finite maths assumed)"),
 )
 #: enum tri_saturation: bits of tri_command.saturation.
 SATURATION_BITS: tuple[Code, ...] = (

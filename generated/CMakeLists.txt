@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:f0a493139f9e472b88fab3a71496a36b75e1bfc646445d77480c8a1a56d2f05e
+# Input hash: sha256:8645730977b821de6b423df17a2b87ed144d29119222e44c06b961ec866860cf
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.
@@ -12,6 +12,11 @@ option(TRI_SINGLE_PRECISION "Build tri_real as float" OFF)
 add_library(tricopter STATIC tricopter.c)
 target_include_directories(tricopter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(tricopter PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+# -ffinite-math-only (part of -ffast-math and -Ofast) would remove the NaN and Inf checks, so tricopter.c
+# refuses to compile under it; this option, after the project's flags, keeps the rest of fast-math.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tricopter PRIVATE -fno-finite-math-only)
+endif()
 if(TRI_SINGLE_PRECISION)
   target_compile_definitions(tricopter PUBLIC TRI_SINGLE_PRECISION)
 endif()

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:f0a493139f9e472b88fab3a71496a36b75e1bfc646445d77480c8a1a56d2f05e
+ * Input hash: sha256:8645730977b821de6b423df17a2b87ed144d29119222e44c06b961ec866860cf
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -12,6 +12,8 @@
  * inertial; thrust T = f1 + f2 + f3 cos(delta) along +z_B; SI units, angles in radians.
  * Matrices are row-major.  No function allocates or prints; apart from tri_controller_step, which
  * updates the tri_controller it is given, none keeps state, and all are reentrant.
+ * tricopter.c refuses to compile under -ffinite-math-only (part of -ffast-math and -Ofast), which
+ * would remove its NaN and Inf checks; add -fno-finite-math-only after those flags for that file.
  */
 #ifndef TRICOPTER_H
 #define TRICOPTER_H
@@ -43,7 +45,7 @@ enum tri_status {
   TRI_ERR_REFERENCE = 7,   /* a tri_reference field is NaN or +-Inf */
   TRI_ERR_ATTITUDE = 8,    /* |pitch| >= TRI_PITCH_LIMIT: Phi(eta) of Eq. (8) is (near) singular */
   TRI_ERR_THRUST = 9,      /* envelope off: the position loop demands g + v_z <= 0, zero or downward thrust */
-  TRI_ERR_NUMERIC = 10     /* a finite input overflowed inside the step (a result is not finite) */
+  TRI_ERR_NUMERIC = 10     /* a finite input overflowed inside the step (a result is not finite); from tri_controller_init: this build does not honour NaN (finite maths assumed) */
 };
 
 /* Bits of tri_command.saturation: which limit the step's allocation met, and what it gave up.
@@ -56,7 +58,11 @@ enum tri_saturation {
   TRI_SAT_YAW = 16        /* the yaw torque differs from the demand (RISE yaw integrator held) */
 };
 
-/* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
+/* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop.
+ * Every dt in (0, TRI_DT_MAX] is flown, a subnormal one too: each model of dt (the filter, the motor
+ * lead, the servo lag, the slew limit) then gives its limit as dt -> 0, to rounding.  Where the FPU flushes
+ * subnormals to zero (linking with -ffast-math sets FTZ/DAZ on x86; the FZ bit of an ARM FPSCR), a
+ * subnormal dt is 0 and the step refuses it with TRI_ERR_DT, holding the last command. */
 #ifndef TRI_DT_MAX
 #define TRI_DT_MAX TRI_C(0.1)
 #endif
@@ -188,7 +194,7 @@ typedef struct tri_controller {
   tri_real servo_cs[2]; /* cos, sin of delta_last */
   tri_real slew_cs[3];  /* [rad] delta_rate_max dt of the last saturated step, its cos and sin */
   tri_real servo_est;   /* [rad] the servo's estimated angle at the end of the last good step (servo_lag) */
-  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and exp(-dt / servo_lag) */
+  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and 1 - exp(-dt / servo_lag) */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
@@ -230,8 +236,8 @@ int tri_wrench(const tri_params *p, const tri_real f[3], tri_real delta, tri_rea
  *   in  wrench[4] [N, N m] thrust along +z_B and body torque
  *   out f[3] [N] rotor thrusts f1, f2, f3
  *   out delta [rad] tail servo angle
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
- * infinite input, or one so large that it overflows). */
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if an input it reads is NaN or
+ * infinite or a result is not finite (an input so large that it overflows). */
 int tri_wrench_inverse(const tri_params *p, const tri_real wrench[4], tri_real f[3], tri_real *delta);
 
 /* Eqs. (1), (3), (8): 6-DOF plant x_dot = f(x, f, delta, tau_d).
@@ -291,8 +297,8 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
  *   in  dt [s] step period
  *   out *cmd (tri_command) the command before saturation: its tri_real members (status and saturation are not written); delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps atan2)
  *   out *next (tri_update) what the step needs to saturate, check and advance
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
- * infinite input, or one so large that it overflows). */
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if an input it reads is NaN or
+ * infinite or a result is not finite (an input so large that it overflows). */
 int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real first, tri_real fresh, tri_real dt, tri_command *cmd, tri_update *next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
@@ -313,7 +319,8 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  *   filter_hz must each lie in [0, 10000] Hz;
  *   motor_lead must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s;
  *   servo_lag must lie in [0, 1] s;
- * else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0], servo_lag to 0 (every extension
+ * TRI_ERR_NUMERIC if this build does not honour NaN (compiled to assume finite maths: the checks of every
+ * step would be folded away); else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0], servo_lag to 0 (every extension
  * off: the paper's controller).  After a failure the controller is disarmed: every step
  * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

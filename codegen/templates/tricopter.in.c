@@ -3,6 +3,24 @@
 
 #include <float.h>
 #include <math.h>
+
+/* Every NaN and Inf test below is IEEE-754 arithmetic (0 x == 0, x - x == 0), which
+   -ffinite-math-only (also part of -ffast-math and -Ofast) lets the compiler fold to "true": a NaN
+   measurement would then return TRI_OK with f = 0.  Such a build is refused rather than disarmed;
+   the other fast-math flags are harmless, so add -fno-finite-math-only after them for this file
+   (generated/CMakeLists.txt does). */
+#if defined(__clang__)
+/* clang's -fassociative-math with -fno-signed-zeros (in -ffast-math, with no macro to tell) folds
+   0 x == 0 too: this file keeps IEEE semantics whatever the flags */
+#pragma float_control(precise, on)
+#endif
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#if defined(__FAST_MATH__)
+#error "tricopter.c: -ffast-math (or -Ofast) implies -ffinite-math-only, which removes the NaN/Inf checks of tri_controller_step: add -fno-finite-math-only after it for this file"
+#else
+#error "tricopter.c: -ffinite-math-only removes the NaN/Inf checks of tri_controller_step: compile this file without it (or add -fno-finite-math-only)"
+#endif
+#endif
 {% macro all_finite(terms) %}(TRI_C(0.0) * {{ terms|join(" + TRI_C(0.0) * ") }} == TRI_C(0.0)){% endmacro %}
 
 /* Maths in the precision of tri_real (and TRI_C literals, tricopter.h), so float builds do no
@@ -50,7 +68,8 @@ void tri_gains_default(tri_gains *g) {
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
 static int {{ fn.name }}_body({{ fn.c_params }}) {
 {% if fn.checked %}
-  tri_real probe; /* the sum of the results the others reach (codegen/nonfinite.py): finite if they all are */
+  tri_real probe; /* the sum of the results the others reach and of the inputs no result reaches
+                     (codegen/nonfinite.py): finite if they all are */
 {% endif %}
 {% for name in fn.unused %}
   (void){{ name }};
@@ -82,6 +101,9 @@ static int tri_disarm(tri_controller *c, int status) {
   c->servo_cs[0] = TRI_C(1.0), c->servo_cs[1] = TRI_C(0.0);
   c->servo_est = c->servo_end[0] = c->servo_end[1] = TRI_C(0.0);
   for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = c->slew_cs[i] = TRI_C(0.0);
+  /* no slew kept yet: a slew delta_rate_max dt is never negative, so the first saturated step computes its cos
+     and sin, also when a subnormal dt makes it 0 (which the cached 0 had matched, with cos and sin 0) */
+  c->slew_cs[0] = TRI_C(-1.0);
 {% for term in filter_terms %}
   {{ term.state }} = TRI_C(0.0);
 {% endfor %}
@@ -198,20 +220,52 @@ static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real a0, tri_real
   return 1;
 }
 
-/* A point (a, b) of S with front sum u, as a candidate of level 2: kept in best = (|thrust - T|,
- * a, b, u) if its thrust u + a is closer to T than best's. */
-static void tri_candidate(tri_real T, tri_real a, tri_real b, tri_real u, tri_real best[4]) {
-  const tri_real gap = TRI_FABS(u + a - T);
-  if (gap < best[0]) best[0] = gap, best[1] = a, best[2] = b, best[3] = u;
+/* Level 2's choice among points (a, b) of S with front sum u, when no point has thrust T (level 2):
+ * the point, its miss |thrust - T| and the next nearest miss of another point; and level 3's, where
+ * two misses are equal to rounding (the window symmetric about the thrust's gradient, as the slew
+ * window after a step at the outer circle's most thrust is): of the points with a miss up to next, the
+ * one whose yaw is nearest the demand's (yaw_miss). */
+typedef struct {
+  tri_real T, yaw; /* the demand's thrust and yaw torque */
+  tri_real miss, next, yaw_miss, a, b, u;
+  int level; /* 2, or 3 on the second pass (tri_closest_thrust) */
+} tri_pick;
+
+/* |yaw torque - the demand's| at the point (a, b) with front sum u. */
+static tri_real tri_yaw_miss(const tri_alloc *s, const tri_pick *pk, tri_real a, tri_real b, tri_real u) {
+  return TRI_FABS(s->A[12] * u + s->A[14] * a + s->A[15] * b - pk->yaw);
 }
 
-/* Level 2 when no point has T: the thrust closest to T over K = {(a, b) in S: u in [u_lo, u_hi]},
- * u = (c - g) / A[8] with g = A[10] a + A[11] b, a strip in (a, b).  Over each connected part of K
- * the thrust is extreme at a corner (strip edge x window edge, strip edge x circle, circle x window
- * edge) or where the outer circle touches a level line of the thrust; the candidates are those in K.
- * q[2]: the pitch lever g at the window's edges.  best as in tri_candidate. */
-TRI_NOINLINE static void tri_closest_thrust(const tri_alloc *s, tri_real T, const tri_real q[2],
-                                            tri_real best[4]) {
+/* Whether (a, b) is another point than pk's, beyond rounding. */
+static int tri_other(const tri_alloc *s, const tri_pick *pk, tri_real a, tri_real b) {
+  return TRI_FABS(a - pk->a) > s->tol || TRI_FABS(b - pk->b) > s->tol;
+}
+
+/* The point (a, b) of S with front sum u, as a candidate of pk's level; one test for most of them.
+ * next counts other points only: a window of one angle (the servo-aware allocation's) makes two of
+ * every edge's candidate, which is no tie and needs no second pass. */
+static void tri_candidate(const tri_alloc *s, tri_real a, tri_real b, tri_real u, tri_pick *pk) {
+  const tri_real gap = TRI_FABS(u + a - pk->T);
+  if (!(gap <= pk->next)) return;
+  if (pk->level == 2) {
+    if (gap < pk->miss) {
+      if (tri_other(s, pk, a, b)) pk->next = pk->miss;
+      pk->miss = gap, pk->a = a, pk->b = b, pk->u = u;
+    } else if (tri_other(s, pk, a, b)) {
+      pk->next = gap;
+    }
+  } else {
+    const tri_real yaw_gap = tri_yaw_miss(s, pk, a, b, u);
+    if (yaw_gap < pk->yaw_miss) pk->yaw_miss = yaw_gap, pk->miss = gap, pk->a = a, pk->b = b, pk->u = u;
+  }
+}
+
+/* The candidates of level 2 when no point has T, each passed to tri_candidate: the thrust closest to T
+ * over K = {(a, b) in S: u in [u_lo, u_hi]}, u = (c - g) / A[8] with g = A[10] a + A[11] b, a strip in
+ * (a, b).  Over each connected part of K the thrust is extreme at a corner (strip edge x window edge,
+ * strip edge x circle, circle x window edge) or where the outer circle touches a level line of the
+ * thrust; the candidates are those in K.  q[2]: the pitch lever g at the window's edges. */
+TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2], tri_pick *pk) {
   const tri_real *A = s->A, rho = s->k[TRI_K_RHO], na = s->k[TRI_K_MOST_A] / s->f_max, nb = s->k[TRI_K_MOST_B] / s->f_max;
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
   int i, j, k;
@@ -219,12 +273,12 @@ TRI_NOINLINE static void tri_closest_thrust(const tri_alloc *s, tri_real T, cons
     const tri_real u = i ? s->u_hi : s->u_lo, g = s->c - A[8] * u, G = g / rho; /* the strip edge: g / rho = G */
     for (j = 0; j < 2; ++j) { /* edge i with window edge j, and with circle j */
       const tri_real r = g / q[j], h2 = radius[j] * radius[j] - G * G;
-      if (r >= s->f_min - s->tol && r <= s->f_max + s->tol) tri_candidate(T, r * edge_c[j], r * edge_s[j], u, best);
+      if (r >= s->f_min - s->tol && r <= s->f_max + s->tol) tri_candidate(s, r * edge_c[j], r * edge_s[j], u, pk);
       if (h2 >= -TRI_C(2.0) * radius[j] * s->tol) {
         const tri_real h = h2 > TRI_C(0.0) ? TRI_SQRT(h2) : TRI_C(0.0);
         for (k = 0; k < 2; ++k) { /* both points, foot -+ h along the edge */
           const tri_real hk = k ? h : -h, a = G * na - hk * nb, b = G * nb + hk * na;
-          if (tri_in_window(s, a, b)) tri_candidate(T, a, b, u, best);
+          if (tri_in_window(s, a, b)) tri_candidate(s, a, b, u, pk);
         }
       }
     }
@@ -232,14 +286,30 @@ TRI_NOINLINE static void tri_closest_thrust(const tri_alloc *s, tri_real T, cons
   for (i = 0; i < 2; ++i) {
     for (j = 0; j < 2; ++j) { /* circle i with window edge j */
       const tri_real u = (s->c - radius[i] * q[j]) / A[8];
-      if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, radius[i] * edge_c[j], radius[i] * edge_s[j], u, best);
+      if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, radius[i] * edge_c[j], radius[i] * edge_s[j], u, pk);
     }
     { /* both ends of the outer circle's diameter along the thrust's gradient */
       const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_B];
       const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
-      if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(T, a, b, u, best);
+      if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, a, b, u, pk);
     }
   }
+}
+
+/* Level 2 by the candidates; where another's thrust is as near, to rounding, a second pass over them for
+ * level 3 (rare: only that pass is the extra work). */
+static void tri_closest_thrust(const tri_alloc *s, const tri_real q[2], tri_pick *pk) {
+  tri_candidates(s, q, pk);
+  if (pk->next < TRI_INF && pk->next <= pk->miss + s->tol) {
+    pk->next = pk->miss + s->tol, pk->yaw_miss = TRI_INF, pk->level = 3;
+    tri_candidates(s, q, pk);
+  }
+}
+
+/* Whether tri_corner's corner of radius r and front sum u is in K: on the circle u in the box, on the
+ * strip the radius in the annulus. */
+static int tri_corner_in(const tri_alloc *s, int on_circle, tri_real r, tri_real u) {
+  return on_circle ? u >= s->u_lo - s->tol && u <= s->u_hi + s->tol : r >= s->f_min - s->tol && r <= s->f_max + s->tol;
 }
 
 /* Level 2 for a T below (most = 0) or above (most = 1) every thrust of the feasible set K, when its
@@ -251,13 +321,15 @@ TRI_NOINLINE static void tri_closest_thrust(const tri_alloc *s, tri_real T, cons
  * the extreme over the rays' ends, a superset of K, is at an edge of the window: mu is a positive
  * sinusoid, so concave, and mu / q = 1 / (A[10] + A[11] tan d) - 1 / A[8] is monotone; only the outer
  * circle's most thrust can lie inside the window, along the thrust's gradient.  That point, computed as
- * tri_closest_thrust's candidate of the same corner, is K's extreme when it lies in K.  best as there. */
-static int tri_corner(const tri_alloc *s, tri_real T, const tri_real q[2], tri_real q_min, tri_real q_max,
-                      int most, tri_real best[4]) {
+ * tri_candidates' candidate of the same corner, is K's extreme when it lies in K.  Where the two edges'
+ * thrusts are equal to rounding (a window symmetric about the gradient) both are, and level 3 chooses
+ * between them, as tri_closest_thrust would.  Sets pk's point and miss. */
+static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, tri_real q_max, int most,
+                      tri_pick *pk) {
   /* sign: the thrust's side of T; the extreme's strip edge u_e and radius R */
-  const tri_real *A = s->A, sign = most ? TRI_C(1.0) : -TRI_C(1.0), u_e = most ? s->u_hi : s->u_lo;
+  const tri_real *A = s->A, T = pk->T, sign = most ? TRI_C(1.0) : -TRI_C(1.0), u_e = most ? s->u_hi : s->u_lo;
   const tri_real g = s->c - A[8] * u_e, R = most ? s->f_max : s->f_min;
-  const tri_real r_lo = s->f_min - s->tol, r_hi = s->f_max + s->tol;
+  const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi};
   tri_real r[2], u[2], t[2], gap;
   int on_circle, j;
   /* the strip's edge is the nearer bound at every ray: g_hi <= f_max q_min (most), g_lo >= f_min q_max */
@@ -269,7 +341,7 @@ static int tri_corner(const tri_alloc *s, tri_real T, const tri_real q[2], tri_r
       const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
       if (tri_in_window(s, a, b)) {
         if (!(ug >= s->u_lo - s->tol && ug <= s->u_hi + s->tol && T > ug + a + s->tol)) return 0;
-        best[0] = T - ug - a, best[1] = a, best[2] = b, best[3] = ug;
+        pk->miss = T - ug - a, pk->a = a, pk->b = b, pk->u = ug;
         return 1;
       }
     }
@@ -279,12 +351,16 @@ static int tri_corner(const tri_alloc *s, tri_real T, const tri_real q[2], tri_r
     return 0;
   }
   t[0] = u[0] + r[0] * s->c_lo, t[1] = u[1] + r[1] * s->c_hi;
-  j = sign * (t[1] - t[0]) > TRI_C(0.0); /* the edge of the extreme thrust (on a tie the first, as there) */
-  /* in K: on the circle u in the box, on the strip the radius in the annulus */
-  if (on_circle ? u[j] < s->u_lo - s->tol || u[j] > s->u_hi + s->tol : r[j] < r_lo || r[j] > r_hi) return 0;
+  j = sign * (t[1] - t[0]) > TRI_C(0.0); /* the edge of the extreme thrust */
+  /* both are, to rounding, and in K: level 3 chooses (a window of one angle has one corner, whose edges tie) */
+  if (s->lo < s->hi && TRI_FABS(t[1] - t[0]) <= s->tol && tri_corner_in(s, on_circle, r[1 - j], u[1 - j]) &&
+      tri_yaw_miss(s, pk, r[1 - j] * edge_c[1 - j], r[1 - j] * edge_s[1 - j], u[1 - j]) <
+          tri_yaw_miss(s, pk, r[j] * edge_c[j], r[j] * edge_s[j], u[j]))
+    j = 1 - j;
+  if (!tri_corner_in(s, on_circle, r[j], u[j])) return 0;
   gap = sign * (T - t[j]);
   if (!(gap > s->tol)) return 0;
-  best[0] = gap, best[1] = r[j] * (j ? s->c_hi : s->c_lo), best[2] = r[j] * (j ? s->s_hi : s->s_lo), best[3] = u[j];
+  pk->miss = gap, pk->a = r[j] * edge_c[j], pk->b = r[j] * edge_s[j], pk->u = u[j];
   return 1;
 }
 
@@ -292,7 +368,7 @@ static int tri_corner(const tri_alloc *s, tri_real T, const tri_real q[2], tri_r
  * window and the motor box of *s: lexicographically optimal over (f1, f2, f3, delta), roll-pitch
  * first (scaled by the largest lambda in [0, 1]), then thrust, then yaw.  Bounded work: level 1 in
  * closed form, level 2 at a corner found by bounds, on one line, or at 18 candidates, level 3 on
- * the line.  Out: the command, its side force f3 sin(delta), thrust f1 + f2 + f3 cos(delta) and
+ * the line or between points of level 2 that are equally good (to rounding).  Out: the command, its side force f3 sin(delta), thrust f1 + f2 + f3 cos(delta) and
  * (cos, sin) of delta.  Returns the TRI_SAT_* bits: exactly what was given up (beyond rounding, tol),
  * and which limits hold. */
 static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_real f[3], tri_real *delta,
@@ -325,17 +401,26 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   x = TRI_FABS(v);
   s->u_lo = TRI_C(2.0) * s->f_min + x, s->u_hi = TRI_C(2.0) * s->f_max - x, s->c = lambda * tau[1];
   if (pinned) {
-    /* The pitch torque at its least (f_min q_min) or most (f_max q_max): one tail thrust is left, f_min or
-       f_max along the direction of the extreme lever, which fixes the thrust and the yaw.  Taken as
-       that point, not as a tangency of the candidates below, where it is known only to sqrt(rounding). */
-    const int low = pinned == 1, at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
+    /* The pitch torque at its least (f_min q_min) or most (f_max q_max): the tail thrust is f_min or f_max
+       along the direction of the extreme lever, which fixes the thrust and the yaw.  Taken as that point,
+       not as a tangency of the candidates below, where it is known only to sqrt(rounding).  Where both
+       edges' levers are extreme (equal to rounding: a window centred on the lever's maximum, as the slew
+       window after a step at the most pitch torque is), two points are left and levels 2 and 3 choose. */
+    const int low = pinned == 1;
     const tri_real R = low ? s->f_min : s->f_max;
+    u = low ? s->u_hi : s->u_lo;
     if (!low && most) {
       a = k[TRI_K_MOST_A], b = k[TRI_K_MOST_B];
     } else {
+      int at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
+      if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * k[TRI_K_RHO]) {
+        const tri_real t_lo = TRI_FABS(u + R * s->c_lo - T), t_hi = TRI_FABS(u + R * s->c_hi - T);
+        const tri_real y_lo = TRI_FABS(A[12] * u + R * (A[14] * s->c_lo + A[15] * s->s_lo) - tau[2]);
+        const tri_real y_hi = TRI_FABS(A[12] * u + R * (A[14] * s->c_hi + A[15] * s->s_hi) - tau[2]);
+        at_lo = TRI_FABS(t_lo - t_hi) > s->tol ? t_lo < t_hi : y_lo <= y_hi;
+      }
       a = R * (at_lo ? s->c_lo : s->c_hi), b = R * (at_lo ? s->s_lo : s->s_hi);
     }
-    u = low ? s->u_hi : s->u_lo;
     miss = TRI_FABS(u + a - T);
   } else {
     /* Level 2: T itself, if its line meets the feasible set; it does not if a0 < 0, as T is then below
@@ -357,15 +442,14 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
       if (gap > s->tol) flags |= TRI_SAT_YAW;
       a = a0 + k[TRI_K_A1] * b, u = T - a;
     } else {
-      /* Else the closest point to T: a single one, as the thrust varies along every edge of the
-         feasible set, so it fixes the yaw too; a corner the bounds find, or the closest candidate. */
-      tri_real best[4];
-      best[0] = TRI_INF;
-      best[1] = best[2] = TRI_C(0.0), best[3] = TRI_C(2.0) * s->f_min; /* kept if none: rounding only */
-      if (!tri_corner(s, T, q, q_min, q_max, 0, best) &&
-          (a0 < TRI_C(0.0) || !tri_corner(s, T, q, q_min, q_max, 1, best)))
-        tri_closest_thrust(s, T, q, best);
-      miss = best[0], a = best[1], b = best[2], u = best[3];
+      /* Else the closest point to T: as the thrust varies along every edge of the feasible set, a
+         single one, which fixes the yaw too, but where two are equally close (tri_pick); a corner the
+         bounds find, or the closest candidate. */
+      /* (a, b, u) = (0, 0, 2 f_min) is kept if there is no candidate: rounding only */
+      tri_pick pk = {T, tau[2], TRI_INF, TRI_INF, TRI_INF, TRI_C(0.0), TRI_C(0.0), TRI_C(2.0) * s->f_min, 2};
+      if (!tri_corner(s, q, q_min, q_max, 0, &pk) && (a0 < TRI_C(0.0) || !tri_corner(s, q, q_min, q_max, 1, &pk)))
+        tri_closest_thrust(s, q, &pk);
+      miss = pk.miss, a = pk.a, b = pk.b, u = pk.u;
     }
   }
   if (n == 0) { /* a point chosen for its thrust: what it gives up (miss = |u + a - T|) */
@@ -416,6 +500,14 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   int i, status;
   if (!c || !p || !g) return TRI_ERR_NULL;
   if (law != TRI_LAW_RISE && law != TRI_LAW_PD && law != TRI_LAW_PAPER) return tri_disarm(c, TRI_ERR_ARG);
+  {
+    /* A build that assumes finite maths by a route the #error above cannot see (-U__FINITE_MATH_ONLY__ with
+       -ffast-math, a pragma) folds every step's NaN and Inf tests to "finite": it does not arm.  The
+       volatile keeps the NaN unknown to the compiler, and the test is the steps' own. */
+    volatile tri_real probe = (tri_real)NAN;
+    const tri_real nan_probe = probe;
+    if ({{ all_finite(["nan_probe"]) }}) return tri_disarm(c, TRI_ERR_NUMERIC);
+  }
   status = tri_check_params(p);
   if (status == TRI_OK) status = tri_check_gains(g);
   if (status != TRI_OK) return tri_disarm(c, status);
@@ -542,19 +634,23 @@ static int tri_allocated(const tri_command *cmd, tri_real side_force, tri_real t
  * while delta stays commanded for the demand: roll, pitch and thrust come as demanded from where the
  * servo is.  What that gives up of roll-pitch and thrust is flagged, and the motors' limits; the yaw
  * the lagging servo cannot give is not (it would hold the yaw integrator through every turn).
- * Returns the estimate at the end of the step; c keeps only exp(-dt / tau) for dt. */
+ * Returns the estimate at the end of the step; c keeps only 1 - exp(-dt / tau) for dt.  As dt -> 0 the
+ * mean tends to d0 and the step to 0, and a subnormal dt gets that limit (to rounding). */
 static tri_real tri_servo_aware(tri_controller *c, tri_real dt, tri_command *cmd, tri_real *side_force,
                                 tri_real *thrust) {
   const tri_real tau = c->gains.servo_lag, u = cmd->delta, d0 = c->started ? c->servo_est : u;
   const tri_real most = c->params.delta_rate_max * dt;
   tri_real step, mean;
-  if (dt != c->servo_end[0]) c->servo_end[0] = dt, c->servo_end[1] = TRI_EXP(-dt / tau);
-  step = (u - d0) * (TRI_C(1.0) - c->servo_end[1]);
+  /* 1 - exp(-x), x = dt / tau, by expm1: exact for a tiny x, where 1 - exp(-x) rounds to 0 */
+  if (dt != c->servo_end[0]) c->servo_end[0] = dt, c->servo_end[1] = -TRI_EXPM1(-dt / tau);
+  step = (u - d0) * c->servo_end[1];
   if (TRI_FABS(step) > most) {
     step = step > TRI_C(0.0) ? most : -most;
     mean = d0 + TRI_C(0.5) * step;
   } else {
-    mean = u + (d0 - u) * (tau / dt) * (TRI_C(1.0) - c->servo_end[1]);
+    /* (1 - exp(-x)) / x, which is 1 in the limit x -> 0 (a subnormal dt; x may underflow to 0) */
+    const tri_real x = dt / tau;
+    mean = u + (d0 - u) * (x > TRI_C(0.0) ? c->servo_end[1] / x : TRI_C(1.0));
   }
   if (mean != u) { /* else the servo is where it is commanded */
     tri_real edges[4], delta, cs[2];
@@ -580,9 +676,10 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
   {
     /* RISE starts bumpless: its first step, from the w = 0 of init, sets w = (k_s + 1) s, so u(0) = 0;
        PD keeps w = 0.
-       The update tests its results for NaN and Inf (a sum of them beyond the range, of results
-       near 1e306, counts as an overflow); only when one is not finite are the inputs searched
-       for the cause. */
+       The update tests its results, and the inputs a select or clamp drops (the envelope's
+       clamped vertical demand drops xi_d_dddot[2]), for NaN and Inf (a sum of them beyond the
+       range, of results near 1e306, counts as an overflow); only when one is not finite are the
+       inputs searched for the cause. */
     const int finite =
         tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
                                    c->w, c->z, c->d, (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0),

@@ -6,6 +6,8 @@
  * inertial; thrust T = f1 + f2 + f3 cos(delta) along +z_B; SI units, angles in radians.
  * Matrices are row-major.  No function allocates or prints; apart from tri_controller_step, which
  * updates the tri_controller it is given, none keeps state, and all are reentrant.
+ * tricopter.c refuses to compile under -ffinite-math-only (part of -ffast-math and -Ofast), which
+ * would remove its NaN and Inf checks; add -fno-finite-math-only after those flags for that file.
  */
 {% macro members(fields) %}
 {% for f in fields %}
@@ -45,7 +47,11 @@ enum tri_saturation {
 {% endfor %}
 };
 
-/* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop. */
+/* Longest controller period tri_controller_step accepts [s]; a longer one means a stalled loop.
+ * Every dt in (0, TRI_DT_MAX] is flown, a subnormal one too: each model of dt (the filter, the motor
+ * lead, the servo lag, the slew limit) then gives its limit as dt -> 0, to rounding.  Where the FPU flushes
+ * subnormals to zero (linking with -ffast-math sets FTZ/DAZ on x86; the FZ bit of an ARM FPSCR), a
+ * subnormal dt is 0 and the step refuses it with TRI_ERR_DT, holding the last command. */
 #ifndef TRI_DT_MAX
 #define TRI_DT_MAX {{ dt_max }}
 #endif
@@ -125,7 +131,7 @@ typedef struct tri_controller {
   tri_real servo_cs[2]; /* cos, sin of delta_last */
   tri_real slew_cs[3];  /* [rad] delta_rate_max dt of the last saturated step, its cos and sin */
   tri_real servo_est;   /* [rad] the servo's estimated angle at the end of the last good step (servo_lag) */
-  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and exp(-dt / servo_lag) */
+  tri_real servo_end[2]; /* [s] dt of the last step with servo_lag, and 1 - exp(-dt / servo_lag) */
 } tri_controller;
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
@@ -144,8 +150,8 @@ void tri_params_default(tri_params *p);
  *   {{ kind }} {% if a.struct %}*{{ a.name }} ({{ a.struct }}){% else %}{{ a.name }}{% if not a.scalar %}[{{ a.size }}]{% endif %} [{{ a.unit }}]{% endif %} {{ a.doc }}
 {% endfor %}
 {% endfor %}
- * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL{% if fn.checked %}, or TRI_ERR_NUMERIC if a result is not finite (a NaN or
- * infinite input, or one so large that it overflows){% endif %}. */
+ * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL{% if fn.checked %}, or TRI_ERR_NUMERIC if an input it reads is NaN or
+ * infinite or a result is not finite (an input so large that it overflows){% endif %}. */
 int {{ fn.name }}({{ fn.c_params }});
 
 {% endfor %}
@@ -162,7 +168,8 @@ int {{ fn.name }}({{ fn.c_params }});
 {% for r in gain_relations %}
  *   {{ r.field }} {{ r.why }};
 {% endfor %}
- * else TRI_OK.  TRI_LAW_PAPER sets {{ paper_off_doc }} to 0 (every extension
+ * TRI_ERR_NUMERIC if this build does not honour NaN (compiled to assume finite maths: the checks of every
+ * step would be folded away); else TRI_OK.  TRI_LAW_PAPER sets {{ paper_off_doc }} to 0 (every extension
  * off: the paper's controller).  After a failure the controller is disarmed: every step
  * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

@@ -5,8 +5,12 @@ Sampling (``demands``): vehicles in turn the file's, the file's with f_min = 0.1
 thrust set is then a sector of an annulus, not convex), and random ones (equivalence.Sampler,
 +-50 % per parameter) with f_min up to 0.2 f_max; demands T in [0, 3.5 f_max], tau within
 (0.4, 0.6, 0.8) f_max (l + l3) / 2 N m per axis, kept only if the exact
-inverse leaves a limit; servo windows 40 % the full travel, 40 % a slew window of rate dt
-(dt in [1, 5] ms) around a random last angle, 20 % one random angle (the servo-aware allocation's).
+inverse leaves a limit; servo windows 35 % the full travel, 25 % a slew window of rate dt
+(dt in [1, 5] ms) around a random last angle, 10 % one around the pitch lever's maximum (the controller's
+after a step at the most pitch torque: then the lever is least at both edges alike, and with f_min > 0
+the two points differ in thrust and yaw), 10 % one around the thrust's gradient (after a step at the
+outer circle's most thrust: then the two edges' corners tie in thrust, and the yaw must choose), 20 % one
+random angle (the servo-aware allocation's).
 
 In float (``FloatAllocate``, TRI_SINGLE_PRECISION) the same checks run at FLOAT_TOLERANCE: the
 command is computed from float inputs, so it matches the double optimum to float's rounding.
@@ -87,14 +91,19 @@ def demands(vehicle: Vehicle, n: int, seed: int):
         f_min, f_max, delta_max, rate = model.limits(p)
         l, l3 = model.unpack(p)[3:5]
         size = f_max * (l + l3) / 2.0  # a torque the motors can give
+        A = model.allocation_matrix(p)
+        most_pitch = float(np.arctan2(A[2, 3], A[2, 2]))  # the servo angle of the pitch lever's maximum
+        most_thrust = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))  # of the thrust's gradient at fixed pitch
         target = min(n, len(out) + batch)
         while len(out) < target:
             w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])
             kind_of_window = rng.uniform()
-            if kind_of_window < 0.4:
+            if kind_of_window < 0.35:
                 lo, hi = -delta_max, delta_max
             elif kind_of_window < 0.8:
-                last, slew = rng.uniform(-delta_max, delta_max), rate * rng.uniform(1e-3, 5e-3)
+                last = (rng.uniform(-delta_max, delta_max) if kind_of_window < 0.6 else
+                        most_pitch if kind_of_window < 0.7 else most_thrust)
+                slew = rate * rng.uniform(1e-3, 5e-3)
                 lo, hi = max(-delta_max, last - slew), min(delta_max, last + slew)
             else:  # the servo-aware allocation's: the servo's estimated angle held
                 lo = hi = rng.uniform(-delta_max, delta_max)
@@ -110,55 +119,61 @@ def double_allocate(lib: Library):
     return lambda p, w, lo, hi: lib.allocate(params_struct(p), w, lo, hi)
 
 
+def judge(allocate, p, W, lo, hi, precision: str = "double") -> Result:
+    """``allocate`` (double_allocate, or clib.FloatAllocate) on the demands W (N, 4) of one vehicle p, with
+    windows [lo, hi] (N,), against the oracle."""
+    tolerance = TOLERANCE[precision]
+    W, lo, hi = np.atleast_2d(np.asarray(W, float)), np.atleast_1d(np.asarray(lo, float)), np.atleast_1d(np.asarray(hi, float))
+    f_min, f_max, delta_max, _ = model.limits(p)
+    # the limits as the C has them: in float, the parameters and the window rounded
+    limit = np.float32 if precision == "float" else np.float64
+    f_lim = (float(limit(f_min)), float(limit(f_max)))
+    window = (np.maximum(limit(lo), -limit(delta_max)).astype(float), np.minimum(limit(hi), limit(delta_max)).astype(float))
+    best = oracle.optimal(p, W, lo, hi)
+    got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi)]
+    F, D = np.array([g[1] for g in got]), np.array([g[2] for g in got])
+    flags = np.array([g[3] for g in got])
+    if any(g[0] != 0 for g in got):
+        raise RuntimeError("tri_allocate refused a finite demand")
+    infeasible = int(np.count_nonzero(~(np.all((F >= f_lim[0]) & (F <= f_lim[1]), axis=1)
+                                        & (D >= window[0]) & (D <= window[1]))))
+    # lambda as the roll-pitch torque it keeps [N m], so that every level is in N or N m
+    rho = np.hypot(W[:, 1], W[:, 2])[:, None] * np.array([1.0, 0.0, 0.0]) + np.array([0.0, 1.0, 1.0])
+    levels, low, high = oracle.levels_of(p, W, F, D) * rho, best.low * rho, best.high * rho
+    scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * tolerance
+    out = np.maximum((low - levels) / scale, (levels - high) / scale)
+    # the flags: a level given up by more than TOLERANCE is flagged, one met to MET is not
+    gap = np.array([1.0, 0.0, 0.0]) * rho - levels  # >= 0: how far each level is from its demand
+    flag_misses = 0
+    for k, bit in enumerate(_LEVEL_BITS):
+        on = (flags & SATURATION[bit]) != 0
+        flag_misses += int(np.count_nonzero((gap[:, k] > scale[:, 0]) & ~on))
+        flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / tolerance) & on))
+    at_limit = np.any((F == f_lim[0]) | (F == f_lim[1]), axis=1)
+    flag_misses += int(np.count_nonzero(at_limit != ((flags & SATURATION["SAT_MOTOR"]) != 0)))
+    at_edge = (D == window[0]) | (D == window[1])
+    flag_misses += int(np.count_nonzero(at_edge != ((flags & SATURATION["SAT_SERVO"]) != 0)))
+    return Result(len(W), infeasible, tuple(int(m) for m in np.count_nonzero(out > 1.0, axis=0)), flag_misses,
+                  tuple(float(w) for w in np.max(out, axis=0) * tolerance),
+                  int(np.count_nonzero(high[:, 2] - low[:, 2] > scale[:, 0])))
+
+
 def run(allocate, vehicle: Vehicle, n: int = 10_000, seed: int = 0, precision: str = "double",
         progress=None) -> Result:
     """``allocate`` (double_allocate, or clib.FloatAllocate) on n infeasible demands against the oracle."""
-    tolerance = TOLERANCE[precision]
     cases = demands(vehicle, n, seed)
-    infeasible, flag_misses, pinned_yaw = 0, 0, 0
-    misses, worst = np.zeros(3, int), np.zeros(3)
     groups: dict[int, list] = {}
     for case in cases:
         groups.setdefault(id(case[0]), []).append(case)
-    done = 0
+    results, done = [], 0
     for group in groups.values():
-        p = group[0][0]
-        f_min, f_max, delta_max, _ = model.limits(p)
-        W = np.array([c[1] for c in group])
-        lo, hi = np.array([c[2] for c in group]), np.array([c[3] for c in group])
-        # the limits as the C has them: in float, the parameters and the window rounded
-        limit = np.float32 if precision == "float" else np.float64
-        f_lim = (float(limit(f_min)), float(limit(f_max)))
-        window = (np.maximum(limit(lo), -limit(delta_max)).astype(float), np.minimum(limit(hi), limit(delta_max)).astype(float))
-        best = oracle.optimal(p, W, lo, hi)
-        got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi)]
-        F, D = np.array([g[1] for g in got]), np.array([g[2] for g in got])
-        flags = np.array([g[3] for g in got])
-        if any(g[0] != 0 for g in got):
-            raise RuntimeError("tri_allocate refused a finite demand")
-        infeasible += int(np.count_nonzero(~(np.all((F >= f_lim[0]) & (F <= f_lim[1]), axis=1)
-                                             & (D >= window[0]) & (D <= window[1]))))
-        # lambda as the roll-pitch torque it keeps [N m], so that every level is in N or N m
-        rho = np.hypot(W[:, 1], W[:, 2])[:, None] * np.array([1.0, 0.0, 0.0]) + np.array([0.0, 1.0, 1.0])
-        levels, low, high = oracle.levels_of(p, W, F, D) * rho, best.low * rho, best.high * rho
-        scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * tolerance
-        below, above = (low - levels) / scale, (levels - high) / scale
-        out = np.maximum(below, above)
-        misses += np.count_nonzero(out > 1.0, axis=0)
-        worst = np.maximum(worst, np.max(out, axis=0) * tolerance)
-        pinned_yaw += int(np.count_nonzero(high[:, 2] - low[:, 2] > scale[:, 0]))
-        # the flags: a level given up by more than TOLERANCE is flagged, one met to MET is not
-        gap = np.array([1.0, 0.0, 0.0]) * rho - levels  # >= 0: how far each level is from its demand
-        for k, bit in enumerate(_LEVEL_BITS):
-            on = (flags & SATURATION[bit]) != 0
-            flag_misses += int(np.count_nonzero((gap[:, k] > scale[:, 0]) & ~on))
-            flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / tolerance) & on))
-        at_limit = np.any((F == f_lim[0]) | (F == f_lim[1]), axis=1)
-        flag_misses += int(np.count_nonzero(at_limit != ((flags & SATURATION["SAT_MOTOR"]) != 0)))
-        at_edge = (D == window[0]) | (D == window[1])
-        flag_misses += int(np.count_nonzero(at_edge != ((flags & SATURATION["SAT_SERVO"]) != 0)))
+        results.append(judge(allocate, group[0][0], [c[1] for c in group], [c[2] for c in group],
+                             [c[3] for c in group], precision))
         done += len(group)
         if progress:
             progress(done, len(cases))
-    return Result(len(cases), infeasible, tuple(int(m) for m in misses), flag_misses, tuple(float(w) for w in worst),
-                  pinned_yaw)
+    return Result(len(cases), sum(r.infeasible for r in results),
+                  tuple(int(sum(r.level_misses[k] for r in results)) for k in range(3)),
+                  sum(r.flag_misses for r in results),
+                  tuple(float(max([0.0] + [r.worst[k] for r in results])) for k in range(3)),
+                  sum(r.pinned_yaw for r in results))

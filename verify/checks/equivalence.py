@@ -3,8 +3,11 @@
 Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-180 deg, rates
 (eta_dot, Omega) in +-5 rad/s, thrusts in [0, 5] N, delta in +-45 deg, position in +-10 m,
 velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
-file's (alpha capped at 89 deg so that it stays a valid geometry), drawn again until the vehicle is one
-tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality).  tri_controller_step: three
+file's (alpha capped at 89 deg so that it stays a valid geometry) but f_min, which is r f_max with r
+uniform in [0, 0.5] (0 in a quarter of the vehicles) whatever the file's, drawn again until the vehicle is
+one tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality, the rule on
+f_min).  A positive f_min leaves the tail's thrusts an annulus, not a disc: at the least pitch torque the
+tail thrust is f_min, not 0, and its direction counts (a file with f_min = 0 would never test that).  tri_controller_step: three
 steps of a fresh controller (any law at random) with random gains, references and measurements
 (Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared,
 and the status and saturation bits must be equal.  The actuator limits are sampled with the other
@@ -43,7 +46,9 @@ INVERSE_TOLERANCE = 1e-14
 ERROR_METRIC = ("max |c - ref| / (1 + |ref|) over the outputs, divided by the sample's condition number for "
                 "tri_wrench_inverse (||w||_inf (1 + 1/f3)) and tri_controller_step (1 / (cos phi_d cos theta_d)^2)")
 DEG = np.pi / 180.0
-_ALPHA = layout_slices(PARAM_FIELDS)["alpha"].start
+_AT = {name: sl.start for name, sl in layout_slices(PARAM_FIELDS).items()}
+#: The largest f_min / f_max drawn (tri_controller_init's rule on f_min refuses much above it).
+F_MIN_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -70,11 +75,14 @@ class Sampler:
         self.center = np.array(vehicle.vector())
 
     def params(self):
-        """Each parameter within +-50 % of the file's, alpha capped at 89 deg; drawn again until the
-        vehicle is one tri_controller_init accepts (J within the triangle inequality)."""
+        """Each parameter within +-50 % of the file's, alpha capped at 89 deg, f_min = r f_max with r
+        uniform in [0, F_MIN_FRACTION] (0 in a quarter of the draws); drawn again until the vehicle is one
+        tri_controller_init accepts (J within the triangle inequality, the rule on f_min)."""
         while True:
             p = self.center * self.rng.uniform(0.5, 1.5, self.center.size)
-            p[_ALPHA] = min(p[_ALPHA], 89 * DEG)
+            p[_AT["alpha"]] = min(p[_AT["alpha"]], 89 * DEG)
+            r = 0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.0, F_MIN_FRACTION)
+            p[_AT["f_min"]] = r * p[_AT["f_max"]]
             if params_valid(p):
                 return p
 

@@ -1,15 +1,18 @@
 """tri_allocate is the priority-optimal allocation: against the brute-force oracle on 10,000 random
 infeasible demands in double and 3,000 in float (verify/checks/allocation.py), also on issue 15's
-degenerate geometry in float, and the check fails an allocation that is not optimal or flags less."""
+degenerate geometry in float, and the check fails an allocation that is not optimal or flags less; where
+the earlier levels leave two points (equal levers, equal thrusts), the later level chooses, in the C and
+in the numpy twin."""
 from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
-from tririse.core.layout import SATURATION
+from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
 from tririse.verify.bindings.clib import FloatAllocate, Library
 from tririse.verify.checks import allocation
-from tririse.verify.oracle import model
+from tririse.verify.oracle import controller, model
 
 
 @pytest.fixture(scope="module")
@@ -57,3 +60,71 @@ def test_the_check_fails_an_allocation_that_gives_up_more_or_flags_less(lib, pap
     r = allocation.run(_Mutant(lib, kind), paper_vehicle, n=250, seed=1)
     assert not r.ok
     assert (sum(r.level_misses) if kind == "thrust" else r.flag_misses) > 0
+
+
+_AT = {name: sl.start for name, sl in layout_slices(PARAM_FIELDS).items()}
+
+
+def _vehicle(paper_vehicle, f_min, f_max, delta_max):
+    """The paper's vehicle with f_max scaled by ``f_max``, f_min the fraction ``f_min`` of it and delta_max [deg]."""
+    p = np.array(paper_vehicle.vector())
+    p[_AT["f_max"]] *= f_max
+    p[_AT["f_min"]] = f_min * p[_AT["f_max"]]
+    p[_AT["delta_max"]] = np.radians(delta_max)
+    assume(params_valid(p))
+    return p
+
+
+def _demand(p, demand):
+    """A wrench (T, tau) from fractions of the most thrust and of the torques its lever arms give."""
+    l, l3 = model.unpack(p)[3:5]
+    f_top = p[_AT["f_max"]]
+    return np.array(demand) * [f_top, 0.4 * f_top * (l + l3) / 2, 0.6 * f_top * (l + l3) / 2, 0.8 * f_top * (l + l3) / 2]
+
+
+@settings(max_examples=60, deadline=None, derandomize=True, phases=[Phase.generate],
+          suppress_health_check=[HealthCheck.filter_too_much])
+@given(f_min=st.floats(0.02, 0.5), f_max=st.floats(0.5, 3.0), delta_max=st.floats(10.0, 60.0),
+       slew=st.floats(1e-3, 0.2), demand=st.tuples(st.floats(0.0, 3.5), st.floats(-0.3, 0.3), st.floats(-1.0, -0.5),
+                                                   st.floats(-0.8, 0.8)))
+def test_at_the_least_pitch_torque_thrust_then_yaw_choose_between_edges_of_equal_lever(
+        lib, paper_vehicle, f_min, f_max, delta_max, slew, demand):
+    """A window centred on the pitch lever's maximum (the slew window after a step at the most pitch torque)
+    has the least lever at both edges; with f_min > 0 the two tail thrusts differ in thrust and yaw, and the
+    optimum is the one nearer the demanded thrust.  The old tri_saturate took the edge rounding made
+    smaller: 3.9e-3 N of thrust and 1.0e-2 N m of yaw off the brute-force optimum."""
+    p = _vehicle(paper_vehicle, f_min, f_max, delta_max)
+    A = model.allocation_matrix(p)
+    most_pitch = float(np.arctan2(A[2, 3], A[2, 2]))
+    lo, hi = max(-p[_AT["delta_max"]], most_pitch - slew), min(p[_AT["delta_max"]], most_pitch + slew)
+    w = _demand(p, demand)
+    r = allocation.judge(allocation.double_allocate(lib), p, [w], [lo], [hi])
+    assert r.ok, r
+
+
+def _twin(p, w, lo, hi):
+    """The numpy twin's saturating allocation (verify/oracle/controller.saturate), as tri_allocate returns."""
+    f, d, _, _, flags, _ = controller.saturate(p, w[0], w[1:], model.allocation_solve(p, w), (lo, hi))
+    return 0, f, d, flags
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, phases=[Phase.generate],
+          suppress_health_check=[HealthCheck.filter_too_much])
+@given(f_min=st.floats(0.05, 0.5), f_max=st.floats(0.5, 3.0), delta_max=st.floats(10.0, 60.0),
+       slew=st.floats(1e-3, 0.2), demand=st.tuples(st.floats(0.0, 0.5), st.floats(-0.3, 0.3), st.floats(-0.5, 0.5),
+                                                   st.floats(-0.8, 0.8)))
+def test_where_two_corners_tie_in_thrust_the_yaw_chooses(lib, paper_vehicle, f_min, f_max, delta_max, slew, demand):
+    """A window centred on the thrust's gradient (the slew window after a step at the outer circle's most
+    thrust) is symmetric about it: with f_min > 0 the inner circle's corners at its two edges have the same
+    thrust, the least in it, and differ in yaw.  Below that thrust the optimum is the corner of the nearer
+    yaw; the C and the numpy twin both took the first of the two in their own order (0.032 N m of yaw off
+    the brute-force optimum in the twin, for seed 11's sample 842 of the step's equivalence test)."""
+    p = _vehicle(paper_vehicle, f_min, f_max, delta_max)
+    A = model.allocation_matrix(p)
+    most_thrust = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))
+    assume(abs(most_thrust) + slew <= p[_AT["delta_max"]])  # the window whole, so symmetric
+    w = _demand(p, demand)
+    lo, hi = most_thrust - slew, most_thrust + slew
+    for allocate in (allocation.double_allocate(lib), _twin):
+        r = allocation.judge(allocate, p, [w], [lo], [hi])
+        assert r.ok, (allocate, r)

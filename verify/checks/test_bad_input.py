@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size
+from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
 from tririse.verify.oracle import model as oracle
 from tririse.verify.bindings.clib import Library, TriGains, header_enum, params_struct, to_struct
 from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness
@@ -48,9 +48,14 @@ class Target:
         return self.lib.sim_controller_init(self._p(params), self._p(gains), law)
 
     def step(self, y, r, dt):
+        status, out, _ = self.step_saturation(y, r, dt)
+        return status, out
+
+    def step_saturation(self, y, r, dt):
+        """The step's status, its command as a flat vector and its TRI_SAT_* bits."""
         out, saturation = np.zeros(N_COMMAND), ctypes.c_int(0)
         status = self.lib.sim_controller_step(self._p(y), self._p(r), float(dt), self._p(out), ctypes.byref(saturation))
-        return status, out
+        return status, out, saturation.value
 
 
 @pytest.fixture(scope="module", params=["double", "float"])
@@ -223,3 +228,62 @@ def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(
             assert bytes(c) == before
         saturated += cmd.saturation != 0
     assert saturated  # the allocation was reached
+
+
+TINY_PERIODS = {"double": (1e-320, 1e-300, 1e-200, 1e-30), "float": (1e-44, 1e-40, 1e-30, 1e-20)}
+
+
+def test_a_tiny_period_with_servo_lag_flies_as_its_limit(target, paper):
+    """dt -> 0 with the servo lag on: the servo's mean angle tends to where it is (1 - exp(-dt / tau) by
+    expm1), so a subnormal dt gives the command of any tiny dt; before, 1e-320 gave f3 = 2.48 N against
+    0.64 N at 1e-300.  Both ends of (0, TRI_DT_MAX] fly, 0 and beyond TRI_DT_MAX are refused."""
+    from tririse.core.layout import DT_MAX
+
+    precision, t = target
+    params, gains = np.array(paper.controller.vector()), paper.gains_vector()
+    gains[layout_slices(GAIN_FIELDS)["servo_lag"].start] = 0.03
+    y, r = paper.x0.copy(), paper.reference_samples()[0].copy()
+    turn = r.copy()
+    turn[12] = 0.5  # a yaw demand: the servo command moves away from its estimate
+    commands = []
+    for dt in TINY_PERIODS[precision]:
+        assert t.init(params, gains) == 0
+        assert t.step(y, r, 1e-3)[0] == 0
+        status, out = t.step(y, turn, dt)
+        assert status == 0, dt
+        _check_command(params, out, precision)
+        commands.append(out[:4])
+    assert np.allclose(commands, commands[-1], rtol=1e-6, atol=1e-6), commands
+    for dt, expected in ((DT_MAX, "OK"), (np.nextafter(DT_MAX, 1.0) if precision == "double" else DT_MAX * 1.001, "ERR_DT")):
+        assert t.init(params, gains) == 0
+        assert t.step(y, r, 1e-3)[0] == 0
+        status, out = t.step(y, turn, dt)
+        assert status == t.status[expected], dt
+        _check_command(params, out, precision)
+
+
+TINIEST = {"double": (5e-324, 1e-300), "float": (1e-45, 1e-38)}
+
+
+def test_a_subnormal_period_on_the_first_saturated_step_keeps_the_slew_window(target, paper):
+    """A slow servo (delta_rate_max 0.1 rad/s) and a subnormal dt make the slew delta_rate_max dt exactly 0; the
+    kept slew of a controller never saturated was 0 too, with cos and sin 0, so the window's edges came out
+    (0, 0) and every motor went to 0 N (an outsider's find).  The first saturated step computes its slew."""
+    precision, t = target
+    params, gains = np.array(paper.controller.vector()), paper.gains_vector()
+    params[layout_slices(PARAM_FIELDS)["delta_rate_max"].start] = 0.1
+    for name in ("envelope", "observer", "motor_lead"):  # the lead off by its first entry, as tri_gains says
+        gains[layout_slices(GAIN_FIELDS)[name].start] = 0.0
+    y, r = np.zeros(12), np.zeros(len(paper.reference_samples()[0]))
+    climb_y, climb_r = y.copy(), r.copy()
+    climb_y[6], climb_y[9], climb_y[11], climb_r[2] = 0.8, 30.0, -30.0, 50.0
+    commands = []
+    for dt in TINIEST[precision]:
+        assert t.init(params, gains) == 0
+        for _ in range(20):
+            t.step(y, r, 1e-3)
+        status, out = t.step(climb_y, climb_r, dt)
+        assert status == 0, dt
+        _check_command(params, out, precision)
+        commands.append(out[:4])
+    assert np.array_equal(commands[0], commands[1]) and max(commands[0][:3]) > 1.0, commands

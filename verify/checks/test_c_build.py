@@ -36,14 +36,18 @@ def test_no_mutable_globals_and_only_tri_symbols(generated_dir, tmp_path, precis
         assert not undefined & {"sin", "cos", "tan", "sqrt", "atan2", "asin", "pow"}, undefined
 
 
-def test_cmake_builds_the_static_library(generated_dir, tmp_path):
+@pytest.mark.parametrize("flags", ["-Wall -Wextra -Werror -pedantic", "-Ofast -Wall -Werror"])
+def test_cmake_builds_the_static_library(generated_dir, tmp_path, flags):
+    """Also under a project's -Ofast: the target adds -fno-finite-math-only after the project's flags, which
+    tricopter.c needs (it stops a finite-math-only build with an #error)."""
     cmake = shutil.which("cmake")
     assert cmake, "cmake is not installed (Debian: apt-get install cmake)"
     build = tmp_path / "build"
-    subprocess.run([cmake, "-S", str(generated_dir), "-B", str(build), "-DCMAKE_C_FLAGS=-Wall -Wextra -Werror -pedantic"],
+    subprocess.run([cmake, "-S", str(generated_dir), "-B", str(build), f"-DCMAKE_C_FLAGS={flags}"],
                    check=True, capture_output=True)
-    subprocess.run([cmake, "--build", str(build)], check=True, capture_output=True)
-    assert (build / "libtricopter.a").exists()
+    proc = subprocess.run([cmake, "--build", str(build), "--verbose"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "-fno-finite-math-only" in proc.stdout and (build / "libtricopter.a").exists()
 
 
 def test_missing_compiler_is_reported_by_name():

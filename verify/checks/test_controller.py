@@ -4,6 +4,9 @@ import ctypes
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
+
+from tririse.core.layout import LAW, PARAM_FIELDS, layout_slices, params_valid
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.checks import equivalence
@@ -198,3 +201,32 @@ def test_servo_aware_thrusts_meet_roll_pitch_and_thrust_where_the_servo_is_estim
         assert np.max(np.abs(at_command[:3] - demand[:3])) > 1e-4
         checked += 1
     assert checked >= 10
+
+
+_AT = {name: sl.start for name, sl in layout_slices(PARAM_FIELDS).items()}
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, phases=[Phase.generate],
+          suppress_health_check=[HealthCheck.filter_too_much])
+@given(mass=st.floats(0.3, 3.0), f_min=st.floats(0.02, 0.5), f_max=st.floats(0.5, 3.0),
+       delta_max=st.floats(10.0, 60.0), rate=st.floats(100.0, 1500.0), seed=st.integers(0, 2**32 - 1))
+def test_step_agrees_for_vehicles_with_a_positive_least_thrust(lib, paper_vehicle, mass, f_min, f_max, delta_max,
+                                                               rate, seed):
+    """Vehicles of mass m (J with it), f_max, f_min > 0, delta_max and delta_rate_max of their own, 40 random
+    three-step runs each: the C and the oracle agree.  The old tri_saturate, at the least pitch torque after a
+    step at the most (its slew window centred on the lever's maximum), took the edge rounding made smaller,
+    not the one nearer the thrust: delta 9.6e-2 rad off for issue 23's 1.2 kg vehicle."""
+    p = np.array(paper_vehicle.vector())
+    p[_AT["m"]] *= mass
+    p[_AT["J"]:_AT["J"] + 3] *= mass
+    p[_AT["f_max"]] *= f_max * mass
+    p[_AT["f_min"]] = f_min * p[_AT["f_max"]]
+    p[_AT["delta_max"]], p[_AT["delta_rate_max"]] = np.radians(delta_max), np.radians(rate)
+    assume(params_valid(p))
+    s = equivalence.Sampler(paper_vehicle, seed)
+    worst = 0.0
+    for _ in range(40):
+        gains, law = s.gains(), int(s.rng.integers(0, len(LAW)))
+        steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(3)]
+        worst = max(worst, equivalence.controller_error(lib, p, gains, law, steps)[1])
+    assert worst <= equivalence.TOLERANCE, worst

@@ -217,9 +217,10 @@ def _in_window(edges, a, b, tol):
     return edges[0, 0] * b - edges[0, 1] * a >= -tol and a * edges[1, 1] - b * edges[1, 0] >= -tol and a >= -tol
 
 
-def _closest_thrust(A, T, c, box, f_lim, window, tol):
+def _closest_thrust(A, T, yaw, c, box, f_lim, window, tol):
     """Level 2 when no point has thrust T: the point (a, b, u) of the feasible set whose thrust u + a is
-    closest to T, among its corners and the outer circle's points along the thrust's gradient."""
+    closest to T, among its corners and the outer circle's points along the thrust's gradient; of those
+    as close to tol, level 3's: the one whose yaw is closest to the demand's, yaw [N m]."""
     f_min, f_max = f_lim
     edges = np.array(window)
 
@@ -258,7 +259,11 @@ def _closest_thrust(A, T, c, box, f_lim, window, tol):
     if not cands:
         return 0.0, 0.0, 2.0 * f_min  # rounding only, as in C
     arr = np.array(cands)
-    return tuple(arr[int(np.argmin(np.abs(arr[:, 2] + arr[:, 0] - T)))])
+    miss = np.abs(arr[:, 2] + arr[:, 0] - T)
+    # two as close (a window symmetric about the thrust's gradient, as after a step at its most): a tie
+    # that level 3 breaks, not the order of the list
+    yaw_miss = np.abs(A[3, 0] * arr[:, 2] + A[3, 2] * arr[:, 0] + A[3, 3] * arr[:, 1] - yaw)
+    return tuple(arr[int(np.argmin(np.where(miss <= miss.min() + tol, yaw_miss, np.inf)))])
 
 
 def saturate(p, T, tau, alloc, delta_range, edges=None):
@@ -324,10 +329,19 @@ def allocate_in_window(p, T, tau, delta_range, edges=None):
         a, b = f_max * A[2, 2:4] / math.hypot(A[2, 2], A[2, 3])
         u = box[0]
     elif pitch:
-        # the extreme lever at an edge of the window: the smaller one for the least torque
-        edge = edges[int(np.argmin(q) if pitch == "least" else np.argmax(q))]
-        a, b = (f_min if pitch == "least" else f_max) * edge
-        u = box[1] if pitch == "least" else box[0]
+        # the extreme lever at an edge of the window (the smaller one for the least torque); at both edges
+        # where their levers are equal to rounding (a window centred on the lever's maximum), and then
+        # levels 2 and 3 choose between the two points: the thrust nearer T (to tol), then the yaw nearer
+        R, u = (f_min, box[1]) if pitch == "least" else (f_max, box[0])
+        extreme = q.min() if pitch == "least" else q.max()
+        points = [R * e for e, qe in zip(edges, q) if abs(qe - extreme) <= ALLOCATION_ROUNDING * EPS * math.hypot(*A[2, 2:4])]
+
+        def thrust_gap(ab):
+            return abs(u + ab[0] - T)
+
+        nearest = min(thrust_gap(ab) for ab in points)
+        a, b = min((ab for ab in points if thrust_gap(ab) <= nearest + tol),
+                   key=lambda ab: abs(A[3, 0] * u + A[3, 2] * ab[0] + A[3, 3] * ab[1] - tau[2]))
     else:
         # level 2: T if its line meets the set; level 3 then moves along it, where the yaw is linear in b
         pieces, (a0, a1) = _line(A, c, T, box, (f_min, f_max), window)
@@ -341,7 +355,7 @@ def allocate_in_window(p, T, tau, delta_range, edges=None):
             a = a0 + a1 * b
             u = T - a
         else:  # the closest of the corners and tangent points: one point, which fixes the yaw too
-            a, b, u = _closest_thrust(A, T, c, box, (f_min, f_max), window, tol)
+            a, b, u = _closest_thrust(A, T, tau[2], c, box, (f_min, f_max), window, tol)
     if not pieces:
         if abs(u + a - T) > tol:
             flags |= SAT_THRUST
@@ -366,12 +380,13 @@ def servo_estimate(p, tau_servo, d0, u, dt):
     """tri_servo_aware's model of the servo (servo_lag = tau_servo > 0 [s]): a first-order lag behind
     the command u [rad] from d0 [rad], no faster than delta_rate_max; (its mean angle over the step,
     its angle at the end) [rad]."""
-    most, decay = model.limits(p)[3] * dt, math.exp(-dt / tau_servo)
-    step = (u - d0) * (1.0 - decay)
+    most, x = model.limits(p)[3] * dt, dt / tau_servo
+    one_minus = -math.expm1(-x)  # 1 - exp(-x), exact for a tiny x (a subnormal dt), where that rounds to 0
+    step = (u - d0) * one_minus
     if abs(step) > most:
         step = most if step > 0 else -most
         return d0 + 0.5 * step, d0 + step
-    return u + (d0 - u) * (tau_servo / dt) * (1.0 - decay), d0 + step
+    return u + (d0 - u) * (one_minus / x if x > 0 else 1.0), d0 + step
 
 
 @dataclass
