@@ -121,7 +121,10 @@ def _verify(args) -> int:
                            progress=lambda done, n: (done % 2500 == 0 or done == n) and _say(f"  {done}/{n}"))
     _say(f"  levels outside the oracle's range (roll-pitch, thrust, yaw): {list(alloc.level_misses)}, worst "
          f"{', '.join(f'{w:.1e}' for w in alloc.worst)} (tolerance {allocation.TOLERANCE['double']:g}); "
-         f"flags wrong: {alloc.flag_misses}; outside a limit: {alloc.infeasible}  {'ok' if alloc.ok else 'FAIL'}")
+         f"flags wrong: {alloc.flag_misses}; outside a limit: {alloc.infeasible}; refused: {len(alloc.refused)}"
+         f"  {'ok' if alloc.ok else 'FAIL'}")
+    for w, lo, hi in alloc.refused[:3]:
+        _say(f"  refused: w = {list(w)}, servo window [{lo!r}, {hi!r}]")
     if not alloc.ok:
         failed.append("tri_allocate")
     gap, agreement = _closed_loop_gap(args.generated)
@@ -135,7 +138,9 @@ def _verify(args) -> int:
                                       for r in results],
                         "allocation": {"demands": alloc.demands, "level_misses": list(alloc.level_misses),
                                        "worst": list(alloc.worst), "flag_misses": alloc.flag_misses,
-                                       "outside_limits": alloc.infeasible, "tolerance": allocation.TOLERANCE["double"],
+                                       "outside_limits": alloc.infeasible,
+                                       "refused": [{"w": list(w), "lo": lo, "hi": hi} for w, lo, hi in alloc.refused],
+                                       "tolerance": allocation.TOLERANCE["double"],
                                        "ok": alloc.ok},
                         "closed_loop": {"seconds": CLOSED_LOOP_SECONDS, "largest_difference": gap,
                                         "tolerance": agreement, "ok": gap <= agreement}})

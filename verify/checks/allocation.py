@@ -17,12 +17,23 @@ command is computed from float inputs, so it matches the double optimum to float
 
 What is checked, per demand (``Result``):
 - the command is within every limit, exactly: f in [f_min, f_max], delta in the window;
+- tri_allocate accepts it (status 0): a refusal of a finite demand is counted (``Result.refused``, with
+  the demands), not raised;
 - each level of the priority (the roll-pitch torque lambda |(tau_phi, tau_theta)| it keeps,
-  -|T - T_d|, -|yaw - yaw_d|) within TOLERANCE (times max(1, |w|_inf)) of the range the oracle allows: its optimum where the earlier levels leave a
-  plateau of servo angles, the level's range over the angles they pin it to otherwise;
+  -|T - T_d|, -|yaw - yaw_d|) within TOLERANCE times the scale of the range the oracle allows: its optimum
+  where the earlier levels leave a plateau of servo angles, the level's range over the angles they pin
+  it to otherwise;
 - the flags: TRI_SAT_ROLL_PITCH, _THRUST, _YAW set exactly when the level is given up by more
-  than TOLERANCE, and clear when it is met; TRI_SAT_MOTOR exactly when a thrust is at f_min or
-  f_max, TRI_SAT_SERVO exactly when delta is at an end of the window.
+  than TOLERANCE times the scale, and clear when it is met to MET times it; TRI_SAT_MOTOR exactly when a
+  thrust is at f_min or f_max, TRI_SAT_SERVO exactly when delta is at an end of the window.
+
+The scale (``scale``) is max(|w|_inf, f_max, f_max (l + l3)) [N, N m]: the command's thrusts are
+computed to a few eps of the forces in play, which are up to f_max whatever the demand, and every level
+is a sum of them (times a lever up to l + l3), so its rounding is relative to that, not to 1 N: a
+vehicle of f_max = 1e-8 N (whose levels are all < 1e-12) and one of 1e14 N are judged alike.  The demand
+enters for demands beyond the vehicle's reach (T up to 3.5 f_max).  A level cannot be checked more
+finely than the oracle resolves it, TOL relative to each level's scale (verify/oracle/allocation.py tolerances):
+the levels' allowance is at least that (the flags', computed from the command alone, is not).
 """
 from __future__ import annotations
 
@@ -38,7 +49,7 @@ from tririse.verify.oracle import model
 
 from .equivalence import Sampler
 
-#: Agreement per level with the oracle, times max(1, |w|_inf) [N, N m; 1 for lambda], per precision.
+#: Agreement per level with the oracle, times the scale (``scale``), per precision.
 TOLERANCE = {"double": 1e-9, "float": 2e-4}
 #: Below this (times the scale) a level counts as met for the flag check; between it and TOLERANCE
 #: a flag may go either way (the allocation's own rounding allowance is 64 eps f_max).
@@ -50,6 +61,7 @@ _LEVEL_BITS = ("SAT_ROLL_PITCH", "SAT_THRUST", "SAT_YAW")
 @dataclass(frozen=True)
 class Result:
     demands: int
+    refused: tuple  # the demands (w, lo, hi) that tri_allocate refused (a nonzero status): none is valid
     infeasible: int  # commands outside a limit
     level_misses: tuple[int, int, int]  # per level, demands outside the oracle's range
     flag_misses: int  # demands with a flag that does not say what was given up or which limit holds
@@ -58,7 +70,14 @@ class Result:
 
     @property
     def ok(self) -> bool:
-        return not (self.infeasible or any(self.level_misses) or self.flag_misses)
+        return not (self.refused or self.infeasible or any(self.level_misses) or self.flag_misses)
+
+
+def scale(p, W) -> np.ndarray:
+    """The size (N,) a level's error is measured against [N, N m]: max(|w|_inf, f_max, f_max (l + l3))."""
+    f_max = model.limits(p)[1]
+    l, l3 = model.unpack(p)[3:5]
+    return np.maximum(np.max(np.abs(np.atleast_2d(W)), axis=1), f_max * max(1.0, l + l3))
 
 
 def _vehicle(kind: int, base: np.ndarray, sampler: Sampler, rng) -> np.ndarray:
@@ -101,8 +120,9 @@ def demands(vehicle: Vehicle, n: int, seed: int):
             if kind_of_window < 0.35:
                 lo, hi = -delta_max, delta_max
             elif kind_of_window < 0.8:
-                last = (rng.uniform(-delta_max, delta_max) if kind_of_window < 0.6 else
-                        most_pitch if kind_of_window < 0.7 else most_thrust)
+                # the controller's last angle is within the travel (a lever's peak beyond it, at its end)
+                last = float(np.clip(rng.uniform(-delta_max, delta_max) if kind_of_window < 0.6 else
+                                     most_pitch if kind_of_window < 0.7 else most_thrust, -delta_max, delta_max))
                 slew = rate * rng.uniform(1e-3, 5e-3)
                 lo, hi = max(-delta_max, last - slew), min(delta_max, last + slew)
             else:  # the servo-aware allocation's: the servo's estimated angle held
@@ -129,33 +149,39 @@ def judge(allocate, p, W, lo, hi, precision: str = "double") -> Result:
     limit = np.float32 if precision == "float" else np.float64
     f_lim = (float(limit(f_min)), float(limit(f_max)))
     window = (np.maximum(limit(lo), -limit(delta_max)).astype(float), np.minimum(limit(hi), limit(delta_max)).astype(float))
-    best = oracle.optimal(p, W, lo, hi)
     got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi)]
+    accepted = np.array([g[0] == 0 for g in got], bool)
+    refused = tuple((tuple(float(x) for x in W[i]), float(lo[i]), float(hi[i])) for i in np.flatnonzero(~accepted))
+    if not np.any(accepted):
+        return Result(len(W), refused, 0, (0, 0, 0), 0, (0.0, 0.0, 0.0), 0)
+    got = [g for g, a in zip(got, accepted) if a]
+    W, lo, hi = W[accepted], lo[accepted], hi[accepted]
+    window = (window[0][accepted], window[1][accepted])
+    best = oracle.optimal(p, W, lo, hi)
     F, D = np.array([g[1] for g in got]), np.array([g[2] for g in got])
     flags = np.array([g[3] for g in got])
-    if any(g[0] != 0 for g in got):
-        raise RuntimeError("tri_allocate refused a finite demand")
     infeasible = int(np.count_nonzero(~(np.all((F >= f_lim[0]) & (F <= f_lim[1]), axis=1)
                                         & (D >= window[0]) & (D <= window[1]))))
     # lambda as the roll-pitch torque it keeps [N m], so that every level is in N or N m
     rho = np.hypot(W[:, 1], W[:, 2])[:, None] * np.array([1.0, 0.0, 0.0]) + np.array([0.0, 1.0, 1.0])
     levels, low, high = oracle.levels_of(p, W, F, D) * rho, best.low * rho, best.high * rho
-    scale = np.maximum(1.0, np.max(np.abs(W), axis=1))[:, None] * tolerance
-    out = np.maximum((low - levels) / scale, (levels - high) / scale)
+    size = scale(p, W)[:, None]
+    allowance = np.maximum(size * tolerance, oracle.tolerances(p) * rho)
+    out = np.maximum((low - levels) / allowance, (levels - high) / allowance)
     # the flags: a level given up by more than TOLERANCE is flagged, one met to MET is not
     gap = np.array([1.0, 0.0, 0.0]) * rho - levels  # >= 0: how far each level is from its demand
     flag_misses = 0
     for k, bit in enumerate(_LEVEL_BITS):
         on = (flags & SATURATION[bit]) != 0
-        flag_misses += int(np.count_nonzero((gap[:, k] > scale[:, 0]) & ~on))
-        flag_misses += int(np.count_nonzero((gap[:, k] <= MET * scale[:, 0] / tolerance) & on))
+        flag_misses += int(np.count_nonzero((gap[:, k] > tolerance * size[:, 0]) & ~on))
+        flag_misses += int(np.count_nonzero((gap[:, k] <= MET * size[:, 0]) & on))
     at_limit = np.any((F == f_lim[0]) | (F == f_lim[1]), axis=1)
     flag_misses += int(np.count_nonzero(at_limit != ((flags & SATURATION["SAT_MOTOR"]) != 0)))
     at_edge = (D == window[0]) | (D == window[1])
     flag_misses += int(np.count_nonzero(at_edge != ((flags & SATURATION["SAT_SERVO"]) != 0)))
-    return Result(len(W), infeasible, tuple(int(m) for m in np.count_nonzero(out > 1.0, axis=0)), flag_misses,
-                  tuple(float(w) for w in np.max(out, axis=0) * tolerance),
-                  int(np.count_nonzero(high[:, 2] - low[:, 2] > scale[:, 0])))
+    return Result(len(accepted), refused, infeasible, tuple(int(m) for m in np.count_nonzero(out > 1.0, axis=0)),
+                  flag_misses, tuple(float(w) for w in np.max(out, axis=0) * tolerance),
+                  int(np.count_nonzero(high[:, 2] - low[:, 2] > allowance[:, 2])))
 
 
 def run(allocate, vehicle: Vehicle, n: int = 10_000, seed: int = 0, precision: str = "double",
@@ -172,7 +198,7 @@ def run(allocate, vehicle: Vehicle, n: int = 10_000, seed: int = 0, precision: s
         done += len(group)
         if progress:
             progress(done, len(cases))
-    return Result(len(cases), sum(r.infeasible for r in results),
+    return Result(len(cases), tuple(d for r in results for d in r.refused), sum(r.infeasible for r in results),
                   tuple(int(sum(r.level_misses[k] for r in results)) for k in range(3)),
                   sum(r.flag_misses for r in results),
                   tuple(float(max([0.0] + [r.worst[k] for r in results])) for k in range(3)),

@@ -16,6 +16,13 @@ Error metric per sample: max over outputs of |c - ref| / (1 + |ref|) (ERROR_METR
 forward evaluations that error is itself the rounding error and must stay <= TOLERANCE.  Two
 functions are ill conditioned somewhere in the sampled domain, and there both implementations
 amplify their rounding alike, so the error is divided by the sample's condition number:
+- tri_coriolis: each entry of C = Psi^T J Psi_dot + Psi^T S(Psi eta_dot) J Psi is a sum of terms of size
+  J |eta_dot| that may cancel, so its rounding is eps times the sum of the terms' magnitudes m_ij (C
+  evaluated on |Psi|, |J|, |Psi_dot|, |eta_dot|), not eps |C_ij|, and in any unit of J: the error is
+  |c - ref| / m, the componentwise condition number being m_ij / (1 + |C_ij|) (``coriolis_error``).  With
+  J = 1e12 kg m^2 an entry that cancels to 1e-8 of its terms had a raw error of 1e-8 and has a scaled one
+  of 5e-16; with J = 1e-15 a wrong coefficient, which the raw error (2e-22 against 1 + |ref|) hid, fails
+  (verify/checks/test_scale_aware.py).
 - tri_wrench_inverse: delta = atan2(f3 sin delta, f3 cos delta) moves by |dw| / f3, so
   kappa = ||w||_inf (1 + 1/f3); tolerance INVERSE_TOLERANCE.  With tail thrusts of 1e-7 .. 1e-4 N the
   raw error exceeds 1e-12 and the scaled one stays below 1e-15 (verify/checks/test_equivalence.py).
@@ -23,7 +30,7 @@ amplify their rounding alike, so the error is divided by the sample's condition 
   of 90 deg (the random references lie up to 20 m away), with kappa = 1 / (cos phi_d cos theta_d)^2,
   the largest over the steps so far; tolerance TOLERANCE.  The sample of ill_conditioned_step.json
   (phi_d = 89.8 deg) has a raw error of 2.0e-12 and a scaled one of 8e-17.
-Neither scaling hides a wrong coefficient: a relative error of 1e-7 in one term still fails
+No scaling hides a wrong coefficient: a relative error of 1e-7 in one term still fails
 (verify/test_equivalence.py).
 """
 from __future__ import annotations
@@ -44,6 +51,7 @@ from tririse.verify.oracle.controller import Controller
 TOLERANCE = 1e-12
 INVERSE_TOLERANCE = 1e-14
 ERROR_METRIC = ("max |c - ref| / (1 + |ref|) over the outputs, divided by the sample's condition number for "
+                "tri_coriolis (sum of the terms' magnitudes / (1 + |ref|), per entry), "
                 "tri_wrench_inverse (||w||_inf (1 + 1/f3)) and tri_controller_step (1 / (cos phi_d cos theta_d)^2)")
 DEG = np.pi / 180.0
 _AT = {name: sl.start for name, sl in layout_slices(PARAM_FIELDS).items()}
@@ -151,6 +159,28 @@ def inverse_error(lib: Library, p, f, delta) -> tuple[float, float]:
     return raw, raw / (float(np.max(np.abs(w))) * (1.0 + 1.0 / r_f[2]))
 
 
+def coriolis_magnitude(p, eta, eta_dot) -> np.ndarray:
+    """The sum of the magnitudes of the terms of each entry of C(eta, eta_dot) (3, 3): C evaluated on the
+    absolute values of its factors, so that |C| <= it and C's rounding is a few eps times it."""
+    J = np.abs(oracle.unpack(p)[2])
+    phi, theta, _ = eta
+    P, Rxt, Ryt = np.abs(oracle.psi_matrix(eta)), np.abs(oracle.rot_x(phi).T), np.abs(oracle.rot_y(theta).T)
+    dRxt, dRyt = np.abs(oracle.skew(oracle.E1)) @ Rxt, np.abs(oracle.skew(oracle.E2)) @ Ryt
+    rates = np.abs(eta_dot)
+    Pd = np.column_stack([np.zeros(3), rates[0] * dRxt @ oracle.E2,
+                          rates[0] * dRxt @ Ryt @ oracle.E3 + rates[1] * Rxt @ dRyt @ oracle.E3])
+    return P.T @ J @ Pd + P.T @ np.abs(oracle.skew(P @ rates)) @ J @ P
+
+
+def coriolis_error(lib: Library, p, eta, eta_dot) -> tuple[float, float]:
+    """tri_coriolis against the oracle's: the raw error and the error relative to the terms' magnitudes,
+    max |c - ref| / m with m = coriolis_magnitude (an entry with no terms, m = 0, must be exact)."""
+    c, r = np.ravel(lib.coriolis(params_struct(p), eta, eta_dot)), np.ravel(oracle.coriolis(p, eta, eta_dot))
+    error, m = np.abs(c - r), np.ravel(coriolis_magnitude(p, eta, eta_dot))
+    scaled = np.where(m > 0, error / np.where(m > 0, m, 1.0), np.where(error > 0, np.inf, 0.0))
+    return relative_error(c, r), float(np.max(scaled))
+
+
 def controller_error(lib: Library, p, gains, law: int, steps) -> tuple[float, float]:
     """A fresh controller, C and oracle, through ``steps`` [(y, r, dt)]: the raw error over every
     command field, and the error divided by the condition number 1 / (cos phi_d cos theta_d)^2 (the
@@ -183,6 +213,9 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
     def inverse():
         return inverse_error(lib, s.params(), s.thrusts(), s.delta())[1]
 
+    def coriolis():
+        return coriolis_error(lib, s.params(), s.eta(), s.rates())[1]
+
     def controller():
         """Three steps of a fresh controller: the first sets the RISE and observer states, the second uses
         them and side_force, the third the disturbance estimate the second made."""
@@ -193,7 +226,7 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
     return {
         "tri_rotation": one(lib.rotation, lambda p, e: oracle.rotation(e), s.eta),
         "tri_mass_matrix": one(lib.mass_matrix, oracle.mass_matrix, s.eta),
-        "tri_coriolis": one(lib.coriolis, oracle.coriolis, s.eta, s.rates),
+        "tri_coriolis": coriolis,
         "tri_wrench": one(lib.wrench, oracle.wrench, s.thrusts, s.delta),
         "tri_wrench_inverse": inverse,
         "tri_dynamics": one(lib.dynamics, oracle.dynamics, s.state, s.thrusts, s.delta, s.tau_d),

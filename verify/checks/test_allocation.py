@@ -128,3 +128,18 @@ def test_where_two_corners_tie_in_thrust_the_yaw_chooses(lib, paper_vehicle, f_m
     for allocate in (allocation.double_allocate(lib), _twin):
         r = allocation.judge(allocate, p, [w], [lo], [hi])
         assert r.ok, (allocate, r)
+
+
+@settings(max_examples=8, deadline=None, derandomize=True, phases=[Phase.generate])
+@given(delta_max=st.floats(1.0, 6.0), k=st.floats(0.01, 0.03))
+def test_every_sampled_window_is_a_servo_window_also_where_the_lever_peaks_beyond_the_travel(
+        paper_vehicle, delta_max, k):
+    """The windows around the pitch lever's maximum, -atan(k / l3) (-3.7 deg for the paper's vehicle), and
+    around the thrust's gradient stand for the controller's slew window after a step there, whose last
+    angle is within the travel.  With delta_max 5 deg (fmin09.toml) those angles lie beyond it, and the
+    window max(-delta_max, last - slew) .. min(delta_max, last + slew) came out empty (lo > hi), which
+    tri_allocate rightly refuses (TRI_ERR_ARG): 17 of verify's 2000 demands."""
+    vehicle = replace(paper_vehicle, delta_max=np.radians(delta_max), k=k)
+    assume(params_valid(np.array(vehicle.vector())))
+    for p, _, lo, hi in allocation.demands(vehicle, n=750, seed=0):
+        assert -p[_AT["delta_max"]] <= lo <= hi <= p[_AT["delta_max"]], (lo, hi, p)

@@ -21,7 +21,10 @@ angle is known only to the interval on which the earlier levels are within TOL o
 about 1e-12 / slope at a kink, but sqrt(TOL / curvature) ~ 1e-6 rad at a smooth maximum, which no
 method that only evaluates the levels can narrow.  ``Optimum.low`` / ``high`` give, per level, the
 range a correct allocation's value must lie in: [best, best] on a plateau, the level's range over
-that interval once the angle is pinned.
+that interval once the angle is pinned.  A level pins the angle where at most one grid point keeps it,
+or where those that do form one run, most of them TOL / 16 or more below it: a smooth maximum (or a
+gentle slope), whose interval spans many cells of a narrow window (a slow servo's slew window); on a
+plateau they are at it to rounding.
 """
 from __future__ import annotations
 
@@ -36,7 +39,8 @@ from . import model
 REFINE_STEPS = 70
 #: Bisection steps for the ends of the interval an optimum pins the angle to.
 EDGE_STEPS = 60
-#: How far below its optimum an earlier level may be where a later one is optimised [N, N m, 1].
+#: How far below its optimum an earlier level may be where a later one is optimised, relative to the
+#: level's scale (``tolerances``).
 TOL = 1e-12
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
@@ -99,10 +103,20 @@ def _levels(p, W, D) -> np.ndarray:
                      -np.abs(yaw - W[:, None, 3])], axis=-1)
 
 
+def tolerances(p) -> np.ndarray:
+    """TOL per level (3,): times 1 for lambda, f_max [N] for the thrust and f_max (l + l3) [N m] for the yaw,
+    the sizes the levels' rounding is relative to, so that a vehicle of 1e-8 N and one of 1e14 N are resolved
+    alike (an absolute 1e-12 lumps every angle together in the one and splits angles that tie to rounding in
+    the other: the C's yaw was better than this oracle's optimum for a 1e14 N vehicle)."""
+    f_max = model.limits(p)[1]
+    l, l3 = model.unpack(p)[3:5]
+    return TOL * np.array([1.0, f_max, f_max * (l + l3)])
+
+
 def _score(p, W, d, level: int, floors: np.ndarray) -> np.ndarray:
-    """Level ``level``'s value at angles d (N,), -inf where an earlier level is below its floor - TOL."""
+    """Level ``level``'s value at angles d (N,), -inf where an earlier level is below its floor - its tolerance."""
     v = _levels(p, W, d[:, None])[:, 0, :]
-    bad = np.any(v[:, :level] < floors[:, :level] - TOL, axis=1)
+    bad = np.any(v[:, :level] < floors[:, :level] - tolerances(p)[:level], axis=1)
     return np.where(bad, -np.inf, v[:, level])
 
 
@@ -160,11 +174,19 @@ def optimal(p, W, lo, hi, n: int = 2001) -> Optimum:
         low[:, level] = np.where(pinned, np.min(pv, axis=1), floors[:, level])
         high[:, level] = floors[:, level]
         delta = np.where(pinned, probes[np.arange(N), np.argmax(pv, axis=1)], d_free)
-        keep &= values[:, :, level] >= floors[:, level:level + 1] - TOL
-        now_pinned = ~pinned & (np.count_nonzero(keep, axis=1) < 2)
+        keep &= values[:, :, level] >= floors[:, level:level + 1] - tolerances(p)[level]
+        # pinned: at most one grid point holds the level, or the kept points form one run on a slope or a
+        # smooth maximum (most of them TOL / 16 or more below it) rather than a plateau (at it to rounding):
+        # in a narrow window the sqrt(TOL / curvature) around a smooth maximum spans many cells.  Several
+        # runs (two edges or corners that tie) stay free: the later level chooses among them.
+        count = np.count_nonzero(keep, axis=1)
+        below = np.count_nonzero(keep & (values[:, :, level] < floors[:, level:level + 1] - tolerances(p)[level] / 16), axis=1)
+        runs = keep[:, 0] + np.count_nonzero(np.diff(keep.astype(np.int8), axis=1) == 1, axis=1)
+        now_pinned = ~pinned & ((count < 2) | ((runs == 1) & (2 * below >= count)))
         if np.any(now_pinned):
-            new_edges = np.stack([_edge(p, W, delta, np.maximum(delta - cell, lo), level, floors),
-                                  _edge(p, W, delta, np.minimum(delta + cell, hi), level, floors)], axis=1)
+            out_lo, out_hi = _run_ends(grid, keep, delta, cell, lo, hi)
+            new_edges = np.stack([_edge(p, W, delta, out_lo, level, floors),
+                                  _edge(p, W, delta, out_hi, level, floors)], axis=1)
             edges = np.where(now_pinned[:, None], new_edges, edges)
             # the level's own value over the interval: what an allocation at its ends would show
             probes = edges[:, :1] + (edges[:, 1:] - edges[:, :1]) * np.linspace(0.0, 1.0, 5)[None, :]
@@ -181,12 +203,28 @@ def optimal(p, W, lo, hi, n: int = 2001) -> Optimum:
     return Optimum(best_values, low, high, delta, f, exact)
 
 
+def _run_ends(grid, keep, delta, cell, lo, hi):
+    """Per demand, the angles just outside the run of kept grid points around delta (N,), within
+    [lo, hi]: the bracket _edge bisects (delta -+ cell where delta's own point is not kept)."""
+    N, n = grid.shape
+    out_lo, out_hi = np.maximum(delta - cell, lo), np.minimum(delta + cell, hi)
+    at = np.clip(np.rint((delta - grid[:, 0]) / np.where(cell > 0, cell, 1.0)), 0, n - 1).astype(int)
+    for r in np.flatnonzero(keep[np.arange(N), at]):
+        i = j = at[r]
+        while i > 0 and keep[r, i - 1]:
+            i -= 1
+        while j < n - 1 and keep[r, j + 1]:
+            j += 1
+        out_lo[r], out_hi[r] = max(grid[r, i] - cell[r], lo[r]), min(grid[r, j] + cell[r], hi[r])
+    return out_lo, out_hi
+
+
 def _edge(p, W, inside, outside, level, floors):
     """The end between ``inside`` (where levels 0..level hold) and ``outside``: the last angle where
     they still hold, by bisection; ``outside`` itself if they hold there."""
     def holds(d):
         v = _levels(p, W, d[:, None])[:, 0, :level + 1]
-        return np.all(v >= floors[:, :level + 1] - TOL, axis=1)
+        return np.all(v >= floors[:, :level + 1] - tolerances(p)[:level + 1], axis=1)
 
     ok_out = holds(outside)
     a, b = inside.copy(), outside.copy()

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings, strategies as st
 
 from tririse.verify.bindings.clib import Library, params_struct
 from tririse.verify.oracle import allocation as al
@@ -65,3 +66,23 @@ def test_its_own_allocation_reaches_its_optimum_within_its_ranges(p):
     assert np.all(best.low <= best.high)
     assert np.all(reached >= best.low - 1e-9) and np.all(reached <= best.high + 1e-9)
     assert np.all(np.abs(reached - best.best) <= 1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(half=st.floats(1e-6, 1e-3), excess=st.floats(0.1, 2.0),
+       tau=st.tuples(st.floats(-0.05, 0.05), st.floats(0.45, 0.9), st.floats(-0.5, 0.5)))
+def test_a_smooth_thrust_maximum_in_a_narrow_window_pins_the_angle_for_the_yaw(p, half, excess, tau):
+    """A slew window centred on the thrust's gradient, as after a step at the outer circle's most thrust,
+    and a thrust above the most: the thrust is most at that one angle (f3 = f_max), so the yaw is the
+    yaw there.  The thrust is within TOL of its most over sqrt(TOL / curvature) ~ 3e-7 rad, many grid
+    cells of a narrow window; the yaw range must hold the yaw at the maximum (it was the yaw's best over
+    that interval, 2e-7 N m off: slow_servo.toml)."""
+    A = model.allocation_matrix(p)
+    most = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))
+    f_max = model.limits(p)[1]
+    w = np.array([3.0 * f_max + excess, *tau])
+    lam, T, yaw, f = al.at_servo(p, w[None, :], np.array([[most]]))
+    assume(lam[0, 0] == 1.0 and f[0, 0, 2] == f_max and np.all(f[0, 0, :2] < f_max))
+    best = al.optimal(p, w, most - half, most + half)
+    at_most = np.array([1.0, -abs(T[0, 0] - w[0]), -abs(yaw[0, 0] - w[3])])
+    assert np.all(best.low[0] - 1e-12 <= at_most) and np.all(at_most <= best.high[0] + 1e-12), (best.low, at_most, best.high)
