@@ -70,9 +70,10 @@ class _Planted:
         return (1 if self.kind == "refuse" else status), f, d, flags
 
 
-@pytest.mark.parametrize("name, kind", [("alpha_tiny", "thrust"), ("tiny", "flag"), ("alpha_tiny", "flag")])
+@pytest.mark.parametrize("name, kind", [("alpha_tiny", "thrust"), ("tiny", "thrust"), ("tiny", "flag"),
+                                        ("alpha_tiny", "flag")])
 def test_the_scaled_check_still_fails_a_planted_error(lib, extremes, name, kind):
-    # (thrusts 1e-7 low on the tiny vehicle are 1e-15 N, below the oracle's absolute TOL of 1e-12: not checkable)
+    # thrusts 1e-7 low on the tiny vehicle are 1e-15 N: seen only since the oracle's TOL is per level (times f_max)
     r = allocation.run(_Planted(lib, kind), extremes[name], n=250, seed=1)
     assert not r.ok
     assert (sum(r.level_misses) if kind == "thrust" else r.flag_misses) > 0, r
