@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from decimal import Decimal
 
 
 @dataclass(frozen=True)
@@ -232,6 +233,14 @@ class Relation:
 #: range of float (1.2e-38 .. 3.4e38), so that both precisions of tri_params_default() compile, no
 #: product of two parameters overflows a float, and no geometry underflows (l sin(alpha) = 0).
 MAGNITUDE_MIN, MAGNITUDE_MAX = 1e-15, 1e15
+def _positional(x: float) -> str:
+    """``x`` as a literal without an exponent, which a Relation's C rendering wraps in TRI_C like any other."""
+    text = format(Decimal(repr(x)), "f")
+    return text if "." in text else f"{text}.0"
+
+
+#: The range of the full thrust's acceleration 3 f_max / m [m/s^2] (a relation of PARAM_RELATIONS).
+ACCELERATION_MIN, ACCELERATION_MAX = 1e-12, 1e15
 #: Valid range of each parameter field; a field not named here must be positive.
 PARAM_RANGES: dict[str, Range] = {
     "alpha": Range(upper=math.pi / 2),
@@ -244,6 +253,12 @@ PARAM_RELATIONS: tuple[Relation, ...] = (
     Relation("J", "J[0] <= J[1] + J[2] and J[1] <= J[0] + J[2] and J[2] <= J[0] + J[1]",
              "violates the triangle inequality of a rigid body"),
     Relation("f_max", "f_max > f_min", "must exceed f_min"),
+    # the envelope forms accelerations between thrust_range[0] (>= 0.001) and 1 times 3 f_max / m and squares them:
+    # within these bounds the squares stay normal floats (float, 3 f_max / m = 6e-20 m/s^2: a 3e-6 rad tilt error)
+    Relation("f_max", f"3.0 * f_max / m >= {_positional(ACCELERATION_MIN)} and "
+             f"3.0 * f_max / m <= {_positional(ACCELERATION_MAX)}",
+             f"must give the vehicle an acceleration 3 f_max / m within [{ACCELERATION_MIN:g}, {ACCELERATION_MAX:g}] "
+             "m/s^2"),
     Relation("delta_max", "k * sin(delta_max) < l3 * cos(delta_max)",
              "k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts "
              "(derive.allocation.pitch_lever)"),

@@ -37,6 +37,9 @@ def test_paper_file_loads():
     (_replace("J ", "J = [2.0e-3, 0.0, 8.2e-3]"), r"field 'J\[1\]' \(Jyy\) must be positive"),
     (_replace("J ", "J = [2.0e-3, 8.3e-3]"), "field 'J' must be a list of 3"),
     (_replace("J ", "J = [1.0, 8.3e-3, 8.2e-3]"), "triangle inequality"),
+    # the full thrust's acceleration: 6e-20 m/s^2 left a float tilt 3e-6 rad beyond tilt_max (CI's fuzzer)
+    (_replace("m ", "m = 1.0e14"), r"field 'f_max' must give the vehicle an acceleration 3 f_max / m within"),
+    (_replace("m ", "m = 1.0e-14"), r"field 'f_max' must give the vehicle an acceleration 3 f_max / m within"),
     (_replace("alpha_deg ", "alpha_deg = 90.0"), "field 'alpha_deg' must lie in"),
     (_replace("alpha_deg ", "alpha_deg = 0.0"), "field 'alpha_deg' must lie in"),
     (_replace("l3 ", "l3 = inf"), "field 'l3' must be finite"),

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:8645730977b821de6b423df17a2b87ed144d29119222e44c06b961ec866860cf
+ * Input hash: sha256:08d024617e500a3e5dfea4abba803b20175da48bbbf183b2e703770a0c4210b6
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -2076,6 +2076,7 @@ static int tri_check_params(const tri_params *p) {
   if (!(p->delta_rate_max >= TRI_C(1e-15) && p->delta_rate_max <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
   if (!(p->J[0] <= p->J[1] + p->J[2] && p->J[1] <= p->J[0] + p->J[2] && p->J[2] <= p->J[0] + p->J[1])) return TRI_ERR_PARAMS;
   if (!(p->f_max > p->f_min)) return TRI_ERR_PARAMS;
+  if (!(TRI_C(3.0) * p->f_max / p->m >= TRI_C(0.000000000001) && TRI_C(3.0) * p->f_max / p->m <= TRI_C(1000000000000000.0))) return TRI_ERR_PARAMS;
   if (!(p->k * TRI_SIN(p->delta_max) < p->l3 * TRI_COS(p->delta_max))) return TRI_ERR_PARAMS;
   if (!(p->f_min / p->f_max * TRI_C(2.0) * p->l * TRI_SIN(p->alpha) <= p->l3 * TRI_COS(p->delta_max) - p->k * TRI_SIN(p->delta_max) && p->f_min / p->f_max * (p->l3 + p->k) <= TRI_C(2.0) * p->l * TRI_SIN(p->alpha))) return TRI_ERR_PARAMS;
   return TRI_OK;

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:8645730977b821de6b423df17a2b87ed144d29119222e44c06b961ec866860cf
+ * Input hash: sha256:08d024617e500a3e5dfea4abba803b20175da48bbbf183b2e703770a0c4210b6
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -308,6 +308,7 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * is not in (0, pi/2), or one of these rules fails:
  *   J violates the triangle inequality of a rigid body;
  *   f_max must exceed f_min;
+ *   f_max must give the vehicle an acceleration 3 f_max / m within [1e-12, 1e+15] m/s^2;
  *   delta_max k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts (derive.allocation.pitch_lever);
  *   f_min is so close to f_max that no thrusts balance the pitch torque at some servo angle (the saturating allocation needs lambda = 0 to fit);
  * TRI_ERR_GAINS if a gain is not

@@ -236,6 +236,11 @@ def controller_seeds() -> dict[str, bytes]:
         "nan_param": raw(at("params", "m"), float("nan")) + step(),
         "long_dt": raw(at("dt", "dt"), 5.0) + step(),
         "subnormal_dt": raw(at("dt", "dt"), 1e-320) + step(3),
+        # the envelope's tilt bound in float at tilt_max near pi/2, where cos(tilt) is off by 1.9e-5 relative (CI's
+        # fuzzer found it against a relative bound; the angle is within 0.2 ulp)
+        "tilt_near_vertical": raw(at("gains", "tilt_max"), 1.5691873091789337)
+        + raw(at("gains", "thrust_range", 0), 0.0013522401873721952) + raw(at("measurement", "xi", 0), -426.8065811676515)
+        + raw(at("measurement", "xi", 1), 366.1683573665721) + step(3),
         "servo_lag_turns": raw(at("gains", "servo_lag"), 0.05) + b"".join(nudge(psi, 2.0) + step(4) for _ in range(4)),
     }
     seeds = {f"{flight}_{config}": header(*CONFIGS[config]) + records

@@ -23,7 +23,7 @@
  *     and two consecutive good steps move delta by at most delta_rate_max dt, plus two ulps of 1 for
  *     the rounding of the clamp (f = 0, delta = 0 when init failed);
  *   - with the envelope on, no step is refused for its thrust (TRI_ERR_THRUST), and a good step's
- *     thrust demand T is within T_max and its reference attitude tilts at most tilt_max (to TOL);
+ *     thrust demand T is within T_max (to TOL) and its reference attitude tilts at most tilt_max (to ANGLE_TOL);
  *   - every tri_real of the controller's state (w onwards: the RISE, observer, filter, lead and servo
  *     states, and init's constants) is finite. */
 #include <float.h>
@@ -44,12 +44,17 @@
 #ifdef TRI_SINGLE_PRECISION
 #define EPS FLT_EPSILON
 #define REAL_MAX FLT_MAX
-#define TOL 1e-5 /* relative tolerance of the envelope's bounds: rounding in tri_real */
+#define TOL 1e-5 /* relative tolerance of the envelope's thrust bound: rounding in tri_real */
 #else
 #define EPS DBL_EPSILON
 #define REAL_MAX DBL_MAX
 #define TOL 1e-9
 #endif
+/* The tilt bound holds to the rounding of the angles, an absolute error: near pi/2 a relative bound on
+   cos(tilt) asks for more than tri_real has (float, tilt_max 1.569: cos off by 1.9e-5 relative while the
+   angle is 2.8e-8 rad, 0.2 ulp, beyond tilt_max; the worst measured was 7.2e-8 rad in float, 2.2e-16 in
+   double). 16 ulps of 1 rad. */
+#define ANGLE_TOL (16 * EPS)
 
 typedef char params_are_flat[sizeof(tri_params) == TRI_N_PARAMS * sizeof(tri_real) ? 1 : -1];
 typedef char gains_are_flat[sizeof(tri_gains) == TRI_N_GAINS * sizeof(tri_real) ? 1 : -1];
@@ -64,6 +69,13 @@ static int all_finite(const tri_real *x, size_t n) {
   for (i = 0; i < n; ++i)
     if (!is_finite(x[i])) return 0;
   return 1;
+}
+
+/* The tilt of the thrust axis z_B from the vertical at roll phi and pitch theta [rad]: cos(tilt) =
+   cos(phi) cos(theta), written as an atan2 that stays accurate at small tilts and near pi/2. */
+static double tilt(tri_real phi, tri_real theta) {
+  const double sp = sin((double)phi), cp = cos((double)phi), st = sin((double)theta), ct = cos((double)theta);
+  return atan2(sqrt(sp * sp + cp * cp * st * st), cp * ct);
 }
 
 static void check(int ok) {
@@ -160,7 +172,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         check(status != TRI_ERR_THRUST);
         if (status == TRI_OK) {
           check(cmd.T <= 3.0 * c.params.f_max * c.gains.thrust_range[1] * (1.0 + TOL));
-          check(cos((double)cmd.eta_d[0]) * cos((double)cmd.eta_d[1]) >= cos((double)c.gains.tilt_max) * (1.0 - TOL));
+          check(tilt(cmd.eta_d[0], cmd.eta_d[1]) <= (double)c.gains.tilt_max + ANGLE_TOL);
         }
       }
       check(all_finite(c.w, (sizeof c - offsetof(tri_controller, w)) / sizeof(tri_real)));
