@@ -10,10 +10,12 @@ walks the same instruction list and writes each operation through a macro (``TRI
 """
 from __future__ import annotations
 
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 
 import casadi as ca
+
+from tririse.core import expr as ex
 
 #: C99 <math.h> functions the printed code may call, as TRI_<NAME>: the double name, or the
 #: name with suffix f in single precision (the template defines the macros from this list).
@@ -126,3 +128,43 @@ def print_body(fn: ca.Function, inputs: Sequence[Port], outputs: Sequence[Port],
     decl = [f"tri_real {', '.join(f'a{i}' for i in sorted(used))};"] if used else []
     return PrintedBody(tuple(indent + line for line in decl + statements),
                        fn.n_instructions(), n_operations(fn), frozenset(read))
+
+
+# C precedence of the operators of core.expr (higher binds tighter).
+_PRECEDENCE = {"or": 1, "and": 2, "==": 3, "<": 4, "<=": 4, ">": 4, ">=": 4, "+": 5, "-": 5, "*": 6, "/": 6}
+_C_LOGIC = {"and": " && ", "or": " || "}
+
+
+def _c_function(name: str) -> str:
+    """isfinite is a C99 macro of either precision; the libm functions go through TRI_<NAME>."""
+    if name == "isfinite":
+        return "isfinite"
+    if name not in MATH_FUNCTIONS:
+        raise UnsupportedOperation(f"no C form for the function {name}")
+    return f"TRI_{name.upper()}"
+
+
+def c_condition(e: ex.Expr, access: Callable[[ex.Var], str]) -> str:
+    """A core.expr tree as a C expression in tri_real, each field read as ``access(var)`` (e.g. p->J[0]).
+    Parentheses where C's precedence needs them, and around && within || (gcc's -Wparentheses)."""
+
+    def operand(child: ex.Expr, parent: int, right: bool = False) -> str:
+        text = c_condition(child, access)
+        own = _PRECEDENCE.get(getattr(child, "op", ""), 99)
+        # the tree's grouping is kept as written: a - (b - c), a / (b * c); floating point is not associative
+        return f"({text})" if own < parent or (right and own == parent) else text
+
+    if isinstance(e, ex.Const):
+        return c_literal(e.value)
+    if isinstance(e, ex.Var):
+        return access(e)
+    if isinstance(e, ex.Call):
+        return f"{_c_function(e.fn)}({c_condition(e.arg, access)})"
+    if isinstance(e, (ex.Binary, ex.Compare)):
+        level = _PRECEDENCE[e.op]
+        return f"{operand(e.left, level)} {e.op} {operand(e.right, level, right=True)}"
+    if isinstance(e, ex.Logic):
+        level = _PRECEDENCE[e.op]
+        return _C_LOGIC[e.op].join(
+            f"({c_condition(t, access)})" if isinstance(t, ex.Logic) else operand(t, level) for t in e.terms)
+    raise TypeError(f"not an expression: {e!r}")

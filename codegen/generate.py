@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,16 +18,17 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
-                                 PAPER_OFF, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
-                                 SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
+from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, GAIN_RULES,
+                                 LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
+                                 PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
+                                 layout_size)
 from tririse.core.params import Vehicle
 from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import PARAMS
 
-from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
+from .c_printer import MATH_FUNCTIONS, Port, c_condition, c_literal, print_body
 from .nonfinite import inputs_to_test, outputs_to_test
 from .outputs import TEMPLATE_DIR, environment, outputs
 from .sympy_casadi import to_casadi
@@ -111,15 +111,6 @@ def _c_params(spec: FunctionSpec) -> str:
     return ", ".join(parts)
 
 
-#: Valid range of each run-time input tri_controller_init checks: C condition on member {x}, which
-#: is also false for NaN and +-Inf.  The parameters' come from core.layout (the loader checks the same).
-_FINITE = "isfinite({x})"
-_GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE,
-               # the extensions' ranges are core.layout.GAIN_RELATIONS, checked after these
-               **{r.field: _FINITE for r in GAIN_RELATIONS}}
-_POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
-
-
 _GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
 
 
@@ -144,35 +135,18 @@ def _filter_fields() -> list[dict]:
 ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
 
 
-def _param_condition(name: str) -> str:
-    """C condition on member {x}: core.layout.param_in_range for parameter field ``name``."""
-    r = PARAM_RANGES.get(name, POSITIVE)
-    assert r.lower == 0.0, "every range starts at 0, where the magnitude bound makes it strict"
-    upper = f"{{x}} < {c_literal(r.upper)}" if math.isfinite(r.upper) else f"{{x}} <= {c_literal(MAGNITUDE_MAX)}"
-    inside = f"{{x}} >= {c_literal(MAGNITUDE_MIN)} && {upper}"
-    return f"{{x}} == TRI_C(0.0) || ({inside})" if r.closed else inside
-
-
-def _c_relation(expr: str, ptr: str = "p", fields=PARAM_FIELDS) -> str:
-    """A core.layout.Relation in C: ptr-> before each field, TRI_C around each literal, TRI_SIN /
-    TRI_COS, && and ||."""
-    names = {f.name for f in fields}
-    c = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: f"{ptr}->{m.group(0)}" if m.group(0) in names else m.group(0), expr)
-    c = re.sub(r"(?<![\w\[.])(\d+\.\d+)", r"TRI_C(\1)", c)
-    return c.replace("sin(", "TRI_SIN(").replace("cos(", "TRI_COS(").replace(" and ", " && ").replace(" or ", " || ")
-
-
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
-    """C statements that return ``status`` when a field of ``ptr`` is out of range."""
+    """C statements that return ``status`` when an entry of a field of ``ptr`` breaks its rule (core.layout's
+    PARAM_RULES, GAIN_RULES: a loop over the entries of a field of size > 1), or a relation fails."""
+    def member(v, index: str = "") -> str:
+        return f"{ptr}->{v.name}" + (index if v.index is None else f"[{v.index}]")
+
     out = []
     for f in fields:
-        cond = rules.get(f.name, _POSITIVE)
-        if f.size == 1:
-            out.append(f"if (!({cond.format(x=f'{ptr}->{f.name}')})) return {status};")
-        else:
-            out.append(f"for (i = 0; i < {f.size}; ++i) if (!({cond.format(x=f'{ptr}->{f.name}[i]')})) "
-                       f"return {status};")
-    return out + [f"if (!({cond})) return {status};" for cond in relations]
+        loop, index = ("", "") if f.size == 1 else (f"for (i = 0; i < {f.size}; ++i) ", "[i]")
+        cond = c_condition(rules[f.name], lambda v: member(v, index))
+        out.append(f"{loop}if (!({cond})) return {status};")
+    return out + [f"if (!({c_condition(r.expr, member)})) return {status};" for r in relations]
 
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
@@ -198,7 +172,7 @@ def input_hash(specs, vehicle: Vehicle) -> str:
         "vehicle": vehicle.vector(),
         # the core.layout tables rendered into the files (a changed default or code is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
-                        GAIN_DEFAULTS, GAIN_RELATIONS, PARAM_RANGES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
+                        GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
                         LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
                       for name in sorted(outputs().values())},
@@ -255,11 +229,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
-                                                  "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, PARAM_RULES, "TRI_ERR_PARAMS", PARAM_RELATIONS),
                "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
-               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
-                                                 [_c_relation(r.expr, "g", GAIN_FIELDS) for r in GAIN_RELATIONS]),
+               "invalid_gains": _validity_checks("g", GAIN_FIELDS, GAIN_RULES, "TRI_ERR_GAINS", GAIN_RELATIONS),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
                "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),
                "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",

@@ -39,3 +39,103 @@ def test_every_math_macro_the_printer_uses_is_defined_by_the_template():
 
     used = {m.lower() for t in _OPS.values() for m in re.findall(r"TRI_([A-Z0-9]+)\(", t)} - {"c"}
     assert used <= set(MATH_FUNCTIONS), used - set(MATH_FUNCTIONS)
+
+
+# --- core.expr conditions: the printed C and core.expr.evaluate decide alike -------------------------------
+def _conditions():
+    """Every condition core.layout declares: (name, offset of its layout in a row, layout, expr).  A row is
+    a params vector, then a gains vector; a rule's Var(field) reads the field's first entry."""
+    from tririse.core import layout
+
+    gains = layout.layout_size(layout.PARAM_FIELDS)
+    out = [(f"param_rule_{n}", 0, layout.PARAM_FIELDS, e) for n, e in layout.PARAM_RULES.items()]
+    out += [(f"gain_rule_{n}", gains, layout.GAIN_FIELDS, e) for n, e in layout.GAIN_RULES.items()]
+    out += [(f"param_relation_{r.field}", 0, layout.PARAM_FIELDS, r.expr) for r in layout.PARAM_RELATIONS]
+    out += [(f"gain_relation_{r.field}", gains, layout.GAIN_FIELDS, r.expr) for r in layout.GAIN_RELATIONS]
+    return out
+
+
+def _row_size():
+    from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, layout_size
+
+    return layout_size(PARAM_FIELDS) + layout_size(GAIN_FIELDS)
+
+
+@pytest.fixture(scope="module")
+def condition_program(tmp_path_factory):
+    """A C program that reads rows of doubles from stdin and prints, per row, 0 or 1 for each condition of
+    _conditions() as codegen.c_printer.c_condition prints it."""
+    import shutil
+    import subprocess
+
+    from tririse.codegen.c_printer import c_condition
+    from tririse.core.layout import layout_slices
+
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        pytest.skip("gcc is not installed")
+    checks = []
+    for name, start, fields, e in _conditions():
+        at = layout_slices(fields)
+        text = c_condition(e, lambda v: f"v[{start + at[v.name].start + (v.index or 0)}]")
+        checks.append(f"    putchar(({text}) ? '1' : '0'); /* {name} */")
+    src = "\n".join(["#include <math.h>", "#include <stdio.h>", "#define TRI_C(x) x", "#define TRI_SIN sin",
+                     "#define TRI_COS cos", "int main(void) {", f"  double v[{_row_size()}];",
+                     "  while (fread(v, sizeof v, 1, stdin) == 1) {", *checks, "    putchar('\\n');", "  }",
+                     "  return 0;", "}", ""])
+    folder = tmp_path_factory.mktemp("conditions")
+    (folder / "conditions.c").write_text(src)
+    exe = folder / "conditions"
+    subprocess.run([gcc, "-std=c99", "-O0", "-Wall", "-Wextra", "-Werror", str(folder / "conditions.c"), "-lm",
+                    "-o", str(exe)], check=True, capture_output=True, text=True)
+    return exe
+
+
+#: Entries on and around every bound the conditions use, and beyond them.
+_EDGES = (0.0, -0.0, 1e-15, 1e-16, 1e15, 2e15, 0.001, 0.0009, 0.0001, 1.0, 1.0000000000000002, 1000.0, 10000.0,
+          1.5707963267948966, 1.5707963267948968, 0.5, 2.0, 3.0, -1.0, float("nan"), float("inf"), float("-inf"))
+
+
+def test_printed_conditions_decide_as_the_evaluator(condition_program):
+    """For rows whose entries sit on and around the bounds, and random ones, the compiled C of each
+    condition of core.layout (through c_condition) and core.expr.evaluate give the same answer."""
+    import struct
+    import subprocess
+
+    from hypothesis import given, settings, strategies as st
+
+    from tririse.core.expr import evaluate
+    from tririse.core.layout import layout_slices
+
+    n = _row_size()
+    entry = st.one_of(st.sampled_from(_EDGES), st.floats(0.0, 4.0), st.floats(allow_nan=True, allow_infinity=True))
+
+    @settings(max_examples=40, deadline=None)
+    @given(st.lists(st.lists(entry, min_size=n, max_size=n), min_size=1, max_size=50))
+    def check(rows):
+        out = subprocess.run([str(condition_program)], input=b"".join(struct.pack(f"<{n}d", *r) for r in rows),
+                             capture_output=True, check=True).stdout.decode().split()
+        for row, bits in zip(rows, out, strict=True):
+            for (name, start, fields, e), bit in zip(_conditions(), bits, strict=True):
+                at = layout_slices(fields)
+                by_name = {f.name: row[start + at[f.name].start] if f.size == 1 or "_rule_" in name
+                           else row[start + at[f.name].start:start + at[f.name].stop] for f in fields}
+                assert bool(evaluate(e, by_name)) == (bit == "1"), (name, row)
+
+    check()
+
+
+def test_conditions_print_the_grouping_of_the_tree():
+    from tririse.codegen.c_printer import c_condition
+    from tririse.core.expr import Var, all_of, any_of, eq, isfinite, sin
+
+    x, y, z = Var("x"), Var("y"), Var("z", 1)
+    name = lambda v: v.name + ("" if v.index is None else f"[{v.index}]")  # noqa: E731
+    assert c_condition(x - (y - z), name) == "x - (y - z[1])"
+    assert c_condition(x - y - z, name) == "x - y - z[1]"
+    assert c_condition(x / (y * 2.0), name) == "x / (y * TRI_C(2.0))"
+    assert c_condition((x + y) * -1.5 <= sin(x), name) == "(x + y) * (-TRI_C(1.5)) <= TRI_SIN(x)"
+    assert c_condition(any_of(eq(x, 0.0), all_of(x >= 1e-15, isfinite(y))), name) == \
+        "x == TRI_C(0.0) || (x >= TRI_C(1e-15) && isfinite(y))"
+    assert c_condition(all_of(any_of(x > 0.0, y > 0.0), z < 1.0), name) == \
+        "(x > TRI_C(0.0) || y > TRI_C(0.0)) && z[1] < TRI_C(1.0)"

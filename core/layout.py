@@ -9,7 +9,10 @@ tables; verify's ctypes mirrors and the numpy oracle read them.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass
+
+from tririse.core.expr import Expr, Fields, Var, all_of, any_of, cos, eq, evaluate, isfinite, sin
 
 
 @dataclass(frozen=True)
@@ -57,6 +60,40 @@ def layout_slices(fields: tuple[Field, ...]) -> dict[str, slice]:
 
 def layout_size(fields: tuple[Field, ...]) -> int:
     return sum(f.size for f in fields)
+
+
+class LayoutError(ValueError):
+    """Values given by field name that do not fit a layout; the message names the field."""
+
+
+def by_field(fields: tuple[Field, ...], values: Mapping[str, object], what: str, noun: str = "value",
+             unused: Collection[str] = (), fill: Callable[[Field, int], object] | None = None) -> list:
+    """The entries of ``values`` (by field name: one entry for a field of size 1, else a sequence of its
+    size) in the order of ``fields``: the one way a by-name table becomes a flat vector.  A field in
+    ``unused`` has no value; its entries are ``fill(field, i)``.  ``what`` starts every error."""
+    names = [f.name for f in fields]
+    for name in unused:
+        if name not in names:
+            raise LayoutError(f"{what}: '{name}' is declared unused but is not a field ({', '.join(names)})")
+    for name in values:
+        if name not in names:
+            raise LayoutError(f"{what}: {noun} bound to '{name}', which is not a field ({', '.join(names)})")
+    out = []
+    for f in fields:
+        if f.name in unused:
+            if f.name in values:
+                raise LayoutError(f"{what}: field '{f.name}' is declared unused but has a {noun}")
+            out += [fill(f, i) for i in range(f.size)]
+            continue
+        if f.name not in values:
+            raise LayoutError(f"{what}: field '{f.name}' has no {noun} and is not declared unused")
+        value = values[f.name]
+        # a sized value (tuple, list, sympy or numpy matrix) holds the entries, anything else is the one entry
+        entries = list(value) if hasattr(value, "__len__") and not isinstance(value, str) else [value]
+        if len(entries) != f.size:
+            raise LayoutError(f"{what}: field '{f.name}' has {f.size} entries, got {len(entries)} {noun}s")
+        out += entries
+    return out
 
 
 # Controller interface (Eqs. 17-39).  The measurement is the plant state (STATE_FIELDS).
@@ -210,21 +247,26 @@ PITCH_LIMIT_DEG = 85.0
 @dataclass(frozen=True)
 class Range:
     """The valid values of one parameter field (each entry of J alike), in the struct's units:
-    ``lower`` < x (or <= x with ``closed``, which also admits 0), x < ``upper``, and a non-zero x has
-    a magnitude within [MAGNITUDE_MIN, MAGNITUDE_MAX]."""
+    0 < x (or 0 <= x with ``closed``), x < ``upper``, and a non-zero x has a magnitude within
+    [MAGNITUDE_MIN, MAGNITUDE_MAX]."""
 
-    lower: float = 0.0
     closed: bool = False
     upper: float = math.inf
+
+    def rule(self, x: Expr) -> Expr:
+        """The range as a condition on the entry ``x``, false for NaN and +-Inf (every comparison is)."""
+        upper = x < self.upper if math.isfinite(self.upper) else x <= MAGNITUDE_MAX
+        inside = all_of(x >= MAGNITUDE_MIN, upper)  # the lower magnitude bound makes 0 < x strict
+        return any_of(eq(x, 0.0), inside) if self.closed else inside
 
 
 @dataclass(frozen=True)
 class Relation:
-    """A condition across parameter fields: ``expr`` is valid Python and, with p-> before each field
-    and TRI_ before sin/cos, valid C (codegen renders it into tri_controller_init)."""
+    """A condition across the fields of a struct (core.expr): evaluated by the loaders, printed into
+    tri_controller_init by codegen."""
 
     field: str  # the field an error names
-    expr: str
+    expr: Expr
     why: str
 
 
@@ -240,55 +282,72 @@ PARAM_RANGES: dict[str, Range] = {
     "f_max": Range(closed=True),  # positive through the relation f_max > f_min, which names the cause
 }
 POSITIVE = Range()
+_p = Fields(PARAM_FIELDS)
 PARAM_RELATIONS: tuple[Relation, ...] = (
-    Relation("J", "J[0] <= J[1] + J[2] and J[1] <= J[0] + J[2] and J[2] <= J[0] + J[1]",
+    Relation("J", all_of(_p.J[0] <= _p.J[1] + _p.J[2], _p.J[1] <= _p.J[0] + _p.J[2], _p.J[2] <= _p.J[0] + _p.J[1]),
              "violates the triangle inequality of a rigid body"),
-    Relation("f_max", "f_max > f_min", "must exceed f_min"),
-    Relation("delta_max", "k * sin(delta_max) < l3 * cos(delta_max)",
+    Relation("f_max", _p.f_max > _p.f_min, "must exceed f_min"),
+    Relation("delta_max", _p.k * sin(_p.delta_max) < _p.l3 * cos(_p.delta_max),
              "k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts "
              "(derive.allocation.pitch_lever)"),
     # f_min / f_max in [0, 1) keeps every product within two parameters' magnitude (no float overflow)
-    Relation("f_min", "f_min / f_max * 2.0 * l * sin(alpha) <= l3 * cos(delta_max) - k * sin(delta_max) and "
-             "f_min / f_max * (l3 + k) <= 2.0 * l * sin(alpha)",
+    Relation("f_min", all_of(_p.f_min / _p.f_max * 2.0 * _p.l * sin(_p.alpha)
+                             <= _p.l3 * cos(_p.delta_max) - _p.k * sin(_p.delta_max),
+                             _p.f_min / _p.f_max * (_p.l3 + _p.k) <= 2.0 * _p.l * sin(_p.alpha)),
              "is so close to f_max that no thrusts balance the pitch torque at some servo angle "
              "(the saturating allocation needs lambda = 0 to fit)"),
 )
 
 
-#: Conditions on the gains beyond the paper's (K_xi finite, h >= 0, alpha, beta, k_s > 0): valid
-#: Python and, with g-> before each field and TRI_C around each literal, valid C; checked in order.
+_g = Fields(GAIN_FIELDS)
+#: Conditions on the gains beyond the paper's (GAIN_RULES), checked in order after those.
 GAIN_RELATIONS: tuple[Relation, ...] = (
-    Relation("envelope", "envelope == 0.0 or envelope == 1.0", "must be 0 (off) or 1 (on)"),
-    Relation("tilt_max", "tilt_max > 0.0 and tilt_max < 1.5707963267948966",
+    Relation("envelope", any_of(eq(_g.envelope, 0.0), eq(_g.envelope, 1.0)), "must be 0 (off) or 1 (on)"),
+    Relation("tilt_max", all_of(_g.tilt_max > 0.0, _g.tilt_max < math.pi / 2),
              "must lie strictly between 0 and pi/2 (90 deg)"),
     # T_min >= 0.001 keeps the lowest vertical acceleration T_min / m a normal number for every
     # vehicle (a subnormal T_min made it 0, and a level descent a refused thrust: the fuzzer)
-    Relation("thrust_range", "thrust_range[0] >= 0.001 and thrust_range[1] <= 1.0 and "
-             "thrust_range[0] < thrust_range[1] * cos(tilt_max)",
+    Relation("thrust_range", all_of(_g.thrust_range[0] >= 0.001, _g.thrust_range[1] <= 1.0,
+                                    _g.thrust_range[0] < _g.thrust_range[1] * cos(_g.tilt_max)),
              "must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
     # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
-    Relation("observer", "observer >= 0.0 and observer <= 1000.0", "must lie in [0, 1000] rad/s"),
+    Relation("observer", all_of(_g.observer >= 0.0, _g.observer <= 1000.0), "must lie in [0, 1000] rad/s"),
     # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
-    Relation("filter_hz", " and ".join(f"filter_hz[{i}] >= 0.0 and filter_hz[{i}] <= 10000.0" for i in range(len(STATE_FIELDS))),
+    Relation("filter_hz", all_of(*(all_of(_g.filter_hz[i] >= 0.0, _g.filter_hz[i] <= 10000.0)
+                                   for i in range(len(STATE_FIELDS)))),
              "must each lie in [0, 10000] Hz"),
     # tau_f >= 0.1 ms bounds the lead's gain tau_m / tau_f to 10^4 (a subnormal tau_f made it Inf: the fuzzer)
-    Relation("motor_lead", "motor_lead[0] >= 0.0 and motor_lead[0] <= 1.0 and motor_lead[1] >= 0.0001 and "
-             "motor_lead[1] <= 1.0", "must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s"),
-    Relation("servo_lag", "servo_lag >= 0.0 and servo_lag <= 1.0", "must lie in [0, 1] s"),
+    Relation("motor_lead", all_of(_g.motor_lead[0] >= 0.0, _g.motor_lead[0] <= 1.0, _g.motor_lead[1] >= 0.0001,
+                                  _g.motor_lead[1] <= 1.0), "must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s"),
+    Relation("servo_lag", all_of(_g.servo_lag >= 0.0, _g.servo_lag <= 1.0), "must lie in [0, 1] s"),
 )
+
+
+def _gain_rule(name: str) -> Expr:
+    x = Var(name)
+    if name == "h":
+        return all_of(x >= 0.0, isfinite(x))
+    if name == "K_xi" or any(r.field == name for r in GAIN_RELATIONS):
+        return isfinite(x)
+    return all_of(x > 0.0, isfinite(x))
+
+
+#: The rule each entry of a field must satisfy, as a condition on Var(field) standing for the entry (every
+#: entry of J, K_xi alike); tri_controller_init checks them in layout order, then the relations.  Gains:
+#: the paper's K_xi finite, h >= 0, alpha, beta, k_s > 0; the extensions' fields finite (then their
+#: GAIN_RELATIONS).
+PARAM_RULES: dict[str, Expr] = {f.name: PARAM_RANGES.get(f.name, POSITIVE).rule(Var(f.name)) for f in PARAM_FIELDS}
+GAIN_RULES: dict[str, Expr] = {f.name: _gain_rule(f.name) for f in GAIN_FIELDS}
 
 
 def param_in_range(name: str, x: float) -> bool:
     """Whether x is a valid value of parameter field ``name`` (False for NaN and +-Inf)."""
-    r = PARAM_RANGES.get(name, POSITIVE)
-    if r.closed and x == 0.0:
-        return True
-    return (x > r.lower) and x < r.upper and MAGNITUDE_MIN <= abs(x) <= MAGNITUDE_MAX
+    return bool(evaluate(PARAM_RULES[name], {name: x}))
 
 
 def relation_holds(rel: Relation, values: dict) -> bool:
-    """Whether ``rel`` holds for the parameter fields ``values`` (by name, in the struct's units)."""
-    return bool(eval(rel.expr, {"__builtins__": {}, "sin": math.sin, "cos": math.cos}, dict(values)))  # noqa: S307
+    """Whether ``rel`` holds for the fields ``values`` (by name, in the struct's units)."""
+    return bool(evaluate(rel.expr, values))
 
 
 def gain_violation(values: dict) -> Relation | None:

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from tririse.core.files import MAX_TOML_NESTING, Unreadable, read_regular, toml_nesting, tree_depth
 from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, POSITIVE, \
-    Relation, first_violation
+    Relation, by_field, first_violation
 
 
 class InputError(ValueError):
@@ -48,11 +48,7 @@ class Vehicle:
 
     def vector(self) -> list[float]:
         """The flat run-time parameter vector (J expanded), in PARAM_FIELDS order."""
-        out = []
-        for f in PARAM_FIELDS:
-            value = getattr(self, f.name)
-            out += list(value) if f.size > 1 else [value]
-        return out
+        return by_field(PARAM_FIELDS, asdict(self), "Vehicle")
 
 
 # TOML key of each struct field: the angles are given in degrees, the rest as the struct stores them.
@@ -84,10 +80,10 @@ _AXES = ("Jxx", "Jyy", "Jzz")
 def _range_error(name: str, x: float) -> str:
     """Why x (in the struct's units) is outside the range of parameter field ``name``."""
     r = PARAM_RANGES.get(name, POSITIVE)
-    inside = (x > r.lower or (r.closed and x >= r.lower)) and x < r.upper
+    inside = (x > 0.0 or (r.closed and x >= 0.0)) and x < r.upper
     if not inside and math.isfinite(r.upper):
         upper = math.degrees(r.upper) if name in _DEGREES else r.upper
-        return f"must lie in ({r.lower:g}, {upper:g})" + (" degrees" if name in _DEGREES else "")
+        return f"must lie in (0, {upper:g})" + (" degrees" if name in _DEGREES else "")
     if not inside:
         return "must not be negative" if r.closed else "must be positive"
     return (f"= {x:g} is outside the magnitudes [{MAGNITUDE_MIN:g}, {MAGNITUDE_MAX:g}] that float "

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:8645730977b821de6b423df17a2b87ed144d29119222e44c06b961ec866860cf
+ * Input hash: sha256:97343f6f849fa5c9b234a5c1d4e662dfc1acd9191af64a5a2df5ecce78a3649a
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -1,0 +1,37 @@
+import pytest
+
+from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, PARAM_RELATIONS, Field, LayoutError, by_field,
+                                 first_violation, layout_size, param_in_range)
+
+FIELDS = (Field("K", 2, "1/s", ""), Field("t", 1, "s", ""), Field("spare", 1, "-", ""))
+
+
+def test_by_field_orders_by_the_layout_not_by_the_mapping():
+    assert by_field(FIELDS, {"t": 3.0, "K": (1.0, 2.0)}, "x", unused=("spare",), fill=lambda f, i: None) == \
+        [1.0, 2.0, 3.0, None]
+    assert len(by_field(GAIN_FIELDS, GAIN_DEFAULTS, "GAIN_DEFAULTS")) == layout_size(GAIN_FIELDS)
+
+
+@pytest.mark.parametrize("values, unused, message", [
+    ({"K": (1.0, 2.0), "t": 3.0}, (), "x: field 'spare' has no value and is not declared unused"),
+    ({"K": (1.0, 2.0), "t": 3.0, "spare": 0.0, "T": 1.0}, (), "x: value bound to 'T', which is not a field"),
+    ({"K": (1.0,), "t": 3.0, "spare": 0.0}, (), "x: field 'K' has 2 entries, got 1 values"),
+    ({"K": (1.0, 2.0), "t": (3.0, 4.0), "spare": 0.0}, (), "x: field 't' has 1 entries, got 2 values"),
+    ({"K": (1.0, 2.0), "t": 3.0, "spare": 0.0}, ("spare",), "x: field 'spare' is declared unused but has a value"),
+    ({"K": (1.0, 2.0), "t": 3.0}, ("spare", "tau"), "x: 'tau' is declared unused but is not a field"),
+])
+def test_by_field_names_the_field_of_each_mistake(values, unused, message):
+    with pytest.raises(LayoutError, match="^" + message.replace("(", r"\(").replace(")", r"\)")):
+        by_field(FIELDS, values, "x", unused=unused, fill=lambda f, i: 0.0)
+
+
+def test_param_ranges_and_relations_evaluate_as_declared(paper_vehicle):
+    values = {f: getattr(paper_vehicle, f) for f in ("m", "g", "J", "l", "l3", "alpha", "k", "f_min", "f_max",
+                                                      "delta_max", "delta_rate_max")}
+    assert first_violation(values) is None
+    assert param_in_range("f_min", 0.0) and not param_in_range("m", 0.0) and not param_in_range("m", float("nan"))
+    assert not param_in_range("alpha", 1.5707963267948966) and param_in_range("alpha", 1.5707963267948963)
+    assert first_violation({**values, "f_max": values["f_min"]}) is next(r for r in PARAM_RELATIONS
+                                                                         if r.field == "f_max")
+    assert first_violation({**values, "J": (1.0, 0.1, 0.1)}).field == "J"
+    assert first_violation({**values, "m": -1.0}) == ("m", 0, -1.0)
