@@ -21,12 +21,11 @@ import tririse
 from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, GAIN_RULES,
                                  LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
                                  PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
-                                 layout_size)
+                                 GAIN_SIZES, by_field, layout_size)
 from tririse.core.params import Vehicle
 from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
-from tririse.derive.model import FunctionSpec, model_functions
-from tririse.derive.symbols import PARAMS
+from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 
 from .c_printer import MATH_FUNCTIONS, Port, c_condition, c_literal, print_body
 from .nonfinite import inputs_to_test, outputs_to_test
@@ -111,15 +110,12 @@ def _c_params(spec: FunctionSpec) -> str:
     return ", ".join(parts)
 
 
-_GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
-
-
 def _paper_off_doc() -> str:
     """core.layout.PAPER_OFF in words: each field whole, or its entries."""
     entries: dict[str, list[int]] = {}
     for name, i in PAPER_OFF:
         entries.setdefault(name, []).append(i)
-    return ", ".join(name if len(idx) == _GAIN_SIZE[name] else ", ".join(f"{name}[{i}]" for i in idx)
+    return ", ".join(name if len(idx) == GAIN_SIZES[name] else ", ".join(f"{name}[{i}]" for i in idx)
                      for name, idx in entries.items())
 
 
@@ -151,10 +147,9 @@ def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
     """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse over all outputs."""
-    sx_p = ca.SX.sym("p", len(PARAMS))
+    sx_p = ca.SX.sym("p", PARAMS.size)
     sx_in = [ca.SX.sym(a.name, a.size) for a in spec.inputs]
-    outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in),
-                     spec.bindings)
+    outs = to_casadi(spec.output_exprs, (PARAMS.entries, *spec.input_symbols), (sx_p, *sx_in), spec.bindings)
     outs = ca.cse(outs)  # jointly, so that subexpressions stay shared across outputs
     return ca.Function(f"tri_{spec.name}", [sx_p, *sx_in], outs,
                        ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
@@ -194,7 +189,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle)
-    params = _members("p", PARAM_FIELDS)
+    params = _members(PARAMS.name, PARAMS.fields)
     functions, stats = [], []
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
@@ -239,11 +234,11 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "motor_lead": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["motor_lead"]),
                "servo_lag": f"{GAIN_DEFAULTS['servo_lag'][0]:g}",
                "gain_relations": GAIN_RELATIONS, "param_relations": PARAM_RELATIONS, "paper_off_doc": _paper_off_doc(),
-               "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
+               "paper_off": [f"c->gains.{name}" + (f"[{i}]" if GAIN_SIZES[name] > 1 else "") for name, i in PAPER_OFF],
                "filter_fields": _filter_fields(),
                "filter_terms": [t for f in _filter_fields() for t in f["terms"]],
                "gain_defaults": [(member, c_literal(value)) for member, value in zip(
-                   _members("g", GAIN_FIELDS), [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]], strict=True)],
+                   _members("g", GAIN_FIELDS), by_field(GAIN_FIELDS, GAIN_DEFAULTS, "GAIN_DEFAULTS"), strict=True)],
                "measurement_terms": _members("y", STATE_FIELDS),
                "reference_terms": _members("r", REFERENCE_FIELDS),
                "command_terms": _members("cmd", COMMAND_FIELDS),

@@ -166,6 +166,10 @@ def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
     ``bindings`` are (symbols, expressions) pairs converted in order; each symbol then stands for
     its converted expression, so a stage used by several outputs is built once.  Every stage and
     the outputs go through ``_simplified`` first."""
+    for mat, sx in zip(inputs, sx_inputs, strict=True):
+        # each input matrix is a port's entries in its layout (derive.ports), as long as its SX vector
+        if len(mat) != sx.numel():
+            raise ValueError(f"an input of {len(mat)} symbols against an SX input of {sx.numel()} entries")
     symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs) for i, sym in enumerate(mat)}
     bridge = Bridge(symbol_map)
 

@@ -90,3 +90,25 @@ def test_a_changed_default_or_code_of_the_layout_changes_the_input_hash(monkeypa
     before = gen.input_hash(specs, paper_vehicle)
     monkeypatch.setattr(gen, "GAIN_DEFAULTS", {**gen.GAIN_DEFAULTS, "observer": (5.0,)})
     assert gen.input_hash(specs, paper_vehicle) != before
+
+
+def test_a_reordered_gain_table_reads_the_same_members(monkeypatch):
+    """The symbols of tri_gains are bound by field name (derive.ports): reversing the field table leaves the
+    body of tri_envelope_limits reading the same members (by position, it would read others)."""
+    from tririse.codegen import generate as gen
+    from tririse.codegen.c_printer import Port
+    from tririse.core import layout
+    from tririse.derive import controller, envelope, ports
+    from tririse.derive.model import PARAMS, FunctionSpec
+
+    def body() -> str:
+        spec = FunctionSpec("envelope_limits", "Not in the paper: test", "test", (controller.gains(),),
+                            (ports.array("limits", "-", "", envelope.limits()),))
+        return "\n".join(gen.print_body(gen.casadi_function(spec), [Port(gen._members("p", PARAMS.fields)),
+                                                                    *gen._ports(spec.inputs, False)],
+                                        gen._ports(spec.outputs, True)).lines)
+
+    before = body()
+    assert "gains->tilt_max" in before and "gains->thrust_range[1]" in before
+    monkeypatch.setattr(layout, "GAIN_FIELDS", tuple(reversed(layout.GAIN_FIELDS)))
+    assert body() == before

@@ -151,6 +151,8 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     # off: the controller cannot know the servo's time constant (docs/scenarios.md, tririse servo)
     "servo_lag": (0.0,),
 }
+#: The number of entries of each gain field, by name.
+GAIN_SIZES = {f.name: f.size for f in GAIN_FIELDS}
 #: The gain entries TRI_LAW_PAPER sets to 0 at init (field, entry), which switches every extension
 #: off and leaves the paper's controller exactly.
 PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0), *(("filter_hz", i) for i in range(len(STATE_FIELDS))),

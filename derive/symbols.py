@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+from tririse.core.layout import PARAM_FIELDS, STATE_FIELDS, by_field
+
 
 # --- Symbols -------------------------------------------------------------------------------
 m, g = sp.symbols("m g", positive=True)
@@ -18,8 +20,11 @@ alpha = sp.Symbol("alpha", positive=True)
 f_min = sp.Symbol(r"f_\min", nonnegative=True)
 f_max, delta_max, delta_rate_max = sp.symbols(r"f_\max \delta_\max \dot{\delta}_\max", positive=True)
 
-#: Parameter symbols in the order of PARAM_FIELDS (J expands to its three entries).
-PARAMS: tuple[sp.Symbol, ...] = (m, g, Jxx, Jyy, Jzz, l, l3, alpha, k, f_min, f_max, delta_max, delta_rate_max)
+#: The parameter symbols by field of PARAM_FIELDS (struct tri_params).
+PARAM_SYMBOLS = {"m": m, "g": g, "J": (Jxx, Jyy, Jzz), "l": l, "l3": l3, "alpha": alpha, "k": k, "f_min": f_min,
+                 "f_max": f_max, "delta_max": delta_max, "delta_rate_max": delta_rate_max}
+#: ... flattened in the order of PARAM_FIELDS (J expands to its three entries): the run-time parameter vector.
+PARAMS: tuple[sp.Symbol, ...] = tuple(by_field(PARAM_FIELDS, PARAM_SYMBOLS, "tri_params p", "symbol"))
 J = sp.diag(Jxx, Jyy, Jzz)
 
 phi, theta, psi = sp.symbols("phi theta psi", real=True)
@@ -45,23 +50,25 @@ torque_body = sp.Matrix(sp.symbols("tau_B1:4", real=True))
 T = sp.Symbol("T", real=True)
 tau = sp.Matrix(sp.symbols(r"\tau_\phi \tau_\theta \tau_\psi", real=True))
 
-#: The plant state vector, in the order of STATE_FIELDS.
-x_state = sp.Matrix.vstack(xi, xi_dot, eta, omega_body)
+#: The plant state by field of STATE_FIELDS (struct tri_measurement), and as the state vector in that order.
+STATE_SYMBOLS = {"xi": xi, "xi_dot": xi_dot, "eta": eta, "omega_body": omega_body}
+x_state = sp.Matrix(by_field(STATE_FIELDS, STATE_SYMBOLS, "state x", "symbol"))
 
 #: Virtual control of the position loop, Eq. (22) [m/s^2], and the reference attitude.
 v_ctrl = sp.Matrix(sp.symbols("v_x v_y v_z", real=True))
 phi_d, theta_d, psi_d = sp.symbols(r"\phi_d \theta_d \psi_d", real=True)
 eta_d = sp.Matrix([phi_d, theta_d, psi_d])
 
-#: Position-loop reference, in the order of REFERENCE_FIELDS.
+#: Position-loop reference, by field of REFERENCE_FIELDS (struct tri_reference).
 xi_d = sp.Matrix(sp.symbols("x_d y_d z_d", real=True))
 xi_d_dot = sp.Matrix(sp.symbols(r"\dot{x}_d \dot{y}_d \dot{z}_d", real=True))
 xi_d_ddot = sp.Matrix(sp.symbols(r"\ddot{x}_d \ddot{y}_d \ddot{z}_d", real=True))
 xi_d_dddot = sp.Matrix(sp.symbols(r"\dddot{x}_d \dddot{y}_d \dddot{z}_d", real=True))
 psi_d_dot = sp.Symbol(r"\dot{\psi}_d", real=True)
-reference = sp.Matrix.vstack(xi_d, xi_d_dot, xi_d_ddot, xi_d_dddot, sp.Matrix([psi_d, psi_d_dot]))
+REFERENCE_SYMBOLS = {"xi_d": xi_d, "xi_d_dot": xi_d_dot, "xi_d_ddot": xi_d_ddot, "xi_d_dddot": xi_d_dddot,
+                     "psi_d": psi_d, "psi_d_dot": psi_d_dot}
 
-#: Gains, in the order of GAIN_FIELDS.
+#: Gains of the paper (fields of GAIN_FIELDS: K_xi, alpha, beta, k_s, h).
 K_xi = sp.Matrix(3, 6, sp.symbols("K_1:19", real=True))
 alpha_eta = sp.Matrix(sp.symbols(r"\alpha_\phi \alpha_\theta \alpha_\psi", positive=True))
 beta_eta = sp.Matrix(sp.symbols(r"\beta_\phi \beta_\theta \beta_\psi", positive=True))
@@ -84,7 +91,7 @@ A_inv = sp.Matrix(4, 4, sp.symbols("Ainv_1:17", real=True))
 #: The tail's side force f_3 sin(delta) [N] (along -y_B) of the previous command.
 side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)
 
-#: Extensions beyond the paper (derive.envelope, derive.observer), gains in the order of GAIN_FIELDS.
+#: Extensions beyond the paper (derive.envelope, derive.observer): the gains envelope, tilt_max, observer.
 envelope_on, tilt_max, observer_bandwidth = sp.symbols(r"e_\mathrm{env} \theta_\max \omega_o", nonnegative=True)
 thrust_range = sp.Matrix(sp.symbols(r"\bar{T}_\min \bar{T}_\max", positive=True))
 #: What tri_controller_init derives from them: the vertical acceleration range [c_lo, c_top] of the
@@ -98,5 +105,9 @@ d_obs = sp.Matrix(sp.symbols(r"\hat{d}_x \hat{d}_y \hat{d}_z", real=True))
 thrust_prev = sp.Symbol(r"T_\mathrm{prev}", real=True)
 fresh = sp.Symbol("fresh", real=True)
 
-gains = sp.Matrix.vstack(sp.Matrix(list(K_xi)), alpha_eta, beta_eta, k_s, h_eta,
-                         sp.Matrix([envelope_on, tilt_max]), thrust_range, sp.Matrix([observer_bandwidth]))
+#: The gain symbols by field of GAIN_FIELDS (struct tri_gains); K_xi row-major.
+GAIN_SYMBOLS = {"K_xi": K_xi, "alpha": alpha_eta, "beta": beta_eta, "k_s": k_s, "h": h_eta, "envelope": envelope_on,
+                "tilt_max": tilt_max, "thrust_range": thrust_range, "observer": observer_bandwidth}
+#: The gains no derived expression reads: the measurement filter, the motor lead and the servo lag live in
+#: the hand-written tri_controller_step (codegen/templates/tricopter.in.c).
+GAINS_UNUSED = ("filter_hz", "motor_lead", "servo_lag")

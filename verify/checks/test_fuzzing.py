@@ -95,3 +95,13 @@ def test_a_fuzzer_started_from_a_large_process_is_not_out_of_memory_at_once(gene
               "assert r.ok, r.log[-2000:]\n")
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]
+
+
+def test_the_committed_seeds_are_those_the_layout_produces():
+    """The hand-made seeds address v by field name (fuzzing.at, from core.layout); a field added to a struct
+    shifts the positions they encode, and this names the seeds to rewrite with `tririse fuzz --write-seeds`."""
+    for target, seeds in (("controller_step", fuzzing.controller_seeds()), ("wrench_inverse", fuzzing.wrench_seeds())):
+        committed = {p.name.removeprefix("seed_"): p.read_bytes() for p in fuzzing.corpus_dir(target).glob("seed_*")}
+        stale = sorted(name for name in set(seeds) | set(committed) if seeds.get(name) != committed.get(name))
+        assert not stale, f"{target}: {len(stale)} seeds differ from the layout's, e.g. {stale[:5]}; " \
+                          "run `tririse fuzz --write-seeds`"
