@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,16 +18,16 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN,
-                                 PAPER_OFF, PARAM_FIELDS, PARAM_RANGES, PARAM_RELATIONS, PITCH_LIMIT_DEG, POSITIVE, REFERENCE_FIELDS,
-                                 SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS, layout_size)
+from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, GAIN_RULES,
+                                 LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
+                                 PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
+                                 GAIN_SIZES, by_field, layout_size)
 from tririse.core.params import Vehicle
 from tririse.derive import errata, report
 from tririse.derive.controller import controller_functions
-from tririse.derive.model import FunctionSpec, model_functions
-from tririse.derive.symbols import PARAMS
+from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 
-from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
+from .c_printer import MATH_FUNCTIONS, Port, c_condition, c_literal, print_body
 from .nonfinite import inputs_to_test, outputs_to_test
 from .outputs import TEMPLATE_DIR, environment, outputs
 from .sympy_casadi import to_casadi
@@ -111,24 +110,12 @@ def _c_params(spec: FunctionSpec) -> str:
     return ", ".join(parts)
 
 
-#: Valid range of each run-time input tri_controller_init checks: C condition on member {x}, which
-#: is also false for NaN and +-Inf.  The parameters' come from core.layout (the loader checks the same).
-_FINITE = "isfinite({x})"
-_GAIN_VALID = {"K_xi": _FINITE, "h": "{x} >= TRI_C(0.0) && " + _FINITE,
-               # the extensions' ranges are core.layout.GAIN_RELATIONS, checked after these
-               **{r.field: _FINITE for r in GAIN_RELATIONS}}
-_POSITIVE = "{x} > TRI_C(0.0) && " + _FINITE
-
-
-_GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
-
-
 def _paper_off_doc() -> str:
     """core.layout.PAPER_OFF in words: each field whole, or its entries."""
     entries: dict[str, list[int]] = {}
     for name, i in PAPER_OFF:
         entries.setdefault(name, []).append(i)
-    return ", ".join(name if len(idx) == _GAIN_SIZE[name] else ", ".join(f"{name}[{i}]" for i in idx)
+    return ", ".join(name if len(idx) == GAIN_SIZES[name] else ", ".join(f"{name}[{i}]" for i in idx)
                      for name, idx in entries.items())
 
 
@@ -144,43 +131,25 @@ def _filter_fields() -> list[dict]:
 ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
 
 
-def _param_condition(name: str) -> str:
-    """C condition on member {x}: core.layout.param_in_range for parameter field ``name``."""
-    r = PARAM_RANGES.get(name, POSITIVE)
-    assert r.lower == 0.0, "every range starts at 0, where the magnitude bound makes it strict"
-    upper = f"{{x}} < {c_literal(r.upper)}" if math.isfinite(r.upper) else f"{{x}} <= {c_literal(MAGNITUDE_MAX)}"
-    inside = f"{{x}} >= {c_literal(MAGNITUDE_MIN)} && {upper}"
-    return f"{{x}} == TRI_C(0.0) || ({inside})" if r.closed else inside
-
-
-def _c_relation(expr: str, ptr: str = "p", fields=PARAM_FIELDS) -> str:
-    """A core.layout.Relation in C: ptr-> before each field, TRI_C around each literal, TRI_SIN /
-    TRI_COS, && and ||."""
-    names = {f.name for f in fields}
-    c = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: f"{ptr}->{m.group(0)}" if m.group(0) in names else m.group(0), expr)
-    c = re.sub(r"(?<![\w\[.])(\d+\.\d+)", r"TRI_C(\1)", c)
-    return c.replace("sin(", "TRI_SIN(").replace("cos(", "TRI_COS(").replace(" and ", " && ").replace(" or ", " || ")
-
-
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
-    """C statements that return ``status`` when a field of ``ptr`` is out of range."""
+    """C statements that return ``status`` when an entry of a field of ``ptr`` breaks its rule (core.layout's
+    PARAM_RULES, GAIN_RULES: a loop over the entries of a field of size > 1), or a relation fails."""
+    def member(v, index: str = "") -> str:
+        return f"{ptr}->{v.name}" + (index if v.index is None else f"[{v.index}]")
+
     out = []
     for f in fields:
-        cond = rules.get(f.name, _POSITIVE)
-        if f.size == 1:
-            out.append(f"if (!({cond.format(x=f'{ptr}->{f.name}')})) return {status};")
-        else:
-            out.append(f"for (i = 0; i < {f.size}; ++i) if (!({cond.format(x=f'{ptr}->{f.name}[i]')})) "
-                       f"return {status};")
-    return out + [f"if (!({cond})) return {status};" for cond in relations]
+        loop, index = ("", "") if f.size == 1 else (f"for (i = 0; i < {f.size}; ++i) ", "[i]")
+        cond = c_condition(rules[f.name], lambda v: member(v, index))
+        out.append(f"{loop}if (!({cond})) return {status};")
+    return out + [f"if (!({c_condition(r.expr, member)})) return {status};" for r in relations]
 
 
 def casadi_function(spec: FunctionSpec) -> ca.Function:
     """The SX function (params, *inputs) -> outputs of a spec, after casadi.cse over all outputs."""
-    sx_p = ca.SX.sym("p", len(PARAMS))
+    sx_p = ca.SX.sym("p", PARAMS.size)
     sx_in = [ca.SX.sym(a.name, a.size) for a in spec.inputs]
-    outs = to_casadi(spec.output_exprs, (sp.Matrix(PARAMS), *spec.input_symbols), (sx_p, *sx_in),
-                     spec.bindings)
+    outs = to_casadi(spec.output_exprs, (PARAMS.entries, *spec.input_symbols), (sx_p, *sx_in), spec.bindings)
     outs = ca.cse(outs)  # jointly, so that subexpressions stay shared across outputs
     return ca.Function(f"tri_{spec.name}", [sx_p, *sx_in], outs,
                        ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
@@ -198,7 +167,7 @@ def input_hash(specs, vehicle: Vehicle) -> str:
         "vehicle": vehicle.vector(),
         # the core.layout tables rendered into the files (a changed default or code is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
-                        GAIN_DEFAULTS, GAIN_RELATIONS, PARAM_RANGES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
+                        GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
                         LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
         "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
                       for name in sorted(outputs().values())},
@@ -220,7 +189,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle)
-    params = _members("p", PARAM_FIELDS)
+    params = _members(PARAMS.name, PARAMS.fields)
     functions, stats = [], []
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
@@ -255,11 +224,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
-                                                  "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, PARAM_RULES, "TRI_ERR_PARAMS", PARAM_RELATIONS),
                "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
-               "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
-                                                 [_c_relation(r.expr, "g", GAIN_FIELDS) for r in GAIN_RELATIONS]),
+               "invalid_gains": _validity_checks("g", GAIN_FIELDS, GAIN_RULES, "TRI_ERR_GAINS", GAIN_RELATIONS),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
                "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),
                "observer": f"{GAIN_DEFAULTS['observer'][0]:g}",
@@ -267,11 +234,11 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "motor_lead": ", ".join(f"{x:g}" for x in GAIN_DEFAULTS["motor_lead"]),
                "servo_lag": f"{GAIN_DEFAULTS['servo_lag'][0]:g}",
                "gain_relations": GAIN_RELATIONS, "param_relations": PARAM_RELATIONS, "paper_off_doc": _paper_off_doc(),
-               "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
+               "paper_off": [f"c->gains.{name}" + (f"[{i}]" if GAIN_SIZES[name] > 1 else "") for name, i in PAPER_OFF],
                "filter_fields": _filter_fields(),
                "filter_terms": [t for f in _filter_fields() for t in f["terms"]],
                "gain_defaults": [(member, c_literal(value)) for member, value in zip(
-                   _members("g", GAIN_FIELDS), [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]], strict=True)],
+                   _members("g", GAIN_FIELDS), by_field(GAIN_FIELDS, GAIN_DEFAULTS, "GAIN_DEFAULTS"), strict=True)],
                "measurement_terms": _members("y", STATE_FIELDS),
                "reference_terms": _members("r", REFERENCE_FIELDS),
                "command_terms": _members("cmd", COMMAND_FIELDS),
