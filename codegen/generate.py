@@ -3,7 +3,8 @@
 derive/ (sympy) -> codegen.sympy_casadi (SX graph, casadi.cse) -> codegen.c_printer (C body)
 -> jinja2 templates (codegen/templates/<output>.in.<ext>) with StrictUndefined.
 Output is a pure function of the derivation, the parameter defaults, the templates and the
-pinned casadi/sympy versions: no timestamps, no paths, no hash-seed dependence.
+pinned casadi/sympy versions: no timestamps, no paths, no hash-seed dependence.  The languages are
+codegen.backend's values, passed in: the first prints the functions, the others wrap its output.
 """
 from __future__ import annotations
 
@@ -11,9 +12,8 @@ import hashlib
 import json
 import math
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import casadi as ca
 import sympy as sp
@@ -28,35 +28,11 @@ from tririse.derive.controller import controller_functions
 from tririse.derive.model import FunctionSpec, model_functions
 from tririse.derive.symbols import PARAMS
 
-from .c_printer import MATH_FUNCTIONS, Port, c_literal, print_body
+from .backend import BACKENDS, C, Backend
+from .c_printer import MATH_FUNCTIONS, Port
 from .nonfinite import inputs_to_test, outputs_to_test
 from .outputs import TEMPLATE_DIR, environment, outputs
 from .sympy_casadi import to_casadi
-
-_COMMENT = {".h": ("/*", " *", " */"), ".c": ("/*", " *", " */"), ".txt": ("#", "#", "#"),
-            ".md": ("<!--", "", "-->")}
-
-
-#: The license of tririse and of the code it generates (LICENSE).
-LICENSE = "MIT"
-
-
-def banner(filename: str, input_hash: str) -> str:
-    """The one banner of every generated file: what made it, from what, and not to edit it."""
-    first, mid, last = _COMMENT[Path(filename).suffix]
-    lines = [
-        f"{filename}: generated — do not edit.",
-        # jinja2 is not stamped: its rendering of these templates does not change between releases
-        # (the golden test codegen/test_drift.py would show it), and a stamp would make every patch
-        # release report the files stale.
-        f"Generator: tririse {tririse.__version__} (codegen/generate.py); casadi {ca.__version__}, sympy {sp.__version__}.",
-        f"Input hash: sha256:{input_hash}",
-        "Regenerate with `tririse generate`; `tririse check` fails when this file is stale.",
-        f"SPDX-License-Identifier: {LICENSE} (the generated code may be embedded in any firmware)",
-    ]
-    if first == "#":
-        return "\n".join(f"# {line}" for line in lines)
-    return "\n".join([first, *(f"{mid} {line}".rstrip() for line in lines), last])
 
 
 @dataclass(frozen=True)
@@ -144,12 +120,12 @@ def _filter_fields() -> list[dict]:
 ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
 
 
-def _param_condition(name: str) -> str:
+def _param_condition(name: str, literal: Callable[[float], str]) -> str:
     """C condition on member {x}: core.layout.param_in_range for parameter field ``name``."""
     r = PARAM_RANGES.get(name, POSITIVE)
     assert r.lower == 0.0, "every range starts at 0, where the magnitude bound makes it strict"
-    upper = f"{{x}} < {c_literal(r.upper)}" if math.isfinite(r.upper) else f"{{x}} <= {c_literal(MAGNITUDE_MAX)}"
-    inside = f"{{x}} >= {c_literal(MAGNITUDE_MIN)} && {upper}"
+    upper = f"{{x}} < {literal(r.upper)}" if math.isfinite(r.upper) else f"{{x}} <= {literal(MAGNITUDE_MAX)}"
+    inside = f"{{x}} >= {literal(MAGNITUDE_MIN)} && {upper}"
     return f"{{x}} == TRI_C(0.0) || ({inside})" if r.closed else inside
 
 
@@ -186,9 +162,9 @@ def casadi_function(spec: FunctionSpec) -> ca.Function:
                        ["p", *(a.name for a in spec.inputs)], [a.name for a in spec.outputs])
 
 
-def input_hash(specs, vehicle: Vehicle) -> str:
-    """sha256 over what the output is a function of: the derived expressions, the parameter
-    defaults, the templates and the generator's own version."""
+def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
+    """sha256 over what the printing ``backend``'s output is a function of: the derived expressions, the
+    parameter defaults, its templates and the generator's own version."""
     h = hashlib.sha256()
     payload = {
         "generator": tririse.__version__,
@@ -200,8 +176,7 @@ def input_hash(specs, vehicle: Vehicle) -> str:
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
                         GAIN_DEFAULTS, GAIN_RELATIONS, PARAM_RANGES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
                         LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
-        "templates": {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8")
-                      for name in sorted(outputs().values())},
+        "templates": backend.template_texts(),
     }
     h.update(json.dumps(payload, sort_keys=True).encode())
     return h.hexdigest()
@@ -213,19 +188,27 @@ def all_functions() -> tuple[FunctionSpec, ...]:
 
 
 def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None,
-             errata_rows: Callable[[], list[dict]] | None = None) -> Generated:
+             errata_rows: Callable[[], list[dict]] | None = None, backends: Sequence[Backend] = BACKENDS) -> Generated:
     """Every file of generated/, as {relative path: text}; ``progress`` hears each stage.  ``errata_rows``:
     a function that returns derive.errata.table(), asked for when the files are rendered (codegen.cache's
-    keeps the table across vehicles, or evaluates it beside the derivation); by default evaluated here."""
+    keeps the table across vehicles, or evaluates it beside the derivation); by default evaluated here.
+    ``backends``: the first prints the functions, the others wrap its output; together they render every
+    template of codegen/templates/, each once."""
+    lang, *wrappers = backends
+    if lang.printer is None or lang.literal is None:
+        raise ValueError(f"backend {lang.name} prints no functions: the first backend must")
+    owned = [t for b in backends for t in b.templates]
+    if sorted(owned) != sorted(outputs().values()):
+        raise ValueError(f"the backends render {sorted(owned)}, not each of the templates {sorted(outputs().values())} once")
     progress("deriving the model (sympy)")
     specs = all_functions()
-    digest = input_hash(specs, vehicle)
+    digest = input_hash(specs, vehicle, lang)
     params = _members("p", PARAM_FIELDS)
     functions, stats = [], []
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
         fn = casadi_function(spec)
-        body = print_body(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
+        body = lang.printer(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
                           sum_into="probe", summed=outputs_to_test(fn) if spec.checked else (),
                           summed_inputs=inputs_to_test(fn) if spec.checked else ())
         pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
@@ -238,7 +221,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
                           "checked": spec.checked})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
-    defaults = [(member, c_literal(value)) for member, value in zip(params, vehicle.vector(), strict=True)]
+    defaults = [(member, lang.literal(value)) for member, value in zip(params, vehicle.vector(), strict=True)]
     state, offset = [], 0
     for f in STATE_FIELDS:
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
@@ -255,7 +238,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name) for f in PARAM_FIELDS},
+               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name, lang.literal) for f in PARAM_FIELDS},
                                                   "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
                "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
@@ -270,16 +253,17 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "paper_off": [f"c->gains.{name}" + (f"[{i}]" if _GAIN_SIZE[name] > 1 else "") for name, i in PAPER_OFF],
                "filter_fields": _filter_fields(),
                "filter_terms": [t for f in _filter_fields() for t in f["terms"]],
-               "gain_defaults": [(member, c_literal(value)) for member, value in zip(
+               "gain_defaults": [(member, lang.literal(value)) for member, value in zip(
                    _members("g", GAIN_FIELDS), [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]], strict=True)],
                "measurement_terms": _members("y", STATE_FIELDS),
                "reference_terms": _members("r", REFERENCE_FIELDS),
                "command_terms": _members("cmd", COMMAND_FIELDS),
-               "pitch_limit": c_literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
-               "dt_max": c_literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
+               "pitch_limit": lang.literal(math.radians(PITCH_LIMIT_DEG)), "pitch_limit_deg": PITCH_LIMIT_DEG,
+               "dt_max": lang.literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
                "saturation_enum": _enum_lines(SATURATION_BITS), "law_enum": _enum_lines(LAW_CODES),
                "report": report.sections(), "errata": errata_rows()}
     env = environment(TEMPLATE_DIR)
-    files = {out: env.get_template(tpl).render(banner=banner(out, digest), **context)
-             for out, tpl in outputs().items()}
-    return Generated(files, tuple(stats), digest)
+    files = lang.render(env, context, digest)
+    for b in wrappers:
+        files.update(b.render(env, context, b.wrapped_hash(digest)))
+    return Generated(dict(sorted(files.items())), tuple(stats), digest)

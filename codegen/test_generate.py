@@ -7,6 +7,8 @@ from tririse.codegen.outputs import outputs
 
 
 def test_every_file_carries_the_banner(generated):
+    from tririse.codegen.backend import C, CPP
+
     assert set(generated.files) == set(outputs())
     for name, text in generated.files.items():
         head = text[:600]
@@ -14,7 +16,9 @@ def test_every_file_carries_the_banner(generated):
         assert "casadi 3.8.2" in head and "sympy 1.14.0" in head, name
         assert "jinja2" not in head, name  # not a version the text depends on
         assert "SPDX-License-Identifier: MIT" in head, name
-        assert f"sha256:{generated.input_hash}" in head, name
+        # the wrapper's hash covers the C's and its own template
+        digest = generated.input_hash if name in C.outputs() else CPP.wrapped_hash(generated.input_hash)
+        assert f"sha256:{digest}" in head, name
 
 
 def test_no_timestamps_or_machine_paths(generated):
@@ -74,7 +78,7 @@ def test_input_hash_follows_the_parameter_defaults(generated, paper_vehicle):
 def test_the_license_is_stated_once_and_matches_the_banner():
     import tomllib
 
-    from tririse.codegen.generate import LICENSE
+    from tririse.codegen.backend import LICENSE
     from tririse.core.paths import REPO
 
     assert tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["license"] == LICENSE

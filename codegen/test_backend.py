@@ -1,0 +1,44 @@
+"""The backend seam (codegen.backend): the backends render every template once, the C backend's files do
+not depend on a wrapper's template, and a generation refuses backends that cannot print or that leave a
+template unrendered."""
+import dataclasses
+
+import pytest
+
+from tririse.codegen import backend
+from tririse.codegen.backend import BACKENDS, C, CPP
+from tririse.codegen.generate import all_functions, generate, input_hash
+from tririse.codegen.outputs import outputs
+
+
+def test_the_backends_render_each_template_once():
+    owned = [t for b in BACKENDS for t in b.templates]
+    assert sorted(owned) == sorted(outputs().values())
+    assert set(C.outputs()) | set(CPP.outputs()) == set(outputs()) and not set(C.outputs()) & set(CPP.outputs())
+
+
+def test_the_c_files_hash_leaves_out_the_wrappers_template(paper_vehicle, monkeypatch):
+    """A changed C++ template changes the wrapper's hash and no C file's, so the C stays byte-identical."""
+    specs = all_functions()
+    c_hash, cpp_hash = input_hash(specs, paper_vehicle), CPP.wrapped_hash("c")
+    texts = backend.Backend.template_texts
+    monkeypatch.setattr(backend.Backend, "template_texts",
+                        lambda self: {k: v + "// edited" for k, v in texts(self).items()} if self is CPP else texts(self))
+    assert input_hash(specs, paper_vehicle) == c_hash
+    assert CPP.wrapped_hash("c") != cpp_hash
+    assert CPP.wrapped_hash("c") != CPP.wrapped_hash("another C hash")
+
+
+def test_a_generation_needs_a_printing_backend_first_and_every_template(paper_vehicle):
+    with pytest.raises(ValueError, match="prints no functions"):
+        generate(paper_vehicle, backends=(CPP, C))
+    with pytest.raises(ValueError, match="not each of the templates"):
+        generate(paper_vehicle, backends=(C,))
+    with pytest.raises(ValueError, match="not each of the templates"):
+        generate(paper_vehicle, backends=(C, CPP, CPP))
+
+
+def test_a_backends_own_variable_may_not_shadow_the_shared_context():
+    shadowing = dataclasses.replace(CPP, context=lambda: {"param_fields": ()})
+    with pytest.raises(ValueError, match="shadow the shared context"):
+        shadowing.render(None, {"param_fields": ()}, "0" * 64)
