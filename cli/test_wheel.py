@@ -137,9 +137,9 @@ def test_the_documented_downstream_ci_job_passes_and_fails_when_it_should(instal
     vehicle.write_text(vehicle.read_text().replace("m = 0.6 ", "m = 0.7 "))
     proc = shell(steps[0])
     assert proc.returncode == 1 and "tririse generate --params params/vehicle.toml" in proc.stdout
-    # every banner carries the input hash, which covers the parameters
+    # every banner carries the input hash, which covers the parameters (the C++ wrapper's chains from the C's)
     assert json.loads((downstream / "check.json").read_text())["stale"] == ["CMakeLists.txt", "derivation.md",
-                                                                             "tricopter.c", "tricopter.h"]
+                                                                             "tricopter.c", "tricopter.h", "tricopter.hpp"]
 
 
 def test_the_pre_commit_hook_passes_a_fresh_generation_and_blocks_a_stale_one(installed, downstream):

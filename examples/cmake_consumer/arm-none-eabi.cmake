@@ -1,10 +1,13 @@
 # CMake toolchain file for a Cortex-M4F with a single-precision FPU (STM32F4 and alike), Debian's
-# gcc-arm-none-eabi with newlib.  nosys.specs stubs the system calls, so a bare-metal program links.
+# gcc-arm-none-eabi with newlib (and libstdc++-arm-none-eabi-newlib for C++).  nosys.specs stubs the system
+# calls, so a bare-metal program links.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)
+set(CMAKE_CXX_COMPILER arm-none-eabi-g++)
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(CMAKE_C_FLAGS_INIT "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard")
+set(CMAKE_CXX_FLAGS_INIT "${CMAKE_C_FLAGS_INIT}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-specs=nosys.specs")
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)

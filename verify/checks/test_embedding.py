@@ -1,6 +1,6 @@
 """The generated library embeds as users embed it: every macro of the public header works in user C
 and C++ code in both precisions, and a CMake project that links only `tricopter` builds and runs on
-the host and links for the Cortex-M4F (examples/cmake_consumer)."""
+the host and links for the Cortex-M4F (examples/cmake_consumer, its C and its C++ program)."""
 import re
 import shutil
 import subprocess
@@ -55,7 +55,8 @@ def test_a_cmake_consumer_links_only_tricopter_and_runs_on_the_host(generated_di
     build = tmp_path / "build"
     _cmake("-S", CONSUMER, "-B", build, f"-DTRI_GENERATED={generated_dir}", f"-DTRI_SINGLE_PRECISION={precision}")
     _cmake("--build", build)
-    assert subprocess.run([str(build / "hover_step")]).returncode == 0
+    for program in ("hover_step", "hover_step_cpp"):  # main.c, and main.cpp through tricopter.hpp
+        assert subprocess.run([str(build / program)]).returncode == 0, program
 
 
 def test_a_cmake_consumer_links_for_the_cortex_m4f(generated_dir, tmp_path):
@@ -64,12 +65,13 @@ def test_a_cmake_consumer_links_for_the_cortex_m4f(generated_dir, tmp_path):
     _cmake("-S", CONSUMER, "-B", build, f"-DTRI_GENERATED={generated_dir}", "-DTRI_SINGLE_PRECISION=ON",
            f"-DCMAKE_TOOLCHAIN_FILE={CONSUMER / 'arm-none-eabi.cmake'}")
     _cmake("--build", build)
-    elf = build / "hover_step"
-    header = subprocess.run([find_compiler("arm-none-eabi-readelf"), "-h", "-A", str(elf)],
-                            capture_output=True, text=True, check=True).stdout
-    assert "ARM" in header and "Tag_FP_arch: VFPv4-D16" in header and "Tag_ABI_VFP_args: VFP registers" in header
-    symbols = subprocess.run([find_compiler("arm-none-eabi-nm"), str(elf)], capture_output=True, text=True,
-                             check=True).stdout
-    defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
-    assert {"tri_controller_step", "cosf", "sinf", "atanf"} <= defined  # newlib's libm, linked by the target
-    assert not {"cos", "sin", "atan"} & defined  # and no double maths
+    for program in ("hover_step", "hover_step_cpp"):
+        elf = build / program
+        header = subprocess.run([find_compiler("arm-none-eabi-readelf"), "-h", "-A", str(elf)],
+                                capture_output=True, text=True, check=True).stdout
+        assert "ARM" in header and "Tag_FP_arch: VFPv4-D16" in header and "Tag_ABI_VFP_args: VFP registers" in header
+        symbols = subprocess.run([find_compiler("arm-none-eabi-nm"), str(elf)], capture_output=True, text=True,
+                                 check=True).stdout
+        defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
+        assert {"tri_controller_step", "cosf", "sinf", "atanf"} <= defined  # newlib's libm, linked by the target
+        assert not {"cos", "sin", "atan"} & defined  # and no double maths
