@@ -188,7 +188,8 @@ def all_functions() -> tuple[FunctionSpec, ...]:
 
 
 def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None,
-             errata_rows: Callable[[], list[dict]] | None = None, backends: Sequence[Backend] = BACKENDS) -> Generated:
+             errata_rows: Callable[[], list[dict]] | None = None,
+             backends: Sequence[Backend] = BACKENDS) -> Generated:
     """Every file of generated/, as {relative path: text}; ``progress`` hears each stage.  ``errata_rows``:
     a function that returns derive.errata.table(), asked for when the files are rendered (codegen.cache's
     keeps the table across vehicles, or evaluates it beside the derivation); by default evaluated here.
@@ -197,9 +198,9 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     lang, *wrappers = backends
     if lang.printer is None or lang.literal is None:
         raise ValueError(f"backend {lang.name} prints no functions: the first backend must")
-    owned = [t for b in backends for t in b.templates]
-    if sorted(owned) != sorted(outputs().values()):
-        raise ValueError(f"the backends render {sorted(owned)}, not each of the templates {sorted(outputs().values())} once")
+    owned, templates = sorted(t for b in backends for t in b.templates), sorted(outputs().values())
+    if owned != templates:
+        raise ValueError(f"the backends render {owned}, not each of the templates {templates} once")
     progress("deriving the model (sympy)")
     specs = all_functions()
     digest = input_hash(specs, vehicle, lang)
@@ -209,8 +210,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         progress(f"CasADi CSE and C for tri_{spec.name}")
         fn = casadi_function(spec)
         body = lang.printer(fn, [Port(params), *_ports(spec.inputs, False)], _ports(spec.outputs, True),
-                          sum_into="probe", summed=outputs_to_test(fn) if spec.checked else (),
-                          summed_inputs=inputs_to_test(fn) if spec.checked else ())
+                            sum_into="probe", summed=outputs_to_test(fn) if spec.checked else (),
+                            summed_inputs=inputs_to_test(fn) if spec.checked else ())
         pointers = ["p", *(a.name for a in spec.inputs if not a.scalar), *(a.name for a in spec.outputs)]
         inputs = ["p", *(a.name for a in spec.inputs)]
         functions.append({"name": f"tri_{spec.name}", "eq": spec.eq, "doc": spec.doc,
@@ -238,7 +239,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "gain_fields": GAIN_FIELDS, "measurement_fields": STATE_FIELDS,
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
-               "invalid_params": _validity_checks("p", PARAM_FIELDS, {f.name: _param_condition(f.name, lang.literal) for f in PARAM_FIELDS},
+               "invalid_params": _validity_checks("p", PARAM_FIELDS,
+                                                  {f.name: _param_condition(f.name, lang.literal) for f in PARAM_FIELDS},
                                                   "TRI_ERR_PARAMS", [_c_relation(r.expr) for r in PARAM_RELATIONS]),
                "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, _GAIN_VALID, "TRI_ERR_GAINS",
