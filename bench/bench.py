@@ -18,7 +18,6 @@ import os
 import re
 import shutil
 import statistics
-import subprocess
 import tempfile
 import timeit
 from collections.abc import Callable
@@ -39,7 +38,7 @@ from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive.symbols import PARAMS
 
 from tririse.verify.oracle import model as oracle
-from tririse.verify.bindings.clib import CompilerMissing, find_compiler
+from tririse.toolchain.tools import CompilerMissing, run_tool
 from tririse.verify.oracle.controller import OK, Controller, envelope_limits
 from tririse.verify.checks.equivalence import Sampler
 
@@ -244,7 +243,7 @@ ALLOCATE_CASES = (
 
 def check_step_cases(exe: Path) -> None:
     """Each step and allocation case is the one it names: status OK and exactly its saturation bits."""
-    out = subprocess.run([str(exe), "0", "1"], capture_output=True, text=True, check=True).stdout
+    out = run_tool([exe, "0", "1"]).stdout
     got = {line.split()[0]: line.split()[1:] for line in out.splitlines()}
     for c in (*STEP_CASES, *ALLOCATE_CASES):
         status, bits = int(got[f"c_{c.name}"][1]), int(got[f"c_{c.name}"][2])
@@ -350,12 +349,6 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
 EIGEN = Path("/usr/include/eigen3")
 
 
-def _check(cmd):
-    proc = subprocess.run(list(map(str, cmd)), capture_output=True, text=True)
-    if proc.returncode:
-        raise RuntimeError(f"{' '.join(map(str, cmd))} failed:\n{proc.stderr[-4000:]}")
-
-
 def build(generated_dir: Path, build_dir: Path, specs, inputs, step) -> tuple[Path, dict[str, int]]:
     """The driver with the generated C, sympy's C and SymForce's C++, all at -O2."""
     if not (EIGEN / "Eigen" / "Core").exists():
@@ -367,20 +360,20 @@ def build(generated_dir: Path, build_dir: Path, specs, inputs, step) -> tuple[Pa
     objs = []
     for src, compiler, std in (("bench.c", "gcc", "-std=c99"), ("symforce.cc", "g++", "-std=c++17")):
         obj = build_dir / f"{src}.o"
-        _check([find_compiler(compiler), std, "-O2", "-w", f"-I{generated_dir}", f"-I{EIGEN}", f"-I{build_dir}",
-                "-c", build_dir / src, "-o", obj])
+        run_tool([compiler, std, "-O2", "-w", f"-I{generated_dir}", f"-I{EIGEN}", f"-I{build_dir}", "-c",
+                  build_dir / src, "-o", obj])
         objs.append(obj)
     gen = build_dir / "tricopter.o"
-    _check([find_compiler("gcc"), "-std=c99", "-O2", "-c", Path(generated_dir) / "tricopter.c", "-o", gen])
+    run_tool(["gcc", "-std=c99", "-O2", "-c", Path(generated_dir) / "tricopter.c", "-o", gen])
     exe = build_dir / "bench"
-    _check([find_compiler("g++"), *objs, gen, "-o", exe, "-lm"])
+    run_tool(["g++", *objs, gen, "-o", exe, "-lm"])
     return exe, sf_ops
 
 
 def agreement(exe: Path) -> dict[str, float]:
     """Worst |alt - generated| / (1 + |generated|) of each alternative's outputs on the bench inputs
     (each call nudges its first input by 1e-12, so up to ~1e-11 is the nudge, not a disagreement)."""
-    out = subprocess.run([str(exe), "0", "1"], capture_output=True, text=True, check=True).stdout
+    out = run_tool([exe, "0", "1"]).stdout
     values = {line.split()[0]: np.array([float(v) for v in line.split()[1:]]) for line in out.splitlines()}
     worst = {}
     for name, v in values.items():
@@ -392,18 +385,15 @@ def agreement(exe: Path) -> dict[str, float]:
 
 
 def time_c(exe: Path) -> dict[str, float]:
-    out = subprocess.run([str(exe), str(CALLS), str(REPEATS)], capture_output=True, text=True, check=True).stdout
+    out = run_tool([exe, CALLS, REPEATS]).stdout
     return {name: float(ns) for name, ns in (line.split() for line in out.splitlines())}
 
 
 def callgrind(exe: Path, build_dir: Path, names) -> dict[str, float]:
     """Instructions per call (inclusive of libm) of each bench_<impl>_<name>, under callgrind."""
-    find_compiler("valgrind")
     out_file = build_dir / "callgrind.out"
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}", str(exe),
-                    str(CALLGRIND_CALLS), "1"], capture_output=True, check=True)
-    report = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100", str(out_file)],
-                            capture_output=True, text=True, check=True).stdout
+    run_tool(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out_file}", exe, CALLGRIND_CALLS, "1"])
+    report = run_tool(["callgrind_annotate", "--inclusive=yes", "--threshold=100", out_file]).stdout
     per_call = {}
     for line in report.splitlines():
         m = re.match(r"\s*([\d,]+)\s.*:bench_(c|sympy|symforce)_(\w+)\s", line)
@@ -454,8 +444,7 @@ def regeneration_seconds(params: Path, repeats: int = 2) -> dict[str, float]:
                                   flags=re.MULTILINE))
         for label, file in (("cold", params), ("unchanged", params), ("new_vehicle", heavier)):
             t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-m", "tririse.cli", "generate", "--params", str(file), "--out",
-                            str(target)], check=True, capture_output=True, env=env)
+            run_tool([sys.executable, "-m", "tririse.cli", "generate", "--params", file, "--out", target], env=env)
             out[f"regenerate_{label}_s"] = time.perf_counter() - t0
     return out
 

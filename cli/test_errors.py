@@ -316,7 +316,7 @@ def test_bad_arguments_exit_2_with_usage(argv, message):
 def test_the_extreme_parameters_allowed_compile_in_float(generated_dir, tmp_path):
     """m = 1e15 and k = 1e-15 pass the loader; tri_params_default() then holds them as float literals."""
     from tririse.codegen.c_printer import c_literal
-    from tririse.verify.bindings.clib import compile_object
+    from tririse.toolchain.build import compile_object
 
     src = (generated_dir / "tricopter.c").read_text()
     for member, value in (("m", 1e15), ("k", 1e-15), ("l3", 1e15)):

@@ -131,7 +131,7 @@ class Stub(InputError):
 
 
 _HEAVY = [("tririse.codegen.cache", "generation"), ("tririse.codegen.drift", "check"),
-          ("tririse.verify.bindings.clib", "strict_builds"), ("tririse.sim.closed_loop", "Harness"),
+          ("tririse.toolchain.build", "strict_builds"), ("tririse.sim.closed_loop", "Harness"),
           ("tririse.sim.montecarlo", "campaign"), ("tririse.verify.checks.fuzzing", "run"),
           ("tririse.verify.checks.embedded", "run"), ("tririse.bench.bench", "run")]
 COMMANDS = ["generate", "check", "verify", "simulate", "compare", "suite", "servo", "embedded", "montecarlo",

@@ -7,7 +7,6 @@ classical RK4 steps, and the disturbance is sampled at the RK4 stage times
 from __future__ import annotations
 
 import ctypes
-import re
 import tempfile
 import time
 from dataclasses import asdict, dataclass, fields
@@ -17,35 +16,66 @@ import numpy as np
 
 from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_slices
 
-from tririse.verify.bindings.clib import Library, compile_object, header_struct, public_functions
+from tririse.toolchain.build import compile_object
+from tririse.toolchain.cstruct import Member, from_dataclass, header, structure
+from tririse.toolchain.library import Library, public_functions
 
-from .scenario import HARNESS, Effects, Scenario
+from .scenario import HARNESS, Effects, Force, Scenario, Sine, Step
 
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
 N_COMMAND = layout_size(COMMAND_FIELDS)
-#: struct sim_effects as sim_harness.c declares it; its members are the fields of scenario.Effects.
-SimEffects = header_struct(HARNESS.read_text(encoding="utf-8"), "sim_effects", {"double": ctypes.c_double})
-if {f for f, _ in SimEffects._fields_} != {f.name for f in fields(Effects)}:
-    raise RuntimeError("struct sim_effects (sim_harness.c) and sim.scenario.Effects name different members")
 
 
 @dataclass(frozen=True)
 class Summary:
-    """What sim_harness.c keeps of a run as it flies (enum SUMMARY_*, in order): the largest true
-    attitude error from ``summary_from`` on [rad], the sum of |xi - xi_d|^2 over the steps [m^2],
-    and whether every command was finite."""
+    """What sim_harness.c keeps of a run as it flies (struct sim_summary): the largest true attitude
+    error from ``summary_from`` on [rad], the sum of |xi - xi_d|^2 over the steps [m^2], and whether
+    every command was finite."""
 
     attitude: float
     position: float
     finite: float
 
 
-N_SUMMARY = len(fields(Summary))
-_SUMMARY_ENUM = re.search(r"enum \{ (SUMMARY_\w+(?:, SUMMARY_\w+)*) \};", HARNESS.read_text(encoding="utf-8"))
-if _SUMMARY_ENUM is None or [n.removeprefix("SUMMARY_").lower() for n in _SUMMARY_ENUM.group(1).split(", ")] != [
-        f.name for f in fields(Summary)]:
-    raise RuntimeError("the SUMMARY_* enum of sim_harness.c and sim.closed_loop.Summary name different entries")
+# The ABI of tri_sim_run (sim_harness.c), one table each: rendered into sim_abi.h for the C, and the
+# ctypes Structures that run() fills by member name.
+SimSine = from_dataclass(Sine, "sim_sine")
+SimStep = from_dataclass(Step, "sim_step")
+SimForce = from_dataclass(Force, "sim_force")
+SimEffects = from_dataclass(Effects, "sim_effects")
+SimSummary = from_dataclass(Summary, "sim_summary")
+_D = ctypes.POINTER(ctypes.c_double)
+SimRun = structure("sim_run", "What tri_sim_run flies.", (
+    Member("plant", _D, "the plant's tri_params, TRI_N_PARAMS entries", const=True),
+    Member("ctrl_params", _D, "the tri_params the controller is given, TRI_N_PARAMS entries", const=True),
+    Member("gains", _D, "tri_gains, TRI_N_GAINS entries", const=True),
+    Member("law", ctypes.c_int, "enum tri_law"),
+    Member("x0", _D, "the initial state, TRI_NX entries", const=True),
+    Member("ref", _D, "n_steps rows of TRI_N_REFERENCE", const=True),
+    Member("n_sines", ctypes.c_int, "at most MAX_SINES"),
+    Member("sines", ctypes.POINTER(SimSine), "torque sines [N m, Hz, rad]", const=True),
+    Member("n_dsteps", ctypes.c_int),
+    Member("dsteps", ctypes.POINTER(SimStep), "torque steps [N m, s]", const=True),
+    Member("n_forces", ctypes.c_int),
+    Member("forces", ctypes.POINTER(SimForce), "force disturbances in {I} [N, s, Hz, rad]", const=True),
+    Member("effects", SimEffects, "the plant's departures from the paper's ideal vehicle, each 0 for none"),
+    Member("noise", _D, "n_steps rows of TRI_NX added to the measured state, or NULL for none", const=True),
+    Member("n_steps", ctypes.c_long, "controller steps"),
+    Member("n_sub", ctypes.c_int, "RK4 steps per controller step"),
+    Member("dt", ctypes.c_double, "[s] the controller's period"),
+    Member("t_from", ctypes.c_double, "[s] summary.attitude covers the steps from this time on")))
+SimLogs = structure("sim_logs", "What tri_sim_run writes: the logs (allocated by the caller) and the summary.", (
+    Member("x", _D, "n_steps + 1 rows of TRI_NX"),
+    Member("cmd", _D, "n_steps rows of TRI_N_COMMAND, the tri_command members in order"),
+    Member("tau", _D, "n_steps rows of 3: tau_d [N m] at each controller sample time"),
+    Member("servo", _D, "n_steps: the servo's angle [rad] at the end of each step"),
+    Member("status", ctypes.POINTER(ctypes.c_int), "n_steps: enum tri_status of each step"),
+    Member("saturation", ctypes.POINTER(ctypes.c_int), "n_steps: enum tri_saturation bits of each step"),
+    Member("summary", SimSummary, "of the steps flown"),
+    Member("flown", ctypes.c_long, "the steps flown")))
+ABI_HEADER = header("sim_abi.h", "sim/closed_loop.py", (SimSine, SimStep, SimForce, SimEffects, SimSummary, SimRun,
+                                                         SimLogs))
 
 
 @dataclass(frozen=True)
@@ -106,6 +136,7 @@ class Harness:
         if controller not in ("double", "float"):
             raise ValueError(f"controller precision must be 'double' or 'float', not {controller!r}")
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-harness-")
+        (Path(self._tmp.name) / "sim_abi.h").write_text(ABI_HEADER, encoding="utf-8")
         sources = [HARNESS]
         if controller == "double":
             sources.append(SIM_CONTROLLER)
@@ -116,14 +147,11 @@ class Harness:
                 compile_object(generated_dir, obj, extra=(opt, "-fPIC", "-DTRI_SINGLE_PRECISION", *renames),
                                source=src)
                 sources.append(obj)
-        self.lib = Library(generated_dir, opt=opt, sources=sources, prebuilt=prebuilt)
+        self.lib = Library(generated_dir, opt=opt, sources=sources, prebuilt=prebuilt, include=(self._tmp.name,))
         self.c_seconds = 0.0  # wall time spent in tri_sim_run (the C closed loop alone), for benchmarks
-        D, I = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
         fn = self.lib.lib.tri_sim_run
         fn.restype = ctypes.c_int
-        fn.argtypes = [D, D, D, ctypes.c_int, D, D, ctypes.c_int, D, ctypes.c_int, D, ctypes.c_int, D,
-                       ctypes.POINTER(SimEffects), D, ctypes.c_long, ctypes.c_int, ctypes.c_double, ctypes.c_int,
-                       ctypes.c_double, D, D, D, D, I, I, D, ctypes.POINTER(ctypes.c_long)]
+        fn.argtypes = [ctypes.POINTER(SimRun), ctypes.POINTER(SimLogs)]
 
     def _log_arrays(self, n: int) -> tuple[np.ndarray, ...]:
         """The logs of an n-step run: new arrays, or with ``reuse_logs`` the last run's when they fit
@@ -141,32 +169,33 @@ class Harness:
         same reference (a Monte Carlo campaign), whose Run.summary then covers the attitude error from
         ``summary_from`` [s] on."""
         n = s.n_steps
-        refs = np.ascontiguousarray(s.reference_samples() if reference is None else reference)
-        sines = np.array([[d.axis, d.amplitude, d.frequency, d.phase] for d in s.sines]).reshape(-1, 4)
-        steps = np.array([[d.axis, d.amplitude, d.at] for d in s.steps]).reshape(-1, 3)
-        forces = np.array([d.row() for d in s.forces]).reshape(-1, 7)
+        refs = np.ascontiguousarray(s.reference_samples() if reference is None else reference, dtype=float)
         noise = s.noise.samples(n, s.dt)
         x_log, cmd_log, tau_log, servo_log, status_log, sat_log = self._log_arrays(n)
-        flown, summary = ctypes.c_long(0), np.zeros(N_SUMMARY)
+
+        def array(cls, items):
+            return (cls * len(items))(*(cls(**asdict(d)) for d in items))
 
         def ptr(a):
-            if a is None:
-                return None
-            return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+            return None if a is None else np.ascontiguousarray(a, dtype=float).ctypes.data_as(_D)
 
         def iptr(a):
             return a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
 
-        vectors = [np.array(s.plant.vector()), np.array(s.controller.vector()), s.gains_vector(), s.x0]
-        effects = SimEffects(**{k: float(v) for k, v in asdict(s.effects).items()})
+        inputs = {"plant": np.array(s.plant.vector(), float), "ctrl_params": np.array(s.controller.vector(), float),
+                  "gains": np.asarray(s.gains_vector(), float), "x0": np.asarray(s.x0, float), "ref": refs,
+                  "noise": None if noise is None else np.ascontiguousarray(noise, dtype=float)}
+        sines, dsteps, forces = array(SimSine, s.sines), array(SimStep, s.steps), array(SimForce, s.forces)
+        run = SimRun(**{k: ptr(v) for k, v in inputs.items()}, law=s.law, n_sines=len(sines), sines=sines,
+                     n_dsteps=len(dsteps), dsteps=dsteps, n_forces=len(forces), forces=forces,
+                     effects=SimEffects(**asdict(s.effects)), n_steps=n, n_sub=s.plant_substeps, dt=s.dt,
+                     t_from=summary_from)
+        logs = SimLogs(x=ptr(x_log), cmd=ptr(cmd_log), tau=ptr(tau_log), servo=ptr(servo_log), status=iptr(status_log),
+                       saturation=iptr(sat_log))
         start = time.perf_counter()
-        status = self.lib.lib.tri_sim_run(*map(ptr, vectors[:3]), s.law, ptr(vectors[3]), ptr(refs),
-                                          len(sines), ptr(sines), len(steps), ptr(steps), len(forces), ptr(forces),
-                                          ctypes.byref(effects), ptr(noise), n, s.plant_substeps, s.dt,
-                                          COMMAND["eta_d"].start, summary_from, ptr(x_log), ptr(cmd_log),
-                                          ptr(tau_log), ptr(servo_log), iptr(status_log), iptr(sat_log), ptr(summary),
-                                          ctypes.byref(flown))
+        status = self.lib.lib.tri_sim_run(ctypes.byref(run), ctypes.byref(logs))
         self.c_seconds += time.perf_counter() - start
-        k = flown.value
+        k = logs.flown
+        summary = Summary(**{f.name: getattr(logs.summary, f.name) for f in fields(Summary)}) if k else None
         return Run(s.times()[:k], x_log[:k + 1], cmd_log[:k], refs[:k], tau_log[:k], status_log[:k].astype(int), n,
-                   int(status), sat_log[:k].astype(int), servo_log[:k], Summary(*summary) if k else None)
+                   int(status), sat_log[:k].astype(int), servo_log[:k], summary)

@@ -2,41 +2,45 @@
  * drives the generated 6-DOF plant (tri_dynamics, double), integrated by classical RK4.  Not part
  * of generated/: it is the test bench, built with the generated sources.
  *
+ * Its configuration and logs are the structs of sim_abi.h, which sim/closed_loop.py renders from its
+ * tables (and from the dataclasses of sim/scenario.py) and fills by member name; see there for each
+ * member and its unit.
+ *
  * The controller runs every dt; its command (f, delta) is held over the n_sub RK4 steps of
- * h = dt / n_sub that follow.  It measures the plant state fx->delay samples ago (the initial state
+ * h = dt / n_sub that follow.  It measures the plant state effects.delay samples ago (the initial state
  * before the run had that many), plus the row of noise for the step (noise: n_steps rows of TRI_NX,
- * or NULL for none).  The disturbance torque is a
- * sum of sines (rows of sines: axis, amplitude [N m], frequency [Hz], phase [rad]) and steps
- * (rows of steps: axis, amplitude [N m], time [s]), evaluated at every RK4 stage time i h / 2,
- * in order.  Each sine advances by a fixed rotation per stage time instead of calling sin (the
- * recurrence drifts by about i * 1e-16 relative: 1e-10 over 10^6 stage times).
- * Force disturbances act in {I} (rows of forces: axis, amplitude [N], kind (0 step, 1 gust 1 - cos,
- * 2 sine), start [s], duration [s], frequency [Hz], phase [rad]); they are evaluated at every RK4
- * stage time and enter as F_I / m in the velocity derivative, as does the rotor drag of
- * struct sim_effects, evaluated from each stage's state.  Motors: each rotor thrust lags its
+ * or NULL for none).  The disturbance torque is a sum of sines and steps, evaluated at every RK4
+ * stage time i h / 2, in order.  Each sine advances by a fixed rotation per stage time instead of
+ * calling sin (the recurrence drifts by about i * 1e-16 relative: 1e-10 over 10^6 stage times).
+ * Force disturbances act in {I} (kind 0 a step, 1 a gust 1 - cos, 2 a sine); they are evaluated at
+ * every RK4 stage time and enter as F_I / m in the velocity derivative, as does the rotor drag of
+ * sim_effects, evaluated from each stage's state.  Motors: each rotor thrust lags its
  * command by a first-order lag, time constant tau_up when rising and tau_down when falling (0 for
  * none); over each RK4 step the thrust is held at its exact average under that lag, and starts at
  * the first command.  Servo: with a lag or a rate limit, the angle moves towards its command by
  * the lag's exact step, clipped to the rate limit, and the RK4 step flies the mean of its angles at
  * the step's ends; without either it is the command.
- * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, x_log n_steps + 1 rows
- * of TRI_NX, cmd_log n_steps rows of TRI_N_COMMAND (the tri_command members in order), tau_log
- * n_steps rows of 3 (the disturbance at each controller sample time), servo_log n_steps rows of
- * the servo's angle at the end of each step.  summary gets, over the steps flown, what a Monte Carlo
- * campaign keeps of a run without reading the logs: SUMMARY_ATTITUDE the largest true attitude error
- * |wrap(eta - eta_d)| [rad] from t_from on (eta_d at entry eta_d_at of the command), SUMMARY_POSITION the sum of |xi - xi_d|^2 [m^2], and
- * SUMMARY_FINITE 1 if every command was finite (the state of a flown step always is).
+ * Arrays are flat and row-major: ref has n_steps rows of TRI_N_REFERENCE, logs->x n_steps + 1 rows
+ * of TRI_NX, logs->cmd n_steps rows of TRI_N_COMMAND (the tri_command members in order), logs->tau
+ * n_steps rows of 3 (the disturbance at each controller sample time), logs->servo n_steps rows of
+ * the servo's angle at the end of each step.  logs->summary gets, over the steps flown, what a Monte
+ * Carlo campaign keeps of a run without reading the logs: attitude, the largest true attitude error
+ * |wrap(eta - eta_d)| [rad] from t_from on, position, the sum of |xi - xi_d|^2 [m^2], and finite, 1 if
+ * every command was finite (the state of a flown step always is).
  */
 #include <math.h>
+#include <stddef.h>
 
 #include "tricopter.h"
+#include "sim_abi.h"
 
 /* The most sines a run holds; sim/scenario.py reads this line and refuses more at load. */
 #define MAX_SINES 64
 
 typedef struct {
   int n_sines, n_steps;
-  const double *sines, *steps;
+  const sim_sine *sines;
+  const sim_step *steps;
   double half_h; /* [s] the spacing of the stage times */
   long i;        /* the stage time index the phasors are at */
   double c[MAX_SINES], s[MAX_SINES], dc[MAX_SINES], ds[MAX_SINES];
@@ -45,44 +49,30 @@ typedef struct {
 int sim_controller_init(const double *params, const double *gains, int law);
 int sim_controller_step(const double *y, const double *r, double dt, double *command, int *saturation);
 
-/* The plant's departures from the paper's ideal vehicle, each 0 for none.  sim/closed_loop.py
- * reads this declaration (one member per line) and fills it by member name. */
-typedef struct sim_effects {
-  double motor_tau_up;   /* [s] motor first-order lag time constant, thrust rising */
-  double motor_tau_down; /* [s] the same, thrust falling */
-  double servo_rate;     /* [rad/s] servo slew-rate limit */
-  double servo_tau;      /* [s] servo first-order lag time constant */
-  double rotor_drag;     /* [N s/m] rotor drag: F_B = -rotor_drag (v_x, v_y, 0) of the velocity in {B} */
-  double delay;          /* [samples] measurement delay, a whole number */
-} sim_effects;
-
 typedef struct {
   int n;
-  const double *rows;
+  const sim_force *rows;
 } forces;
 
-/* The entries of summary; sim/closed_loop.py reads their names from this line. */
-enum { SUMMARY_ATTITUDE, SUMMARY_POSITION, SUMMARY_FINITE };
+/* The entry of eta_d in a row of logs->cmd (the harness is built in double: tri_real is double). */
+#define ETA_D_AT (offsetof(tri_command, eta_d) / sizeof(tri_real))
 
-int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
-                const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
-                const double *noise, long n_steps, int n_sub, double dt, int eta_d_at, double t_from, double *x_log,
-                double *cmd_log, double *tau_log, double *servo_log, int *status_log, int *sat_log,
-                double *summary, long *flown);
+int tri_sim_run(const sim_run *run, sim_logs *logs);
 
 /* The force disturbance [N] in {I} at time t [s]. */
 static void force_at(const forces *d, double t, double out[3]) {
   int k;
   out[0] = out[1] = out[2] = 0.0;
   for (k = 0; k < d->n; ++k) {
-    const double *r = d->rows + 7 * k, since = t - r[3];
+    const sim_force *r = d->rows + k;
+    const double since = t - r->at;
     double value = 0.0;
     if (since < 0.0) continue;
-    if (r[2] == 0.0) value = r[1];
-    else if (r[2] == 1.0) value = since < r[4] ? r[1] * 0.5 * (1.0 - cos(2.0 * 3.141592653589793 * since / r[4])) : 0.0;
-    else value = r[1] * sin(2.0 * 3.141592653589793 * r[5] * since + r[6]);
-    out[(int)r[0]] += value;
+    if (r->kind == 0) value = r->amplitude;
+    else if (r->kind == 1)
+      value = since < r->duration ? r->amplitude * 0.5 * (1.0 - cos(2.0 * 3.141592653589793 * since / r->duration)) : 0.0;
+    else value = r->amplitude * sin(2.0 * 3.141592653589793 * r->frequency * since + r->phase);
+    out[r->axis] += value;
   }
 }
 
@@ -115,9 +105,9 @@ static int start(disturbance *d) {
   if (d->n_sines > MAX_SINES) return -1;
   d->i = 0;
   for (k = 0; k < d->n_sines; ++k) {
-    const double w = 2.0 * 3.141592653589793 * d->sines[4 * k + 2] * d->half_h;
-    d->c[k] = cos(d->sines[4 * k + 3]);
-    d->s[k] = sin(d->sines[4 * k + 3]);
+    const double w = 2.0 * 3.141592653589793 * d->sines[k].frequency * d->half_h;
+    d->c[k] = cos(d->sines[k].phase);
+    d->s[k] = sin(d->sines[k].phase);
     d->dc[k] = cos(w);
     d->ds[k] = sin(w);
   }
@@ -131,13 +121,13 @@ static void next_torque(disturbance *d, double out[3]) {
   out[0] = out[1] = out[2] = 0.0;
   for (k = 0; k < d->n_sines; ++k) {
     const double c = d->c[k], s = d->s[k];
-    out[(int)d->sines[4 * k]] += d->sines[4 * k + 1] * s;
+    out[d->sines[k].axis] += d->sines[k].amplitude * s;
     d->c[k] = c * d->dc[k] - s * d->ds[k];
     d->s[k] = s * d->dc[k] + c * d->ds[k];
   }
   for (k = 0; k < d->n_steps; ++k) {
-    const double *s = d->steps + 3 * k;
-    if (t >= s[2]) out[(int)s[0]] += s[1];
+    const sim_step *s = d->steps + k;
+    if (t >= s->at) out[s->axis] += s->amplitude;
   }
   ++d->i;
 }
@@ -193,52 +183,51 @@ static void rk4(const tri_params *p, double *x, const double F_B[3], const doubl
   for (i = 0; i < 3; ++i) tau_d[i] = tau_d[6 + i];
 }
 
-/* Flies n_steps controller steps, as firmware would: a step that fails holds the last good command
- * (tri_controller_step does) and the flight goes on; status_log and sat_log get every step's status
- * and saturation bits.  Stops early only when the plant state is no longer finite.  *flown is the
- * number of steps whose end state is finite (x_log rows 0 .. *flown are the flight); returns TRI_OK,
- * or init's status (then nothing is flown). */
-int tri_sim_run(const double *plant, const double *ctrl_params, const double *gains, int law,
-                const double *x0, const double *ref, int n_sines, const double *sines, int n_dsteps,
-                const double *dsteps, int n_forces, const double *force_rows, const sim_effects *fx,
-                const double *noise, long n_steps, int n_sub, double dt, int eta_d_at, double t_from, double *x_log,
-                double *cmd_log, double *tau_log, double *servo_log, int *status_log, int *sat_log,
-                double *summary, long *flown) {
+/* Flies run->n_steps controller steps, as firmware would: a step that fails holds the last good
+ * command (tri_controller_step does) and the flight goes on; logs->status and logs->saturation get every
+ * step's status and saturation bits.  Stops early only when the plant state is no longer finite.
+ * logs->flown is the number of steps whose end state is finite (logs->x rows 0 .. flown are the
+ * flight); returns TRI_OK, or init's status (then nothing is flown). */
+int tri_sim_run(const sim_run *run, sim_logs *logs) {
   disturbance d;
   forces fd;
   tri_params p;
-  const double h = dt / n_sub;
+  const sim_effects *fx = &run->effects;
+  const int n_sub = run->n_sub;
+  const double dt = run->dt, h = dt / n_sub, *ref = run->ref, *noise = run->noise;
   double x[TRI_NX], y[TRI_NX], tau_d[9], F_B[3], tau_B[3], motor[3], servo = 0.0, *pv = (double *)&p;
+  double *x_log = logs->x;
+  sim_summary *summary = &logs->summary;
   const lag lags[2] = {lag_over(fx->motor_tau_up, h), lag_over(fx->motor_tau_down, h)};
   const double servo_end = lag_over(fx->servo_tau, h).end;
   const int servo_model = fx->servo_tau > 0.0 || fx->servo_rate > 0.0;
-  const long delay = (long)fx->delay;
+  const long delay = fx->delay;
   long k;
-  int i, j, status = sim_controller_init(ctrl_params, gains, law);
-  *flown = 0;
-  summary[SUMMARY_ATTITUDE] = summary[SUMMARY_POSITION] = 0.0;
-  summary[SUMMARY_FINITE] = 1.0;
+  int i, j, status = sim_controller_init(run->ctrl_params, run->gains, run->law);
+  logs->flown = 0;
+  summary->attitude = summary->position = 0.0;
+  summary->finite = 1.0;
   if (status != TRI_OK) return status;
-  d.n_sines = n_sines;
-  d.n_steps = n_dsteps;
-  d.sines = sines;
-  d.steps = dsteps;
+  d.n_sines = run->n_sines;
+  d.n_steps = run->n_dsteps;
+  d.sines = run->sines;
+  d.steps = run->dsteps;
   d.half_h = h / 2;
-  fd.n = n_forces;
-  fd.rows = force_rows;
+  fd.n = run->n_forces;
+  fd.rows = run->forces;
   if (start(&d) != 0 || delay < 0) return TRI_ERR_ARG;
   next_torque(&d, tau_d);
-  for (i = 0; i < TRI_N_PARAMS; ++i) pv[i] = plant[i];
-  for (i = 0; i < TRI_NX; ++i) x[i] = x_log[i] = x0[i];
-  for (k = 0; k < n_steps; ++k) {
-    double *cmd = cmd_log + k * TRI_N_COMMAND;
+  for (i = 0; i < TRI_N_PARAMS; ++i) pv[i] = run->plant[i];
+  for (i = 0; i < TRI_NX; ++i) x[i] = x_log[i] = run->x0[i];
+  for (k = 0; k < run->n_steps; ++k) {
+    double *cmd = logs->cmd + k * TRI_N_COMMAND;
     const double *seen = x_log + (k > delay ? k - delay : 0) * TRI_NX;
     double sum = 0.0, attitude = 0.0, position = 0.0, command = 0.0;
     for (i = 0; i < TRI_NX; ++i) y[i] = seen[i] + (noise ? noise[k * TRI_NX + i] : 0.0);
-    status_log[k] = sim_controller_step(y, ref + k * TRI_N_REFERENCE, dt, cmd, sat_log + k);
-    for (i = 0; i < 3; ++i) tau_log[3 * k + i] = tau_d[i];
+    logs->status[k] = sim_controller_step(y, ref + k * TRI_N_REFERENCE, dt, cmd, logs->saturation + k);
+    for (i = 0; i < 3; ++i) logs->tau[3 * k + i] = tau_d[i];
     for (i = 0; i < 3; ++i) { /* this step's errors, from x = x(t_k), counted once the step is flown */
-      double e = x[TRI_X_ETA + i] - cmd[eta_d_at + i], d = x[TRI_X_XI + i] - ref[k * TRI_N_REFERENCE + i];
+      double e = x[TRI_X_ETA + i] - cmd[ETA_D_AT + i], d = x[TRI_X_XI + i] - ref[k * TRI_N_REFERENCE + i];
       if (i == 2) e -= 2.0 * 3.141592653589793 * ceil((e - 3.141592653589793) / (2.0 * 3.141592653589793));
       if (fabs(e) > attitude) attitude = fabs(e);
       position += d * d;
@@ -259,14 +248,14 @@ int tri_sim_run(const double *plant, const double *ctrl_params, const double *ga
       (void)tri_rotor_forces(&p, f, delta, F_B, tau_B);
       rk4(&p, x, F_B, tau_B, &d, &fd, fx->rotor_drag, (double)(k * n_sub + j) * h, tau_d, h);
     }
-    servo_log[k] = servo_model ? servo : cmd[3];
+    logs->servo[k] = servo_model ? servo : cmd[3];
     for (i = 0; i < TRI_NX; ++i) sum += 0.0 * x[i];
     if (sum != 0.0) break; /* NaN: the state left the reals, and nothing after this is a flight */
     for (i = 0; i < TRI_NX; ++i) x_log[(k + 1) * TRI_NX + i] = x[i];
-    *flown = k + 1;
-    if ((double)k * dt >= t_from && attitude > summary[SUMMARY_ATTITUDE]) summary[SUMMARY_ATTITUDE] = attitude;
-    summary[SUMMARY_POSITION] += position;
-    if (command != 0.0) summary[SUMMARY_FINITE] = 0.0;
+    logs->flown = k + 1;
+    if ((double)k * dt >= run->t_from && attitude > summary->attitude) summary->attitude = attitude;
+    summary->position += position;
+    if (command != 0.0) summary->finite = 0.0;
   }
   return TRI_OK;
 }

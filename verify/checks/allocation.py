@@ -43,7 +43,7 @@ import numpy as np
 
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
 from tririse.core.params import Vehicle
-from tririse.verify.bindings.clib import Library, params_struct
+from tririse.toolchain.library import Library, params_struct
 from tririse.verify.oracle import allocation as oracle
 from tririse.verify.oracle import model
 
@@ -140,7 +140,7 @@ def double_allocate(lib: Library):
 
 
 def judge(allocate, p, W, lo, hi, precision: str = "double") -> Result:
-    """``allocate`` (double_allocate, or clib.FloatAllocate) on the demands W (N, 4) of one vehicle p, with
+    """``allocate`` (double_allocate, or toolchain.library.FloatAllocate) on the demands W (N, 4) of one vehicle p, with
     windows [lo, hi] (N,), against the oracle."""
     tolerance = TOLERANCE[precision]
     W, lo, hi = np.atleast_2d(np.asarray(W, float)), np.atleast_1d(np.asarray(lo, float)), np.atleast_1d(np.asarray(hi, float))
@@ -186,7 +186,7 @@ def judge(allocate, p, W, lo, hi, precision: str = "double") -> Result:
 
 def run(allocate, vehicle: Vehicle, n: int = 10_000, seed: int = 0, precision: str = "double",
         progress=None) -> Result:
-    """``allocate`` (double_allocate, or clib.FloatAllocate) on n infeasible demands against the oracle."""
+    """``allocate`` (double_allocate, or toolchain.library.FloatAllocate) on n infeasible demands against the oracle."""
     cases = demands(vehicle, n, seed)
     groups: dict[int, list] = {}
     for case in cases:

@@ -12,7 +12,6 @@ from __future__ import annotations
 import re
 import shutil
 import struct
-import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +19,7 @@ from pathlib import Path
 from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, PAPER_OFF, PARAM_FIELDS, REFERENCE_FIELDS,
                                  STATE_FIELDS, layout_size, layout_slices)
 
-from tririse.verify.bindings.clib import find_compiler
+from tririse.toolchain.tools import run_tool
 
 HERE = Path(__file__).parents[1] / "fuzz"  # verify/fuzz: the harnesses and their corpus
 TARGETS = ("controller_step", "wrench_inverse")
@@ -85,15 +84,12 @@ def build(target: str, generated_dir: Path, out_dir: Path, precision: str = "dou
         raise ValueError(f"unknown fuzz target {target!r} (expected one of {', '.join(TARGETS)})")
     if precision not in PRECISIONS[target]:
         raise ValueError(f"fuzz_{target} has no {precision!r} build (expected one of {', '.join(PRECISIONS[target])})")
-    clang = find_compiler("clang")
     out_dir = Path(out_dir)
     (out_dir / "fuzz_switches.h").write_text(switches_header())
     exe = out_dir / f"fuzz_{target}_{precision}"
-    cmd = [clang, *FLAGS, *PRECISIONS[target][precision], f"-I{generated_dir}", f"-I{out_dir}",
-           str(HERE / f"fuzz_{target}.c"), str(Path(generated_dir) / "tricopter.c"), "-lm", "-o", str(exe)]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode:
-        raise RuntimeError(f"building fuzz_{target} ({precision}) failed:\n{' '.join(cmd)}\n{proc.stderr}")
+    run_tool(["clang", *FLAGS, *PRECISIONS[target][precision], f"-I{generated_dir}", f"-I{out_dir}",
+              HERE / f"fuzz_{target}.c", Path(generated_dir) / "tricopter.c", "-lm", "-o", exe],
+             what=f"building fuzz_{target} ({precision})")
     return exe
 
 
@@ -130,10 +126,10 @@ def run(target: str, generated_dir: Path, seconds: float, merge: bool = False, s
             exe = build(target, generated_dir, tmp, precision)
             artifacts = tmp / f"artifacts-{precision}"
             artifacts.mkdir()
-            proc = subprocess.run([str(exe), str(scratch), f"-max_total_time={share_seconds}", f"-seed={seed}",
-                                   *budget, "-print_final_stats=1", "-max_len=4096", f"-rss_limit_mb={_rss_limit_mb()}",
-                                   f"-artifact_prefix={artifacts}/"],
-                                  capture_output=True, text=True, cwd=tmp)
+            # a finding is libFuzzer's non-zero exit, which the run reports (FuzzRun.ok), not an error
+            proc = run_tool([exe, scratch, f"-max_total_time={share_seconds}", f"-seed={seed}", *budget,
+                             "-print_final_stats=1", "-max_len=4096", f"-rss_limit_mb={_rss_limit_mb()}",
+                             f"-artifact_prefix={artifacts}/"], check=False, cwd=tmp)
             log = proc.stdout + proc.stderr
             logs.append(f"=== fuzz_{target} ({precision}) ===\n{log}")
             executions = re.search(r"stat::number_of_executed_units:\s*(\d+)", log)
@@ -143,8 +139,7 @@ def run(target: str, generated_dir: Path, seconds: float, merge: bool = False, s
                 break
         if merge and returncode == 0:
             for precision in precisions:
-                subprocess.run([str(tmp / f"fuzz_{target}_{precision}"), "-merge=1", str(corpus_dir(target)),
-                                str(scratch)], capture_output=True, text=True, check=True, cwd=tmp)
+                run_tool([tmp / f"fuzz_{target}_{precision}", "-merge=1", corpus_dir(target), scratch], cwd=tmp)
         crashes = {f.name: f.read_bytes() for f in tmp.glob("artifacts-*/*")}
         return FuzzRun(target, seconds, sum(by_precision.values()), before, len(list(scratch.iterdir())),
                        returncode, "\n".join(logs), by_precision, crashes)

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
-from tririse.verify.bindings.clib import FloatAllocate, Library
+from tririse.toolchain.library import FloatAllocate, Library
 from tririse.verify.checks import allocation
 from tririse.verify.oracle import controller, model
 

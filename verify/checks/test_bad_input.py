@@ -10,7 +10,7 @@ import pytest
 
 from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
 from tririse.verify.oracle import model as oracle
-from tririse.verify.bindings.clib import Library, TriGains, header_enum, params_struct, to_struct
+from tririse.toolchain.library import Library, TriGains, header_enum, params_struct, to_struct
 from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness
 
 HUGE = {"double": 1e300, "float": 3e38}

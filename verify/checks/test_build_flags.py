@@ -8,7 +8,7 @@ import subprocess
 
 import pytest
 
-from tririse.verify.bindings.clib import find_compiler
+from tririse.toolchain.tools import find_tool
 
 FLAGS = {"-ffast-math": "-ffast-math (or -Ofast)", "-Ofast": "-ffast-math (or -Ofast)",
          "-ffinite-math-only": "-ffinite-math-only"}
@@ -59,7 +59,7 @@ def _status(generated_dir, name):
 @pytest.mark.parametrize("flag", FLAGS)
 @pytest.mark.parametrize("compiler", ["gcc", "clang"])
 def test_a_finite_math_build_stops_naming_the_flag_and_the_way_out(generated_dir, compiler, flag, precision):
-    proc = subprocess.run([find_compiler(compiler), flag, *PRECISIONS[precision], f"-I{generated_dir}", "-fsyntax-only",
+    proc = subprocess.run([find_tool(compiler), flag, *PRECISIONS[precision], f"-I{generated_dir}", "-fsyntax-only",
                            str(generated_dir / "tricopter.c")], capture_output=True, text=True)
     assert proc.returncode != 0
     assert f"tricopter.c: {FLAGS[flag]}" in proc.stderr and "-fno-finite-math-only" in proc.stderr, proc.stderr
@@ -71,7 +71,7 @@ def test_the_way_out_keeps_fast_math_and_still_refuses_nan_and_inf(generated_dir
     """-Ofast (which is -O3 -ffast-math) with -fno-finite-math-only after it."""
     (tmp_path / "driver.c").write_text(DRIVER)
     exe = tmp_path / "driver"
-    subprocess.run([find_compiler(compiler), "-Ofast", "-fno-finite-math-only", *PRECISIONS[precision],
+    subprocess.run([find_tool(compiler), "-Ofast", "-fno-finite-math-only", *PRECISIONS[precision],
                     f"-I{generated_dir}", str(tmp_path / "driver.c"), str(generated_dir / "tricopter.c"), "-lm",
                     "-o", str(exe)], check=True, capture_output=True)
     rows = [line.split() for line in subprocess.run([str(exe)], check=True, capture_output=True,
@@ -92,7 +92,7 @@ def test_a_finite_math_build_that_hides_its_macro_does_not_arm(generated_dir, tm
     to arm (TRI_ERR_NUMERIC), so every step returns it with f = 0 and delta = 0."""
     (tmp_path / "driver.c").write_text(DRIVER)
     exe = tmp_path / "driver"
-    subprocess.run([find_compiler("gcc"), "-O2", "-ffast-math", defeat, *PRECISIONS[precision], f"-I{generated_dir}",
+    subprocess.run([find_tool("gcc"), "-O2", "-ffast-math", defeat, *PRECISIONS[precision], f"-I{generated_dir}",
                     str(tmp_path / "driver.c"), str(generated_dir / "tricopter.c"), "-lm", "-o", str(exe)],
                    check=True, capture_output=True)
     rows = [line.split() for line in subprocess.run([str(exe)], check=True, capture_output=True,

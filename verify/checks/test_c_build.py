@@ -5,7 +5,8 @@ import subprocess
 
 import pytest
 
-from tririse.verify.bindings.clib import compile_object, find_compiler
+from tririse.toolchain.build import compile_object
+from tririse.toolchain.tools import find_tool
 
 PRECISIONS = {"double": (), "float": ("-DTRI_SINGLE_PRECISION",)}
 EXTRA_WARNINGS = ("-Wshadow", "-Wconversion", "-Wdouble-promotion", "-Wfloat-conversion", "-Wcast-qual",
@@ -51,7 +52,7 @@ def test_cmake_builds_the_static_library(generated_dir, tmp_path, flags):
 
 
 def test_missing_compiler_is_reported_by_name():
-    from tririse.verify.bindings.clib import CompilerMissing
+    from tririse.toolchain.tools import CompilerMissing
 
     with pytest.raises(CompilerMissing, match="no-such-cc"):
-        find_compiler("no-such-cc")
+        find_tool("no-such-cc")

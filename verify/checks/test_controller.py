@@ -10,7 +10,7 @@ from tririse.core.layout import LAW, PARAM_FIELDS, layout_slices, params_valid
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.checks import equivalence
-from tririse.verify.bindings.clib import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
+from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
 
 
 @pytest.fixture(scope="module")

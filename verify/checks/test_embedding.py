@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 from tririse.core.paths import REPO
-from tririse.verify.bindings.clib import find_compiler
+from tririse.toolchain.tools import find_tool
 
 CONSUMER = REPO / "examples" / "cmake_consumer"
 WARNINGS = ("-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wdouble-promotion", "-Wfloat-conversion")
@@ -37,7 +37,7 @@ def test_every_header_macro_is_usable_from_user_code(generated_dir, tmp_path, co
     assert {"TRI_C", "TRI_DT_MAX", "TRI_PITCH_LIMIT"} <= {name for name, _ in macros}
     src = tmp_path / ("user.cpp" if compiler == "g++" else "user.c")
     src.write_text(_user_code(macros))
-    proc = subprocess.run([find_compiler(compiler), std, *WARNINGS, *PRECISIONS[precision], f"-I{generated_dir}",
+    proc = subprocess.run([find_tool(compiler), std, *WARNINGS, *PRECISIONS[precision], f"-I{generated_dir}",
                            "-c", str(src), "-o", str(tmp_path / "user.o")], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
 
@@ -59,16 +59,16 @@ def test_a_cmake_consumer_links_only_tricopter_and_runs_on_the_host(generated_di
 
 
 def test_a_cmake_consumer_links_for_the_cortex_m4f(generated_dir, tmp_path):
-    find_compiler("arm-none-eabi-gcc")
+    find_tool("arm-none-eabi-gcc")
     build = tmp_path / "build-arm"
     _cmake("-S", CONSUMER, "-B", build, f"-DTRI_GENERATED={generated_dir}", "-DTRI_SINGLE_PRECISION=ON",
            f"-DCMAKE_TOOLCHAIN_FILE={CONSUMER / 'arm-none-eabi.cmake'}")
     _cmake("--build", build)
     elf = build / "hover_step"
-    header = subprocess.run([find_compiler("arm-none-eabi-readelf"), "-h", "-A", str(elf)],
+    header = subprocess.run([find_tool("arm-none-eabi-readelf"), "-h", "-A", str(elf)],
                             capture_output=True, text=True, check=True).stdout
     assert "ARM" in header and "Tag_FP_arch: VFPv4-D16" in header and "Tag_ABI_VFP_args: VFP registers" in header
-    symbols = subprocess.run([find_compiler("arm-none-eabi-nm"), str(elf)], capture_output=True, text=True,
+    symbols = subprocess.run([find_tool("arm-none-eabi-nm"), str(elf)], capture_output=True, text=True,
                              check=True).stdout
     defined = {line.split()[-1] for line in symbols.splitlines() if len(line.split()) == 3}
     assert {"tri_controller_step", "cosf", "sinf", "atanf"} <= defined  # newlib's libm, linked by the target

@@ -5,7 +5,7 @@ import pytest
 
 from tririse.verify.checks import equivalence
 from tririse.verify.oracle import model as reference
-from tririse.verify.bindings.clib import Library, from_struct, params_struct
+from tririse.toolchain.library import Library, from_struct, params_struct
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,6 @@
 """The host tests of the generated C, again with every C build under -fsanitize=address,undefined.
 
-They run in a child pytest with TRIRISE_SANITIZE=1 (verify/clib.py adds the flags) and the
+They run in a child pytest with TRIRISE_SANITIZE=1 (toolchain/build.py adds the flags) and the
 sanitizer runtimes preloaded into Python, which ctypes needs; any report aborts the child.
 """
 import os
@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 from tririse.core.paths import REPO
-from tririse.verify.bindings.clib import compile_shared
+from tririse.toolchain.build import compile_shared
 
 TESTS = ("verify/checks/test_equivalence.py", "verify/checks/test_controller.py",
          "verify/checks/test_closed_loop.py::test_c_and_numpy_closed_loops_agree_over_a_whole_run",

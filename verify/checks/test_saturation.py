@@ -10,7 +10,7 @@ import pytest
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import model as oracle
-from tririse.verify.bindings.clib import Library, TriGains, params_struct, to_struct
+from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
 
 
 @pytest.fixture(scope="module")

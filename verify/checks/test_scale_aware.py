@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tririse.verify.bindings.clib import Library
+from tririse.toolchain.library import Library
 from tririse.verify.checks import allocation, equivalence
 from tririse.verify.oracle import model
 

@@ -1,89 +1,17 @@
-"""Compile generated/ into a shared library and call it from Python through ctypes."""
+"""Loading the compiled generated C with ctypes: its structs mirrored from core.layout and from the
+header, its functions typed from the header's declarations."""
 from __future__ import annotations
 
 import ctypes
-import os
 import re
-import shutil
-import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import InputError, ToolMissing
 from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
 
-STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
-#: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/test_sanitizers.py runs the C
-#: tests that way in a child process with the sanitizer runtimes preloaded into Python.
-SANITIZE_FLAGS = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g")
-
-
-def _sanitize() -> tuple[str, ...]:
-    return SANITIZE_FLAGS if os.environ.get("TRIRISE_SANITIZE") == "1" else ()
-
-
-class CompilerMissing(ToolMissing, RuntimeError):
-    """The C compiler (or another tool) a check needs is not installed; the CLI exits 2 with the message."""
-
-
-class CompileFailed(InputError, RuntimeError):
-    """The compiler refused the C or could not write its output; the message holds its output, and the
-    CLI exits 2 with it (a folder of C that does not compile is bad input, a full disk the machine's)."""
-
-
-#: Debian packages of the tools whose package is not named like the tool.
-PACKAGES = {"arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi",
-            "arm-none-eabi-nm": "binutils-arm-none-eabi", "arm-none-eabi-size": "binutils-arm-none-eabi",
-            "nm": "binutils"}
-
-
-def find_compiler(name: str) -> str:
-    """The path of a tool the checks need; CompilerMissing names it and its Debian package."""
-    path = shutil.which(name)
-    if path is None:
-        raise CompilerMissing(f"'{name}' is not installed; the checks need it "
-                              f"(Debian: apt-get install {PACKAGES.get(name, name)})")
-    return path
-
-
-def _compile(compiler: str, source_dir: Path, out: Path, flags, libs=(), sources=None) -> Path:
-    """Compile ``sources`` (default: generated tricopter.c) with generated/ on the include path
-    and the strict flags; raise with the compiler's output."""
-    sources = [Path(source_dir) / "tricopter.c"] if sources is None else sources
-    cmd = [find_compiler(compiler), *STRICT_FLAGS, *flags, *_sanitize(), f"-I{source_dir}", *map(str, sources),
-           "-o", str(out), *libs]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode:
-        raise CompileFailed(f"{' '.join(cmd)} failed:\n{proc.stderr.rstrip()}\n(the C in {source_dir} does not compile "
-                            "as it stands: edited or truncated, or the compiler could not write its output: a full "
-                            "disk or TMPDIR, a file size limit)")
-    return out
-
-
-def compile_object(source_dir: Path, out: Path, compiler: str = "gcc", extra=(), source: Path | None = None) -> Path:
-    """An object file of ``source`` (default tricopter.c), with ``extra`` flags after the strict ones."""
-    return _compile(compiler, source_dir, out, (*extra, "-c"), sources=None if source is None else [source])
-
-
-def strict_builds(source_dir: Path, progress=lambda msg: None) -> None:
-    """tricopter.c compiled with gcc and clang (when installed) under STRICT_FLAGS, in double and float;
-    RuntimeError with the compiler's output on the first warning."""
-    with tempfile.TemporaryDirectory() as tmp:
-        for cc in ("gcc", "clang"):
-            if cc == "clang" and shutil.which(cc) is None:
-                progress("clang is not installed: not compiled with clang here (the tests require it)")
-                continue
-            for label, extra in (("double", ()), ("float", ("-DTRI_SINGLE_PRECISION",))):
-                compile_object(source_dir, Path(tmp) / f"{cc}-{label}.o", cc, extra)
-                progress(f"compiled with {cc} {' '.join(STRICT_FLAGS)} ({label}): ok")
-
-
-def compile_shared(source_dir: Path, out: Path, compiler: str = "gcc", opt: str = "-O2", sources=()) -> Path:
-    """A shared library of tricopter.c and ``sources``, for ctypes."""
-    return _compile(compiler, source_dir, out, (opt, "-fPIC", "-shared"), libs=("-lm",),
-                    sources=[Path(source_dir) / "tricopter.c", *sources])
+from .build import compile_shared
 
 
 def public_functions(source_dir: Path) -> list[str]:
@@ -194,8 +122,8 @@ class FloatAllocate:
 
     def __init__(self, source_dir: Path, compiler: str = "gcc"):
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-float-")
-        so = _compile(compiler, source_dir, Path(self._tmp.name) / "libtricopter_float.so",
-                      ("-O2", "-fPIC", "-shared", "-DTRI_SINGLE_PRECISION"), libs=("-lm",))
+        so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter_float.so", compiler,
+                            extra=("-DTRI_SINGLE_PRECISION",))
         self.fn = ctypes.CDLL(str(so)).tri_allocate
         self.fn.restype = ctypes.c_int
 
@@ -210,11 +138,13 @@ class FloatAllocate:
 class Library:
     """The generated model compiled at -O2 (double precision) and loaded with ctypes."""
 
-    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=(), prebuilt: Path | None = None):
+    def __init__(self, source_dir: Path, compiler: str = "gcc", opt: str = "-O2", sources=(),
+                 prebuilt: Path | None = None, include=()):
         """``prebuilt``: a shared library compiled from exactly these sources (``path`` of another Library),
-        loaded instead of compiling."""
+        loaded instead of compiling; ``include``: more folders on the include path of ``sources``."""
         self._tmp = None if prebuilt else tempfile.TemporaryDirectory(prefix="tririse-clib-")
-        so = prebuilt or compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources)
+        so = prebuilt or compile_shared(source_dir, Path(self._tmp.name) / "libtricopter.so", compiler, opt, sources,
+                                        include)
         #: the shared library loaded
         self.path = Path(so)
         self.lib = ctypes.CDLL(str(so))

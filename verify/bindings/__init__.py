@@ -1,1 +1,0 @@
-"""ctypes bindings of the compiled generated C."""
