@@ -6,10 +6,11 @@ import subprocess
 import pytest
 
 from tririse.core.paths import PAPER_SCENARIO
-from tririse.verify.checks import embedded
+from tririse.verify.checks import embedded, embedded_build, embedded_cases, embedded_measure
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
 from tririse.sim.scenario import load_scenario
+from tririse.toolchain.tools import ToolFailed
 
 #: Budgets for the library on the Cortex-M4F (-O2): flash, static RAM, and stack of one call (flash: the
 #: exact saturating allocation of issue 15 took the library from 13.2 to 16.7 KB).
@@ -18,18 +19,18 @@ TEXT_BUDGET, STACK_BUDGET = 20 * 1024, 1024
 
 @pytest.fixture(scope="module")
 def cross_object(generated_dir, tmp_path_factory):
-    return embedded.cross_compile(generated_dir, tmp_path_factory.mktemp("arm"))
+    return embedded_build.cross_compile(generated_dir, tmp_path_factory.mktemp("arm"))
 
 
 @pytest.fixture(scope="module")
 def cases(paper_vehicle, generated_dir):
     s = load_scenario(PAPER_SCENARIO)
-    return embedded.make_cases(paper_vehicle, s, Harness(generated_dir).run(s))
+    return embedded_cases.make_cases(paper_vehicle, s, Harness(generated_dir).run(s))
 
 
 def test_cross_build_references_no_double_helpers(cross_object):
-    assert embedded.double_helpers(cross_object) == set()
-    assert {"sinf", "cosf"} <= embedded.undefined_symbols(cross_object)
+    assert embedded_measure.double_helpers(cross_object) == set()
+    assert {"sinf", "cosf"} <= embedded_measure.undefined_symbols(cross_object)
 
 
 def test_the_double_helper_check_can_fail(generated_dir, tmp_path):
@@ -39,19 +40,19 @@ def test_the_double_helper_check_can_fail(generated_dir, tmp_path):
     assert "#define TRI_C(x) x##f" in header
     (tmp_path / "tricopter.h").write_text(header.replace("#define TRI_C(x) x##f", "#define TRI_C(x) x", 1))
     (tmp_path / "tricopter.c").write_text((generated_dir / "tricopter.c").read_text())
-    with pytest.raises(RuntimeError, match="double-promotion|float-conversion|conversion"):
-        embedded.cross_compile(tmp_path, tmp_path / "build")
+    with pytest.raises(ToolFailed, match="double-promotion|float-conversion|conversion"):
+        embedded_build.cross_compile(tmp_path, tmp_path / "build")
 
 
 def test_library_fits_its_budget(cross_object):
-    sizes = embedded.section_sizes(cross_object)
+    sizes = embedded_measure.section_sizes(cross_object)
     assert sizes["data"] == 0 and sizes["bss"] == 0
     assert 0 < sizes["text"] < TEXT_BUDGET
 
 
 def test_static_stack_of_every_public_function(cross_object):
-    stack = embedded.static_stack(cross_object)
-    assert set(stack) == set(embedded.measured_functions())
+    stack = embedded_measure.static_stack(cross_object)
+    assert set(stack) == set(embedded_measure.measured_functions())
     assert all(0 < s["worst_in_library"] < STACK_BUDGET for s in stack.values())
     # The step calls its three stages: its bound exceeds its own frame.
     assert stack["tri_controller_step"]["worst_in_library"] > stack["tri_controller_step"]["frame"]
@@ -60,18 +61,18 @@ def test_static_stack_of_every_public_function(cross_object):
 @pytest.fixture(scope="module")
 def target_output(generated_dir, cases, tmp_path_factory):
     """One run of the PIL program on QEMU with the instruction-counting plugin."""
-    elf = embedded.build_target(generated_dir, tmp_path_factory.mktemp("pil"), cases)
-    return embedded.run_qemu(elf, plugin=embedded.build_plugin(tmp_path_factory.mktemp("plugin")))
+    elf = embedded_build.build_target(generated_dir, tmp_path_factory.mktemp("pil"), cases)
+    return embedded_measure.run_qemu(elf, plugin=embedded_build.build_plugin(tmp_path_factory.mktemp("plugin")))
 
 
 @pytest.fixture(scope="module")
 def pil_target(target_output, cases):
-    return embedded.parse(target_output.partition("plugin\n")[0], cases)
+    return embedded_measure.parse(target_output.partition("plugin\n")[0], cases)
 
 
 @pytest.fixture(scope="module")
 def cost(target_output, cases):
-    return embedded.cost_table(embedded.parse_cost(target_output), cases.cost["step_law"])
+    return embedded.cost_table(embedded_measure.parse_cost(target_output), cases.cost["step_law"])
 
 
 def test_pil_on_qemu_matches_the_double_reference(pil_target):
@@ -80,7 +81,7 @@ def test_pil_on_qemu_matches_the_double_reference(pil_target):
 
 
 def test_measured_stack_on_the_target_fits(pil_target):
-    assert set(pil_target.stack) == set(embedded.measured_functions())
+    assert set(pil_target.stack) == set(embedded_measure.measured_functions())
     assert all(0 < d < STACK_BUDGET for d in pil_target.stack.values()), pil_target.stack
 
 
@@ -105,7 +106,7 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
     refusals = {c.name for c in STATUS_CODES} - {"OK"}
     assert set(rows["tri_controller_step", "refused"]["statuses"]) == refusals
     aware = rows["tri_controller_step", "servo_lag 30 ms"]
-    assert aware["calls"] == embedded.SERVO_AWARE_STEPS and aware["instructions_typical"] > saturated["instructions_typical"]
+    assert aware["calls"] == embedded_cases.SERVO_AWARE_STEPS and aware["instructions_typical"] > saturated["instructions_typical"]
     for r in cost:
         assert 0 < r["instructions_typical"] <= r["instructions_worst"] < r["cycles_worst"], r
         assert r["us_worst_at_168MHz"] == pytest.approx(r["cycles_worst"] / 168.0)
@@ -116,7 +117,8 @@ def test_the_cycle_model_times_each_kind_of_instruction(tmp_path):
     TRM's tables give them (the choices of its header where they give a range)."""
     import ctypes
 
-    from tririse.verify.bindings.clib import STRICT_FLAGS, find_compiler
+    from tririse.toolchain.build import STRICT_FLAGS
+    from tririse.toolchain.tools import find_tool
 
     expected = [("adds r0, r1, r2", "alu", 1), ("add.w r0, r1, r2, lsl #2", "alu", 1), ("mul r0, r1, r0", "mul", 1),
                 ("mla r0, r1, r2, r3", "mul", 2), ("sdiv r0, r1, r2", "div", 12), ("udiv r0, r1, r2", "div", 12),
@@ -139,27 +141,27 @@ def test_the_cycle_model_times_each_kind_of_instruction(tmp_path):
                     str(tmp_path / "insns.bin")], check=True)
     code = (tmp_path / "insns.bin").read_bytes()
     lib_path = tmp_path / "m4_timing.so"
-    subprocess.run([find_compiler("gcc"), *STRICT_FLAGS, "-shared", "-fPIC", f"-I{embedded.PIL_DIR}",
-                    str(embedded.PIL_DIR / "m4_timing.c"), "-o", str(lib_path)], check=True)
+    subprocess.run([find_tool("gcc"), *STRICT_FLAGS, "-shared", "-fPIC", f"-I{embedded_build.PIL_DIR}",
+                    str(embedded_build.PIL_DIR / "m4_timing.c"), "-o", str(lib_path)], check=True)
     lib = ctypes.CDLL(str(lib_path))
     got, at = [], 0
     for _ in expected:
         size = 4 if (code[at + 1] >> 3) in (0x1D, 0x1E, 0x1F) else 2  # a 32-bit Thumb-2 instruction
         klass = ctypes.c_int()
         cycles = lib.m4_cycles(code[at:at + size], size, ctypes.byref(klass))
-        got.append((embedded.CLASSES[klass.value], cycles))
+        got.append((embedded_measure.CLASSES[klass.value], cycles))
         at += size
     assert got == [(k, c) for _, k, c in expected]
 
 
 def test_same_program_on_the_host_in_float_agrees(generated_dir, cases, tmp_path):
-    exe = embedded.build_host(generated_dir, tmp_path, cases)
-    host = embedded.parse(embedded.run_host(exe), cases)
+    exe = embedded_build.build_host(generated_dir, tmp_path, cases)
+    host = embedded_measure.parse(embedded_measure.run_host(exe), cases)
     assert host.ok, host.worst
 
 
 def test_cppcheck_is_clean(generated_dir):
-    embedded.cppcheck(generated_dir)
+    embedded_measure.cppcheck(generated_dir)
 
 
 def test_float_controller_in_closed_loop_meets_the_papers_bounds(generated_dir):
@@ -171,7 +173,7 @@ def test_float_controller_in_closed_loop_meets_the_papers_bounds(generated_dir):
 def test_the_readme_firmware_example_builds_for_the_target(generated_dir, tmp_path):
     from tririse.core.paths import REPO
 
-    embedded.cross_compile(generated_dir, tmp_path, source=REPO / "examples" / "firmware_loop.c")
+    embedded_build.cross_compile(generated_dir, tmp_path, source=REPO / "examples" / "firmware_loop.c")
 
 
 def test_cmake_cross_builds_the_float_library(generated_dir, tmp_path):
@@ -180,11 +182,11 @@ def test_cmake_cross_builds_the_float_library(generated_dir, tmp_path):
 
     cmake = shutil.which("cmake")
     assert cmake, "cmake is not installed (Debian: apt-get install cmake)"
-    flags = " ".join((*embedded.CPU_FLAGS, "-Wall", "-Wextra", "-Werror", "-Wdouble-promotion"))
+    flags = " ".join((*embedded_build.CPU_FLAGS, "-Wall", "-Wextra", "-Werror", "-Wdouble-promotion"))
     subprocess.run([cmake, "-S", str(generated_dir), "-B", str(tmp_path), "-DCMAKE_SYSTEM_NAME=Generic",
                     "-DCMAKE_C_COMPILER=arm-none-eabi-gcc", "-DCMAKE_TRY_COMPILE_TARGET_TYPE=STATIC_LIBRARY",
                     "-DTRI_SINGLE_PRECISION=ON", "-DCMAKE_BUILD_TYPE=Release", f"-DCMAKE_C_FLAGS={flags}"],
                    check=True, capture_output=True)
     subprocess.run([cmake, "--build", str(tmp_path)], check=True, capture_output=True)
     lib = tmp_path / "libtricopter.a"
-    assert lib.exists() and embedded.double_helpers(lib) == set()
+    assert lib.exists() and embedded_measure.double_helpers(lib) == set()
