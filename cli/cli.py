@@ -102,7 +102,8 @@ def _generated_c(folder: Path) -> Path:
 
 
 def _verify(args) -> int:
-    from tririse.verify.bindings.clib import Library, strict_builds
+    from tririse.toolchain.library import Library
+    from tririse.toolchain.build import strict_builds
     from tririse.verify.checks import allocation, equivalence
 
     vehicle = load_vehicle(args.params)
@@ -601,12 +602,17 @@ def _error_report(args, error: str) -> None:
 
 
 def _run(args) -> int:
-    """The command's exit code, with every error as one line on stderr: bad input or output 2,
-    Ctrl-C 130; a bug 1, with its traceback (it is not the user's to fix, and must not be hidden)."""
+    """The command's exit code, with every error said on stderr: bad input or output 2, Ctrl-C 130; a
+    check's tool that failed 1, with its output; a bug 1, with its traceback (it is not the user's to fix,
+    and must not be hidden)."""
+    from tririse.toolchain.tools import ToolFailed
+
     try:
         return args.func(args)
     except (InputError, OutputError) as exc:
         error, code = str(exc), 2
+    except ToolFailed as exc:  # a check's tool found something (a compile error, a cppcheck finding): the check failed
+        error, code = str(exc), 1
     except OSError as exc:  # one the command did not name itself: a path of an argument
         error, code = f"{exc.filename or 'input/output'}: {exc.strerror or exc}", 2
     except Terminated:
@@ -619,9 +625,10 @@ def _run(args) -> int:
         print(f"tririse: internal error (a bug in tririse, not in the input): {type(exc).__name__}: {exc}\n"
               "please report it with the command line; the traceback follows", file=sys.stderr)
         traceback.print_exc()
-        error, code = f"internal error: {type(exc).__name__}: {exc}", 1
-    if code != 1:
-        print(f"tririse: {error}", file=sys.stderr, flush=True)
+        error = f"internal error: {type(exc).__name__}: {exc}"
+        _error_report(args, error)
+        return 1
+    print(f"tririse: {error}", file=sys.stderr, flush=True)
     _error_report(args, error)
     return code
 
