@@ -466,6 +466,23 @@ def test_c_that_does_not_compile_exits_2_with_the_compilers_words(tmp_path, gene
     assert not (tmp_path / "o").exists()
 
 
+def test_a_check_whose_tool_fails_exits_1_with_the_tools_words(tmp_path, generated_dir):
+    """The embedded check's cross build refusing the C (a double literal in the float build, caught by
+    -Wdouble-promotion) is a failed check: exit 1 with the compiler's output, not a bug's traceback."""
+    import shutil
+
+    gen = tmp_path / "gen"
+    shutil.copytree(generated_dir, gen)
+    header = gen / "tricopter.h"
+    header.write_text(header.read_text().replace("#define TRI_C(x) x##f", "#define TRI_C(x) x", 1))
+    proc = subprocess.run([sys.executable, "-m", "tririse", "embedded", "--generated", str(gen), "--json",
+                           str(tmp_path / "r.json")], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    assert "arm-none-eabi-gcc" in proc.stderr and "failed:" in proc.stderr and "double-promotion" in proc.stderr
+    assert "Traceback" not in proc.stderr and "internal error" not in proc.stderr
+    assert '"ok": false' in (tmp_path / "r.json").read_text()
+
+
 def test_a_bug_is_reported_as_an_internal_error_with_exit_1(tmp_path, capsys, monkeypatch):
     """The last-resort handler does not pass a bug off as bad input: exit 1, said as a bug, traceback kept."""
     from tririse.sim import scenario

@@ -58,6 +58,8 @@ def _member(m: Member) -> str:
         text = f"{_c_type(m.ctype._type_)} {m.name}[{m.ctype._length_}];"
     else:
         ctype = _c_type(m.ctype)
+        if m.const and not ctype.endswith("*"):
+            raise TypeError(f"{m.name}: only a pointer member is const (the callee reads what it points to)")
         text = f"{'const ' if m.const else ''}{ctype}{'' if ctype.endswith('*') else ' '}{m.name};"
     return f"  {text}" + (f" /* {m.doc} */" if m.doc else "")
 

@@ -164,6 +164,13 @@ def test_cppcheck_is_clean(generated_dir):
     embedded_measure.cppcheck(generated_dir)
 
 
+def test_a_cppcheck_finding_is_a_tool_failure_naming_it(tmp_path):
+    (tmp_path / "tricopter.c").write_text("int tri_planted(void);\nint tri_planted(void) {\n  int a[2] = {0, 0};\n"
+                                          "  return a[2];\n}\n")
+    with pytest.raises(ToolFailed, match=r"(?s)cppcheck \(-UTRI_SINGLE_PRECISION\) failed:.*arrayIndexOutOfBounds"):
+        embedded_measure.cppcheck(tmp_path)
+
+
 def test_float_controller_in_closed_loop_meets_the_papers_bounds(generated_dir):
     s = load_scenario(PAPER_SCENARIO)
     m = metrics.compute(s, Harness(generated_dir, controller="float").run(s))
