@@ -21,7 +21,8 @@ from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, PAPER_OF
 
 from tririse.toolchain.tools import run_tool
 
-HERE = Path(__file__).parents[1] / "fuzz"  # verify/fuzz: the harnesses and their corpus
+# verify/fuzz, resolved: --merge adds to the checkout's corpus, not to the links of a strict editable install
+HERE = Path(__file__).resolve().parents[1] / "fuzz"
 TARGETS = ("controller_step", "wrench_inverse")
 #: The precisions each harness is built in, with their flags (fuzz_wrench_inverse.c is written in double).
 PRECISIONS = {"controller_step": {"double": (), "float": ("-DTRI_SINGLE_PRECISION",)},
