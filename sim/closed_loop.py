@@ -169,22 +169,22 @@ class Harness:
         same reference (a Monte Carlo campaign), whose Run.summary then covers the attitude error from
         ``summary_from`` [s] on."""
         n = s.n_steps
-        refs = np.ascontiguousarray(s.reference_samples() if reference is None else reference, dtype=float)
+        refs = np.ascontiguousarray(s.reference_samples() if reference is None else reference)
         noise = s.noise.samples(n, s.dt)
         x_log, cmd_log, tau_log, servo_log, status_log, sat_log = self._log_arrays(n)
 
         def array(cls, items):
             return (cls * len(items))(*(cls(**asdict(d)) for d in items))
 
-        def ptr(a):
-            return None if a is None else np.ascontiguousarray(a, dtype=float).ctypes.data_as(_D)
+        def ptr(a):  # of an array that lives until the run returns (in ``inputs`` or the logs)
+            return None if a is None else a.ctypes.data_as(_D)
 
         def iptr(a):
             return a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
 
-        inputs = {"plant": np.array(s.plant.vector(), float), "ctrl_params": np.array(s.controller.vector(), float),
-                  "gains": np.asarray(s.gains_vector(), float), "x0": np.asarray(s.x0, float), "ref": refs,
-                  "noise": None if noise is None else np.ascontiguousarray(noise, dtype=float)}
+        flat = {"plant": s.plant.vector(), "ctrl_params": s.controller.vector(), "gains": s.gains_vector(),
+                "x0": s.x0, "ref": refs, "noise": noise}
+        inputs = {k: None if v is None else np.ascontiguousarray(v, dtype=float) for k, v in flat.items()}
         sines, dsteps, forces = array(SimSine, s.sines), array(SimStep, s.steps), array(SimForce, s.forces)
         run = SimRun(**{k: ptr(v) for k, v in inputs.items()}, law=s.law, n_sines=len(sines), sines=sines,
                      n_dsteps=len(dsteps), dsteps=dsteps, n_forces=len(forces), forces=forces,
