@@ -316,7 +316,7 @@ def test_bad_arguments_exit_2_with_usage(argv, message):
 def test_the_extreme_parameters_allowed_compile_in_float(generated_dir, tmp_path):
     """m = 1e15 and k = 1e-15 pass the loader; tri_params_default() then holds them as float literals."""
     from tririse.codegen.c_printer import c_literal
-    from tririse.verify.bindings.clib import compile_object
+    from tririse.toolchain.build import compile_object
 
     src = (generated_dir / "tricopter.c").read_text()
     for member, value in (("m", 1e15), ("k", 1e-15), ("l3", 1e15)):
@@ -464,6 +464,23 @@ def test_c_that_does_not_compile_exits_2_with_the_compilers_words(tmp_path, gene
     assert proc.returncode == 2, proc.stderr
     assert "failed:" in proc.stderr and "does not compile as it stands" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_a_check_whose_tool_fails_exits_1_with_the_tools_words(tmp_path, generated_dir):
+    """The embedded check's cross build refusing the C (a double literal in the float build, caught by
+    -Wdouble-promotion) is a failed check: exit 1 with the compiler's output, not a bug's traceback."""
+    import shutil
+
+    gen = tmp_path / "gen"
+    shutil.copytree(generated_dir, gen)
+    header = gen / "tricopter.h"
+    header.write_text(header.read_text().replace("#define TRI_C(x) x##f", "#define TRI_C(x) x", 1))
+    proc = subprocess.run([sys.executable, "-m", "tririse", "embedded", "--generated", str(gen), "--json",
+                           str(tmp_path / "r.json")], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert proc.returncode == 1, proc.stderr
+    assert "arm-none-eabi-gcc" in proc.stderr and "failed:" in proc.stderr and "double-promotion" in proc.stderr
+    assert "Traceback" not in proc.stderr and "internal error" not in proc.stderr
+    assert '"ok": false' in (tmp_path / "r.json").read_text()
 
 
 def test_a_bug_is_reported_as_an_internal_error_with_exit_1(tmp_path, capsys, monkeypatch):

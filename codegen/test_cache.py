@@ -112,9 +112,10 @@ def test_the_key_covers_every_package_whose_tables_are_rendered():
     the cache (it once did not, and `tririse generate` kept a stale rule on thrust_range)."""
     from tririse.core import layout
 
-    covered = {Path(str(p)).resolve() for p in cache._sources()}
-    assert Path(layout.__file__).resolve().parent in covered
-    assert Path(generate.__file__).resolve().parent in covered
+    # by file: a strict editable install links each file into a tree of its own (setup.py)
+    covered = {f.resolve() for folder in cache._sources() for f in Path(str(folder)).rglob("*.py")}
+    assert Path(layout.__file__).resolve() in covered
+    assert Path(generate.__file__).resolve() in covered
 
 
 def test_a_new_vehicle_reuses_the_cached_errata_table_and_generates_the_same_text(tmp_path, cache_home,

@@ -12,8 +12,9 @@ from hypothesis import strategies as st
 
 from tririse.core.layout import COMMAND_FIELDS, LAW, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS
 from tririse.core.paths import REPO
-from tririse.verify.bindings.clib import STRICT_FLAGS, find_compiler
-from tririse.verify.checks import embedded
+from tririse.toolchain.build import STRICT_FLAGS
+from tririse.toolchain.tools import find_tool
+from tririse.verify.checks import embedded_build, embedded_measure
 
 CXX_FLAGS = ("-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wdouble-promotion", "-Wshadow",
              "-fno-exceptions", "-fno-rtti")
@@ -104,14 +105,14 @@ def c_objects(generated_dir, tmp_path_factory):
     objects = {}
     for label, flags in PRECISIONS.items():
         objects[label] = out / f"tricopter-{label}.o"
-        subprocess.run([find_compiler("gcc"), *STRICT_FLAGS, *flags, "-c", str(generated_dir / "tricopter.c"),
+        subprocess.run([find_tool("gcc"), *STRICT_FLAGS, *flags, "-c", str(generated_dir / "tricopter.c"),
                         "-o", str(objects[label])], check=True)
     return objects
 
 
 def _build(cxx, std, precision, generated_dir, c_objects, build, source) -> str:
     exe = build / f"{cxx}{std}-{precision}"
-    proc = subprocess.run([find_compiler(cxx), std, *CXX_FLAGS, *PRECISIONS[precision], f"-I{generated_dir}",
+    proc = subprocess.run([find_tool(cxx), std, *CXX_FLAGS, *PRECISIONS[precision], f"-I{generated_dir}",
                            str(source), str(c_objects[precision]), "-lm", "-o", str(exe)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     return str(exe)
@@ -201,15 +202,15 @@ _ALLOWED = {"memcpy", "memset"}
 
 @pytest.mark.parametrize("std", STANDARDS)
 def test_the_example_cross_compiles_and_links_for_the_cortex_m4f(std, generated_dir, tmp_path):
-    library = embedded.cross_compile(generated_dir, tmp_path / "lib")
+    library = embedded_build.cross_compile(generated_dir, tmp_path / "lib")
     obj, elf = tmp_path / "main.o", tmp_path / "main.elf"
-    cxx = find_compiler("arm-none-eabi-g++")
-    flags = (*embedded.CPU_FLAGS, "-O2", "-DTRI_SINGLE_PRECISION", "-Wfloat-conversion", *CXX_FLAGS)
+    cxx = find_tool("arm-none-eabi-g++")
+    flags = (*embedded_build.CPU_FLAGS, "-O2", "-DTRI_SINGLE_PRECISION", "-Wfloat-conversion", *CXX_FLAGS)
     for cmd in ([cxx, std, *flags, f"-I{generated_dir}", "-c", str(EXAMPLE), "-o", str(obj)],
-                [cxx, *embedded.CPU_FLAGS, "-specs=nosys.specs", str(obj), str(library), "-lm", "-o", str(elf)]):
+                [cxx, *embedded_build.CPU_FLAGS, "-specs=nosys.specs", str(obj), str(library), "-lm", "-o", str(elf)]):
         proc = subprocess.run(cmd, capture_output=True, text=True)
         assert proc.returncode == 0, " ".join(cmd) + "\n" + proc.stderr
-    undefined = embedded.undefined_symbols(obj)
+    undefined = embedded_measure.undefined_symbols(obj)
     assert {s for s in undefined if not s.startswith("tri_")} <= _ALLOWED, undefined
     assert {"tri_controller_init", "tri_controller_step"} <= undefined
     assert elf.stat().st_size > 0
