@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from tririse.cli import main
 from tririse.core.params import InputError, load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
-from tririse.sim import scenario
+from tririse.sim import effects, gains, references
 from tririse.sim.scenario import load_scenario
 
 FIXTURES = settings(max_examples=150, deadline=None,
@@ -76,11 +76,11 @@ PARAM_DOCS = st.one_of(
 _FIELDS = {
     "simulation": ["duration_s", "controller_rate_hz", "plant_substeps", "log_rate_hz"],
     "plant": [*_VEHICLE_KEYS, "from"], "controller": [*_VEHICLE_KEYS, "from"],
-    "gains": ["law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h", *(k for _, k, _ in scenario.EXTENSION_GAINS)],
+    "gains": ["law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h", *(k for _, k, _ in gains.EXTENSION_GAINS)],
     "initial": ["xi_m", "xi_dot_m_s", "eta_deg", "omega_body_deg_s"],
-    "reference": ["kind", "psi_deg", *{f for fields in scenario.REFERENCE_SCHEMA.values() for f in fields}],
+    "reference": ["kind", "psi_deg", *{f for fields in references.REFERENCE_SCHEMA.values() for f in fields}],
     "actuators": ["motor_time_constant_s", "motor_time_constant_down_s", "servo_rate_deg_s", "servo_time_constant_s"],
-    "aerodynamics": ["rotor_drag_N_s_m"], "sensors": list(scenario.SENSOR_FIELDS),
+    "aerodynamics": ["rotor_drag_N_s_m"], "sensors": list(effects.SENSOR_FIELDS),
 }
 _DISTURBANCE = ["axis", "kind", "amplitude_Nm", "amplitude_N", "frequency_hz", "phase_deg", "at_s", "duration_s"]
 

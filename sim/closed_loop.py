@@ -19,15 +19,17 @@ from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_sli
 
 from tririse.verify.bindings.clib import Library, compile_object, header_struct, public_functions
 
-from .scenario import HARNESS, Effects, Scenario
+from .disturbances import HARNESS
+from .effects import Effects
+from .scenario import Scenario
 
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
 N_COMMAND = layout_size(COMMAND_FIELDS)
-#: struct sim_effects as sim_harness.c declares it; its members are the fields of scenario.Effects.
+#: struct sim_effects as sim_harness.c declares it; its members are the fields of effects.Effects.
 SimEffects = header_struct(HARNESS.read_text(encoding="utf-8"), "sim_effects", {"double": ctypes.c_double})
 if {f for f, _ in SimEffects._fields_} != {f.name for f in fields(Effects)}:
-    raise RuntimeError("struct sim_effects (sim_harness.c) and sim.scenario.Effects name different members")
+    raise RuntimeError("struct sim_effects (sim_harness.c) and sim.effects.Effects name different members")
 
 
 @dataclass(frozen=True)

@@ -36,8 +36,9 @@ from tririse.core.params import InputError
 from tririse.core.layout import STATE
 
 from .closed_loop import Harness
+from .disturbances import Sine
 from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S
-from .scenario import Scenario, Sine
+from .scenario import Scenario
 
 SOURCES = ("tricopter.h", "tricopter.c")
 

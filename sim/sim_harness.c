@@ -31,7 +31,7 @@
 
 #include "tricopter.h"
 
-/* The most sines a run holds; sim/scenario.py reads this line and refuses more at load. */
+/* The most sines a run holds; sim/disturbances.py reads this line and refuses more at load. */
 #define MAX_SINES 64
 
 typedef struct {

@@ -10,7 +10,8 @@ from tririse.core.layout import LAW
 from tririse.core.paths import REPO
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
-from tririse.sim.scenario import Step, load_scenario
+from tririse.sim.disturbances import Step
+from tririse.sim.scenario import load_scenario
 from tririse.verify.checks.closed_loop import run_python
 
 
@@ -76,7 +77,7 @@ def test_a_run_that_leaves_the_reals_stops_and_its_figures_cover_only_what_was_f
 def test_with_noise_the_true_error_and_the_one_the_controller_sees_differ(harness, hover):
     """Noise on the attitude: the controller's e is off the plant's true error by the noise the
     filter lets through, and the command rates rise; without noise or filter they are the same."""
-    from tririse.sim.scenario import Noise
+    from tririse.sim.effects import Noise
 
     unfiltered = replace(hover, extensions={**hover.extensions, "filter_hz": np.zeros(4)})
     run = harness.run(unfiltered)

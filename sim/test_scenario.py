@@ -6,8 +6,10 @@ import pytest
 
 from tririse.core.params import ConfigError
 from tririse.core.paths import PAPER_SCENARIO, REPO
-from tririse.sim.scenario import (disturbance, load_scenario, outer_loop_eigenvalues,
-                                     place_position_poles, reference_signal)
+from tririse.sim.disturbances import disturbance
+from tririse.sim.gains import outer_loop_eigenvalues, place_position_poles
+from tririse.sim.references import reference_signal
+from tririse.sim.scenario import load_scenario
 
 SCENARIOS = sorted((REPO / "scenarios").glob("*.toml"))
 
@@ -170,7 +172,7 @@ def test_a_scenario_cannot_build_on_itself(tmp_path):
 
 
 def test_noise_is_seeded_white_or_band_limited_with_the_sigma_given():
-    from tririse.sim.scenario import Noise
+    from tririse.sim.effects import Noise
 
     sigma = (0.02,) * 3 + (0.05,) * 3 + (0.002,) * 3 + (0.01,) * 3
     white = Noise(sigma, 0.0, 3).samples(200_000, 1e-3)

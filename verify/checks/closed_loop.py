@@ -11,7 +11,8 @@ import numpy as np
 
 from tririse.core.layout import COMMAND_FIELDS, N_STATE, STATE
 from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness, Run
-from tririse.sim.scenario import Scenario, force
+from tririse.sim.disturbances import force
+from tririse.sim.scenario import Scenario
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
 

@@ -68,7 +68,8 @@ def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
 def test_the_loops_agree_with_force_disturbances_motor_lag_and_a_heavier_plant(generated_dir):
     """sim_harness.c's force disturbances (a 1 N step and a 2 N gust in {I}), first-order motors (35 ms up,
     20 ms down) and a 20 % heavier plant, against the numpy loop, for every law."""
-    from tririse.sim.scenario import FORCE_KINDS, Effects, Force
+    from tririse.sim.disturbances import FORCE_KINDS, Force
+    from tririse.sim.effects import Effects
 
     s = load_scenario(REPO / "scenarios" / "hover.toml")
     s = replace(s, duration=1.0, plant=replace(s.plant, m=1.2 * s.plant.m), effects=Effects(0.035, 0.02),
@@ -84,7 +85,7 @@ def test_the_loops_agree_with_servo_lag_and_rate_limit_drag_delay_and_noise(gene
     """The servo's lag (20 ms) and rate limit (300 deg/s), rotor drag, two samples of measurement
     delay and band-limited noise on every channel, in sim_harness.c against the numpy loop, for every
     law, on a waypoint path with a yaw turn (so the servo and the drag work)."""
-    from tririse.sim.scenario import Effects, Noise
+    from tririse.sim.effects import Effects, Noise
 
     s = load_scenario(REPO / "scenarios" / "hover.toml")
     reference = {"kind": "waypoints", "psi_deg": 0.0, "waypoints_m": np.array([[0.0, 0.0, 1.5], [1.0, 0.5, 2.0]]),
