@@ -26,6 +26,7 @@ import re
 import sys
 import tempfile
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -228,3 +229,20 @@ def summary(results: list[dict], scenario: str, how: Perturbation) -> dict:
             "worst": [{"index": r["index"], "seed": r["seed"], "status": r["status"],
                        "attitude_error_max_deg_after_5s": r["attitude_error_max_deg_after_5s"]} for r in worst],
             "results": results}
+
+
+def report(generated_dir: Path, base: Scenario, n: int, seed: int, how: Perturbation, scheduler: str | None,
+           workers: int | None, progress: Callable[[int, int], None] | None = None) -> dict:
+    """The report of `tririse montecarlo`: the summary of campaign ``seed``, its wall time, and every run."""
+    t0 = time.perf_counter()
+    results = campaign(generated_dir, base, n, seed, how, scheduler, workers, progress=progress)
+    return {**summary(results, base.name, how), "wall_s": time.perf_counter() - t0}
+
+
+def outputs(out: dict) -> dict[str, str | bytes]:
+    """The files of a campaign's report: montecarlo.json (every run), summary.json and histogram.png."""
+    from .plots import montecarlo_histogram
+
+    head = {k: v for k, v in out.items() if k != "results"}
+    return {"montecarlo.json": json.dumps(out) + "\n", "summary.json": json.dumps(head, indent=1) + "\n",
+            "histogram.png": montecarlo_histogram(out)}
