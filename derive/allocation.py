@@ -1,4 +1,4 @@
-"""Rotor and servo allocation: Eqs. (3)-(7) of Hao et al. (../shared/paper), from the rotor
+"""Rotor and servo allocation: Eqs. (3)-(7) of Hao et al., from the rotor
 geometry, and the exact closed-form inverse that the paper does not give.
 
 Geometry (docs/conventions.md).  Front motors 1 (left) and 2 (right) sit at distance l from the

@@ -1,4 +1,4 @@
-"""Attitude loop: Eqs. (15), (18) and (30)-(39) of Hao et al. (../shared/paper).
+"""Attitude loop: Eqs. (15), (18) and (30)-(39) of Hao et al.
 
 The RISE law (39) prescribes u_dot, which contains r = s_dot + beta s and so the unmeasured
 angular acceleration.  Integrating (39) from 0 to t removes it:

@@ -1,4 +1,4 @@
-"""Rigid-body dynamics: Eqs. (1) and (11)-(14) of Hao et al. (../shared/paper), and the full
+"""Rigid-body dynamics: Eqs. (1) and (11)-(14) of Hao et al., and the full
 6-DOF plant.
 
 M(eta) and C(eta, eta_dot) come from substituting Omega = Psi(eta) eta_dot, Eq. (8), into the

@@ -1,4 +1,4 @@
-"""Thrust and tilt envelope of the outer loop, beyond Hao et al. (../shared/paper).
+"""Thrust and tilt envelope of the outer loop, beyond Hao et al.
 
 Eq. (24) turns the demand v of Eq. (29) into (T, phi_d, theta_d) for any v with v_z + g > 0, however
 large: the paper's vehicle has no thrust or tilt limit, and at v_z + g <= 0 (a descent faster than free

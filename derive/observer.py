@@ -1,4 +1,4 @@
-"""Disturbance observer: the unmodelled translational acceleration, beyond Hao et al. (../shared/paper).
+"""Disturbance observer: the unmodelled translational acceleration, beyond Hao et al.
 
 Eq. (1) with a force disturbance or a wrong mass reads xi_ddot = a(T, eta) + d, where a is the model
 acceleration (1/m) R(eta) (0, -b_3, T) - g e3 of the command and d what the model misses (wind

@@ -1,4 +1,4 @@
-"""Position loop: Eqs. (22)-(24) and (29) of Hao et al. (../shared/paper), and the reference
+"""Position loop: Eqs. (22)-(24) and (29) of Hao et al., and the reference
 attitude rates the inner loop needs.
 
 The virtual control v is the translational acceleration that thrust T along +z_B produces at the

@@ -1,5 +1,5 @@
 """Rotational kinematics: Eqs. (2) and (8)-(10) of Hao et al., "Modeling and Nonlinear Robust
-Tracking Control of a Three-Rotor UAV Based on RISE Method" (../shared/paper).
+Tracking Control of a Three-Rotor UAV Based on RISE Method".
 
 Everything is obtained by composing elementary rotations and differentiating; nothing here is
 typed in from the paper.  ``derive.errata`` compares the results with the printed equations.

@@ -15,7 +15,7 @@ from tririse.core.params import InputError, ToolMissing
 from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
-#: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/test_sanitizers.py runs the C
+#: With TRIRISE_SANITIZE=1 every host build is instrumented; verify/checks/test_sanitizers.py runs the C
 #: tests that way in a child process with the sanitizer runtimes preloaded into Python.
 SANITIZE_FLAGS = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g")
 

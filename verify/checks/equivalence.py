@@ -31,7 +31,7 @@ amplify their rounding alike, so the error is divided by the sample's condition 
   the largest over the steps so far; tolerance TOLERANCE.  The sample of ill_conditioned_step.json
   (phi_d = 89.8 deg) has a raw error of 2.0e-12 and a scaled one of 8e-17.
 No scaling hides a wrong coefficient: a relative error of 1e-7 in one term still fails
-(verify/test_equivalence.py).
+(verify/checks/test_equivalence.py).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""libFuzzer runs of the generated C: ``tririse fuzz``, and verify/test_fuzzing.py in CI.
+"""libFuzzer runs of the generated C: ``tririse fuzz``, and verify/checks/test_fuzzing.py in CI.
 
 Each harness in verify/fuzz/ is built with clang ``-fsanitize=fuzzer,address,undefined`` against
 the generated sources, in each precision it covers (the controller's in double and in float), and run

@@ -103,7 +103,7 @@ def test_at_the_least_pitch_torque_thrust_then_yaw_choose_between_edges_of_equal
 
 
 def _twin(p, w, lo, hi):
-    """The numpy twin's saturating allocation (verify/oracle/controller.saturate), as tri_allocate returns."""
+    """The numpy twin's saturating allocation (verify/oracle/controller.py::saturate), as tri_allocate returns."""
     f, d, _, _, flags, _ = controller.saturate(p, w[0], w[1:], model.allocation_solve(p, w), (lo, hi))
     return 0, f, d, flags
 

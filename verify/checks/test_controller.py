@@ -1,5 +1,5 @@
 """The generated tri_controller_init / tri_controller_step: contract, error statuses, the two laws,
-and step-by-step agreement with the numpy reference (verify/controller_reference.py)."""
+and step-by-step agreement with the numpy reference (verify/oracle/controller.py)."""
 import ctypes
 
 import numpy as np

@@ -1,6 +1,6 @@
 """The host tests of the generated C, again with every C build under -fsanitize=address,undefined.
 
-They run in a child pytest with TRIRISE_SANITIZE=1 (verify/clib.py adds the flags) and the
+They run in a child pytest with TRIRISE_SANITIZE=1 (verify/bindings/clib.py adds the flags) and the
 sanitizer runtimes preloaded into Python, which ctypes needs; any report aborts the child.
 """
 import os
