@@ -39,9 +39,7 @@ def check(args) -> int:
                          "no such folder") + "; name the folder of the generated C, or make it with "
                          f"`tririse generate --out {args.generated}`")
     drift = drift_check(args.generated, vehicle, use_cache=not args.no_cache, warn=warn)
-    report(args.json, {"command": "check", "folder": str(args.generated), "params": str(args.params),
-                       "ok": drift.clean, "up_to_date": drift.clean, "stale": list(drift.stale),
-                       "missing": list(drift.missing), "no_longer_generated": list(drift.extra)})
+    report(args.json, drift.summary(args.generated, args.params))
     out = sys.stderr if str(args.json) == "-" else sys.stdout  # keep a JSON report on stdout parseable
     if drift.clean:
         print(f"{args.generated} is up to date with the derivation.", file=out)

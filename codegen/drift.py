@@ -23,6 +23,12 @@ class Drift:
     def clean(self) -> bool:
         return not (self.stale or self.missing or self.extra)
 
+    def summary(self, folder: Path, params: Path) -> dict:
+        """The --json report of `tririse check` of ``folder`` against the parameters ``params``."""
+        return {"command": "check", "folder": str(folder), "params": str(params), "ok": self.clean,
+                "up_to_date": self.clean, "stale": list(self.stale), "missing": list(self.missing),
+                "no_longer_generated": list(self.extra)}
+
 
 def check(committed: Path, vehicle: Vehicle, use_cache: bool = True,
           warn: Callable[[str], None] = lambda msg: None) -> Drift:
