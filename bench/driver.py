@@ -80,7 +80,8 @@ def _check(cmd):
 def build(generated_dir: Path, build_dir: Path, specs, inputs, step) -> tuple[Path, dict[str, int]]:
     """The driver with the generated C, sympy's C and SymForce's C++, all at -O2."""
     if not (EIGEN / "Eigen" / "Core").exists():
-        raise CompilerMissing("SymForce's C++ needs Eigen, which is not installed (Debian: apt-get install libeigen3-dev)")
+        raise CompilerMissing("SymForce's C++ needs Eigen, which is not installed "
+                              "(Debian: apt-get install libeigen3-dev)")
     sympy_c = "\n".join(SympyC().function(s) for s in specs)
     sf_cpp, sf_ops = symforce_sources(specs, build_dir)
     (build_dir / "bench.c").write_text(_driver(specs, inputs, sympy_c, tuple(sf_ops), step))

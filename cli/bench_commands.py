@@ -21,8 +21,9 @@ def bench(args) -> int:
         f"unchanged {g['regenerate_unchanged_s']:.2f} s")
     say(f"  simulation of {sim['scenario']}: {sim['simulated_s']:g} s in {sim['wall_s']:.3f} s wall = "
         f"{sim['real_time_factor']:.0f}x real time")
-    say(f"  Monte Carlo of {mc['scenario']}, {mc['runs']} runs: serial {mc['serial_s']:.1f} s, {mc['workers']} workers "
-        f"{mc['cluster_s']:.1f} s ({mc['speedup']:.2f}x); a run costs {mc['per_run_over_c_loop']:.2f}x its C closed loop")
+    say(f"  Monte Carlo of {mc['scenario']}, {mc['runs']} runs: serial {mc['serial_s']:.1f} s, {mc['workers']} "
+        f"workers {mc['cluster_s']:.1f} s ({mc['speedup']:.2f}x); a run costs {mc['per_run_over_c_loop']:.2f}x its "
+        "C closed loop")
     say(f"wrote {args.out / 'bench.json'}")
     return 0
 
@@ -45,7 +46,8 @@ def _print_functions(rows: list[dict]) -> None:
     allocations = [r for r in rows if r["function"] == "tri_allocate" and r["saturation"]]
     if all(r["over_line_instructions"] is not None for r in allocations):
         say("  tri_allocate's paths against the line's (the yaw step's), in instructions: "
-            + ", ".join(f"{r['case'].removeprefix('allocate_')} {r['over_line_instructions']:+.0f}" for r in allocations))
+            + ", ".join(f"{r['case'].removeprefix('allocate_')} {r['over_line_instructions']:+.0f}"
+                        for r in allocations))
 
 
 def suite(args) -> int:

@@ -18,7 +18,8 @@ def verify(args) -> int:
     for r in v.functions:
         say(f"  {r.function:<22}{r.samples:>9}{r.worst_error:>14.3e}{r.tolerance:>11.0e}  {'ok' if r.ok else 'FAIL'}")
     failed = [r.function for r in v.functions if not r.ok]
-    say(f"error: {equivalence.ERROR_METRIC}; " + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
+    say(f"error: {equivalence.ERROR_METRIC}; "
+        + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
     a = v.allocation
     say(f"  levels outside the oracle's range (roll-pitch, thrust, yaw): {list(a.level_misses)}, worst "
         f"{', '.join(f'{w:.1e}' for w in a.worst)} (tolerance {allocation.TOLERANCE['double']:g}); "
@@ -26,8 +27,9 @@ def verify(args) -> int:
         f"  {'ok' if a.ok else 'FAIL'}")
     for w, lo, hi in a.refused[:3]:
         say(f"  refused: w = {list(w)}, servo window [{lo!r}, {hi!r}]")
+    close = v.closed_loop_gap <= v.closed_loop_tolerance
     say(f"  max |C - numpy| over states and commands: {v.closed_loop_gap:.3e} "
-        f"(tolerance {v.closed_loop_tolerance:g}): " + ("ok" if v.closed_loop_gap <= v.closed_loop_tolerance else "FAIL"))
+        f"(tolerance {v.closed_loop_tolerance:g}): " + ("ok" if close else "FAIL"))
     report(args.json, v.summary())
     return 0 if v.ok else 1
 

@@ -138,7 +138,8 @@ def _add_c_commands(add) -> None:
                            help="where the paper scenario's metrics and figures go (default ./results/paper)")
     p = add("embedded", check_commands.embedded,
             "cross-compile for the Cortex-M4F, size, stack, cost, and run the PIL test on QEMU")
-    p.add_argument("--json", type=_path, metavar="FILE", help="also write the result (sizes, stacks, cost table) as JSON")
+    p.add_argument("--json", type=_path, metavar="FILE",
+                   help="also write the result (sizes, stacks, cost table) as JSON")
     add("bench", bench_commands.bench, "benchmark the generated C against sympy's C printer and numpy (not a test)",
         out=paths.RESULTS / "bench")
     p = add("fuzz", check_commands.fuzz, "run the libFuzzer harnesses of verify/fuzz/ for a bounded time", params=False)
@@ -151,16 +152,16 @@ def _add_c_commands(add) -> None:
 
 def _add_flight_commands(add) -> None:
     """The commands that fly scenarios: simulate, suite, servo, montecarlo, compare."""
-    p = add("simulate", flight_commands.simulate, "run a closed-loop scenario with the generated C controller in the loop",
-            params=False, out=True)
+    p = add("simulate", flight_commands.simulate,
+            "run a closed-loop scenario with the generated C controller in the loop", params=False, out=True)
     p.add_argument("scenario", type=_path, help="scenario file (TOML, docs/scenarios.md)")
     p.add_argument("--law", choices=tuple(LAW_NAMES), help="override the scenario's law (paper: the paper's controller "
                    "exactly, every extension off)")
     p.add_argument("--strict", action="store_true", help="exit 1 when the paper's claims do not hold")
     add("suite", bench_commands.suite, "fly the scenario suite (scenarios/suite/) with each law; table and figure "
         "(a benchmark)", params=False, out=paths.RESULTS / "suite")
-    add("servo", bench_commands.servo, "fly a heading turn with a lagging servo, servo-aware allocation against unaware "
-        "(a benchmark)", params=False, out=paths.RESULTS / "servo")
+    add("servo", bench_commands.servo, "fly a heading turn with a lagging servo, servo-aware allocation against "
+        "unaware (a benchmark)", params=False, out=paths.RESULTS / "servo")
     p = add("montecarlo", flight_commands.montecarlo,
             "closed-loop runs with the plant, disturbance and start perturbed, on Dask", params=False, out=True)
     p.add_argument("scenario", type=_path)
@@ -170,7 +171,8 @@ def _add_flight_commands(add) -> None:
     p.add_argument("--seed", type=_count(0), default=0, help="campaign seed: run i draws from default_rng([seed, i])")
     p.add_argument("--spread", type=float, default=0.2,
                    help="relative perturbation of m, J, l, l3, k, in [0, 1) (default 0.2)")
-    p.add_argument("--scheduler", help="address of an existing Dask scheduler, tcp://host:port (default: a local cluster)")
+    p.add_argument("--scheduler",
+                   help="address of an existing Dask scheduler, tcp://host:port (default: a local cluster)")
     p.add_argument("--workers", type=_count(1), help="local cluster size (default: one process per core)")
     p.add_argument("--run", type=_count(0), help="replay only run RUN of the campaign, with figures")
     p = add("compare", flight_commands.compare, "run a scenario with each law (RISE, PD, the paper's); tabulate "

@@ -73,7 +73,8 @@ def load_gains(path: Path, data: dict) -> dict:
         raise ScenarioError(f"{where}: A1 - B1 K_xi is not Hurwitz (Eq. 29): eigenvalues {np.round(eig, 4)}")
     extensions = _extension_gains(where, gains)
     return {"law": LAW_NAMES[law], "K_xi": K_xi, "alpha": vector(where, gains, "alpha", 3, positive=True),
-            "beta": vector(where, gains, "beta", 3, positive=True), "k_s": vector(where, gains, "k_s", 3, positive=True),
+            "beta": vector(where, gains, "beta", 3, positive=True),
+            "k_s": vector(where, gains, "k_s", 3, positive=True),
             "h": vector(where, gains, "h", 3, nonneg=True), "extensions": extensions}
 
 

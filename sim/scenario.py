@@ -215,7 +215,8 @@ def load_scenario(path: Path | str) -> Scenario:
 def _simulation(path: Path, data: dict) -> dict:
     """[simulation] as the Scenario's fields duration, controller_rate, plant_substeps and log_rate,
     within the bounds of a run's size."""
-    sim = get_table(str(path), data, "simulation", ("duration_s", "controller_rate_hz", "plant_substeps", "log_rate_hz"))
+    sim = get_table(str(path), data, "simulation",
+                    ("duration_s", "controller_rate_hz", "plant_substeps", "log_rate_hz"))
     where = f"{path} [simulation]"
     duration = number(where, "duration_s", sim.get("duration_s"), positive=True)
     rate = number(where, "controller_rate_hz", sim.get("controller_rate_hz", 1000.0), positive=True)

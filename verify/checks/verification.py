@@ -69,7 +69,8 @@ def run(generated: Path, params: Path, vehicle: Vehicle, n: int, seed: int,
     clib.strict_builds(generated, progress=progress)
     lib = clib.Library(generated)
     progress(f"comparing generated C with the numpy reference, {n} random inputs per function ...")
-    functions = equivalence.run(lib, vehicle, n=n, seed=seed, progress=lambda name, i, k: progress(f"  [{i}/{k}] {name}"))
+    functions = equivalence.run(lib, vehicle, n=n, seed=seed,
+                                progress=lambda name, i, k: progress(f"  [{i}/{k}] {name}"))
     progress(f"the saturating allocation (tri_allocate) against the brute-force optimum, {n} infeasible demands ...")
     alloc = allocation.run(allocation.double_allocate(lib), vehicle, n=n, seed=seed,
                            progress=lambda done, k: (done % 2500 == 0 or done == k) and progress(f"  {done}/{k}"))
