@@ -4,9 +4,15 @@ as the wheel installs the package (build/__editable__.*), so that tools that wal
 (lint-imports, run from the checkout) see every subpackage that package-dir maps from its own top-level
 folder.  Adding a module then needs the editable install again (make does it when pyproject.toml changes);
 ``pip install -e . --config-settings editable_mode=lenient`` still gives the other kind."""
+import warnings
+
 from setuptools import setup
 from setuptools.command.build_py import build_py
-from setuptools.command.editable_wheel import editable_wheel
+from setuptools.command.editable_wheel import InformationOnly, editable_wheel
+
+# `pip install -e .` cautions that a folder named like the package in the working directory could shadow it;
+# the checkout has none (the package tririse is the folder cli/), so the caution is noise
+warnings.filterwarnings("ignore", "Editable installation", InformationOnly)
 
 
 class BuildPyWithoutTests(build_py):

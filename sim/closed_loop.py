@@ -20,7 +20,9 @@ from tririse.toolchain.build import compile_object
 from tririse.toolchain.cstruct import Member, from_dataclass, header, structure
 from tririse.toolchain.library import Library, public_functions
 
-from .scenario import HARNESS, Effects, Force, Scenario, Sine, Step
+from .disturbances import HARNESS, Force, Sine, Step
+from .effects import Effects
+from .scenario import Scenario
 
 SIM_CONTROLLER = Path(__file__).with_name("sim_controller.c")
 COMMAND = layout_slices(COMMAND_FIELDS)
