@@ -8,7 +8,7 @@ PYTHON ?= python3
 VENV   := .venv
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test figures bench system-deps clean
+.PHONY: run test figures bench system-deps clean FORCE
 run: $(STAMP)
 	$(VENV)/bin/tririse all
 
@@ -29,7 +29,15 @@ bench: $(STAMP)
 system-deps:
 	@sh .ci/system-deps
 
-$(STAMP): pyproject.toml
+# The editable install is strict (setup.py: a tree of links), so a module or data file added, removed or renamed
+# needs it again: the stamp also depends on the list of the package's files, rewritten only when it changes.
+PACKAGE_DIRS := cli core derive codegen toolchain verify sim bench params scenarios
+$(VENV)/.files: FORCE
+	@mkdir -p $(VENV)
+	@find $(PACKAGE_DIRS) -type f ! -path '*/__pycache__/*' ! -name 'test_*' | LC_ALL=C sort > $@.new
+	@cmp -s $@.new $@ && rm $@.new || mv $@.new $@
+
+$(STAMP): pyproject.toml setup.py $(VENV)/.files
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -e '.[test]'

@@ -18,7 +18,7 @@ from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_sli
 
 from tririse.toolchain.build import compile_object
 from tririse.toolchain.cstruct import Member, from_dataclass, header, structure
-from tririse.toolchain.library import Library, public_functions
+from tririse.toolchain.library import Library, header_enum, public_functions
 
 from .disturbances import HARNESS, Force, Sine, Step
 from .effects import Effects
@@ -201,3 +201,34 @@ class Harness:
         summary = Summary(**{f.name: getattr(logs.summary, f.name) for f in fields(Summary)}) if k else None
         return Run(s.times()[:k], x_log[:k + 1], cmd_log[:k], refs[:k], tau_log[:k], status_log[:k].astype(int), n,
                    int(status), sat_log[:k].astype(int), servo_log[:k], summary)
+
+
+class FlatController:
+    """The controller through sim_controller.c's flat double interface, built in double or float: what the
+    bad-input tests drive (every field of every struct as one flat vector)."""
+
+    def __init__(self, generated_dir, precision):
+        self.harness = Harness(generated_dir, controller=precision)
+        self.status = header_enum(generated_dir, "tri_status")
+        lib = self.harness.lib.lib
+        D = ctypes.POINTER(ctypes.c_double)
+        lib.sim_controller_init.argtypes = [D, D, ctypes.c_int]
+        lib.sim_controller_step.argtypes = [D, D, ctypes.c_double, D, ctypes.POINTER(ctypes.c_int)]
+        self.lib = lib
+
+    @staticmethod
+    def _p(a):
+        return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+    def init(self, params, gains, law=0):
+        return self.lib.sim_controller_init(self._p(params), self._p(gains), law)
+
+    def step(self, y, r, dt):
+        status, out, _ = self.step_saturation(y, r, dt)
+        return status, out
+
+    def step_saturation(self, y, r, dt):
+        """The step's status, its command as a flat vector and its TRI_SAT_* bits."""
+        out, saturation = np.zeros(N_COMMAND), ctypes.c_int(0)
+        status = self.lib.sim_controller_step(self._p(y), self._p(r), float(dt), self._p(out), ctypes.byref(saturation))
+        return status, out, saturation.value

@@ -2,7 +2,6 @@
 set to NaN, +Inf, -Inf and a huge value, in double and in float.  NaN and Inf get the field
 group's own status; a huge value may be refused or run; either way the command is finite and
 within the actuator limits and the controller state stays finite."""
-import ctypes
 import math
 
 import numpy as np
@@ -10,8 +9,8 @@ import pytest
 
 from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
 from tririse.verify.oracle import model as oracle
-from tririse.toolchain.library import Library, TriGains, header_enum, params_struct, to_struct
-from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness
+from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
+from tririse.sim.closed_loop import COMMAND, FlatController as Target
 
 HUGE = {"double": 1e300, "float": 3e38}
 KINDS = ("nan", "+inf", "-inf", "huge")
@@ -26,36 +25,6 @@ def _entries(fields):
 
 CASES = [(group, index, name, kind) for group, fields in GROUPS.items()
          for index, name in enumerate(_entries(fields)) for kind in KINDS]
-
-
-class Target:
-    """The controller through sim_controller.c's flat double interface, built in double or float."""
-
-    def __init__(self, generated_dir, precision):
-        self.harness = Harness(generated_dir, controller=precision)
-        self.status = header_enum(generated_dir, "tri_status")
-        lib = self.harness.lib.lib
-        D = ctypes.POINTER(ctypes.c_double)
-        lib.sim_controller_init.argtypes = [D, D, ctypes.c_int]
-        lib.sim_controller_step.argtypes = [D, D, ctypes.c_double, D, ctypes.POINTER(ctypes.c_int)]
-        self.lib = lib
-
-    @staticmethod
-    def _p(a):
-        return np.ascontiguousarray(a, dtype=float).ctypes.data_as(ctypes.POINTER(ctypes.c_double))
-
-    def init(self, params, gains, law=0):
-        return self.lib.sim_controller_init(self._p(params), self._p(gains), law)
-
-    def step(self, y, r, dt):
-        status, out, _ = self.step_saturation(y, r, dt)
-        return status, out
-
-    def step_saturation(self, y, r, dt):
-        """The step's status, its command as a flat vector and its TRI_SAT_* bits."""
-        out, saturation = np.zeros(N_COMMAND), ctypes.c_int(0)
-        status = self.lib.sim_controller_step(self._p(y), self._p(r), float(dt), self._p(out), ctypes.byref(saturation))
-        return status, out, saturation.value
 
 
 @pytest.fixture(scope="module", params=["double", "float"])

@@ -10,7 +10,7 @@ import pytest
 
 from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
 from tririse.sim.closed_loop import COMMAND
-from tririse.verify.checks.test_bad_input import Target
+from tririse.sim.closed_loop import FlatController as Target
 from tririse.verify.oracle import model as oracle
 
 KINDS = {"nan": math.nan, "+inf": math.inf, "-inf": -math.inf}
