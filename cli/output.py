@@ -5,7 +5,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from tririse.codegen.writer import preflight, report_text, write_report, write_tree
+from tririse.codegen.writer import preflight, write_tree
+from tririse.codegen.writer_report import report_text, write_report
 from tririse.core.params import InputError
 
 

@@ -24,7 +24,8 @@ from pathlib import Path
 
 from tririse.core.files import Unreadable, read_regular
 
-from . import writer
+from .writer_manifest import OutputError, check_name
+from .writer_report import write_file
 from .outputs import outputs
 
 SCHEMA = 1
@@ -84,7 +85,7 @@ def _write_entry(path: Path, digest: str, body: dict) -> None:
             path.unlink()
     except OSError:
         pass
-    writer.write_file(path, json.dumps({"schema": SCHEMA, "key": digest, **body}, sort_keys=True))
+    write_file(path, json.dumps({"schema": SCHEMA, "key": digest, **body}, sort_keys=True))
 
 
 class BadEntry(ValueError):
@@ -125,7 +126,7 @@ def _verified(data: dict) -> Generation:
     if not isinstance(hashes, dict):
         raise BadEntry("no sha256 table")
     for name, text in files.items():
-        writer.check_name(name)
+        check_name(name)
         if not isinstance(text, str) or _sha256(text) != hashes.get(name):
             raise BadEntry(f"{name} does not match its sha256")
     if not isinstance(stats, list) or not all(
@@ -144,7 +145,7 @@ def load(digest: str, warn: Callable[[str], None] = lambda msg: None) -> Generat
         return _verified(_read_entry(path, digest))
     except FileNotFoundError:
         return None
-    except (OSError, ValueError, writer.OutputError) as exc:
+    except (OSError, ValueError, OutputError) as exc:
         warn(f"ignoring the cache entry {path}: {exc}; generating afresh")
         return None
 
@@ -219,7 +220,7 @@ def errata_rows(use_cache: bool = True, warn: Callable[[str], None] = lambda msg
         rows = pending()
         try:
             _write_entry(path, digest, {"rows": rows, "sha256": _sha256(json.dumps(rows, sort_keys=True))})
-        except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
+        except (OSError, OutputError) as exc:  # a read-only cache costs speed, not correctness
             warn(f"could not store the errata table in the cache: {exc}")
         return rows
 
@@ -241,6 +242,6 @@ def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] 
                    out.input_hash, cached=False)
     try:
         store(digest, g)
-    except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness
+    except (OSError, OutputError) as exc:  # a read-only cache costs speed, not correctness
         warn(f"could not store the generation in the cache: {exc}")
     return g

@@ -15,7 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from tririse.codegen import writer
+from tririse.codegen import writer, writer_fs, writer_lock
+from tririse.codegen.writer_lock import LOCK_GRACE_S, LOCK_MARKER
+from tririse.codegen.writer_manifest import LOCK, MANIFEST, PLAN, STAGING, OutputError
+from tririse.codegen.writer_report import report_text, write_file, write_report
 
 OLD = {"a.c": "old a", "b.c": "old b", "sub/c.h": "old c"}
 NEW = {"a.c": "new a", "sub/c.h": "new c", "d.txt": "new d"}
@@ -27,7 +30,7 @@ def _tree(folder):
 
 
 def _owned(folder):
-    return {n: t for n, t in _tree(folder).items() if n != writer.MANIFEST}
+    return {n: t for n, t in _tree(folder).items() if n != MANIFEST}
 
 
 def test_replaces_exactly_the_files_it_wrote(tmp_path):
@@ -35,9 +38,9 @@ def test_replaces_exactly_the_files_it_wrote(tmp_path):
     writer.write_tree(OLD, out)
     writer.write_tree(NEW, out)
     assert _owned(out) == NEW
-    manifest = json.loads((out / writer.MANIFEST).read_text())
+    manifest = json.loads((out / MANIFEST).read_text())
     assert sorted(manifest["files"]) == sorted(NEW)
-    assert not (out / "sub" / "b.c").exists() and not (out / writer.STAGING).exists()
+    assert not (out / "sub" / "b.c").exists() and not (out / STAGING).exists()
 
 
 def test_a_folder_holding_user_files_is_refused_and_left_as_it_was(tmp_path):
@@ -45,7 +48,7 @@ def test_a_folder_holding_user_files_is_refused_and_left_as_it_was(tmp_path):
     out.mkdir()
     (out / "NOTES.md").write_text("mine")
     (out / "board.h").write_text("mine too")
-    with pytest.raises(writer.OutputError, match=r"holds files tririse did not write \(NOTES.md, board.h\).*"
+    with pytest.raises(OutputError, match=r"holds files tririse did not write \(NOTES.md, board.h\).*"
                                                  r"--keep-other-files"):
         writer.write_tree(NEW, out)
     assert _tree(out) == {"NOTES.md": "mine", "board.h": "mine too"}
@@ -57,7 +60,7 @@ def test_out_dot_inside_a_project_deletes_nothing(tmp_path, monkeypatch):
     (project / ".git" / "HEAD").write_text("ref: refs/heads/main\n")
     (project / "main.c").write_text("int main(void) { return 0; }\n")
     monkeypatch.chdir(project)
-    with pytest.raises(writer.OutputError, match=r"\.git/, main\.c"):
+    with pytest.raises(OutputError, match=r"\.git/, main\.c"):
         writer.write_tree(NEW, ".")
     assert _tree(project) == {".git/HEAD": "ref: refs/heads/main\n", "main.c": "int main(void) { return 0; }\n"}
 
@@ -69,7 +72,7 @@ def test_keep_other_files_writes_beside_them_and_never_over_them(tmp_path):
     writer.write_tree(OLD, out, keep_other_files=True)
     writer.write_tree(NEW, out, keep_other_files=True)
     assert _owned(out) == {**NEW, "NOTES.md": "mine"}
-    with pytest.raises(writer.OutputError, match="would replace NOTES.md, which tririse did not write"):
+    with pytest.raises(OutputError, match="would replace NOTES.md, which tririse did not write"):
         writer.write_tree({"NOTES.md": "generated"}, out, keep_other_files=True)
     assert (out / "NOTES.md").read_text() == "mine"
 
@@ -78,7 +81,7 @@ def test_a_user_file_added_to_an_output_folder_is_kept(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
     (out / "sub" / "local.h").write_text("mine")
-    with pytest.raises(writer.OutputError, match=r"sub/local\.h"):
+    with pytest.raises(OutputError, match=r"sub/local\.h"):
         writer.write_tree(NEW, out)
     writer.write_tree({"a.c": "x"}, out, keep_other_files=True)
     assert _owned(out) == {"a.c": "x", "sub/local.h": "mine"}
@@ -90,22 +93,22 @@ def test_a_banner_copy_without_a_manifest_is_the_users(tmp_path):
     out.mkdir()
     banner = "/*\n * tricopter.c: generated — do not edit.\n * Generator: tririse 0.1.0\n */\n"
     (out / "my_backup.c").write_text(banner)
-    with pytest.raises(writer.OutputError, match=r"did not write \(my_backup\.c\)"):
+    with pytest.raises(OutputError, match=r"did not write \(my_backup\.c\)"):
         writer.write_tree({"tricopter.h": "new"}, out)
     writer.write_tree({"tricopter.h": "new"}, out, keep_other_files=True)
     assert _owned(out) == {"tricopter.h": "new", "my_backup.c": banner}
 
 
-@pytest.mark.parametrize("name", ["../x", "/etc/x", "a/../../x", "", "a//b", ".", writer.MANIFEST, "a\\b"])
+@pytest.mark.parametrize("name", ["../x", "/etc/x", "a/../../x", "", "a//b", ".", MANIFEST, "a\\b"])
 def test_names_outside_the_folder_are_refused(tmp_path, name):
-    with pytest.raises(writer.OutputError, match="not a plain relative path"):
+    with pytest.raises(OutputError, match="not a plain relative path"):
         writer.write_tree({name: "x"}, tmp_path / "out")
     assert not (tmp_path / "out").exists() and not (tmp_path / "x").exists()
 
 
 def test_a_file_in_place_of_the_folder_is_refused(tmp_path):
     (tmp_path / "out").write_text("mine")
-    with pytest.raises(writer.OutputError, match="is not a folder"):
+    with pytest.raises(OutputError, match="is not a folder"):
         writer.write_tree(NEW, tmp_path / "out")
     assert (tmp_path / "out").read_text() == "mine"
 
@@ -123,11 +126,11 @@ def test_failure_while_staging_leaves_previous_files_intact(tmp_path, monkeypatc
         return real_write(fd, data)
 
     monkeypatch.setattr(os, "write", failing_write)
-    with pytest.raises(writer.OutputError, match=r"\.tririse-staging/b?\.?.*No space left on device; the previous "
+    with pytest.raises(OutputError, match=r"\.tririse-staging/b?\.?.*No space left on device; the previous "
                                                  r"output is intact"):
         writer.write_tree(NEW, out)
     monkeypatch.undo()
-    assert _owned(out) == OLD and not (out / writer.STAGING).exists() and not (out / writer.LOCK).exists()
+    assert _owned(out) == OLD and not (out / STAGING).exists() and not (out / LOCK).exists()
 
 
 _KILLER = textwrap.dedent("""
@@ -165,17 +168,17 @@ def test_sigkill_at_any_rename_fsync_or_write_leaves_the_old_or_the_new_output(t
     seen = set()
     for k, out in enumerate(_kill_points(tmp_path, point), 1):
         if point == "write" and k == 1:  # killed between creating the lock and writing its marker
-            with pytest.raises(writer.OutputError, match=r"\.tririse\.lock: is empty or holds only part of "
+            with pytest.raises(OutputError, match=r"\.tririse\.lock: is empty or holds only part of "
                                                          r"tririse's marker.*remove it by hand"):
                 writer.recover(out)
-            assert (out / writer.LOCK).read_bytes() == b""
-            (out / writer.LOCK).unlink()  # as the message says
+            assert (out / LOCK).read_bytes() == b""
+            (out / LOCK).unlink()  # as the message says
             assert _owned(out) == OLD
         writer.recover(out)  # what the next run (or a reader) does first
         state = _owned(out)
         assert state in (OLD, NEW), state
-        assert sorted(json.loads((out / writer.MANIFEST).read_text())["files"]) == sorted(state)
-        assert not (out / writer.STAGING).exists() and not (out / writer.LOCK).exists()
+        assert sorted(json.loads((out / MANIFEST).read_text())["files"]) == sorted(state)
+        assert not (out / STAGING).exists() and not (out / LOCK).exists()
         seen.add("new" if state == NEW else "old")
         writer.write_tree(NEW, out)  # and the next run then completes
         assert _owned(out) == NEW
@@ -204,23 +207,23 @@ def test_concurrent_runs_each_leave_one_complete_output(tmp_path):
     state = _owned(out)
     assert sorted(state) == ["CMakeLists.txt", *(f"f{j}.c" for j in range(8))]
     assert len(set(state.values())) == 1  # every file from the same run
-    assert sorted(os.listdir(out)) == sorted([*state, writer.MANIFEST])
+    assert sorted(os.listdir(out)) == sorted([*state, MANIFEST])
 
 
 def test_write_file_replaces_a_file_atomically(tmp_path):
     entry = tmp_path / "entry.json"
-    writer.write_file(entry, "{}\n")
-    writer.write_file(entry, "[]\n")
+    write_file(entry, "{}\n")
+    write_file(entry, "[]\n")
     assert entry.read_text() == "[]\n" and [p.name for p in tmp_path.iterdir()] == ["entry.json"]
-    with pytest.raises(writer.OutputError, match="is a folder"):
-        writer.write_file(tmp_path, "x")
+    with pytest.raises(OutputError, match="is a folder"):
+        write_file(tmp_path, "x")
 
 
 def test_write_report_writes_json_marked_as_tririses_and_replaces_only_an_earlier_report(tmp_path):
     report = tmp_path / "report.json"
-    writer.write_report(report, {"ok": True, "b": [1, 2]})
+    write_report(report, {"ok": True, "b": [1, 2]})
     assert report.read_text() == '{\n "b": [\n  1,\n  2\n ],\n "generator": "tririse",\n "ok": true\n}\n'
-    writer.write_report(report, {"ok": False})
+    write_report(report, {"ok": False})
     assert json.loads(report.read_text()) == {"ok": False, "generator": "tririse"}
     assert [p.name for p in tmp_path.iterdir()] == ["report.json"]
 
@@ -230,10 +233,10 @@ def _make_fifo(p):
 
 
 @pytest.mark.parametrize("target,make,why", [
-    (writer.MANIFEST, None, "is a name tririse keeps for its own bookkeeping"),
-    (writer.LOCK, lambda p: p.write_bytes(writer.LOCK_MARKER), "is a name tririse keeps"),
-    (writer.STAGING, lambda p: p.mkdir(), "is a name tririse keeps"),
-    (f"{writer.STAGING}/r.json", lambda p: (p.parent.mkdir(), p.write_text('{"generator": "tririse"}')),
+    (MANIFEST, None, "is a name tririse keeps for its own bookkeeping"),
+    (LOCK, lambda p: p.write_bytes(LOCK_MARKER), "is a name tririse keeps"),
+    (STAGING, lambda p: p.mkdir(), "is a name tririse keeps"),
+    (f"{STAGING}/r.json", lambda p: (p.parent.mkdir(), p.write_text('{"generator": "tririse"}')),
      "is a name tririse keeps"),
     ("a.c", None, r"is a file tririse generated \(the manifest of .*/out names it\)"),
     ("sub/c.h", None, "is a file tririse generated"),
@@ -251,14 +254,14 @@ def _make_fifo(p):
 ])
 def test_write_report_refuses_what_is_not_an_earlier_report_and_changes_nothing(tmp_path, target, make, why):
     out = tmp_path / "out"
-    report_like = writer.report_text({"ok": True})
+    report_like = report_text({"ok": True})
     writer.write_tree({**OLD, "r.json": report_like}, out)
     (tmp_path / "outside.json").write_text(report_like)
     if callable(make):
         make(out / target)
     before = _snapshot(tmp_path)
-    with pytest.raises(writer.OutputError) as err:
-        writer.write_report(out / target, {"ok": True})
+    with pytest.raises(OutputError) as err:
+        write_report(out / target, {"ok": True})
     assert re.search(f"{re.escape(str(out / target))}: ({why}).*so the report is not written there; name a new "
                      "file", str(err.value)), str(err.value)
     assert _snapshot(tmp_path) == before
@@ -295,7 +298,7 @@ def test_an_owned_subfolder_replaced_by_a_symlink_is_never_written_through(tmp_p
     (out / "rise").symlink_to(mine, target_is_directory=True)
     before = _snapshot(tmp_path)
     for keep in (False, True):
-        with pytest.raises(writer.OutputError, match=r"would replace rise/a\.csv \(and 1 more\), which tririse did "
+        with pytest.raises(OutputError, match=r"would replace rise/a\.csv \(and 1 more\), which tririse did "
                                                      r"not write"):
             writer.write_tree({"rise/metrics.json": "new", "rise/a.csv": "new", "top.txt": "new"}, out,
                               keep_other_files=keep)
@@ -310,14 +313,14 @@ def test_a_manifest_entry_with_another_sha256_is_the_users(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree({"board.h": "generated", "a.c": "old"}, out)
     (out / "board.h").write_text("the user's board")  # the manifest still names it
-    with pytest.raises(writer.OutputError, match=r"board\.h: tririse no longer generates it.*--overwrite-edited"):
+    with pytest.raises(OutputError, match=r"board\.h: tririse no longer generates it.*--overwrite-edited"):
         writer.write_tree({"a.c": "new"}, out)
     assert (out / "board.h").read_text() == "the user's board" and (out / "a.c").read_text() == "old"
     assert writer.owned_files(out) == {"a.c"}
     writer.write_tree({"a.c": "new"}, out, overwrite_edited=True)  # left in place, no longer tririse's
     assert _owned(out) == {"a.c": "new", "board.h": "the user's board"}
-    assert sorted(json.loads((out / writer.MANIFEST).read_text())["files"]) == ["a.c"]
-    with pytest.raises(writer.OutputError, match=r"did not write \(board\.h\)"):
+    assert sorted(json.loads((out / MANIFEST).read_text())["files"]) == ["a.c"]
+    with pytest.raises(OutputError, match=r"did not write \(board\.h\)"):
         writer.write_tree({"a.c": "new"}, out)
 
 
@@ -325,10 +328,10 @@ def test_an_edit_is_refused_with_its_first_differing_line_and_replaced_only_when
     out = tmp_path / "generated"
     writer.write_tree({"tricopter.c": "line 1\nf = TRI_SIN(x);\nline 3\n"}, out)
     (out / "tricopter.c").write_text("line 1\nf = TRI_COS(x);\nline 3\n")
-    with pytest.raises(writer.OutputError, match=r"tricopter\.c:2: yours 'f = TRI_COS\(x\);', tririse's "
+    with pytest.raises(OutputError, match=r"tricopter\.c:2: yours 'f = TRI_COS\(x\);', tririse's "
                                                  r"'f = TRI_SIN\(y\);'.*--overwrite-edited"):
         writer.write_tree({"tricopter.c": "line 1\nf = TRI_SIN(y);\nline 3\n"}, out)
-    with pytest.raises(writer.OutputError, match=r"tricopter\.c: its sha256 is not the one tririse recorded"):
+    with pytest.raises(OutputError, match=r"tricopter\.c: its sha256 is not the one tririse recorded"):
         writer.preflight(out)
     assert (out / "tricopter.c").read_text() == "line 1\nf = TRI_COS(x);\nline 3\n"
     writer.preflight(out, overwrite_edited=True)
@@ -340,7 +343,7 @@ def test_a_long_edited_line_is_shortened_in_the_message(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree({"a.c": "x" * 200}, out)
     (out / "a.c").write_text("y" * 200)
-    with pytest.raises(writer.OutputError) as err:
+    with pytest.raises(OutputError) as err:
         writer.write_tree({"a.c": "z" * 200}, out)
     assert f"a.c:1: yours '{'y' * 40}…', tririse's '{'z' * 40}…'" in str(err.value) and "y" * 41 not in str(err.value)
 
@@ -364,7 +367,7 @@ def test_a_manifest_entry_that_is_not_a_regular_file_is_the_users(tmp_path, kind
      "symlink": lambda p: p.symlink_to(target), "fifo": os.mkfifo}[kind](out / "a.c")
     before = _snapshot(tmp_path)
     for keep in (False, True):
-        with pytest.raises(writer.OutputError, match=r"would replace a\.c, which tririse did not write"):
+        with pytest.raises(OutputError, match=r"would replace a\.c, which tririse did not write"):
             writer.write_tree(NEW, out, keep_other_files=keep)  # never blocks on the FIFO
         assert _snapshot(tmp_path) == before
     writer.write_tree({"x.c": "x"}, out, keep_other_files=True)
@@ -372,34 +375,34 @@ def test_a_manifest_entry_that_is_not_a_regular_file_is_the_users(tmp_path, kind
 
 
 @pytest.mark.parametrize("name,make,message", [
-    (writer.STAGING, lambda p, t: p.symlink_to(t, target_is_directory=True), "is a symlink, not the folder tririse makes there"),
-    (writer.STAGING, lambda p, t: p.write_text("x"), "is a file, not the folder tririse makes there"),
-    (writer.LOCK, lambda p, t: p.symlink_to(t / "lockfile"), "is a symlink, not the file"),
-    (writer.LOCK, lambda p, t: p.mkdir(), "is a folder, not the file"),
-    (writer.MANIFEST, lambda p, t: p.symlink_to(t / "lockfile"), "is a symlink, not the manifest"),
+    (STAGING, lambda p, t: p.symlink_to(t, target_is_directory=True), "is a symlink, not the folder tririse makes there"),
+    (STAGING, lambda p, t: p.write_text("x"), "is a file, not the folder tririse makes there"),
+    (LOCK, lambda p, t: p.symlink_to(t / "lockfile"), "is a symlink, not the file"),
+    (LOCK, lambda p, t: p.mkdir(), "is a folder, not the file"),
+    (MANIFEST, lambda p, t: p.symlink_to(t / "lockfile"), "is a symlink, not the manifest"),
 ])
 def test_reserved_paths_of_the_wrong_kind_are_refused_and_the_output_kept(tmp_path, name, make, message):
     out, elsewhere = tmp_path / "generated", tmp_path / "elsewhere"
     elsewhere.mkdir()
     (elsewhere / "lockfile").write_text('{"generator": "tririse", "files": {}}')
     writer.write_tree(OLD, out)
-    if name == writer.MANIFEST:
+    if name == MANIFEST:
         (out / name).unlink()
     make(out / name, elsewhere)
     before = _snapshot(tmp_path)
-    with pytest.raises(writer.OutputError, match=f"{re.escape(name)}: {message}"):
+    with pytest.raises(OutputError, match=f"{re.escape(name)}: {message}"):
         writer.preflight(out)
-    with pytest.raises(writer.OutputError, match=f"{re.escape(name)}: {message}"):
+    with pytest.raises(OutputError, match=f"{re.escape(name)}: {message}"):
         writer.write_tree(NEW, out)
-    if name != writer.MANIFEST:
-        with pytest.raises(writer.OutputError, match=re.escape(name)):
+    if name != MANIFEST:
+        with pytest.raises(OutputError, match=re.escape(name)):
             writer.recover(out)
     assert _snapshot(tmp_path) == before
 
 
 def test_preflight_refuses_what_write_tree_refuses_and_creates_nothing(tmp_path):
     (tmp_path / "file").write_text("x")
-    with pytest.raises(writer.OutputError, match="is not a folder"):
+    with pytest.raises(OutputError, match="is not a folder"):
         writer.preflight(tmp_path / "file")
     writer.preflight(tmp_path / "new" / "deeper")
     assert not (tmp_path / "new").exists()
@@ -408,9 +411,9 @@ def test_preflight_refuses_what_write_tree_refuses_and_creates_nothing(tmp_path)
     writer.preflight(out)
     (out / "NOTES.md").write_text("mine")
     before = _snapshot(tmp_path)
-    with pytest.raises(writer.OutputError) as pre:
+    with pytest.raises(OutputError) as pre:
         writer.preflight(out)
-    with pytest.raises(writer.OutputError) as run:
+    with pytest.raises(OutputError) as run:
         writer.write_tree(NEW, out)
     assert str(pre.value) == str(run.value) and "NOTES.md" in str(pre.value)
     writer.preflight(out, keep_other_files=True)
@@ -459,7 +462,7 @@ def test_a_read_only_folder_is_an_output_error_and_the_output_intact(tmp_path):
             os.chmod(p, 0o555)
         msg = _in_child(lambda: writer.write_tree(NEW, out), uid=uid)
         assert msg.startswith("OutputError: ") and "Permission denied; the previous output is intact" in msg, msg
-        assert str(out / writer.LOCK) in msg
+        assert str(out / LOCK) in msg
         assert _snapshot(out) == before
     finally:
         for p in [base, *base.rglob("*")]:
@@ -500,7 +503,7 @@ def test_a_full_disk_at_any_write_leaves_the_output_intact(tmp_path, monkeypatch
         monkeypatch.setattr(os, call, full)
         try:
             writer.write_tree(new, out)
-        except writer.OutputError as exc:
+        except OutputError as exc:
             assert "No space left on device; the previous output is intact" in str(exc)
             assert _snapshot(out) == before
             refused += 1
@@ -517,16 +520,16 @@ def test_a_full_disk_at_any_write_leaves_the_output_intact(tmp_path, monkeypatch
 _NO_FCNTL = textwrap.dedent("""
     import sys
     sys.modules["fcntl"] = None  # as on Windows: `import fcntl` raises ImportError
-    from tririse.codegen import writer
-    assert writer.fcntl is None and writer._try_lock is None
+    from tririse.codegen import writer, writer_lock, writer_manifest
+    assert writer_lock.fcntl is None and writer_lock._try_lock is None
     writer.write_tree({"a.c": "1"}, sys.argv[1])
     writer.write_tree({"a.c": "2"}, sys.argv[1])
-    for text in (writer.LOCK_MARKER, b"the user's"):  # as a killed run leaves it; a user's file
-        with open(sys.argv[1] + "/" + writer.LOCK, "wb") as fh:
+    for text in (writer_lock.LOCK_MARKER, b"the user's"):  # as a killed run leaves it; a user's file
+        with open(sys.argv[1] + "/" + writer_manifest.LOCK, "wb") as fh:
             fh.write(text)
         try:
             writer.write_tree({"a.c": "3"}, sys.argv[1])
-        except writer.OutputError as exc:
+        except writer_manifest.OutputError as exc:
             print(exc)
 """)
 
@@ -538,7 +541,7 @@ def test_without_fcntl_the_module_imports_and_an_exclusive_lock_file_guards_the_
     assert "another tririse run is writing or one was killed; this platform has no file locks, so remove it by " \
            "hand" in proc.stdout
     assert ".tririse.lock: is not a lock tririse made (it lacks tririse's marker line)" in proc.stdout
-    assert (out / "a.c").read_text() == "2" and (out / writer.LOCK).read_bytes() == b"the user's"
+    assert (out / "a.c").read_text() == "2" and (out / LOCK).read_bytes() == b"the user's"
 
 
 def test_the_msvcrt_lock_is_taken_and_refused_like_flock(tmp_path, monkeypatch):
@@ -554,23 +557,23 @@ def test_the_msvcrt_lock_is_taken_and_refused_like_flock(tmp_path, monkeypatch):
                 raise OSError(errno.EACCES, "locked")
             locked.add(ino)
 
-    monkeypatch.setattr(writer, "msvcrt", FakeMsvcrt)
-    monkeypatch.setattr(writer, "_try_lock", writer._msvcrt_lock)
-    monkeypatch.setattr(writer, "LOCK_TIMEOUT_S", 0.1)
+    monkeypatch.setattr(writer_lock, "msvcrt", FakeMsvcrt)
+    monkeypatch.setattr(writer_lock, "_try_lock", writer_lock._msvcrt_lock)
+    monkeypatch.setattr(writer_lock, "LOCK_TIMEOUT_S", 0.1)
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.LOCK).write_bytes(writer.LOCK_MARKER)
-    locked.add(os.stat(out / writer.LOCK).st_ino)  # another run holds it
-    with pytest.raises(writer.OutputError, match="another tririse run has held"):
+    (out / LOCK).write_bytes(LOCK_MARKER)
+    locked.add(os.stat(out / LOCK).st_ino)  # another run holds it
+    with pytest.raises(OutputError, match="another tririse run has held"):
         writer.write_tree(NEW, out)
-    assert {n: t for n, t in _owned(out).items() if n != writer.LOCK} == OLD
+    assert {n: t for n, t in _owned(out).items() if n != LOCK} == OLD
 
 
 def test_a_fifo_in_the_output_folder_is_foreign_and_never_opened(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
     os.mkfifo(out / "pipe")
-    with pytest.raises(writer.OutputError, match=r"did not write \(pipe\)"):
+    with pytest.raises(OutputError, match=r"did not write \(pipe\)"):
         writer.write_tree(NEW, out)
     writer.write_tree(NEW, out, keep_other_files=True)
     assert _owned(out) == NEW and stat.S_ISFIFO(os.lstat(out / "pipe").st_mode)
@@ -593,19 +596,19 @@ def test_a_file_replaced_by_a_folder_of_the_same_name_and_back(tmp_path):
     assert _owned(out) == {"x/y.c": "in a folder"}
     writer.write_tree({"x": "file again"}, out)
     assert _owned(out) == {"x": "file again"}
-    with pytest.raises(writer.OutputError, match="is both a file and a folder"):
+    with pytest.raises(OutputError, match="is both a file and a folder"):
         writer.write_tree({"x": "1", "x/y": "2"}, out)
 
 
 def test_a_huge_manifest_is_refused_without_being_read(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    with open(out / writer.MANIFEST, "r+b") as fh:
+    with open(out / MANIFEST, "r+b") as fh:
         fh.truncate(1 << 30)  # sparse: 1 GB that takes no disk
-    before = (out / writer.MANIFEST).stat()
-    with pytest.raises(writer.OutputError, match="larger than 16 MiB, so not a manifest tririse wrote"):
+    before = (out / MANIFEST).stat()
+    with pytest.raises(OutputError, match="larger than 16 MiB, so not a manifest tririse wrote"):
         writer.write_tree(NEW, out)
-    assert (out / writer.MANIFEST).stat().st_size == before.st_size and (out / "a.c").read_text() == "old a"
+    assert (out / MANIFEST).stat().st_size == before.st_size and (out / "a.c").read_text() == "old a"
 
 
 @pytest.mark.parametrize("text", ['{"generator": "tririse", "files": {"a.c": "00"}}', '{"generator": "trir',
@@ -613,9 +616,9 @@ def test_a_huge_manifest_is_refused_without_being_read(tmp_path):
 def test_a_tampered_or_truncated_manifest_is_refused(tmp_path, text):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.MANIFEST).write_text(text)
+    (out / MANIFEST).write_text(text)
     before = _snapshot(out)
-    with pytest.raises(writer.OutputError, match="not a manifest tririse can read"):
+    with pytest.raises(OutputError, match="not a manifest tririse can read"):
         writer.write_tree(NEW, out)
     assert _snapshot(out) == before
 
@@ -626,17 +629,17 @@ def test_names_with_newlines_and_unicode(tmp_path):
     writer.write_tree(files, out)
     assert _owned(out) == files and writer.owned_files(out) == set(files)
     (out / "evil\nname").write_text("mine")
-    with pytest.raises(writer.OutputError, match=r"did not write \('evil\\nname'\)"):
+    with pytest.raises(OutputError, match=r"did not write \('evil\\nname'\)"):
         writer.write_tree(files, out)
 
 
 def test_a_users_file_named_like_the_lock_is_refused_and_kept(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.LOCK).write_text("my notes on locking\n")
+    (out / LOCK).write_text("my notes on locking\n")
     before = _snapshot(tmp_path)
     for call in (writer.preflight, writer.recover, lambda o: writer.write_tree(NEW, o)):
-        with pytest.raises(writer.OutputError, match=r"generated/\.tririse\.lock: is not a lock tririse made \(it "
+        with pytest.raises(OutputError, match=r"generated/\.tririse\.lock: is not a lock tririse made \(it "
                                                      r"lacks tririse's marker line\), so it is yours.*nothing was "
                                                      r"changed"):
             call(out)
@@ -646,26 +649,26 @@ def test_a_users_file_named_like_the_lock_is_refused_and_kept(tmp_path):
 def test_a_lock_holding_only_part_of_its_marker_is_refused_after_a_short_wait(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    for n in (0, 7, len(writer.LOCK_MARKER) - 1):
-        (out / writer.LOCK).write_bytes(writer.LOCK_MARKER[:n])
+    for n in (0, 7, len(LOCK_MARKER) - 1):
+        (out / LOCK).write_bytes(LOCK_MARKER[:n])
         before = _snapshot(tmp_path)
         writer.preflight(out)  # a run may be creating it: only the run itself, holding it, decides
         t0 = time.monotonic()
-        with pytest.raises(writer.OutputError, match=r"\.tririse\.lock: is empty or holds only part"):
+        with pytest.raises(OutputError, match=r"\.tririse\.lock: is empty or holds only part"):
             writer.write_tree(NEW, out)
-        assert writer.LOCK_GRACE_S <= time.monotonic() - t0 < writer.LOCK_GRACE_S + 5
+        assert LOCK_GRACE_S <= time.monotonic() - t0 < LOCK_GRACE_S + 5
         assert _snapshot(tmp_path) == before
 
 
 def test_a_killed_runs_lock_is_taken_over_and_removed(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.LOCK).write_bytes(writer.LOCK_MARKER)
+    (out / LOCK).write_bytes(LOCK_MARKER)
     writer.recover(out)
-    assert not (out / writer.LOCK).exists()
-    (out / writer.LOCK).write_bytes(writer.LOCK_MARKER)
+    assert not (out / LOCK).exists()
+    (out / LOCK).write_bytes(LOCK_MARKER)
     writer.write_tree(NEW, out)
-    assert _owned(out) == NEW and not (out / writer.LOCK).exists()
+    assert _owned(out) == NEW and not (out / LOCK).exists()
 
 
 def test_a_lock_replaced_during_a_run_is_not_removed_at_its_end(tmp_path, monkeypatch):
@@ -675,13 +678,13 @@ def test_a_lock_replaced_during_a_run_is_not_removed_at_its_end(tmp_path, monkey
 
     def swap(root, plan):
         real(root, plan)
-        os.unlink(out / writer.LOCK)
-        (out / writer.LOCK).write_text("the user's, made during the run")
+        os.unlink(out / LOCK)
+        (out / LOCK).write_text("the user's, made during the run")
 
     monkeypatch.setattr(writer, "_commit", swap)
     writer.write_tree(NEW, out)
-    assert (out / writer.LOCK).read_text() == "the user's, made during the run" and _owned(out) == {
-        **NEW, writer.LOCK: "the user's, made during the run"}
+    assert (out / LOCK).read_text() == "the user's, made during the run" and _owned(out) == {
+        **NEW, LOCK: "the user's, made during the run"}
 
 
 def _killed_staging(tmp_path, name, k):
@@ -690,52 +693,52 @@ def _killed_staging(tmp_path, name, k):
     writer.write_tree(OLD, out)
     proc = subprocess.run([sys.executable, "-c", _KILLER, str(out), str(k), "fsync"], capture_output=True)
     assert proc.returncode == -signal.SIGKILL, proc.stderr.decode()
-    assert (out / writer.STAGING / writer.PLAN).exists()
+    assert (out / STAGING / PLAN).exists()
     return out
 
 
 @pytest.mark.parametrize("k", [1, 3, 10])  # at the plan's fsync; a staged file's; after the staged manifest
 def test_user_files_in_the_staging_folder_are_refused_and_kept(tmp_path, k):
     out = _killed_staging(tmp_path, "generated", k)
-    (out / writer.STAGING / "mine.txt").write_text("mine")
-    (out / writer.STAGING / "sub").mkdir(exist_ok=True)
-    (out / writer.STAGING / "sub" / "link").symlink_to(tmp_path)
+    (out / STAGING / "mine.txt").write_text("mine")
+    (out / STAGING / "sub").mkdir(exist_ok=True)
+    (out / STAGING / "sub" / "link").symlink_to(tmp_path)
     before = _snapshot(tmp_path)
-    before.pop(f"generated/{writer.LOCK}")  # the killed run's lock: taken over and removed
+    before.pop(f"generated/{LOCK}")  # the killed run's lock: taken over and removed
     for call in (writer.preflight, writer.recover, lambda o: writer.write_tree(NEW, o)):
-        with pytest.raises(writer.OutputError, match=r"\.tririse-staging: holds entries tririse did not put there "
+        with pytest.raises(OutputError, match=r"\.tririse-staging: holds entries tririse did not put there "
                                                      r"\(mine\.txt, sub/link\); move them out of it"):
             call(out)
-        assert {p: v for p, v in _snapshot(tmp_path).items() if p != f"generated/{writer.LOCK}"} == before
-    (out / writer.STAGING / "mine.txt").unlink()
-    (out / writer.STAGING / "sub" / "link").unlink()
+        assert {p: v for p, v in _snapshot(tmp_path).items() if p != f"generated/{LOCK}"} == before
+    (out / STAGING / "mine.txt").unlink()
+    (out / STAGING / "sub" / "link").unlink()
     writer.recover(out)  # now only what tririse staged: removed (k < 10) or committed (k = 10)
-    assert _owned(out) == (NEW if k == 10 else OLD) and not (out / writer.STAGING).exists()
+    assert _owned(out) == (NEW if k == 10 else OLD) and not (out / STAGING).exists()
 
 
 def test_a_staging_folder_without_a_plan_is_the_users_unless_empty(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.STAGING).mkdir()
+    (out / STAGING).mkdir()
     writer.write_tree(NEW, out)  # an empty one (a run killed right after making it) is removed
-    assert _owned(out) == NEW and not (out / writer.STAGING).exists()
-    (out / writer.STAGING).mkdir()
-    (out / writer.STAGING / "a.c").write_text("mine")
+    assert _owned(out) == NEW and not (out / STAGING).exists()
+    (out / STAGING).mkdir()
+    (out / STAGING / "a.c").write_text("mine")
     before = _snapshot(tmp_path)
-    with pytest.raises(writer.OutputError, match=r"holds entries tririse did not put there \(a\.c\)"):
+    with pytest.raises(OutputError, match=r"holds entries tririse did not put there \(a\.c\)"):
         writer.write_tree(OLD, out)
     assert _snapshot(tmp_path) == before
 
 
 def test_a_kill_while_the_plan_is_written_leaves_a_staging_that_is_removed(tmp_path):
-    plan = (_killed_staging(tmp_path, "whole", 1) / writer.STAGING / writer.PLAN).read_bytes()
+    plan = (_killed_staging(tmp_path, "whole", 1) / STAGING / PLAN).read_bytes()
     assert plan.startswith(b"tririse staging plan\n") and plan.endswith(b"\nend\n")
     for n in sorted({0, 5, 21, 30, len(plan) // 2, len(plan) - 1, len(plan)}):
         out = _killed_staging(tmp_path, f"cut-{n}", 1)
-        assert sorted(os.listdir(out / writer.STAGING)) == [writer.PLAN]  # nothing staged before the plan
-        os.truncate(out / writer.STAGING / writer.PLAN, n)
+        assert sorted(os.listdir(out / STAGING)) == [PLAN]  # nothing staged before the plan
+        os.truncate(out / STAGING / PLAN, n)
         writer.recover(out)
-        assert _owned(out) == OLD and not (out / writer.STAGING).exists()
+        assert _owned(out) == OLD and not (out / STAGING).exists()
 
 
 @pytest.mark.parametrize("text", [b"not a plan at all\n", b"tririse staging plan\nmanifest 00\nend\n",
@@ -743,10 +746,10 @@ def test_a_kill_while_the_plan_is_written_leaves_a_staging_that_is_removed(tmp_p
 def test_a_plan_tririse_did_not_write_is_refused(tmp_path, text):
     out = tmp_path / "generated"
     writer.write_tree(OLD, out)
-    (out / writer.STAGING).mkdir()
-    (out / writer.STAGING / writer.PLAN).write_bytes(text)
+    (out / STAGING).mkdir()
+    (out / STAGING / PLAN).write_bytes(text)
     before = _snapshot(tmp_path)
-    with pytest.raises(writer.OutputError, match=r"\.tririse-plan: is not a plan tririse wrote"):
+    with pytest.raises(OutputError, match=r"\.tririse-plan: is not a plan tririse wrote"):
         writer.write_tree(NEW, out)
     assert _snapshot(tmp_path) == before
 
@@ -758,28 +761,28 @@ def test_entries_swapped_into_the_staging_during_a_run_are_left(tmp_path, monkey
     elsewhere.mkdir()
     (elsewhere / "keep.txt").write_text("mine")
     writer.write_tree(OLD, out)
-    real_write_new, real_replace = writer._Dir.write_new, os.replace
+    real_write_new, real_replace = writer_fs._Dir.write_new, os.replace
 
     def swap_in(self, name, data):  # a symlink beside the staged files
-        if name == writer.MANIFEST:
-            (out / writer.STAGING / "link").symlink_to(elsewhere)
+        if name == MANIFEST:
+            (out / STAGING / "link").symlink_to(elsewhere)
         return real_write_new(self, name, data)
 
     def swap_folder(src, dst, **kw):  # the staging folder itself replaced by a symlink
         real_replace(src, dst, **kw)
-        if dst == writer.MANIFEST and kw.get("src_dir_fd") != kw.get("dst_dir_fd"):
-            os.rename(out / writer.STAGING, tmp_path / "moved")
-            (out / writer.STAGING).symlink_to(elsewhere, target_is_directory=True)
+        if dst == MANIFEST and kw.get("src_dir_fd") != kw.get("dst_dir_fd"):
+            os.rename(out / STAGING, tmp_path / "moved")
+            (out / STAGING).symlink_to(elsewhere, target_is_directory=True)
 
     if when == "after the commit":
         monkeypatch.setattr(os, "replace", swap_folder)
         writer.write_tree(NEW, out)
         assert os.listdir(tmp_path / "moved") == []  # cleared through the folder it opened, not the link
     else:
-        monkeypatch.setattr(writer._Dir, "write_new", swap_in)
+        monkeypatch.setattr(writer_fs._Dir, "write_new", swap_in)
         writer.write_tree(NEW, out)
-        assert os.listdir(out / writer.STAGING) == ["link"]  # the run committed; the user's entry is left
+        assert os.listdir(out / STAGING) == ["link"]  # the run committed; the user's entry is left
     monkeypatch.undo()
-    assert os.path.islink(out / writer.STAGING / "link") or os.path.islink(out / writer.STAGING)
+    assert os.path.islink(out / STAGING / "link") or os.path.islink(out / STAGING)
     assert (elsewhere / "keep.txt").read_text() == "mine" and os.listdir(elsewhere) == ["keep.txt"]
-    assert {n: t for n, t in _owned(out).items() if not n.startswith(writer.STAGING)} == NEW
+    assert {n: t for n, t in _owned(out).items() if not n.startswith(STAGING)} == NEW

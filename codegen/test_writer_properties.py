@@ -12,6 +12,8 @@ import tempfile
 from hypothesis import event, given, settings, strategies as st
 
 from tririse.codegen import writer
+from tririse.codegen.writer_lock import LOCK_MARKER
+from tririse.codegen.writer_manifest import LOCK, MANIFEST, PLAN, STAGING, OutputError
 
 NAMES = ["a.c", "b.h", "d/x.c", "d/y.c", "e/f/z.c", "CMakeLists.txt"]
 FOREIGN = ["notes.md", "d/mine.c", "e/own.txt", "g/h.txt", "a.c"]
@@ -112,7 +114,7 @@ def _killed_write(files, out, k, calls, keep=False, overwrite=False):
         try:
             writer.write_tree(files, out, keep_other_files=keep, overwrite_edited=overwrite)
             os._exit(0)
-        except writer.OutputError:
+        except OutputError:
             os._exit(2)
         except BaseException:
             os._exit(3)
@@ -152,36 +154,36 @@ def _perturb(base, out, old, kind, i, text, user):
         if os.path.isdir(folder) and not os.path.islink(folder):
             shutil.rmtree(folder)
             os.symlink(outside, folder)
-    elif kind in ("stale_incomplete", "stale_cut_plan") and not os.path.lexists(os.path.join(out, writer.STAGING)):
+    elif kind in ("stale_incomplete", "stale_cut_plan") and not os.path.lexists(os.path.join(out, STAGING)):
         staged = {n: f"staged {n}" for n in NAMES[i % 3:i % 3 + 3]}
         # killed at its k-th fsync, before the staged manifest: at the plan's (1), then while staging files
         k = 1 if kind == "stale_cut_plan" else 2 + i
         if _killed_write(staged, out, k, ["fsync"], keep=True, overwrite=True) == 9 and kind == "stale_cut_plan":
-            os.truncate(os.path.join(out, writer.STAGING, writer.PLAN), 9 * i)  # as if killed as it wrote it
+            os.truncate(os.path.join(out, STAGING, PLAN), 9 * i)  # as if killed as it wrote it
     elif kind == "staging_user_file":
-        staging = os.path.join(out, writer.STAGING)
+        staging = os.path.join(out, STAGING)
         if not os.path.lexists(staging) or os.path.isdir(staging) and not os.path.islink(staging):
             os.makedirs(staging, exist_ok=True)
-            rel = os.path.join(writer.STAGING, FOREIGN[i % len(FOREIGN)].replace("/", "_"))
+            rel = os.path.join(STAGING, FOREIGN[i % len(FOREIGN)].replace("/", "_"))
             if not os.path.lexists(os.path.join(out, rel)):
                 with open(os.path.join(out, rel), "w") as fh:
                     fh.write(text)
                 user.add(rel)
-    elif kind == "staging_link" and not os.path.lexists(os.path.join(out, writer.STAGING)):
-        os.symlink(outside, os.path.join(out, writer.STAGING))
-        user.add(writer.STAGING)
-    elif kind in ("lock_user", "lock_stale") and not os.path.lexists(os.path.join(out, writer.LOCK)):
-        with open(os.path.join(out, writer.LOCK), "wb") as fh:
-            fh.write(text.encode() if kind == "lock_user" else writer.LOCK_MARKER)
+    elif kind == "staging_link" and not os.path.lexists(os.path.join(out, STAGING)):
+        os.symlink(outside, os.path.join(out, STAGING))
+        user.add(STAGING)
+    elif kind in ("lock_user", "lock_stale") and not os.path.lexists(os.path.join(out, LOCK)):
+        with open(os.path.join(out, LOCK), "wb") as fh:
+            fh.write(text.encode() if kind == "lock_user" else LOCK_MARKER)
         if kind == "lock_user":
-            user.add(writer.LOCK)
-    elif kind == "stale_complete" and not os.path.lexists(os.path.join(out, writer.STAGING)):
+            user.add(LOCK)
+    elif kind == "stale_complete" and not os.path.lexists(os.path.join(out, STAGING)):
         staged = {n: f"staged {n}" for n in NAMES[i % 3:i % 3 + 3]}
         # killed at its first rename: the staging is complete, the old files no longer generated deleted
         if _killed_write(staged, out, 1, ["replace"], keep=True, overwrite=True) == 9:
             return staged
     elif kind in ("tamper_manifest", "truncate_manifest", "wrong_hash"):
-        mp = os.path.join(out, writer.MANIFEST)
+        mp = os.path.join(out, MANIFEST)
         if os.path.isfile(mp) and not os.path.islink(mp):
             with open(mp, "rb") as fh:
                 raw = fh.read()
@@ -214,20 +216,20 @@ def _check(base, out, before, old_owned, allowed, new, changeable, user):
     """The invariant after a run (and its recovery).  ``user``: the user's entries at tririse's
     reserved names, which must not change either."""
     after = _snapshot(base)
-    final = _manifest(os.path.join(out, writer.MANIFEST))
+    final = _manifest(os.path.join(out, MANIFEST))
     rel_out = os.path.relpath(out, base)
-    mine = set(changeable) | {writer.MANIFEST, writer.LOCK, writer.STAGING}
+    mine = set(changeable) | {MANIFEST, LOCK, STAGING}
     mine |= _ancestors(mine)
     for p in set(before) | set(after):
         inside = os.path.relpath(os.path.join(base, p), out)
         if p == rel_out or not inside.startswith("..") and (
-                inside in mine or inside.split("/")[0] == writer.STAGING) \
+                inside in mine or inside.split("/")[0] == STAGING) \
                 and not any(inside == u or inside.startswith(u + "/") for u in user):
             continue
         assert before.get(p) == after.get(p), f"{p} changed: {before.get(p)} -> {after.get(p)}"
     state = _tririses(out, final)
     assert state in allowed, (state, allowed)
-    assert not os.path.lexists(os.path.join(out, writer.STAGING)) or state == old_owned
+    assert not os.path.lexists(os.path.join(out, STAGING)) or state == old_owned
 
 
 STATS = collections.Counter()
@@ -252,7 +254,7 @@ def _property(old, new, perturbations, keep, overwrite, kill, then):
             staged = _perturb(base, out, old, kind, i, text, user) or staged
             STATS[kind] += 1
             event(kind)
-        old_manifest = _manifest(os.path.join(out, writer.MANIFEST))
+        old_manifest = _manifest(os.path.join(out, MANIFEST))
         old_owned = _tririses(out, old_manifest)
         allowed = [old_owned, {n: c.encode() for n, c in new.items()}]
         # what a run may change: tririse's files, free names, and edits it was told to overwrite
@@ -266,7 +268,7 @@ def _property(old, new, perturbations, keep, overwrite, kill, then):
             try:
                 writer.write_tree(new, out, keep_other_files=keep, overwrite_edited=overwrite)
                 outcome = "written"
-            except writer.OutputError:
+            except OutputError:
                 outcome = "refused"
         else:
             code = _killed_write(new, out, kill[0], [kill[1]], keep, overwrite)
@@ -276,7 +278,7 @@ def _property(old, new, perturbations, keep, overwrite, kill, then):
                 try:
                     writer.recover(out) if then == "recover" else \
                         writer.write_tree(new, out, keep_other_files=keep, overwrite_edited=overwrite)
-                except writer.OutputError:
+                except OutputError:
                     pass
         STATS[outcome] += 1
         event(outcome)
