@@ -4,7 +4,7 @@ Every open, mkdir, rename and delete is relative to a descriptor of the folder i
 ``O_NOFOLLOW``; a symlink below the output folder is a foreign entry, never traversed (the output folder
 itself may be a symlink the user named: it is resolved once, when it is opened).  Platforms without
 ``dir_fd`` (Windows) check each entry with ``lstat`` before using it, which a concurrent change can race.
-A leading underscore marks a name private to the writer's modules (``codegen/writer*.py``).
+A leading underscore marks a name private to the writer and its ``writer_*`` modules.
 """
 from __future__ import annotations
 
