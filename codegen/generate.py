@@ -174,6 +174,21 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     specs = all_functions()
     digest = input_hash(specs, vehicle, lang)
     params = _members(PARAMS.name, PARAMS.fields)
+    functions, stats = _printed_functions(specs, params, lang, progress)
+    if errata_rows is None:
+        progress("checking the paper's equations (errata)")
+        errata_rows = errata.table
+    context = _context(vehicle, lang, params, functions, errata_rows)
+    env = environment(TEMPLATE_DIR)
+    files = lang.render(env, context, digest)
+    for b in wrappers:
+        files.update(b.render(env, context, b.wrapped_hash(digest)))
+    return Generated(dict(sorted(files.items())), tuple(stats), digest)
+
+
+def _printed_functions(specs: Sequence[FunctionSpec], params: list[str], lang: Backend,
+                       progress: Callable[[str], None]) -> tuple[list[dict], list[FunctionStats]]:
+    """Each function printed by ``lang``: its template entry and its counts."""
     functions, stats = [], []
     for spec in specs:
         progress(f"CasADi CSE and C for tri_{spec.name}")
@@ -191,14 +206,17 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
                           "checked": spec.checked})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
+    return functions, stats
+
+
+def _context(vehicle: Vehicle, lang: Backend, params: list[str], functions: list[dict],
+             errata_rows: Callable[[], list[dict]]) -> dict:
+    """What the templates render: the printed ``functions``, the layout tables, the vehicle's defaults."""
     defaults = [(member, lang.literal(value)) for member, value in zip(params, vehicle.vector(), strict=True)]
     state, offset = [], 0
     for f in STATE_FIELDS:
         state.append({"name": f.name.upper(), "offset": offset, "size": f.size, "doc": f.doc, "unit": f.unit})
         offset += f.size
-    if errata_rows is None:
-        progress("checking the paper's equations (errata)")
-        errata_rows = errata.table
     context = {"functions": functions, "math_functions": MATH_FUNCTIONS,
                "param_fields": PARAM_FIELDS, "param_defaults": defaults,
                "state_fields": state, "n_state": offset, "vehicle": vehicle,
@@ -230,8 +248,4 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "dt_max": lang.literal(DT_MAX), "status_enum": _enum_lines(STATUS_CODES),
                "saturation_enum": _enum_lines(SATURATION_BITS), "law_enum": _enum_lines(LAW_CODES),
                "report": report.sections(), "errata": errata_rows()}
-    env = environment(TEMPLATE_DIR)
-    files = lang.render(env, context, digest)
-    for b in wrappers:
-        files.update(b.render(env, context, b.wrapped_hash(digest)))
-    return Generated(dict(sorted(files.items())), tuple(stats), digest)
+    return context

@@ -13,9 +13,13 @@ def _tex(expr) -> str:
 
 
 def sections() -> list[dict]:
-    """[{eq, title, latex, note}] in the paper's order."""
+    """[{eq, title, latex, note}] in the paper's order: the model (1)–(13), then the controller (22)–(39), (15)."""
+    return _model_sections() + _controller_sections()
+
+
+def _model_sections() -> list[dict]:
+    """Rotations, dynamics and the rotor wrench, (1)–(13)."""
     f, delta = allocation.wrench_inverse()
-    T, phi_d, theta_d = (position_loop.paper(e) for e in position_loop.thrust_and_attitude())
     force, _ = allocation.force_torque_body()
     C = dynamics.coriolis_matrix()
     return [
@@ -45,6 +49,13 @@ def sections() -> list[dict]:
          "latex": r"C = \Psi^T J \dot\Psi + \Psi^T S(\Psi\dot\eta) J \Psi,\quad C\dot\eta = "
                   + _tex((C * sym.eta_dot).applyfunc(sp.factor_terms)),
          "note": "Equal to the Euler–Lagrange Coriolis vector; η̇ᵀ(Ṁ − 2C)η̇ = 0."},
+    ]
+
+
+def _controller_sections() -> list[dict]:
+    """The position loop with its envelope and observer, the attitude loop and the torque map, (22)–(39), (15)."""
+    T, phi_d, theta_d = (position_loop.paper(e) for e in position_loop.thrust_and_attitude())
+    return [
         {"eq": "(22)", "title": "Virtual control",
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
         {"eq": "(24)", "title": "Thrust and reference attitude",
