@@ -22,8 +22,9 @@ from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GA
                                  LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
                                  PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
                                  GAIN_SIZES, by_field, layout_size)
+from tririse.core.allocation_entries import REDUCED_ROWS
 from tririse.core.params import Vehicle
-from tririse.derive import errata, report
+from tririse.derive import allocation, errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 
@@ -144,7 +145,8 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
         # the core.layout tables rendered into the files (a changed default or code is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
                         GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
-                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
+                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING,
+                        REDUCED_ROWS)),
         "templates": backend.template_texts(),
     }
     h.update(json.dumps(payload, sort_keys=True).encode())
@@ -209,7 +211,8 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, PARAM_RULES, "TRI_ERR_PARAMS", PARAM_RELATIONS),
-               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS, "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
+               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS,
+               "allocation_entries": allocation.matrix_entries(), "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, GAIN_RULES, "TRI_ERR_GAINS", GAIN_RELATIONS),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
                "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),

@@ -15,6 +15,8 @@ from functools import cache
 
 import sympy as sp
 
+from tririse.core.allocation_entries import ENTRIES, REDUCED_ROWS, ROWS, VARIABLES, Entry
+
 from . import symbols as sym
 from .rotations import elementary_rotation
 
@@ -140,21 +142,41 @@ def reduced_rows() -> sp.Matrix:
     """Eq. (3) in the variables of the saturating allocation (u, v, a_3, b_3) [N]: the wrench rows
     with f_1 = (u + v) / 2, f_2 = (u - v) / 2.  By the mirror symmetry of the front motors,
     tau_phi depends on v alone and T, tau_theta, tau_psi on (u, a_3, b_3) alone, and T not on b_3
-    (the side force is horizontal): ``reduced_structure_holds``.  tri_controller_step's allocation
+    (the side force is horizontal): ``matrix_entries``.  tri_controller_step's allocation
     is built on this: roll fixes v, and the other three rows act on u and the tail's thrust."""
     at = {sym.f_rotor[0]: (sum_front + diff_front) / 2, sym.f_rotor[1]: (sum_front - diff_front) / 2}
     return _tail_linear_wrench().subs(at, simultaneous=True).applyfunc(sp.expand)
 
 
-def reduced_structure_holds() -> bool:
-    """Not in the paper: the structure of ``reduced_rows`` that the C allocation relies on, with the
-    signs it uses: tau_phi = l cos(alpha) v; T = u + a_3; tau_theta's u coefficient -l sin(alpha) < 0;
-    and no other dependence."""
-    T, roll, pitch, yaw = reduced_rows()
-    u, v, a3, b3 = sum_front, diff_front, tail_a, tail_b
-    zero = [sp.diff(roll, x) for x in (u, a3, b3)] + [sp.diff(e, v) for e in (T, pitch, yaw)] + [sp.diff(T, b3)]
-    return (all(z == 0 for z in zero) and sp.diff(roll, v) == sym.l * sp.cos(sym.alpha)
-            and sp.diff(T, u) == 1 and sp.diff(T, a3) == 1 and sp.diff(pitch, u) == -sym.l * sp.sin(sym.alpha))
+def matrix_entries() -> tuple[Entry, ...]:
+    """Not in the paper: the entries of ``allocation_matrix`` that tri_controller_step's allocation reads
+    (core.allocation_entries), once the structure of ``reduced_rows`` it relies on is checked: each row is
+    the sum of its declared coefficients (core.allocation_entries.REDUCED_ROWS: 0, 1 or an entry of A)
+    times (u, v, a_3, b_3), and each entry has its declared sign for alpha in (0, pi/2).  Raises
+    RuntimeError naming the row, the variable and the entry where the derivation says otherwise."""
+    A = allocation_matrix()
+    variables = dict(zip(VARIABLES, (sum_front, diff_front, tail_a, tail_b), strict=True))
+    # alpha in (0, pi/2) (core.layout's rule): its sine and cosine are positive
+    trig = {sp.sin(sym.alpha): sp.Symbol("sin_alpha", positive=True),
+            sp.cos(sym.alpha): sp.Symbol("cos_alpha", positive=True)}
+    for row_name, row in zip(ROWS, reduced_rows(), strict=True):
+        declared = REDUCED_ROWS[row_name]
+        for var_name, coefficient in declared.items():
+            got = sp.expand(sp.diff(row, variables[var_name]))
+            entry = f" (TRI_A_{coefficient.name}, A[{coefficient.index}])" if isinstance(coefficient, Entry) else ""
+            want = A[coefficient.at] if isinstance(coefficient, Entry) else coefficient
+            if isinstance(coefficient, Entry) and got == 0:
+                raise RuntimeError(f"derivation: {row_name}'s coefficient of {var_name}{entry} is structurally 0")
+            if sp.expand(got - want) != 0:
+                raise RuntimeError(f"derivation: {row_name}'s coefficient of {var_name}{entry} is {got}, not {want}")
+            sign = coefficient.sign if isinstance(coefficient, Entry) else 0
+            if sign and not (sign * got.subs(trig)).is_positive:
+                raise RuntimeError(f"derivation: {row_name}'s coefficient of {var_name}{entry}, {got}, "
+                                   f"is not {'positive' if sign > 0 else 'negative'}")
+        rest = row - sum(sp.diff(row, variables[v]) * x for v, x in variables.items())
+        if sp.expand(rest) != 0:
+            raise RuntimeError(f"derivation: {row_name} is not linear in {', '.join(VARIABLES)}: {rest} is left")
+    return ENTRIES
 
 
 def pitch_lever(delta: sp.Expr) -> sp.Expr:

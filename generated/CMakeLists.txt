@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:3f854e942774b6d7ab9f03d7366f77660784ec25ee5d9388a6635b61b0c7c47f
+# Input hash: sha256:2816bdef351489e5dcb46f372bc45da3d8ea7a5a8ea456cb3c4436833460ce7a
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

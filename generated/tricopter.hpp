@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:88439135dc66e89161238c458ecf39c49b7ce0268814bd5bf32e1782d8953e63
+ * Input hash: sha256:edc27d1f27158ead631fb0bf92ba5a962227056c3baa4feb348690d893f9079c
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

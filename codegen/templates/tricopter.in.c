@@ -120,9 +120,17 @@ static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_
 }
 
 /* The saturating allocation works on Eq. (3) in (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos(delta),
- * f3 sin(delta)) (derive.allocation.reduced_rows): tau_phi = A[4] v, T = u + a,
- * tau_theta = A[8] u + A[10] a + A[11] b, tau_psi = A[12] u + A[14] a + A[15] b.  The tail's thrust
- * (a, b) lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
+ * f3 sin(delta)) (derive.allocation.reduced_rows): tau_phi = ROLL_V v, T = u + a,
+ * tau_theta = PITCH_U u + PITCH_A a + PITCH_B b, tau_psi = YAW_U u + YAW_A a + YAW_B b, where NAME
+ * (in the comments) is the entry A[TRI_A_NAME] of tri_allocation_matrix.  The tail's thrust (a, b)
+ * lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
+/* The entries of A the allocation reads, named from the derivation (core.allocation_entries, whose
+ * structure derive.allocation.matrix_entries checks: generation fails where it does not hold). */
+enum {
+{% for e in allocation_entries %}
+  TRI_A_{{ e.name }} = {{ e.index }}{{ "," if not loop.last }} /* {{ e.doc }} */
+{% endfor %}
+};
 typedef struct {
   const tri_real *A, *k;              /* tri_allocation_matrix and tri_allocation_constants of the parameters */
   tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
@@ -141,24 +149,26 @@ static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[
 enum { {% for name in allocation_constants %}TRI_K_{{ name }}, {% endfor %}TRI_N_ALLOC };
 
 /* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
- * delta_max; the point f_max (A[10], A[11]) / rho of the most pitch torque, rho = |(A[10], A[11])|, and its angle;
- * f_max times the unit gradient of the thrust over (a, b) at fixed pitch, (A[8] - A[10], -A[11]) / A[8]
- * up to sign; the determinant A[10] - A[8] > 0 of the rows T and tau_theta in (u, a); a1, how a moves
- * with b at fixed thrust and pitch; yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
+ * delta_max; the point f_max (PITCH_A, PITCH_B) / rho of the most pitch torque,
+ * rho = |(PITCH_A, PITCH_B)|, and its angle; f_max times the unit gradient of the thrust over (a, b) at
+ * fixed pitch, (PITCH_U - PITCH_A, -PITCH_B) / PITCH_U up to sign; the determinant PITCH_A - PITCH_U > 0
+ * of the rows T and tau_theta in (u, a); a1, how a moves with b at fixed thrust and pitch;
+ * yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
 static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real k[TRI_N_ALLOC]) {
-  const tri_real rho = TRI_SQRT(A[10] * A[10] + A[11] * A[11]), ga = A[8] - A[10], gb = -A[11];
+  const tri_real rho = TRI_SQRT(A[TRI_A_PITCH_A] * A[TRI_A_PITCH_A] + A[TRI_A_PITCH_B] * A[TRI_A_PITCH_B]),
+                 ga = A[TRI_A_PITCH_U] - A[TRI_A_PITCH_A], gb = -A[TRI_A_PITCH_B];
   const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
   k[TRI_K_COS_MAX] = TRI_COS(p->delta_max);
   k[TRI_K_SIN_MAX] = TRI_SIN(p->delta_max);
   k[TRI_K_RHO] = rho;
-  k[TRI_K_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
-  k[TRI_K_MOST_A] = p->f_max * A[10] / rho;
-  k[TRI_K_MOST_B] = p->f_max * A[11] / rho;
+  k[TRI_K_MOST_DELTA] = TRI_ATAN2(A[TRI_A_PITCH_B], A[TRI_A_PITCH_A]);
+  k[TRI_K_MOST_A] = p->f_max * A[TRI_A_PITCH_A] / rho;
+  k[TRI_K_MOST_B] = p->f_max * A[TRI_A_PITCH_B] / rho;
   k[TRI_K_GRAD_A] = p->f_max * ga / gn;
   k[TRI_K_GRAD_B] = p->f_max * gb / gn;
-  k[TRI_K_DET] = A[10] - A[8];
-  k[TRI_K_A1] = -A[11] / k[TRI_K_DET];
-  k[TRI_K_YAW1] = (A[14] - A[12]) * k[TRI_K_A1] + A[15];
+  k[TRI_K_DET] = A[TRI_A_PITCH_A] - A[TRI_A_PITCH_U];
+  k[TRI_K_A1] = -A[TRI_A_PITCH_B] / k[TRI_K_DET];
+  k[TRI_K_YAW1] = (A[TRI_A_YAW_A] - A[TRI_A_YAW_U]) * k[TRI_K_A1] + A[TRI_A_YAW_B];
 }
 
 /* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
@@ -190,7 +200,7 @@ static int tri_circle(tri_real a0, tri_real a1, tri_real n, tri_real R, tri_real
 }
 
 /* Levels 2 and 3 on the thrust T: the feasible points with thrust T are (a0 + a1 b, b), u = T - a,
- * from the rows T and tau_theta, a0 = (c - A[8] T) / (A[10] - A[8]), for b in up to two intervals
+ * from the rows T and tau_theta, a0 = (c - PITCH_U T) / (PITCH_A - PITCH_U), for b in up to two intervals
  * iv[0..1], iv[2..3] (the inner circle f3 = f_min cuts one in two).  Returns the number of intervals. */
 static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real a0, tri_real iv[4]) {
   const tri_real a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
@@ -233,7 +243,7 @@ typedef struct {
 
 /* |yaw torque - the demand's| at the point (a, b) with front sum u. */
 static tri_real tri_yaw_miss(const tri_alloc *s, const tri_pick *pk, tri_real a, tri_real b, tri_real u) {
-  return TRI_FABS(s->A[12] * u + s->A[14] * a + s->A[15] * b - pk->yaw);
+  return TRI_FABS(s->A[TRI_A_YAW_U] * u + s->A[TRI_A_YAW_A] * a + s->A[TRI_A_YAW_B] * b - pk->yaw);
 }
 
 /* Whether (a, b) is another point than pk's, beyond rounding. */
@@ -261,7 +271,7 @@ static void tri_candidate(const tri_alloc *s, tri_real a, tri_real b, tri_real u
 }
 
 /* The candidates of level 2 when no point has T, each passed to tri_candidate: the thrust closest to T
- * over K = {(a, b) in S: u in [u_lo, u_hi]}, u = (c - g) / A[8] with g = A[10] a + A[11] b, a strip in
+ * over K = {(a, b) in S: u in [u_lo, u_hi]}, u = (c - g) / PITCH_U with g = PITCH_A a + PITCH_B b, a strip in
  * (a, b).  Over each connected part of K the thrust is extreme at a corner (strip edge x window edge,
  * strip edge x circle, circle x window edge) or where the outer circle touches a level line of the
  * thrust; the candidates are those in K.  q[2]: the pitch lever g at the window's edges. */
@@ -270,7 +280,8 @@ TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2],
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
   int i, j, k;
   for (i = 0; i < 2; ++i) {
-    const tri_real u = i ? s->u_hi : s->u_lo, g = s->c - A[8] * u, G = g / rho; /* the strip edge: g / rho = G */
+    /* the strip edge: g / rho = G */
+    const tri_real u = i ? s->u_hi : s->u_lo, g = s->c - A[TRI_A_PITCH_U] * u, G = g / rho;
     for (j = 0; j < 2; ++j) { /* edge i with window edge j, and with circle j */
       const tri_real r = g / q[j], h2 = radius[j] * radius[j] - G * G;
       if (r >= s->f_min - s->tol && r <= s->f_max + s->tol) tri_candidate(s, r * edge_c[j], r * edge_s[j], u, pk);
@@ -285,12 +296,12 @@ TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2],
   }
   for (i = 0; i < 2; ++i) {
     for (j = 0; j < 2; ++j) { /* circle i with window edge j */
-      const tri_real u = (s->c - radius[i] * q[j]) / A[8];
+      const tri_real u = (s->c - radius[i] * q[j]) / A[TRI_A_PITCH_U];
       if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, radius[i] * edge_c[j], radius[i] * edge_s[j], u, pk);
     }
     { /* both ends of the outer circle's diameter along the thrust's gradient */
       const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_B];
-      const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
+      const tri_real u = (s->c - A[TRI_A_PITCH_A] * a - A[TRI_A_PITCH_B] * b) / A[TRI_A_PITCH_U];
       if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, a, b, u, pk);
     }
   }
@@ -314,12 +325,12 @@ static int tri_corner_in(const tri_alloc *s, int on_circle, tri_real r, tri_real
 
 /* Level 2 for a T below (most = 0) or above (most = 1) every thrust of the feasible set K, when its
  * closest point is a corner that bounds find without the line or the other candidates; else 0.  In polar
- * form (a, b) = r (cos d, sin d) has g = r q(d), u = (c - r q) / A[8] and thrust c / A[8] + r mu(d),
- * mu = cos d - q / A[8] > 0 (A[8] < 0 < q): the thrust grows along every ray of the window.  The strip
- * g in [g_lo, g_hi] = c - A[8] [u_lo, u_hi] and the annulus leave a ray r in [max(f_min, g_lo / q),
+ * form (a, b) = r (cos d, sin d) has g = r q(d), u = (c - r q) / PITCH_U and thrust c / PITCH_U + r mu(d),
+ * mu = cos d - q / PITCH_U > 0 (PITCH_U < 0 < q): the thrust grows along every ray of the window.  The strip
+ * g in [g_lo, g_hi] = c - PITCH_U [u_lo, u_hi] and the annulus leave a ray r in [max(f_min, g_lo / q),
  * min(f_max, g_hi / q)].  Where one bound is the nearer at every ray (q in [q_min, q_max] over the window),
  * the extreme over the rays' ends, a superset of K, is at an edge of the window: mu is a positive
- * sinusoid, so concave, and mu / q = 1 / (A[10] + A[11] tan d) - 1 / A[8] is monotone; only the outer
+ * sinusoid, so concave, and mu / q = 1 / (PITCH_A + PITCH_B tan d) - 1 / PITCH_U is monotone; only the outer
  * circle's most thrust can lie inside the window, along the thrust's gradient.  That point, computed as
  * tri_candidates' candidate of the same corner, is K's extreme when it lies in K.  Where the two edges'
  * thrusts are equal to rounding (a window symmetric about the gradient) both are, and level 3 chooses
@@ -328,7 +339,7 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
                       tri_pick *pk) {
   /* sign: the thrust's side of T; the extreme's strip edge u_e and radius R */
   const tri_real *A = s->A, T = pk->T, sign = most ? TRI_C(1.0) : -TRI_C(1.0), u_e = most ? s->u_hi : s->u_lo;
-  const tri_real g = s->c - A[8] * u_e, R = most ? s->f_max : s->f_min;
+  const tri_real g = s->c - A[TRI_A_PITCH_U] * u_e, R = most ? s->f_max : s->f_min;
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi};
   tri_real r[2], u[2], t[2], gap;
   int on_circle, j;
@@ -338,14 +349,15 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
     on_circle = 0;
   } else if (sign * g >= sign * R * (most ? q_max : q_min)) { /* the circle is */
     if (most) { /* the outer circle's most thrust, along the gradient, when it is in the window */
-      const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
+      const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B],
+                     ug = (s->c - A[TRI_A_PITCH_A] * a - A[TRI_A_PITCH_B] * b) / A[TRI_A_PITCH_U];
       if (tri_in_window(s, a, b)) {
         if (!(ug >= s->u_lo - s->tol && ug <= s->u_hi + s->tol && T > ug + a + s->tol)) return 0;
         pk->miss = T - ug - a, pk->a = a, pk->b = b, pk->u = ug;
         return 1;
       }
     }
-    r[0] = r[1] = R, u[0] = (s->c - R * q[0]) / A[8], u[1] = (s->c - R * q[1]) / A[8];
+    r[0] = r[1] = R, u[0] = (s->c - R * q[0]) / A[TRI_A_PITCH_U], u[1] = (s->c - R * q[1]) / A[TRI_A_PITCH_U];
     on_circle = 1;
   } else {
     return 0;
@@ -376,18 +388,18 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   const tri_real *A = s->A, *k = s->k, yaw1 = k[TRI_K_YAW1];
   tri_real v1, x, q[2], q_min, q_max, m0, M0, kappa, lambda = TRI_C(1.0), u, a, b, v, miss = TRI_C(0.0);
   int flags = 0, n = 0, i, most, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
-  /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
-     for some g = A[10] a + A[11] b over S, whose range is [f_min q_min, f_max q_max] with the pitch
+  /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and PITCH_U u + g = lambda tau_theta
+     for some g = PITCH_A a + PITCH_B b over S, whose range is [f_min q_min, f_max q_max] with the pitch
      lever q over the window in [q_min, q_max] (positive, concave: its minimum at an edge). */
-  v1 = tau[0] / A[4];
-  q[0] = A[10] * s->c_lo + A[11] * s->s_lo;
-  q[1] = A[10] * s->c_hi + A[11] * s->s_hi;
+  v1 = tau[0] / A[TRI_A_ROLL_V];
+  q[0] = A[TRI_A_PITCH_A] * s->c_lo + A[TRI_A_PITCH_B] * s->s_lo;
+  q[1] = A[TRI_A_PITCH_A] * s->c_hi + A[TRI_A_PITCH_B] * s->s_hi;
   q_min = q[0] < q[1] ? q[0] : q[1];
   most = s->lo <= k[TRI_K_MOST_DELTA] && k[TRI_K_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
   q_max = most ? k[TRI_K_RHO] : (q[0] > q[1] ? q[0] : q[1]);
-  m0 = TRI_C(2.0) * A[8] * s->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
-  M0 = TRI_C(2.0) * A[8] * s->f_min;
-  kappa = -A[8] * TRI_FABS(v1);
+  m0 = TRI_C(2.0) * A[TRI_A_PITCH_U] * s->f_max; /* PITCH_U < 0: PITCH_U u over [2 f_min, 2 f_max] is [m0, M0] */
+  M0 = TRI_C(2.0) * A[TRI_A_PITCH_U] * s->f_min;
+  kappa = -A[TRI_A_PITCH_U] * TRI_FABS(v1);
   /* lambda (tau_theta - kappa) >= f_min q_min + m0, lambda (tau_theta + kappa) <= f_max q_max + M0,
      lambda |v1| <= f_max - f_min; each holds at lambda = 0 (tri_controller_init's rule on f_min) */
   if (TRI_FABS(v1) > s->f_max - s->f_min) lambda = (s->f_max - s->f_min) / TRI_FABS(v1);
@@ -415,8 +427,10 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
       int at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
       if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * k[TRI_K_RHO]) {
         const tri_real t_lo = TRI_FABS(u + R * s->c_lo - T), t_hi = TRI_FABS(u + R * s->c_hi - T);
-        const tri_real y_lo = TRI_FABS(A[12] * u + R * (A[14] * s->c_lo + A[15] * s->s_lo) - tau[2]);
-        const tri_real y_hi = TRI_FABS(A[12] * u + R * (A[14] * s->c_hi + A[15] * s->s_hi) - tau[2]);
+        const tri_real y_lo =
+            TRI_FABS(A[TRI_A_YAW_U] * u + R * (A[TRI_A_YAW_A] * s->c_lo + A[TRI_A_YAW_B] * s->s_lo) - tau[2]);
+        const tri_real y_hi =
+            TRI_FABS(A[TRI_A_YAW_U] * u + R * (A[TRI_A_YAW_A] * s->c_hi + A[TRI_A_YAW_B] * s->s_hi) - tau[2]);
         at_lo = TRI_FABS(t_lo - t_hi) > s->tol ? t_lo < t_hi : y_lo <= y_hi;
       }
       a = R * (at_lo ? s->c_lo : s->c_hi), b = R * (at_lo ? s->s_lo : s->s_hi);
@@ -424,15 +438,15 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
     miss = TRI_FABS(u + a - T);
   } else {
     /* Level 2: T itself, if its line meets the feasible set; it does not if a0 < 0, as T is then below
-       c / A[8], the thrust at the apex of the window's cone and the least in it (tri_corner).  (The
+       c / PITCH_U, the thrust at the apex of the window's cone and the least in it (tri_corner).  (The
        line would meet the window's edges behind the apex, which for a window of one angle are a line:
        a tail thrust reversed.) */
-    const tri_real a0 = (s->c - A[8] * T) / k[TRI_K_DET];
+    const tri_real a0 = (s->c - A[TRI_A_PITCH_U] * T) / k[TRI_K_DET];
     tri_real iv[4];
     if (a0 >= TRI_C(0.0)) n = tri_thrust_line(s, T, a0, iv);
     if (n > 0) {
       /* Level 3 then moves along that line, where the yaw is linear in b: the b closest to the demand's. */
-      const tri_real want = (tau[2] - A[12] * (T - a0) - A[14] * a0) / yaw1;
+      const tri_real want = (tau[2] - A[TRI_A_YAW_U] * (T - a0) - A[TRI_A_YAW_A] * a0) / yaw1;
       tri_real gap = TRI_INF;
       b = want;
       for (i = 0; i < n; ++i) {
@@ -454,7 +468,8 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   }
   if (n == 0) { /* a point chosen for its thrust: what it gives up (miss = |u + a - T|) */
     if (miss > s->tol) flags |= TRI_SAT_THRUST;
-    if (TRI_FABS(A[12] * u + A[14] * a + A[15] * b - tau[2]) > s->tol * yaw1) flags |= TRI_SAT_YAW;
+    if (TRI_FABS(A[TRI_A_YAW_U] * u + A[TRI_A_YAW_A] * a + A[TRI_A_YAW_B] * b - tau[2]) > s->tol * yaw1)
+      flags |= TRI_SAT_YAW;
   }
   f[0] = TRI_C(0.5) * (u + v);
   f[1] = TRI_C(0.5) * (u - v);
