@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
 from tririse.core.params import Vehicle
 from tririse.toolchain.library import Library, params_struct
@@ -111,8 +112,8 @@ def demands(vehicle: Vehicle, n: int, seed: int):
         l, l3 = model.unpack(p)[3:5]
         size = f_max * (l + l3) / 2.0  # a torque the motors can give
         A = model.allocation_matrix(p)
-        most_pitch = float(np.arctan2(A[2, 3], A[2, 2]))  # the servo angle of the pitch lever's maximum
-        most_thrust = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))  # of the thrust's gradient at fixed pitch
+        most_pitch = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at]))  # the servo angle of the pitch lever's maximum
+        most_thrust = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at] - A[PITCH_U.at]))  # of the thrust's gradient at fixed pitch
         target = min(n, len(out) + batch)
         while len(out) < target:
             w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])

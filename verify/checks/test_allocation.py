@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
+from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
 from tririse.toolchain.library import FloatAllocate, Library
 from tririse.verify.checks import allocation
-from tririse.verify.oracle import controller, model
+from tririse.verify.oracle import model, saturation
 
 
 @pytest.fixture(scope="module")
@@ -95,7 +96,7 @@ def test_at_the_least_pitch_torque_thrust_then_yaw_choose_between_edges_of_equal
     smaller: 3.9e-3 N of thrust and 1.0e-2 N m of yaw off the brute-force optimum."""
     p = _vehicle(paper_vehicle, f_min, f_max, delta_max)
     A = model.allocation_matrix(p)
-    most_pitch = float(np.arctan2(A[2, 3], A[2, 2]))
+    most_pitch = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at]))
     lo, hi = max(-p[_AT["delta_max"]], most_pitch - slew), min(p[_AT["delta_max"]], most_pitch + slew)
     w = _demand(p, demand)
     r = allocation.judge(allocation.double_allocate(lib), p, [w], [lo], [hi])
@@ -103,8 +104,8 @@ def test_at_the_least_pitch_torque_thrust_then_yaw_choose_between_edges_of_equal
 
 
 def _twin(p, w, lo, hi):
-    """The numpy twin's saturating allocation (verify/oracle/controller.py::saturate), as tri_allocate returns."""
-    f, d, _, _, flags, _ = controller.saturate(p, w[0], w[1:], model.allocation_solve(p, w), (lo, hi))
+    """The numpy twin's saturating allocation (verify/oracle/saturation.py::saturate), as tri_allocate returns."""
+    f, d, _, _, flags, _ = saturation.saturate(p, w[0], w[1:], model.allocation_solve(p, w), (lo, hi))
     return 0, f, d, flags
 
 
@@ -121,7 +122,7 @@ def test_where_two_corners_tie_in_thrust_the_yaw_chooses(lib, paper_vehicle, f_m
     the brute-force optimum in the twin, for seed 11's sample 842 of the step's equivalence test)."""
     p = _vehicle(paper_vehicle, f_min, f_max, delta_max)
     A = model.allocation_matrix(p)
-    most_thrust = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))
+    most_thrust = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at] - A[PITCH_U.at]))
     assume(abs(most_thrust) + slew <= p[_AT["delta_max"]])  # the window whole, so symmetric
     w = _demand(p, demand)
     lo, hi = most_thrust - slew, most_thrust + slew

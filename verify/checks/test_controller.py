@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, Phase, assume, given, settings, strategies a
 from tririse.core.layout import LAW, PARAM_FIELDS, layout_slices, params_valid
 
 from tririse.verify.oracle import controller as cr
+from tririse.verify.oracle import saturation
 from tririse.verify.checks import equivalence
 from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
 
@@ -171,7 +172,7 @@ def test_hover_command_is_the_trim(lib, paper):
 
 def test_servo_aware_thrusts_meet_roll_pitch_and_thrust_where_the_servo_is_estimated(lib, paper):
     """With servo_lag, the thrusts are allocated for the servo's mean angle over the step (the lag's
-    model, oracle.controller.servo_estimate) while delta is still commanded for the demand: at that
+    model, oracle.saturation.servo_estimate) while delta is still commanded for the demand: at that
     angle they give the demanded thrust, roll and pitch torque, which the commanded angle does not."""
     from tririse.core.layout import GAIN_FIELDS, layout_slices
 
@@ -191,7 +192,7 @@ def test_servo_aware_thrusts_meet_roll_pitch_and_thrust_where_the_servo_is_estim
     for _ in range(20):
         est = c.servo_est
         cmd = lib.controller_step(c, y, turned, dt)
-        mean, end = cr.servo_estimate(p, lag, est, cmd.delta, dt)
+        mean, end = saturation.servo_estimate(p, lag, est, cmd.delta, dt)
         assert cmd.status == 0 and c.servo_est == end and mean != cmd.delta
         if cmd.saturation & (lib.saturation["SAT_THRUST"] | lib.saturation["SAT_ROLL_PITCH"]):
             continue

@@ -10,6 +10,7 @@ import pytest
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import model as oracle
+from tririse.verify.oracle import saturation
 from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
 
 
@@ -90,7 +91,7 @@ def test_random_demands_respect_the_limits_and_the_priority(lib, p):
             assert abs(achieved[0] - w[0]) < 1e-9, (w, flags)
         if not flags & (sat["SAT_ROLL_PITCH"] | sat["SAT_THRUST"] | sat["SAT_YAW"]):
             assert np.allclose(achieved, w, atol=1e-9)
-        want = cr.saturate(p, w[0], w[1:], oracle.allocation_solve(p, w), servo)
+        want = saturation.saturate(p, w[0], w[1:], oracle.allocation_solve(p, w), servo)
         assert want[4] == flags and np.allclose(want[0], f, atol=1e-12) and abs(want[1] - delta) < 1e-12
 
 

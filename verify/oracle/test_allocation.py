@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
+from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.toolchain.library import Library, params_struct
 from tririse.verify.oracle import allocation as al
 from tririse.verify.oracle import model
@@ -78,7 +79,7 @@ def test_a_smooth_thrust_maximum_in_a_narrow_window_pins_the_angle_for_the_yaw(p
     cells of a narrow window; the yaw range must hold the yaw at the maximum (it was the yaw's best over
     that interval, 2e-7 N m off: slow_servo.toml)."""
     A = model.allocation_matrix(p)
-    most = float(np.arctan2(A[2, 3], A[2, 2] - A[2, 0]))
+    most = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at] - A[PITCH_U.at]))
     f_max = model.limits(p)[1]
     w = np.array([3.0 * f_max + excess, *tau])
     lam, T, yaw, f = al.at_servo(p, w[None, :], np.array([[most]]))
