@@ -1,6 +1,10 @@
+from dataclasses import replace
+
 import numpy as np
+import pytest
 import sympy as sp
 
+from tririse.core import allocation_entries as entries
 from tririse.core.params import load_vehicle
 from tririse.derive import allocation as a
 from tririse.derive import symbols as sym
@@ -49,7 +53,7 @@ def test_simplified_wrench_misses_the_yaw_torque_of_the_tilted_tail():
 
 
 def test_roll_fixes_the_front_difference_and_the_other_rows_act_on_the_sum_and_the_tail():
-    assert a.reduced_structure_holds()
+    assert a.matrix_entries() == entries.ENTRIES
     back = a.reduced_rows().subs({a.sum_front: sym.f_rotor[0] + sym.f_rotor[1],
                                   a.diff_front: sym.f_rotor[0] - sym.f_rotor[1]})
     assert (back - a._tail_linear_wrench()).applyfunc(sp.expand) == sp.zeros(4, 1)
@@ -63,3 +67,42 @@ def test_pitch_lever_is_positive_up_to_the_servo_angle_where_the_tail_stops_lift
     qn = q.subs(PAPER)
     assert float(qn.subs(sym.delta, sp.rad(limit - 0.5))) > 0 > float(qn.subs(sym.delta, sp.rad(limit + 0.5)))
     assert sp.simplify(sp.diff(q, sym.delta, 2) + q) == 0  # q'' = -q < 0 where q > 0
+
+
+def _planted(row: str, variable: str, coefficient):
+    """core.allocation_entries.REDUCED_ROWS with one coefficient declared otherwise."""
+    table = {r: dict(c) for r, c in entries.REDUCED_ROWS.items()}
+    table[row][variable] = coefficient
+    return table
+
+
+@pytest.mark.parametrize("row, variable, coefficient, message", [
+    # an entry at the wrong column of A: tau_psi's b3 coefficient is l3, A's a3 column there is k
+    ("tau_psi", "b3", replace(entries.YAW_B, column="a3"), r"tau_psi's coefficient of b3 \(TRI_A_YAW_B, A\[14\]\) is l_3, not k"),
+    # a structural zero declared an entry
+    ("T", "b3", replace(entries.YAW_B, name="THRUST_B", row="T"), r"T's coefficient of b3 \(TRI_A_THRUST_B, A\[3\]\) is structurally 0"),
+    # an entry declared zero
+    ("tau_theta", "u", 0, r"tau_theta's coefficient of u is -l\*sin\(alpha\), not 0"),
+    # the wrong sign
+    ("tau_theta", "u", replace(entries.PITCH_U, sign=1), r"tau_theta's coefficient of u \(TRI_A_PITCH_U, A\[8\]\).*is not positive"),
+])
+def test_a_declared_structure_the_derivation_does_not_have_fails_naming_the_entry(monkeypatch, row, variable,
+                                                                                   coefficient, message):
+    monkeypatch.setattr(a, "REDUCED_ROWS", _planted(row, variable, coefficient))
+    with pytest.raises(RuntimeError, match=message):
+        a.matrix_entries()
+
+
+def test_a_geometry_without_the_mirror_symmetry_fails_naming_the_row(monkeypatch):
+    """Motor 2 farther out than motor 1: roll no longer depends on v alone."""
+    mirror = a.rotor_positions()
+    monkeypatch.setattr(a, "rotor_positions", lambda: [mirror[0], 2 * mirror[1], mirror[2]])
+    for cached in (a._tail_linear_wrench, a.reduced_rows):
+        cached.cache_clear()
+    try:
+        with pytest.raises(RuntimeError, match=r"tau_phi's coefficient of u is -l\*cos\(alpha\)/2, not 0"):
+            a.matrix_entries()
+    finally:
+        monkeypatch.undo()
+        for cached in (a._tail_linear_wrench, a.reduced_rows):
+            cached.cache_clear()

@@ -113,7 +113,8 @@ def demands(vehicle: Vehicle, n: int, seed: int):
         size = f_max * (l + l3) / 2.0  # a torque the motors can give
         A = model.allocation_matrix(p)
         most_pitch = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at]))  # the servo angle of the pitch lever's maximum
-        most_thrust = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at] - A[PITCH_U.at]))  # of the thrust's gradient at fixed pitch
+        # of the thrust's gradient at fixed pitch
+        most_thrust = float(np.arctan2(A[PITCH_B.at], A[PITCH_A.at] - A[PITCH_U.at]))
         target = min(n, len(out) + batch)
         while len(out) < target:
             w = np.array([rng.uniform(0, 3.5 * f_max), *(rng.uniform(-1, 1, 3) * [0.4, 0.6, 0.8] * size)])

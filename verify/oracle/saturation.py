@@ -259,7 +259,8 @@ def allocate_in_window(p, T, tau, delta_range, edges=None):
             a, b, u = _extreme_pitch(A, pitch, most, T, tau[2], box, f_lim, edges, q, tol)
         else:  # the closest of the corners and tangent points: one point, which fixes the yaw too
             a, b, u = _closest_thrust(A, T, tau[2], c, box, f_lim, window, tol)
-        flags |= (SAT_THRUST if abs(u + a - T) > tol else 0) | (SAT_YAW if abs(_yaw(A, u, a, b) - tau[2]) > tol * _yaw_per_b(A) else 0)
+        flags |= SAT_THRUST if abs(u + a - T) > tol else 0
+        flags |= SAT_YAW if abs(_yaw(A, u, a, b) - tau[2]) > tol * _yaw_per_b(A) else 0
     f, delta, servo_cs, limit_flags = _command(a, b, u, v, f_lim, window, delta_range, tol)
     return f, delta, b, u + a, flags | limit_flags, servo_cs
 
