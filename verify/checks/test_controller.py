@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
-from tririse.core.layout import LAW, PARAM_FIELDS, layout_slices, params_valid
+from tririse.core.layout import GAIN_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import saturation
@@ -174,8 +174,6 @@ def test_servo_aware_thrusts_meet_roll_pitch_and_thrust_where_the_servo_is_estim
     """With servo_lag, the thrusts are allocated for the servo's mean angle over the step (the lag's
     model, oracle.saturation.servo_estimate) while delta is still commanded for the demand: at that
     angle they give the demanded thrust, roll and pitch torque, which the commanded angle does not."""
-    from tririse.core.layout import GAIN_FIELDS, layout_slices
-
     from tririse.verify.oracle import model
 
     lag, dt = 0.05, 1e-3
@@ -231,3 +229,32 @@ def test_step_agrees_for_vehicles_with_a_positive_least_thrust(lib, paper_vehicl
         steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(3)]
         worst = max(worst, equivalence.controller_error(lib, p, gains, law, steps)[1])
     assert worst <= equivalence.TOLERANCE, worst
+
+
+_PIECES = {"filter_hz": [20.0, 40.0, 10.0, 60.0], "motor_lead": [0.03, 0.01], "servo_lag": [0.04]}
+
+
+@pytest.mark.parametrize("piece", [*_PIECES, "saturation"])
+def test_each_hand_written_piece_of_the_step_agrees_with_the_oracle_on_its_own(lib, paper, piece):
+    """The numpy oracle is the specification of the template's hand-written step (docs/conventions.md):
+    with only one piece on (the measurement filter, the motor lead, the servo-aware allocation; or none of
+    them, the saturating allocation alone), 300 steps of random measurements agree with it, every field,
+    status and bit, and the piece changes the commands (so its path ran)."""
+    slices = layout_slices(GAIN_FIELDS)
+    off = paper.gains_vector().copy()
+    for name in _PIECES:
+        off[slices[name]] = 0.0
+    off[slices["motor_lead"].start + 1] = 0.01  # tau_f > 0 is required even with the lead off
+    on = off.copy()
+    if piece in _PIECES:
+        on[slices[piece]] = _PIECES[piece]
+    s = equivalence.Sampler(paper.controller, 7)
+    p = np.array(paper.controller.vector())
+    steps = [(s.measurement(), s.reference(), 1e-3) for _ in range(300)]
+    assert equivalence.controller_error(lib, p, on, cr.RISE, steps)[1] <= equivalence.TOLERANCE
+    with_piece, without = cr.Controller(p, on), cr.Controller(p, off)
+    outs = [(with_piece.step(y, r, dt), without.step(y, r, dt)) for y, r, dt in steps]
+    saturated = sum(a["saturation"] != 0 for a, _ in outs)
+    assert saturated > 100, saturated
+    if piece in _PIECES:
+        assert any(not np.array_equal(a["f"], b["f"]) for a, b in outs)

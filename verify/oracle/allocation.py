@@ -175,23 +175,10 @@ def optimal(p, W, lo, hi, n: int = 2001) -> Optimum:
         high[:, level] = floors[:, level]
         delta = np.where(pinned, probes[np.arange(N), np.argmax(pv, axis=1)], d_free)
         keep &= values[:, :, level] >= floors[:, level:level + 1] - tolerances(p)[level]
-        # pinned: at most one grid point holds the level, or the kept points form one run on a slope or a
-        # smooth maximum (most of them TOL / 16 or more below it) rather than a plateau (at it to rounding):
-        # in a narrow window the sqrt(TOL / curvature) around a smooth maximum spans many cells.  Several
-        # runs (two edges or corners that tie) stay free: the later level chooses among them.
-        count = np.count_nonzero(keep, axis=1)
-        below = np.count_nonzero(keep & (values[:, :, level] < floors[:, level:level + 1] - tolerances(p)[level] / 16), axis=1)
-        runs = keep[:, 0] + np.count_nonzero(np.diff(keep.astype(np.int8), axis=1) == 1, axis=1)
-        now_pinned = ~pinned & ((count < 2) | ((runs == 1) & (2 * below >= count)))
+        now_pinned = ~pinned & _pins(p, keep, values[:, :, level], floors[:, level], level)
         if np.any(now_pinned):
-            out_lo, out_hi = _run_ends(grid, keep, delta, cell, lo, hi)
-            new_edges = np.stack([_edge(p, W, delta, out_lo, level, floors),
-                                  _edge(p, W, delta, out_hi, level, floors)], axis=1)
-            edges = np.where(now_pinned[:, None], new_edges, edges)
-            # the level's own value over the interval: what an allocation at its ends would show
-            probes = edges[:, :1] + (edges[:, 1:] - edges[:, :1]) * np.linspace(0.0, 1.0, 5)[None, :]
-            pv = _levels(p, W, probes)[:, :, level]
-            low[:, level] = np.where(now_pinned, np.minimum(low[:, level], np.min(pv, axis=1)), low[:, level])
+            edges, low[:, level] = _pinned_interval(p, W, (grid, keep, cell, lo, hi), delta, level, floors, now_pinned,
+                                                    edges, low[:, level])
         pinned |= now_pinned
     lam, T, yaw, f = at_servo(p, W, delta[:, None])
     best_values = floors.copy()
@@ -201,6 +188,32 @@ def optimal(p, W, lo, hi, n: int = 2001) -> Optimum:
     f = np.where(exact[:, None], f_exact, f[:, 0, :])
     delta = np.where(exact, d_exact, delta)
     return Optimum(best_values, low, high, delta, f, exact)
+
+
+def _pins(p, keep, value, floor, level: int) -> np.ndarray:
+    """Whether level ``level`` pins the angle (N,): at most one grid point holds it (``keep``), or the kept
+    points form one run on a slope or a smooth maximum (most of them TOL / 16 or more below it) rather than
+    a plateau (at it to rounding): in a narrow window the sqrt(TOL / curvature) around a smooth maximum
+    spans many cells.  Several runs (two edges or corners that tie) stay free: the later level chooses
+    among them.  ``value``: the level on the grid (N, n); ``floor``: its optimum (N,)."""
+    count = np.count_nonzero(keep, axis=1)
+    below = np.count_nonzero(keep & (value < floor[:, None] - tolerances(p)[level] / 16), axis=1)
+    runs = keep[:, 0] + np.count_nonzero(np.diff(keep.astype(np.int8), axis=1) == 1, axis=1)
+    return (count < 2) | ((runs == 1) & (2 * below >= count))
+
+
+def _pinned_interval(p, W, gridded, delta, level, floors, now_pinned, edges, low):
+    """For the demands ``now_pinned`` pins: the interval (N, 2) around delta where the levels so far hold
+    (the others keep ``edges``), and the level's low end lowered to its least over it (the others keep
+    ``low``): what an allocation at the interval's ends would show.  gridded = (grid, keep, cell, lo, hi)."""
+    grid, keep, cell, lo, hi = gridded
+    out_lo, out_hi = _run_ends(grid, keep, delta, cell, lo, hi)
+    new_edges = np.stack([_edge(p, W, delta, out_lo, level, floors),
+                          _edge(p, W, delta, out_hi, level, floors)], axis=1)
+    edges = np.where(now_pinned[:, None], new_edges, edges)
+    probes = edges[:, :1] + (edges[:, 1:] - edges[:, :1]) * np.linspace(0.0, 1.0, 5)[None, :]
+    pv = _levels(p, W, probes)[:, :, level]
+    return edges, np.where(now_pinned, np.minimum(low, np.min(pv, axis=1)), low)
 
 
 def _run_ends(grid, keep, delta, cell, lo, hi):
