@@ -10,8 +10,6 @@ template, with no change to generate.py.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,7 +22,7 @@ import tririse
 from tririse.core.layout import LAW_CODES, SATURATION_BITS, STATUS_CODES
 
 from .c_printer import PrintedBody, c_literal, print_body
-from .outputs import TEMPLATE_DIR, outputs
+from .outputs import TEMPLATE_DIR, inputs_hash, outputs
 
 #: The license of tririse and of the code it generates (LICENSE).
 LICENSE = "MIT"
@@ -79,8 +77,7 @@ class Backend:
     def wrapped_hash(self, input_hash: str) -> str:
         """The input hash of a wrapping backend's files: the printing backend's (``input_hash``), which covers
         everything that output is a function of, and this backend's templates."""
-        payload = {"wraps": input_hash, "templates": self.template_texts()}
-        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+        return inputs_hash({"wraps": input_hash, "templates": self.template_texts()})
 
     def render(self, env: jinja2.Environment, context: Mapping, input_hash: str) -> dict[str, str]:
         """Every output of this backend, as {file: text}: ``context`` and its own variables, which may not

@@ -1,9 +1,13 @@
 """A cache of generations keyed by everything the output is a function of, so that regenerating
 (or checking) with nothing changed costs a hash of the sources instead of a derivation.
 
-The key is sha256 over the derivation and generator sources (the installed tririse.core,
+The key is codegen.outputs.inputs_hash over the derivation and generator sources (the installed tririse.core,
 tririse.derive and tririse.codegen: *.py and the templates), the parameter vector, and the versions of tririse,
-casadi, sympy and jinja2 (from the installed metadata, without importing them).  An entry is one
+casadi, sympy and jinja2 (from the installed metadata, without importing them).  It is not the input hash of
+the files' banners (codegen.generate.input_hash), though both hash what the output is a function of: that one
+hashes the derived expressions, which cost the derivation the cache is there to skip, while this one hashes the
+sources they are derived from, which change with every edit (a comment too) that leaves the output as it was; as
+a banner's hash it would call the files stale after such an edit, as a key it only costs one derivation.  An entry is one
 JSON file ``<key>.json`` in the user's cache directory (``$TRIRISE_CACHE``, else
 ``$XDG_CACHE_HOME/tririse``, else ``~/.cache/tririse``), never in the installation.
 
@@ -18,25 +22,15 @@ import json
 import os
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
 from importlib import metadata, resources
 from pathlib import Path
 
 from tririse.core.files import Unreadable, read_regular
 
 from . import writer
-from .outputs import outputs
+from .outputs import FunctionStats, Generation, inputs_hash, outputs
 
 SCHEMA = 1
-
-
-@dataclass(frozen=True)
-class Generation:
-    files: dict[str, str]
-    stats: tuple[tuple[str, int, int], ...]  # (function, CasADi instructions, operations)
-    input_hash: str
-    cached: bool
-
 
 def cache_dir() -> Path:
     if os.environ.get("TRIRISE_CACHE"):
@@ -51,16 +45,16 @@ def _sources() -> list[Path]:
 
 
 def key(vehicle_vector, sources=None) -> str:
-    h = hashlib.sha256()
+    """The cache key of a generation for ``vehicle_vector`` (the module's docstring says why it is not the
+    input hash): the sha256 of every source file by its path, the vector and the versions."""
+    files = {}
     for folder in _sources() if sources is None else sources:
         for path in sorted(folder.rglob("*")):
             if path.is_file() and (path.suffix == ".py" or path.parent.name == "templates") \
                     and not path.name.startswith("test_"):
-                h.update(path.relative_to(folder.parent).as_posix().encode())
-                h.update(path.read_bytes())
+                files[path.relative_to(folder.parent).as_posix()] = hashlib.sha256(path.read_bytes()).hexdigest()
     versions = {name: metadata.version(name) for name in ("tririse", "casadi", "sympy", "jinja2")}
-    h.update(json.dumps({"vehicle": list(vehicle_vector), "versions": versions}, sort_keys=True).encode())
-    return h.hexdigest()
+    return inputs_hash({"sources": files, "vehicle": list(vehicle_vector), "versions": versions})
 
 
 def entry(digest: str) -> Path:
@@ -134,7 +128,7 @@ def _verified(data: dict) -> Generation:
         raise BadEntry("malformed statistics")
     if not isinstance(data.get("input_hash"), str):
         raise BadEntry("no input hash")
-    return Generation(files, tuple(tuple(s) for s in stats), data["input_hash"], cached=True)
+    return Generation(files, tuple(FunctionStats(*s) for s in stats), data["input_hash"], cached=True)
 
 
 def load(digest: str, warn: Callable[[str], None] = lambda msg: None) -> Generation | None:
@@ -236,9 +230,7 @@ def generation(vehicle, use_cache: bool = True, progress: Callable[[str], None] 
     from .generate import generate
 
     progress("checking the paper's equations (errata) beside the derivation, or reading them from the cache")
-    out = generate(vehicle, progress=progress, errata_rows=errata_rows(use_cache, warn))
-    g = Generation(out.files, tuple((s.name, s.n_instructions, s.n_operations) for s in out.stats),
-                   out.input_hash, cached=False)
+    g = generate(vehicle, progress=progress, errata_rows=errata_rows(use_cache, warn))
     try:
         store(digest, g)
     except (OSError, writer.OutputError) as exc:  # a read-only cache costs speed, not correctness

@@ -8,11 +8,8 @@ codegen.backend's values, passed in: the first prints the functions, the others 
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import casadi as ca
 import sympy as sp
@@ -30,22 +27,8 @@ from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 from .backend import BACKENDS, C, Backend
 from .c_printer import MATH_FUNCTIONS, Port, c_condition
 from .nonfinite import inputs_to_test, outputs_to_test
-from .outputs import TEMPLATE_DIR, environment, outputs
+from .outputs import TEMPLATE_DIR, FunctionStats, Generation, environment, inputs_hash, outputs
 from .sympy_casadi import to_casadi
-
-
-@dataclass(frozen=True)
-class FunctionStats:
-    name: str
-    n_instructions: int
-    n_operations: int
-
-
-@dataclass(frozen=True)
-class Generated:
-    files: dict[str, str]
-    stats: tuple[FunctionStats, ...]
-    input_hash: str
 
 
 def _enum_lines(codes) -> list[str]:
@@ -103,7 +86,7 @@ def _filter_fields() -> list[dict]:
                         "wrapped": f.name == "eta" and i == 2} for i in range(f.size)]} for j, f in enumerate(STATE_FIELDS)]
 
 
-#: The saturating allocation's constants of the parameters (tri_controller.alloc, TRI_K_* in the C).
+#: The saturating allocation's constants of the parameters (tri_controller.alloc, TRI_ALLOC_* in the C).
 ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
 
 
@@ -134,8 +117,7 @@ def casadi_function(spec: FunctionSpec) -> ca.Function:
 def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
     """sha256 over what the printing ``backend``'s output is a function of: the derived expressions, the
     parameter defaults, its templates and the generator's own version."""
-    h = hashlib.sha256()
-    payload = {
+    return inputs_hash({
         "generator": tririse.__version__,
         "functions": [[s.name, [a.name for a in s.inputs], [a.name for a in s.outputs],
                        [sp.srepr(e) for e in s.output_exprs],
@@ -146,9 +128,7 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
                         GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
                         LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING)),
         "templates": backend.template_texts(),
-    }
-    h.update(json.dumps(payload, sort_keys=True).encode())
-    return h.hexdigest()
+    })
 
 
 def all_functions() -> tuple[FunctionSpec, ...]:
@@ -158,7 +138,7 @@ def all_functions() -> tuple[FunctionSpec, ...]:
 
 def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: None,
              errata_rows: Callable[[], list[dict]] | None = None,
-             backends: Sequence[Backend] = BACKENDS) -> Generated:
+             backends: Sequence[Backend] = BACKENDS) -> Generation:
     """Every file of generated/, as {relative path: text}; ``progress`` hears each stage.  ``errata_rows``:
     a function that returns derive.errata.table(), asked for when the files are rendered (codegen.cache's
     keeps the table across vehicles, or evaluates it beside the derivation); by default evaluated here.
@@ -234,4 +214,4 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
     files = lang.render(env, context, digest)
     for b in wrappers:
         files.update(b.render(env, context, b.wrapped_hash(digest)))
-    return Generated(dict(sorted(files.items())), tuple(stats), digest)
+    return Generation(dict(sorted(files.items())), tuple(stats), digest, cached=False)

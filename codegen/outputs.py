@@ -4,12 +4,40 @@ the checks' and the bench's drivers).  Without casadi or sympy, so that the cach
 without them."""
 from __future__ import annotations
 
+import hashlib
+import json
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import NamedTuple
 
 import jinja2
 
 TEMPLATE_DIR = Path(str(resources.files("tririse.codegen") / "templates"))
+
+
+class FunctionStats(NamedTuple):
+    name: str
+    n_instructions: int  # CasADi's instructions of the function
+    n_operations: int
+
+
+@dataclass(frozen=True)
+class Generation:
+    """One generation: every file of generated/ as {relative path: text}, what each function costs, the
+    input hash in the files' banners, and whether it came from codegen.cache."""
+
+    files: dict[str, str]
+    stats: tuple[FunctionStats, ...]
+    input_hash: str
+    cached: bool
+
+
+def inputs_hash(payload: dict) -> str:
+    """sha256 over the JSON (sorted keys) of ``payload``, a description of what an output is a function of:
+    the one hashing behind the banners' input hash (codegen.generate.input_hash, Backend.wrapped_hash) and
+    the cache key (codegen.cache.key)."""
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
 def outputs() -> dict[str, str]:

@@ -20,9 +20,7 @@ def cache_home(tmp_path, monkeypatch):
 def stored(cache_home, generated, paper_vehicle):
     """The paper generation stored in an empty cache; returns its entry's path."""
     digest = cache.key(paper_vehicle.vector())
-    cache.store(digest, cache.Generation(generated.files, tuple((s.name, s.n_instructions, s.n_operations)
-                                                                for s in generated.stats),
-                                         generated.input_hash, cached=False))
+    cache.store(digest, generated)
     return cache.entry(digest)
 
 
