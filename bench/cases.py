@@ -33,7 +33,7 @@ def function_inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
         "rotation": [s.eta()], "mass_matrix": [s.eta()], "coriolis": [s.eta(), s.rates()],
         "wrench": [f, np.array([delta])], "wrench_inverse": [oracle.wrench(p, f, delta)],
         "dynamics": [s.state(), f, np.array([delta]), s.tau_d()],
-        # a later step: the observer running (fresh = 0), the previous command's thrust and side force
+        # a later step: the observer running (observer_start = 0), the previous command's thrust and side force
         "controller_update": [gains, y, r, ref_allocation(p), np.array(envelope_limits(p, gains)), np.array([0.1]),
                               np.array([4.9]), np.array([0.01, -0.02, 0.03]), y[3:6] - 1e-3,
                               np.array([0.05, -0.02, 0.1]), np.array([0.0]), np.array([0.0]), np.array([1e-3])],
@@ -84,7 +84,7 @@ class AllocateCase:
     """A tri_allocate benchmarked on the file's vehicle: a demand ``wrench`` = (T, tau_phi, tau_theta,
     tau_psi) [N, N m] over the servo window [lo, hi] [rad] (None: the vehicle's whole travel,
     +-delta_max), and the saturation bits it must give.  The
-    demands are of verify/checks/allocation.py's random infeasible ones, one per path of the allocation
+    demands are of verify/checks/allocation_check.py's random infeasible ones, one per path of the allocation
     (found by counting the paths in a copy of the C)."""
 
     name: str

@@ -10,7 +10,7 @@ from .output import generated_c, print_metrics, report, say
 
 
 def verify(args) -> int:
-    from tririse.verify.checks import allocation, equivalence, verification
+    from tririse.verify.checks import allocation_check, equivalence, verification
 
     vehicle = load_vehicle(args.params)
     v = verification.run(generated_c(args.generated), args.params, vehicle, args.n, args.seed, say)
@@ -22,7 +22,7 @@ def verify(args) -> int:
         + ("all functions agree" if not failed else f"FAILED: {', '.join(failed)}"))
     a = v.allocation
     say(f"  levels outside the oracle's range (roll-pitch, thrust, yaw): {list(a.level_misses)}, worst "
-        f"{', '.join(f'{w:.1e}' for w in a.worst)} (tolerance {allocation.TOLERANCE['double']:g}); "
+        f"{', '.join(f'{w:.1e}' for w in a.worst)} (tolerance {allocation_check.TOLERANCE['double']:g}); "
         f"flags wrong: {a.flag_misses}; outside a limit: {a.infeasible}; refused: {len(a.refused)}"
         f"  {'ok' if a.ok else 'FAIL'}")
     for w, lo, hi in a.refused[:3]:

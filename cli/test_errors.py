@@ -206,7 +206,7 @@ ROWS = [
      SIMULATE, r"#1: field 'axis' must be one of x, y, z, got 'roll'"),
     ("scenario gust without duration", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
                                                  'kind = "gust"\namplitude_N = 1.0\n[[disturbance.sine]]'),
-     SIMULATE, r"#1: field 'duration_s' must be a finite number, got None"),
+     SIMULATE, r"#1: field 'duration_s' must be a number, got NoneType None"),
     ("scenario gust with a frequency", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
                                                  'kind = "gust"\namplitude_N = 1.0\nfrequency_hz = 2.0\n'
                                                  '[[disturbance.sine]]'),
@@ -221,6 +221,8 @@ ROWS = [
      r"field 'motor_lead_s' must be tau_m in \[0, 1\] s and tau_f in \[0.0001, 1\] s"),
     ("scenario servo lag of seconds", _on_paper("[gains]\nservo_lag_s = 2.0\n"), SIMULATE,
      r"\[gains\]: field 'servo_lag_s' must lie in \[0, 1\] s"),
+    ("scenario the old gain key alpha", _on_paper("[gains]\nalpha = [5.0, 5.0, 5.0]\n"), SIMULATE,
+     r"\[gains\]: field 'alpha' is now called 'alpha_eta'"),
     ("scenario delay of half a sample", _on_paper("[sensors]\ndelay_samples = 1.5\n"), SIMULATE,
      r"\[sensors\]: field 'delay_samples' must be a whole number >= 0, got 1.5"),
     ("scenario noise band above Nyquist", _on_paper("[sensors]\nangle_rad = 0.01\nbandwidth_hz = 600.0\n"), SIMULATE,

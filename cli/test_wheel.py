@@ -25,10 +25,10 @@ SCENARIO = textwrap.dedent("""
     from = "params/vehicle.toml"
     [gains]
     position_poles = [[-2, -2], [-2, -2], [-2, -2]]
-    alpha = [5, 5, 5]
-    beta = [2, 2, 2]
+    alpha_eta = [5, 5, 5]
+    beta_eta = [2, 2, 2]
     k_s = [19, 19, 19]
-    h = [25, 3.5, 2.5]
+    h_eta = [25, 3.5, 2.5]
     [initial]
     xi_m = [0.2, 0, 1.8]
     [reference]

@@ -107,10 +107,10 @@ REFERENCE_FIELDS: tuple[Field, ...] = (
 )
 GAIN_FIELDS: tuple[Field, ...] = (
     Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]"),
-    Field("alpha", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
-    Field("beta", 3, "1/s", "beta_eta of Eq. (31)"),
+    Field("alpha_eta", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
+    Field("beta_eta", 3, "1/s", "beta_eta of Eq. (31)"),
     Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),
-    Field("h", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
+    Field("h_eta", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
     # Beyond the paper (derive.envelope, derive.observer, the measurement filter and the motor lead of
     # tri_controller_step); TRI_LAW_PAPER switches them off (PAPER_OFF).
     Field("envelope", 1, "-", "1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); "
@@ -127,15 +127,15 @@ GAIN_FIELDS: tuple[Field, ...] = (
           "than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous"),
 )
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
-#: -2 rad/s, alpha 5, beta 2, k_s 19, h from Eq. (44) for its disturbance) and the extensions on.
+#: -2 rad/s, alpha_eta 5, beta_eta 2, k_s 19, h_eta from Eq. (44) for its disturbance) and the extensions on.
 GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     "K_xi": (4.0, 0.0, 0.0, 4.0, 0.0, 0.0,
              0.0, 4.0, 0.0, 0.0, 4.0, 0.0,
              0.0, 0.0, 4.0, 0.0, 0.0, 4.0),
-    "alpha": (5.0, 5.0, 5.0),
-    "beta": (2.0, 2.0, 2.0),
+    "alpha_eta": (5.0, 5.0, 5.0),
+    "beta_eta": (2.0, 2.0, 2.0),
     "k_s": (19.0, 19.0, 19.0),
-    "h": (25.0, 3.5, 2.5),
+    "h_eta": (25.0, 3.5, 2.5),
     "envelope": (1.0,),
     "tilt_max": (math.radians(40.0),),  # PX4's MPC_TILTMAX_AIR is 45 deg, ArduPilot's ANGLE_MAX 30 deg
     # PX4 MPC_THR_MIN 0.12, MPC_THR_MAX 1; 10 % kept for torque at the top, and at the bottom 15 %, because
@@ -222,7 +222,7 @@ SATURATION_BITS: tuple[Code, ...] = (
 )
 #: enum tri_law: the inner-loop law of tri_controller_init.
 LAW_CODES: tuple[Code, ...] = (
-    Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s)"),
+    Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta_eta s - h_eta sign(s)"),
     Code("LAW_PD", 1, "baseline without the integral: u = -(k_s+1) s"),
     Code("LAW_PAPER", 2, "the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off"),
 )
@@ -334,7 +334,7 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
 
 def _gain_rule(name: str) -> Expr:
     x = Var(name)
-    if name == "h":
+    if name == "h_eta":
         return all_of(x >= 0.0, isfinite(x))
     if name == "K_xi" or any(r.field == name for r in GAIN_RELATIONS):
         return isfinite(x)
@@ -343,7 +343,7 @@ def _gain_rule(name: str) -> Expr:
 
 #: The rule each entry of a field must satisfy, as a condition on Var(field) standing for the entry (every
 #: entry of J, K_xi alike); tri_controller_init checks them in layout order, then the relations.  Gains:
-#: the paper's K_xi finite, h >= 0, alpha, beta, k_s > 0; the extensions' fields finite (then their
+#: the paper's K_xi finite, h_eta >= 0, alpha_eta, beta_eta, k_s > 0; the extensions' fields finite (then their
 #: GAIN_RELATIONS).
 PARAM_RULES: dict[str, Expr] = {f.name: PARAM_RANGES.get(f.name, POSITIVE).rule(Var(f.name)) for f in PARAM_FIELDS}
 GAIN_RULES: dict[str, Expr] = {f.name: _gain_rule(f.name) for f in GAIN_FIELDS}

@@ -51,9 +51,39 @@ class Vehicle:
         return by_field(PARAM_FIELDS, asdict(self), "Vehicle")
 
 
-# TOML key of each struct field: the angles are given in degrees, the rest as the struct stores them.
-_DEGREES = {"alpha": "alpha_deg", "delta_max": "delta_max_deg", "delta_rate_max": "delta_rate_max_deg_s"}
-_TOML_KEY = {f.name: _DEGREES.get(f.name, f.name) for f in PARAM_FIELDS}
+@dataclass(frozen=True)
+class FileUnit:
+    """How a TOML file gives a struct field in a unit it names in the key: ``key`` [``unit``], ``factor`` times
+    the file's value is the struct's."""
+
+    key: str
+    unit: str
+    factor: float
+
+
+_DEG = math.pi / 180.0
+#: The one table of the files' units, by struct field (tri_params' in a parameter file, tri_gains' in a
+#: scenario's [gains]; no field name is in both): the angles in degrees, and the keys that name their unit.
+#: Any other field's key is its name, in the struct's unit.
+FILE_UNITS: dict[str, FileUnit] = {
+    "alpha": FileUnit("alpha_deg", "deg", _DEG), "delta_max": FileUnit("delta_max_deg", "deg", _DEG),
+    "delta_rate_max": FileUnit("delta_rate_max_deg_s", "deg/s", _DEG),
+    "tilt_max": FileUnit("tilt_max_deg", "deg", _DEG), "observer": FileUnit("observer_rad_s", "rad/s", 1.0),
+    "motor_lead": FileUnit("motor_lead_s", "s", 1.0), "servo_lag": FileUnit("servo_lag_s", "s", 1.0),
+}
+
+
+def file_key(field: str) -> str:
+    """The TOML key of struct field ``field`` (FILE_UNITS)."""
+    return FILE_UNITS[field].key if field in FILE_UNITS else field
+
+
+def file_value(field: str, x):
+    """A value of struct field ``field`` as a TOML file gives it, in the struct's unit (FILE_UNITS)."""
+    return x * FILE_UNITS[field].factor if field in FILE_UNITS else x
+
+
+_TOML_KEY = {f.name: file_key(f.name) for f in PARAM_FIELDS}
 
 
 def short(value) -> str:
@@ -62,15 +92,26 @@ def short(value) -> str:
     return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
 
 
-def _number(where: str, key: str, value) -> float:
+def number(where: str, key: str, value, error: type[ConfigError] = ConfigError, limit: float = math.inf,
+           positive: bool = False, nonneg: bool = False) -> float:
+    """A number field of a TOML file (a parameter file's, a scenario's: every loader's one check of a number):
+    an int or float but not a bool, finite and within +-``limit``; with ``positive`` at least MAGNITUDE_MIN
+    (so that dividing by it stays finite), with ``nonneg`` not negative.  ``error`` is the loader's error."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}: field '{key}' must be a number, got {type(value).__name__} {short(value)}")
+        raise error(f"{where}: field '{key}' must be a number, got {type(value).__name__} {short(value)}")
     try:
         x = float(value)
     except OverflowError:  # an integer too large for a float
-        raise ConfigError(f"{where}: field '{key}' must be finite, got {short(value)}") from None
-    if not math.isfinite(x):
-        raise ConfigError(f"{where}: field '{key}' must be finite, got {short(value)}")
+        x = math.inf
+    if not (math.isfinite(x) and abs(x) <= limit):
+        bound = "be finite" if math.isinf(limit) else f"lie within +-{limit:g}"
+        raise error(f"{where}: field '{key}' must {bound}, got {short(value)}")
+    if positive and x <= 0:
+        raise error(f"{where}: field '{key}' must be positive, got {value}")
+    if positive and x < MAGNITUDE_MIN:
+        raise error(f"{where}: field '{key}' must be at least {MAGNITUDE_MIN:g}, got {value}")
+    if nonneg and x < 0:
+        raise error(f"{where}: field '{key}' must not be negative, got {value}")
     return x
 
 
@@ -82,8 +123,8 @@ def _range_error(name: str, x: float) -> str:
     r = PARAM_RANGES.get(name, POSITIVE)
     inside = (x > 0.0 or (r.closed and x >= 0.0)) and x < r.upper
     if not inside and math.isfinite(r.upper):
-        upper = math.degrees(r.upper) if name in _DEGREES else r.upper
-        return f"must lie in (0, {upper:g})" + (" degrees" if name in _DEGREES else "")
+        unit = FILE_UNITS.get(name)
+        return f"must lie in (0, {r.upper / unit.factor:g}) {unit.unit}" if unit else f"must lie in (0, {r.upper:g})"
     if not inside:
         return "must not be negative" if r.closed else "must be positive"
     return (f"= {x:g} is outside the magnitudes [{MAGNITUDE_MIN:g}, {MAGNITUDE_MAX:g}] that float "
@@ -101,18 +142,17 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
     for f in PARAM_FIELDS:
         key = _TOML_KEY[f.name]
         if key not in table:
-            unit = f.unit.replace("rad", "deg") if f.name in _DEGREES else f.unit
+            unit = FILE_UNITS[f.name].unit if f.name in FILE_UNITS else f.unit
             raise ConfigError(f"{where}: missing field '{key}' ({f.doc} [{unit}])")
         raw = table[key]
         if f.size == 1:
-            values[f.name] = _number(where, key, raw)
+            values[f.name] = number(where, key, raw)
         else:
             if not isinstance(raw, list) or len(raw) != f.size:
                 raise ConfigError(f"{where}: field '{key}' must be a list of {f.size} numbers, got {short(raw)}")
-            values[f.name] = tuple(_number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
+            values[f.name] = tuple(number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
     shown = dict(values)  # in the file's units, for the messages
-    for key in _DEGREES:
-        values[key] = math.radians(values[key])
+    values = {name: file_value(name, x) for name, x in values.items()}
     # core.layout's ranges and relations, which tri_controller_init checks too
     bad = first_violation(values)
     if isinstance(bad, Relation):

@@ -74,12 +74,12 @@ def rise_law() -> tuple[sp.Matrix, sp.Matrix]:
 
 @cache
 def rise_state_now() -> sp.Matrix:
-    """Eq. (39), integrated: the state this step uses, w + first (k_s + 1) s [rad/s^2]: w on later steps (first = 0), and
-    on the first step (first = 1, w = 0) the initial value (k_s + 1) s, which gives u(0) = 0.
+    """Eq. (39), integrated: the state this step uses, w + rise_start (k_s + 1) s [rad/s^2]: w on later steps (rise_start = 0),
+    and on the first step (rise_start = 1, w = 0) the initial value (k_s + 1) s, which gives u(0) = 0.
     Exact in floating point: w + 0 x = w and 0 + x = x; a product, where a branch would cost a
     compare and two selects per axis."""
     gain = sym.k_s + sp.ones(3, 1)
-    return sp.Matrix([wi + sym.first_step * g * si for g, si, wi in zip(gain, sym.s_eta, sym.w_rise)])
+    return sp.Matrix([wi + sym.rise_start * g * si for g, si, wi in zip(gain, sym.s_eta, sym.w_rise)])
 
 
 @cache

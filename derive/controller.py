@@ -65,10 +65,10 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                          sym.z_obs),
              ports.array("d", "m/s^2", "observer disturbance estimate (d_next of the previous step; 0 at the first)",
                          sym.d_obs),
-             ports.scalar("first", "-", "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; "
-                          "else 0", sym.first_step),
-             ports.scalar("fresh", "-", "1 on the first step of any law, which starts the observer at z = xi_dot; else 0",
-                          sym.fresh),
+             ports.scalar("rise_start", "-", "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; "
+                          "else 0", sym.rise_start),
+             ports.scalar("observer_start", "-", "1 on the first step of any law, which starts the observer at z = xi_dot; "
+                          "else 0", sym.observer_start),
              ports.scalar("dt", "s", "step period", sym.dt)),
             (ports.struct_output(
                 "cmd", "tri_command", layout.COMMAND_FIELDS,

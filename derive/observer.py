@@ -44,10 +44,10 @@ def applied_acceleration() -> sp.Matrix:
 
 @cache
 def velocity_estimate() -> sp.Matrix:
-    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step (fresh = 1).
-    (1 - fresh) x + fresh y is x or y exactly for fresh in {0, 1}."""
+    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step (observer_start = 1).
+    (1 - observer_start) x + observer_start y is x or y exactly for observer_start in {0, 1}."""
     predicted = sym.z_obs + sym.dt * applied_acceleration()
-    return (1 - sym.fresh) * predicted + sym.fresh * sym.xi_dot
+    return (1 - sym.observer_start) * predicted + sym.observer_start * sym.xi_dot
 
 
 @cache

@@ -68,7 +68,7 @@ psi_d_dot = sp.Symbol(r"\dot{\psi}_d", real=True)
 REFERENCE_SYMBOLS = {"xi_d": xi_d, "xi_d_dot": xi_d_dot, "xi_d_ddot": xi_d_ddot, "xi_d_dddot": xi_d_dddot,
                      "psi_d": psi_d, "psi_d_dot": psi_d_dot}
 
-#: Gains of the paper (fields of GAIN_FIELDS: K_xi, alpha, beta, k_s, h).
+#: Gains of the paper (fields of GAIN_FIELDS: K_xi, alpha_eta, beta_eta, k_s, h_eta).
 K_xi = sp.Matrix(3, 6, sp.symbols("K_1:19", real=True))
 alpha_eta = sp.Matrix(sp.symbols(r"\alpha_\phi \alpha_\theta \alpha_\psi", positive=True))
 beta_eta = sp.Matrix(sp.symbols(r"\beta_\phi \beta_\theta \beta_\psi", positive=True))
@@ -83,7 +83,7 @@ eta_d_dot = sp.Matrix([phi_d_dot, theta_d_dot, psi_d_dot])
 s_eta = sp.Matrix(sp.symbols("s_phi s_theta s_psi", real=True))
 w_rise = sp.Matrix(sp.symbols("w_phi w_theta w_psi", real=True))
 #: Controller period [s], and 1 on the first step of the RISE law (else 0).
-dt, first_step = sp.symbols("dt first", real=True)
+dt, rise_start = sp.symbols("dt rise_start", real=True)
 #: Inner-loop control u = eta_ddot demand of Eq. (16) [rad/s^2].
 u_ctrl = sp.Matrix(sp.symbols("u_phi u_theta u_psi", real=True))
 #: The inverse allocation matrix A^-1 (derive.allocation.inverse_matrix), row-major, at run time.
@@ -103,10 +103,10 @@ envelope_limits = sp.Matrix(sp.symbols(r"c_\mathrm{lo} c_\mathrm{top} \tan\theta
 z_obs = sp.Matrix(sp.symbols("z_x z_y z_z", real=True))
 d_obs = sp.Matrix(sp.symbols(r"\hat{d}_x \hat{d}_y \hat{d}_z", real=True))
 thrust_prev = sp.Symbol(r"T_\mathrm{prev}", real=True)
-fresh = sp.Symbol("fresh", real=True)
+observer_start = sp.Symbol("observer_start", real=True)
 
 #: The gain symbols by field of GAIN_FIELDS (struct tri_gains); K_xi row-major.
-GAIN_SYMBOLS = {"K_xi": K_xi, "alpha": alpha_eta, "beta": beta_eta, "k_s": k_s, "h": h_eta, "envelope": envelope_on,
+GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta, "envelope": envelope_on,
                 "tilt_max": tilt_max, "thrust_range": thrust_range, "observer": observer_bandwidth}
 #: The gains no derived expression reads: the measurement filter, the motor lead and the servo lag live in
 #: the hand-written tri_controller_step (codegen/templates/tricopter.in.c).

@@ -16,7 +16,7 @@ def test_discrete_observer_finds_a_constant_disturbance():
     """xi_ddot = a + d with the previous command's a and d constant: the forward-Euler update of the
     generated form brings d_hat to d (to 1e-9 after 20 s at 1 kHz, omega_o = 2 rad/s)."""
     z_next, d_next = observer.observer_update()
-    args = (*sym.xi_dot, *sym.eta, *sym.z_obs, *sym.d_obs, sym.thrust_prev, sym.side_force, sym.fresh, sym.dt,
+    args = (*sym.xi_dot, *sym.eta, *sym.z_obs, *sym.d_obs, sym.thrust_prev, sym.side_force, sym.observer_start, sym.dt,
             sym.m, sym.g, sym.observer_bandwidth)
     step = sp.lambdify(args, [*z_next, *d_next])
     m, g, dt, w = 0.5, 9.81, 1e-3, 2.0

@@ -33,8 +33,8 @@ def test_a_symbol_without_a_field_names_it(monkeypatch):
 
 
 def test_a_symbol_matrix_of_the_wrong_size_names_the_field(monkeypatch):
-    monkeypatch.setattr(sym, "GAIN_SYMBOLS", {**sym.GAIN_SYMBOLS, "alpha": sym.alpha_eta[0:2, 0]})
-    with pytest.raises(LayoutError, match="^tri_gains gains: field 'alpha' has 3 entries, got 2 symbols"):
+    monkeypatch.setattr(sym, "GAIN_SYMBOLS", {**sym.GAIN_SYMBOLS, "alpha_eta": sym.alpha_eta[0:2, 0]})
+    with pytest.raises(LayoutError, match="^tri_gains gains: field 'alpha_eta' has 3 entries, got 2 symbols"):
         controller.gains()
 
 

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:3f854e942774b6d7ab9f03d7366f77660784ec25ee5d9388a6635b61b0c7c47f
+# Input hash: sha256:b35269d8f1b75940731434ad0cca58bdaf557d56b9bc4721c1c611d1c4c33f7f
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

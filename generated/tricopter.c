@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:3f854e942774b6d7ab9f03d7366f77660784ec25ee5d9388a6635b61b0c7c47f
+ * Input hash: sha256:b35269d8f1b75940731434ad0cca58bdaf557d56b9bc4721c1c611d1c4c33f7f
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -121,18 +121,18 @@ void tri_gains_default(tri_gains *g) {
   g->K_xi[15] = TRI_C(0.0);
   g->K_xi[16] = TRI_C(0.0);
   g->K_xi[17] = TRI_C(4.0);
-  g->alpha[0] = TRI_C(5.0);
-  g->alpha[1] = TRI_C(5.0);
-  g->alpha[2] = TRI_C(5.0);
-  g->beta[0] = TRI_C(2.0);
-  g->beta[1] = TRI_C(2.0);
-  g->beta[2] = TRI_C(2.0);
+  g->alpha_eta[0] = TRI_C(5.0);
+  g->alpha_eta[1] = TRI_C(5.0);
+  g->alpha_eta[2] = TRI_C(5.0);
+  g->beta_eta[0] = TRI_C(2.0);
+  g->beta_eta[1] = TRI_C(2.0);
+  g->beta_eta[2] = TRI_C(2.0);
   g->k_s[0] = TRI_C(19.0);
   g->k_s[1] = TRI_C(19.0);
   g->k_s[2] = TRI_C(19.0);
-  g->h[0] = TRI_C(25.0);
-  g->h[1] = TRI_C(3.5);
-  g->h[2] = TRI_C(2.5);
+  g->h_eta[0] = TRI_C(25.0);
+  g->h_eta[1] = TRI_C(3.5);
+  g->h_eta[2] = TRI_C(2.5);
   g->envelope = TRI_C(1.0);
   g->tilt_max = TRI_C(0.6981317007977318);
   g->thrust_range[0] = TRI_C(0.15);
@@ -987,7 +987,7 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
 
 /* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: disturbance observer, outer loop, envelope, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE and observer states.  CasADi: 632 instructions, 493 operations.
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
-static int tri_controller_update_body(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real first, tri_real fresh, tri_real dt, tri_command *cmd, tri_update *next) {
+static int tri_controller_update_body(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next) {
   tri_real probe; /* the sum of the results the others reach and of the inputs no result reaches
                      (codegen/nonfinite.py): finite if they all are */
   {
@@ -1160,7 +1160,7 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a77 = a77*a62;
     a78 = a70*a77;
     a75 = a75+a78;
-    a78 = gains->alpha[0];
+    a78 = gains->alpha_eta[0];
     a79 = TRI_SQRT(a58);
     a80 = a51/a79;
     a80 = TRI_ATAN(a80);
@@ -1181,7 +1181,7 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a23 = a23-a7;
     a9 = a16*a9;
     a23 = a23-a9;
-    a9 = fresh;
+    a9 = observer_start;
     a7 = a54-a9;
     a26 = z[0];
     a2 = dt;
@@ -1368,13 +1368,13 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a55 = gains->k_s[0];
     a55 = a54+a55;
     a55 = a75*a55;
-    a58 = first;
+    a58 = rise_start;
     a79 = a55*a58;
     a67 = a67+a79;
     a79 = a67-a55;
     a50 = w[2];
     a74 = a74+a77;
-    a77 = gains->alpha[2];
+    a77 = gains->alpha_eta[2];
     a51 = a82-a27;
     a49 = TRI_C(6.283185307179586);
     a48 = TRI_C(3.141592653589793);
@@ -1414,7 +1414,7 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a62 = a68*a62;
     a63 = a62*a66;
     a46 = w[1];
-    a37 = gains->alpha[1];
+    a37 = gains->alpha_eta[1];
     a5 = a53/a22;
     a5 = TRI_ATAN(a5);
     a69 = a69-a5;
@@ -1551,9 +1551,9 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     next->w_now[0] = a67;
     next->w_now[1] = a46;
     next->w_now[2] = a50;
-    a68 = gains->beta[0];
+    a68 = gains->beta_eta[0];
     a55 = a55*a68;
-    a68 = gains->h[0];
+    a68 = gains->h_eta[0];
     a75 = (a75>TRI_C(0.0)?TRI_C(1.0):(a75<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
     a68 = a68*a75;
     a55 = a55+a68;
@@ -1561,9 +1561,9 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a67 = a67-a55;
     next->w_next[0] = a67;
     probe += a67;
-    a67 = gains->beta[1];
+    a67 = gains->beta_eta[1];
     a54 = a54*a67;
-    a67 = gains->h[1];
+    a67 = gains->h_eta[1];
     a82 = (a82>TRI_C(0.0)?TRI_C(1.0):(a82<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
     a67 = a67*a82;
     a54 = a54+a67;
@@ -1571,9 +1571,9 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a46 = a46-a54;
     next->w_next[1] = a46;
     probe += a46;
-    a46 = gains->beta[2];
+    a46 = gains->beta_eta[2];
     a77 = a77*a46;
-    a46 = gains->h[2];
+    a46 = gains->h_eta[2];
     a74 = (a74>TRI_C(0.0)?TRI_C(1.0):(a74<TRI_C(0.0)?TRI_C(-1.0):TRI_C(0.0)));
     a46 = a46*a74;
     a77 = a77+a46;
@@ -1653,9 +1653,9 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
   return TRI_OK;
 }
 
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real first, tri_real fresh, tri_real dt, tri_command *cmd, tri_update *next) {
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next) {
   if (!p || !gains || !y || !r || !A_inv || !limits || !w || !z || !d || !cmd || !next) return TRI_ERR_NULL;
-  return tri_controller_update_body(p, gains, y, r, A_inv, limits, side_force, thrust_prev, w, z, d, first, fresh, dt, cmd, next);
+  return tri_controller_update_body(p, gains, y, r, A_inv, limits, side_force, thrust_prev, w, z, d, rise_start, observer_start, dt, cmd, next);
 }
 
 /* Disarm *c: every step returns status and holds f = 0, delta = 0. */
@@ -1700,41 +1700,41 @@ static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_
  * tau_theta = A[8] u + A[10] a + A[11] b, tau_psi = A[12] u + A[14] a + A[15] b.  The tail's thrust
  * (a, b) lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
 typedef struct {
-  const tri_real *A, *k;              /* tri_allocation_matrix and tri_allocation_constants of the parameters */
+  const tri_real *A, *consts;         /* tri_allocation_matrix and tri_allocation_constants of the parameters */
   tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
   tri_real lo, hi, c_lo, s_lo, c_hi, s_hi; /* the window [rad] and its edges' (cos, sin) */
   tri_real u_lo, u_hi, c;             /* set by tri_saturate's level 1: u's range, the pitch demand */
 } tri_alloc;
 
 /* *s for the window [lo, hi] with edges (c_lo, s_lo), (c_hi, s_hi), the limits of *p. */
-static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[16], const tri_real *k, tri_real lo,
+static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[16], const tri_real *consts, tri_real lo,
                             tri_real hi, const tri_real edges[4]) {
-  s->A = A, s->k = k, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
+  s->A = A, s->consts = consts, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
   s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
 }
 
 /* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
-enum { TRI_K_COS_MAX, TRI_K_SIN_MAX, TRI_K_RHO, TRI_K_MOST_DELTA, TRI_K_MOST_A, TRI_K_MOST_B, TRI_K_GRAD_A, TRI_K_GRAD_B, TRI_K_DET, TRI_K_A1, TRI_K_YAW1, TRI_N_ALLOC };
+enum { TRI_ALLOC_COS_MAX, TRI_ALLOC_SIN_MAX, TRI_ALLOC_RHO, TRI_ALLOC_MOST_DELTA, TRI_ALLOC_MOST_A, TRI_ALLOC_MOST_B, TRI_ALLOC_GRAD_A, TRI_ALLOC_GRAD_B, TRI_ALLOC_DET, TRI_ALLOC_A1, TRI_ALLOC_YAW1, TRI_N_ALLOC };
 
 /* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
  * delta_max; the point f_max (A[10], A[11]) / rho of the most pitch torque, rho = |(A[10], A[11])|, and its angle;
  * f_max times the unit gradient of the thrust over (a, b) at fixed pitch, (A[8] - A[10], -A[11]) / A[8]
  * up to sign; the determinant A[10] - A[8] > 0 of the rows T and tau_theta in (u, a); a1, how a moves
  * with b at fixed thrust and pitch; yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
-static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real k[TRI_N_ALLOC]) {
+static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real consts[TRI_N_ALLOC]) {
   const tri_real rho = TRI_SQRT(A[10] * A[10] + A[11] * A[11]), ga = A[8] - A[10], gb = -A[11];
   const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
-  k[TRI_K_COS_MAX] = TRI_COS(p->delta_max);
-  k[TRI_K_SIN_MAX] = TRI_SIN(p->delta_max);
-  k[TRI_K_RHO] = rho;
-  k[TRI_K_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
-  k[TRI_K_MOST_A] = p->f_max * A[10] / rho;
-  k[TRI_K_MOST_B] = p->f_max * A[11] / rho;
-  k[TRI_K_GRAD_A] = p->f_max * ga / gn;
-  k[TRI_K_GRAD_B] = p->f_max * gb / gn;
-  k[TRI_K_DET] = A[10] - A[8];
-  k[TRI_K_A1] = -A[11] / k[TRI_K_DET];
-  k[TRI_K_YAW1] = (A[14] - A[12]) * k[TRI_K_A1] + A[15];
+  consts[TRI_ALLOC_COS_MAX] = TRI_COS(p->delta_max);
+  consts[TRI_ALLOC_SIN_MAX] = TRI_SIN(p->delta_max);
+  consts[TRI_ALLOC_RHO] = rho;
+  consts[TRI_ALLOC_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
+  consts[TRI_ALLOC_MOST_A] = p->f_max * A[10] / rho;
+  consts[TRI_ALLOC_MOST_B] = p->f_max * A[11] / rho;
+  consts[TRI_ALLOC_GRAD_A] = p->f_max * ga / gn;
+  consts[TRI_ALLOC_GRAD_B] = p->f_max * gb / gn;
+  consts[TRI_ALLOC_DET] = A[10] - A[8];
+  consts[TRI_ALLOC_A1] = -A[11] / consts[TRI_ALLOC_DET];
+  consts[TRI_ALLOC_YAW1] = (A[14] - A[12]) * consts[TRI_ALLOC_A1] + A[15];
 }
 
 /* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
@@ -1769,7 +1769,7 @@ static int tri_circle(tri_real a0, tri_real a1, tri_real n, tri_real R, tri_real
  * from the rows T and tau_theta, a0 = (c - A[8] T) / (A[10] - A[8]), for b in up to two intervals
  * iv[0..1], iv[2..3] (the inner circle f3 = f_min cuts one in two).  Returns the number of intervals. */
 static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real a0, tri_real iv[4]) {
-  const tri_real a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
+  const tri_real a1 = s->consts[TRI_ALLOC_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
   tri_real lo, hi, r0, r1, slack = TRI_C(0.0);
   int pass;
   if (!tri_circle(a0, a1, n, s->f_max, s->tol, &r0, &r1)) return 0;
@@ -1842,7 +1842,7 @@ static void tri_candidate(const tri_alloc *s, tri_real a, tri_real b, tri_real u
  * strip edge x circle, circle x window edge) or where the outer circle touches a level line of the
  * thrust; the candidates are those in K.  q[2]: the pitch lever g at the window's edges. */
 TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2], tri_pick *pk) {
-  const tri_real *A = s->A, rho = s->k[TRI_K_RHO], na = s->k[TRI_K_MOST_A] / s->f_max, nb = s->k[TRI_K_MOST_B] / s->f_max;
+  const tri_real *A = s->A, rho = s->consts[TRI_ALLOC_RHO], na = s->consts[TRI_ALLOC_MOST_A] / s->f_max, nb = s->consts[TRI_ALLOC_MOST_B] / s->f_max;
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
   int i, j, k;
   for (i = 0; i < 2; ++i) {
@@ -1865,7 +1865,7 @@ TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2],
       if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, radius[i] * edge_c[j], radius[i] * edge_s[j], u, pk);
     }
     { /* both ends of the outer circle's diameter along the thrust's gradient */
-      const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_B];
+      const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->consts[TRI_ALLOC_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->consts[TRI_ALLOC_GRAD_B];
       const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
       if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, a, b, u, pk);
     }
@@ -1914,7 +1914,7 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
     on_circle = 0;
   } else if (sign * g >= sign * R * (most ? q_max : q_min)) { /* the circle is */
     if (most) { /* the outer circle's most thrust, along the gradient, when it is in the window */
-      const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
+      const tri_real a = -s->consts[TRI_ALLOC_GRAD_A], b = -s->consts[TRI_ALLOC_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
       if (tri_in_window(s, a, b)) {
         if (!(ug >= s->u_lo - s->tol && ug <= s->u_hi + s->tol && T > ug + a + s->tol)) return 0;
         pk->miss = T - ug - a, pk->a = a, pk->b = b, pk->u = ug;
@@ -1949,7 +1949,7 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
  * and which limits hold. */
 static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_real f[3], tri_real *delta,
                         tri_real *side_force, tri_real *thrust, tri_real servo_cs[2]) {
-  const tri_real *A = s->A, *k = s->k, yaw1 = k[TRI_K_YAW1];
+  const tri_real *A = s->A, *consts = s->consts, yaw1 = consts[TRI_ALLOC_YAW1];
   tri_real v1, x, q[2], q_min, q_max, m0, M0, kappa, lambda = TRI_C(1.0), u, a, b, v, miss = TRI_C(0.0);
   int flags = 0, n = 0, i, most, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
   /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
@@ -1959,8 +1959,8 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   q[0] = A[10] * s->c_lo + A[11] * s->s_lo;
   q[1] = A[10] * s->c_hi + A[11] * s->s_hi;
   q_min = q[0] < q[1] ? q[0] : q[1];
-  most = s->lo <= k[TRI_K_MOST_DELTA] && k[TRI_K_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
-  q_max = most ? k[TRI_K_RHO] : (q[0] > q[1] ? q[0] : q[1]);
+  most = s->lo <= consts[TRI_ALLOC_MOST_DELTA] && consts[TRI_ALLOC_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
+  q_max = most ? consts[TRI_ALLOC_RHO] : (q[0] > q[1] ? q[0] : q[1]);
   m0 = TRI_C(2.0) * A[8] * s->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
   M0 = TRI_C(2.0) * A[8] * s->f_min;
   kappa = -A[8] * TRI_FABS(v1);
@@ -1986,10 +1986,10 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
     const tri_real R = low ? s->f_min : s->f_max;
     u = low ? s->u_hi : s->u_lo;
     if (!low && most) {
-      a = k[TRI_K_MOST_A], b = k[TRI_K_MOST_B];
+      a = consts[TRI_ALLOC_MOST_A], b = consts[TRI_ALLOC_MOST_B];
     } else {
       int at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
-      if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * k[TRI_K_RHO]) {
+      if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * consts[TRI_ALLOC_RHO]) {
         const tri_real t_lo = TRI_FABS(u + R * s->c_lo - T), t_hi = TRI_FABS(u + R * s->c_hi - T);
         const tri_real y_lo = TRI_FABS(A[12] * u + R * (A[14] * s->c_lo + A[15] * s->s_lo) - tau[2]);
         const tri_real y_hi = TRI_FABS(A[12] * u + R * (A[14] * s->c_hi + A[15] * s->s_hi) - tau[2]);
@@ -2003,7 +2003,7 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
        c / A[8], the thrust at the apex of the window's cone and the least in it (tri_corner).  (The
        line would meet the window's edges behind the apex, which for a window of one angle are a line:
        a tail thrust reversed.) */
-    const tri_real a0 = (s->c - A[8] * T) / k[TRI_K_DET];
+    const tri_real a0 = (s->c - A[8] * T) / consts[TRI_ALLOC_DET];
     tri_real iv[4];
     if (a0 >= TRI_C(0.0)) n = tri_thrust_line(s, T, a0, iv);
     if (n > 0) {
@@ -2016,7 +2016,7 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
         if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
       }
       if (gap > s->tol) flags |= TRI_SAT_YAW;
-      a = a0 + k[TRI_K_A1] * b, u = T - a;
+      a = a0 + consts[TRI_ALLOC_A1] * b, u = T - a;
     } else {
       /* Else the closest point to T: as the thrust varies along every edge of the feasible set, a
          single one, which fixes the yaw too, but where two are equally close (tri_pick); a corner the
@@ -2086,10 +2086,10 @@ static int tri_check_params(const tri_params *p) {
 static int tri_check_gains(const tri_gains *g) {
   int i;
   for (i = 0; i < 18; ++i) if (!(isfinite(g->K_xi[i]))) return TRI_ERR_GAINS;
-  for (i = 0; i < 3; ++i) if (!(g->alpha[i] > TRI_C(0.0) && isfinite(g->alpha[i]))) return TRI_ERR_GAINS;
-  for (i = 0; i < 3; ++i) if (!(g->beta[i] > TRI_C(0.0) && isfinite(g->beta[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->alpha_eta[i] > TRI_C(0.0) && isfinite(g->alpha_eta[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->beta_eta[i] > TRI_C(0.0) && isfinite(g->beta_eta[i]))) return TRI_ERR_GAINS;
   for (i = 0; i < 3; ++i) if (!(g->k_s[i] > TRI_C(0.0) && isfinite(g->k_s[i]))) return TRI_ERR_GAINS;
-  for (i = 0; i < 3; ++i) if (!(g->h[i] >= TRI_C(0.0) && isfinite(g->h[i]))) return TRI_ERR_GAINS;
+  for (i = 0; i < 3; ++i) if (!(g->h_eta[i] >= TRI_C(0.0) && isfinite(g->h_eta[i]))) return TRI_ERR_GAINS;
   if (!(isfinite(g->envelope))) return TRI_ERR_GAINS;
   if (!(isfinite(g->tilt_max))) return TRI_ERR_GAINS;
   for (i = 0; i < 2; ++i) if (!(isfinite(g->thrust_range[i]))) return TRI_ERR_GAINS;
@@ -2159,11 +2159,11 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
     *saturation = 0;
   } else {
     tri_alloc s;
-    tri_real side_force, thrust, servo_cs[2], A[16], k[TRI_N_ALLOC];
+    tri_real side_force, thrust, servo_cs[2], A[16], consts[TRI_N_ALLOC];
     const tri_real edges[4] = {TRI_COS(delta_lo), TRI_SIN(delta_lo), TRI_COS(delta_hi), TRI_SIN(delta_hi)};
     (void)tri_allocation_matrix_body(p, A);
-    tri_allocation_constants(p, A, k);
-    tri_alloc_setup(&s, p, A, k, delta_lo, delta_hi, edges);
+    tri_allocation_constants(p, A, consts);
+    tri_alloc_setup(&s, p, A, consts, delta_lo, delta_hi, edges);
     *saturation = tri_saturate(&s, wrench[0], wrench + 1, f, delta, &side_force, &thrust, servo_cs);
   }
   if (!(TRI_C(0.0) * f[0] + TRI_C(0.0) * f[1] + TRI_C(0.0) * f[2] + TRI_C(0.0) * *delta == TRI_C(0.0))) return TRI_ERR_NUMERIC;
@@ -2213,70 +2213,74 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
   return status;
 }
 
+tri_real tri_wrap_angle(tri_real angle) {
+  if (angle >= TRI_C(3.141592653589793) || angle < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
+    angle -= TRI_C(6.283185307179586) * TRI_FLOOR((angle + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
+  return angle;
+}
+
 /* The measurement the step uses: each field low-passed from the last good step's by backward Euler,
- * x_f += k (x - x_f) with k = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
+ * x_f += blend (x - x_f) with blend = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
  * cutoff), the yaw through its difference wrapped to [-pi, pi); a cutoff of 0, or the first step,
  * passes y through. */
 static void tri_filter(const tri_controller *c, const tri_measurement *y, tri_real dt, tri_measurement *out) {
   const tri_real two_pi_dt = TRI_C(6.283185307179586) * dt;
-  tri_real k, step;
+  tri_real blend, step;
   if (!c->started) {
     *out = *y;
     return;
   }
   if (c->gains.filter_hz[0] != TRI_C(0.0)) {
-    k = c->gains.filter_hz[0] * two_pi_dt;
-    k = k / (TRI_C(1.0) + k);
+    blend = c->gains.filter_hz[0] * two_pi_dt;
+    blend = blend / (TRI_C(1.0) + blend);
     step = y->xi[0] - c->y_f.xi[0];
-    out->xi[0] = c->y_f.xi[0] + k * step;
+    out->xi[0] = c->y_f.xi[0] + blend * step;
     step = y->xi[1] - c->y_f.xi[1];
-    out->xi[1] = c->y_f.xi[1] + k * step;
+    out->xi[1] = c->y_f.xi[1] + blend * step;
     step = y->xi[2] - c->y_f.xi[2];
-    out->xi[2] = c->y_f.xi[2] + k * step;
+    out->xi[2] = c->y_f.xi[2] + blend * step;
   } else {
     out->xi[0] = y->xi[0];
     out->xi[1] = y->xi[1];
     out->xi[2] = y->xi[2];
   }
   if (c->gains.filter_hz[1] != TRI_C(0.0)) {
-    k = c->gains.filter_hz[1] * two_pi_dt;
-    k = k / (TRI_C(1.0) + k);
+    blend = c->gains.filter_hz[1] * two_pi_dt;
+    blend = blend / (TRI_C(1.0) + blend);
     step = y->xi_dot[0] - c->y_f.xi_dot[0];
-    out->xi_dot[0] = c->y_f.xi_dot[0] + k * step;
+    out->xi_dot[0] = c->y_f.xi_dot[0] + blend * step;
     step = y->xi_dot[1] - c->y_f.xi_dot[1];
-    out->xi_dot[1] = c->y_f.xi_dot[1] + k * step;
+    out->xi_dot[1] = c->y_f.xi_dot[1] + blend * step;
     step = y->xi_dot[2] - c->y_f.xi_dot[2];
-    out->xi_dot[2] = c->y_f.xi_dot[2] + k * step;
+    out->xi_dot[2] = c->y_f.xi_dot[2] + blend * step;
   } else {
     out->xi_dot[0] = y->xi_dot[0];
     out->xi_dot[1] = y->xi_dot[1];
     out->xi_dot[2] = y->xi_dot[2];
   }
   if (c->gains.filter_hz[2] != TRI_C(0.0)) {
-    k = c->gains.filter_hz[2] * two_pi_dt;
-    k = k / (TRI_C(1.0) + k);
+    blend = c->gains.filter_hz[2] * two_pi_dt;
+    blend = blend / (TRI_C(1.0) + blend);
     step = y->eta[0] - c->y_f.eta[0];
-    out->eta[0] = c->y_f.eta[0] + k * step;
+    out->eta[0] = c->y_f.eta[0] + blend * step;
     step = y->eta[1] - c->y_f.eta[1];
-    out->eta[1] = c->y_f.eta[1] + k * step;
-    step = y->eta[2] - c->y_f.eta[2];
-    if (step >= TRI_C(3.141592653589793) || step < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
-      step -= TRI_C(6.283185307179586) * TRI_FLOOR((step + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
-    out->eta[2] = c->y_f.eta[2] + k * step;
+    out->eta[1] = c->y_f.eta[1] + blend * step;
+    step = tri_wrap_angle(y->eta[2] - c->y_f.eta[2]);
+    out->eta[2] = c->y_f.eta[2] + blend * step;
   } else {
     out->eta[0] = y->eta[0];
     out->eta[1] = y->eta[1];
     out->eta[2] = y->eta[2];
   }
   if (c->gains.filter_hz[3] != TRI_C(0.0)) {
-    k = c->gains.filter_hz[3] * two_pi_dt;
-    k = k / (TRI_C(1.0) + k);
+    blend = c->gains.filter_hz[3] * two_pi_dt;
+    blend = blend / (TRI_C(1.0) + blend);
     step = y->omega_body[0] - c->y_f.omega_body[0];
-    out->omega_body[0] = c->y_f.omega_body[0] + k * step;
+    out->omega_body[0] = c->y_f.omega_body[0] + blend * step;
     step = y->omega_body[1] - c->y_f.omega_body[1];
-    out->omega_body[1] = c->y_f.omega_body[1] + k * step;
+    out->omega_body[1] = c->y_f.omega_body[1] + blend * step;
     step = y->omega_body[2] - c->y_f.omega_body[2];
-    out->omega_body[2] = c->y_f.omega_body[2] + k * step;
+    out->omega_body[2] = c->y_f.omega_body[2] + blend * step;
   } else {
     out->omega_body[0] = y->omega_body[0];
     out->omega_body[1] = y->omega_body[1];
@@ -2374,7 +2378,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     /* the servo's travel, and from the second step its slew from the last command */
     const tri_real slew = c->params.delta_rate_max * dt;
     const tri_real *slew_cs = c->slew_cs;
-    tri_real lo = -c->params.delta_max, hi = c->params.delta_max, thrust, servo_cs[2], fresh[3], servo_est;
+    tri_real lo = -c->params.delta_max, hi = c->params.delta_max, thrust, servo_cs[2], slew_new[3], servo_est;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
     if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
@@ -2386,16 +2390,16 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
          turned by the slew, whose cos and sin are kept for the last dt (a loop's dt rarely changes). */
       tri_alloc s;
       tri_real edges[4], cc, ss, sc, cs;
-      if (slew != slew_cs[0]) fresh[0] = slew, fresh[1] = TRI_COS(slew), fresh[2] = TRI_SIN(slew), slew_cs = fresh;
+      if (slew != slew_cs[0]) slew_new[0] = slew, slew_new[1] = TRI_COS(slew), slew_new[2] = TRI_SIN(slew), slew_cs = slew_new;
       cc = c->servo_cs[0] * slew_cs[1], ss = c->servo_cs[1] * slew_cs[2]; /* the turns' products, shared */
       sc = c->servo_cs[1] * slew_cs[1], cs = c->servo_cs[0] * slew_cs[2];
       if (lo == -c->params.delta_max) {
-        edges[0] = c->alloc[TRI_K_COS_MAX], edges[1] = -c->alloc[TRI_K_SIN_MAX];
+        edges[0] = c->alloc[TRI_ALLOC_COS_MAX], edges[1] = -c->alloc[TRI_ALLOC_SIN_MAX];
       } else {
         edges[0] = cc + ss, edges[1] = sc - cs;
       }
       if (hi == c->params.delta_max) {
-        edges[2] = c->alloc[TRI_K_COS_MAX], edges[3] = c->alloc[TRI_K_SIN_MAX];
+        edges[2] = c->alloc[TRI_ALLOC_COS_MAX], edges[3] = c->alloc[TRI_ALLOC_SIN_MAX];
       } else {
         edges[2] = cc - ss, edges[3] = sc + cs;
       }
@@ -2412,7 +2416,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     c->thrust_last = thrust;
     c->servo_cs[0] = servo_cs[0], c->servo_cs[1] = servo_cs[1];
     c->servo_est = servo_est;
-    if (slew_cs == fresh) for (i = 0; i < 3; ++i) c->slew_cs[i] = fresh[i];
+    if (slew_cs == slew_new) for (i = 0; i < 3; ++i) c->slew_cs[i] = slew_new[i];
   }
   if (c->law != TRI_LAW_PD) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;

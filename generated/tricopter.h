@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:3f854e942774b6d7ab9f03d7366f77660784ec25ee5d9388a6635b61b0c7c47f
+ * Input hash: sha256:b35269d8f1b75940731434ad0cca58bdaf557d56b9bc4721c1c611d1c4c33f7f
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -104,10 +104,10 @@ enum tri_layout_size {
 /* Controller gains (Eqs. 29-39), read at run time. */
 typedef struct tri_gains {
   tri_real K_xi[18]; /* [1/s^2 | 1/s] outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot] */
-  tri_real alpha[3]; /* [1/s] alpha_eta of Eq. (30), one per Euler angle */
-  tri_real beta[3]; /* [1/s] beta_eta of Eq. (31) */
+  tri_real alpha_eta[3]; /* [1/s] alpha_eta of Eq. (30), one per Euler angle */
+  tri_real beta_eta[3]; /* [1/s] beta_eta of Eq. (31) */
   tri_real k_s[3]; /* [1/s] the paper's g_eta of Eq. (39), renamed because g is gravity */
-  tri_real h[3]; /* [rad/s^3] h_eta of Eq. (39), the gain of the integral of sign(s) */
+  tri_real h_eta[3]; /* [rad/s^3] h_eta of Eq. (39), the gain of the integral of sign(s) */
   tri_real envelope; /* [-] 1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); 0: Eq. (24) on the raw demand, as in the paper */
   tri_real tilt_max; /* [rad] largest tilt of the commanded thrust axis from the vertical, in (0, pi/2) */
   tri_real thrust_range[2]; /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
@@ -165,7 +165,7 @@ typedef struct tri_update {
 
 /* Inner-loop law. */
 enum tri_law {
-  TRI_LAW_RISE = 0,  /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
+  TRI_LAW_RISE = 0,  /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta_eta s - h_eta sign(s) */
   TRI_LAW_PD = 1,    /* baseline without the integral: u = -(k_s+1) s */
   TRI_LAW_PAPER = 2  /* the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off */
 };
@@ -292,14 +292,14 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
  *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
  *   in  z[3] [m/s] observer velocity estimate (z_next of the previous step; 0 at the first)
  *   in  d[3] [m/s^2] observer disturbance estimate (d_next of the previous step; 0 at the first)
- *   in  first [-] 1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0
- *   in  fresh [-] 1 on the first step of any law, which starts the observer at z = xi_dot; else 0
+ *   in  rise_start [-] 1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0
+ *   in  observer_start [-] 1 on the first step of any law, which starts the observer at z = xi_dot; else 0
  *   in  dt [s] step period
  *   out *cmd (tri_command) the command before saturation: its tri_real members (status and saturation are not written); delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps atan2)
  *   out *next (tri_update) what the step needs to saturate, check and advance
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if an input it reads is NaN or
  * infinite or a result is not finite (an input so large that it overflows). */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real first, tri_real fresh, tri_real dt, tri_command *cmd, tri_update *next);
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in
@@ -312,7 +312,7 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  *   delta_max k tan(delta_max) must stay below l3, or the tilted tail rotor no longer lifts (derive.allocation.pitch_lever);
  *   f_min is so close to f_max that no thrusts balance the pitch torque at some servo angle (the saturating allocation needs lambda = 0 to fit);
  * TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
+ * finite, alpha_eta, beta_eta or k_s is not positive, h_eta is negative, or one of the extensions' fails its rule:
  *   envelope must be 0 (off) or 1 (on);
  *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
  *   thrust_range must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
@@ -364,6 +364,11 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  * 0 before the first), so f and delta are always finite and within the limits. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd);
+
+/* angle [rad] wrapped to [-pi, pi), the yaw wrap of Eq. (18): returned exactly when it is inside, else
+ * angle - 2 pi floor((angle + pi) / (2 pi)); NaN stays NaN.  The step's measurement filter wraps the yaw
+ * with it; a caller may too (the simulator's error metrics). */
+tri_real tri_wrap_angle(tri_real angle);
 
 #ifdef __cplusplus
 }

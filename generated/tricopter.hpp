@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:88439135dc66e89161238c458ecf39c49b7ce0268814bd5bf32e1782d8953e63
+ * Input hash: sha256:1dcbb9a2552e6cdd4ce1875799bf0c4ac3b1dba9dd743f7e6954baa0f55dfc26
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -59,7 +59,7 @@ enum class Status : int {
 
 /* enum tri_law */
 enum class Law : int {
-  RISE = TRI_LAW_RISE, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta s - h sign(s) */
+  RISE = TRI_LAW_RISE, /* Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta_eta s - h_eta sign(s) */
   PD = TRI_LAW_PD, /* baseline without the integral: u = -(k_s+1) s */
   PAPER = TRI_LAW_PAPER /* the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off */
 };
@@ -122,17 +122,17 @@ class Gains {
   field<18>& K_xi() noexcept { return raw.K_xi; }
   const field<18>& K_xi() const noexcept { return raw.K_xi; }
   /* [1/s] alpha_eta of Eq. (30), one per Euler angle */
-  field<3>& alpha() noexcept { return raw.alpha; }
-  const field<3>& alpha() const noexcept { return raw.alpha; }
+  field<3>& alpha_eta() noexcept { return raw.alpha_eta; }
+  const field<3>& alpha_eta() const noexcept { return raw.alpha_eta; }
   /* [1/s] beta_eta of Eq. (31) */
-  field<3>& beta() noexcept { return raw.beta; }
-  const field<3>& beta() const noexcept { return raw.beta; }
+  field<3>& beta_eta() noexcept { return raw.beta_eta; }
+  const field<3>& beta_eta() const noexcept { return raw.beta_eta; }
   /* [1/s] the paper's g_eta of Eq. (39), renamed because g is gravity */
   field<3>& k_s() noexcept { return raw.k_s; }
   const field<3>& k_s() const noexcept { return raw.k_s; }
   /* [rad/s^3] h_eta of Eq. (39), the gain of the integral of sign(s) */
-  field<3>& h() noexcept { return raw.h; }
-  const field<3>& h() const noexcept { return raw.h; }
+  field<3>& h_eta() noexcept { return raw.h_eta; }
+  const field<3>& h_eta() const noexcept { return raw.h_eta; }
   /* [-] 1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); 0: Eq. (24) on the raw demand, as in the paper */
   real& envelope() noexcept { return raw.envelope; }
   real envelope() const noexcept { return raw.envelope; }

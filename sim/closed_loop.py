@@ -2,7 +2,7 @@
 
 The controller measures the plant state every dt, its (f, delta) is held over ``plant_substeps``
 classical RK4 steps, and the disturbance is sampled at the RK4 stage times
-(verify.checks.closed_loop runs the same schedule in numpy, to check this one against).
+(verify.checks.closed_loop_check runs the same schedule in numpy, to check this one against).
 """
 from __future__ import annotations
 

@@ -2,13 +2,13 @@
 the modules beside it): each error names the file, the table and the field."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
+from tririse.core import params
 from tririse.core.params import ConfigError, short
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN
+from tririse.core.layout import MAGNITUDE_MAX
 
 
 class ScenarioError(ConfigError):
@@ -16,20 +16,8 @@ class ScenarioError(ConfigError):
 
 
 def number(where, key, value, positive=False, nonneg=False) -> float:
-    """A number of a scenario: finite, within +-MAGNITUDE_MAX (so that products of a few stay finite),
-    and a positive one at least MAGNITUDE_MIN (so that dividing by it does too)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not abs(value) <= MAGNITUDE_MAX:
-        # an int is never NaN (and math.isnan would overflow on one of 400 digits)
-        if isinstance(value, int) and not isinstance(value, bool) or isinstance(value, float) and not math.isnan(value):
-            raise ScenarioError(f"{where}: field '{key}' must lie within +-{MAGNITUDE_MAX:g}, got {short(value)}")
-        raise ScenarioError(f"{where}: field '{key}' must be a finite number, got {short(value)}")
-    if positive and value <= 0:
-        raise ScenarioError(f"{where}: field '{key}' must be positive, got {value}")
-    if positive and value < MAGNITUDE_MIN:
-        raise ScenarioError(f"{where}: field '{key}' must be at least {MAGNITUDE_MIN:g}, got {value}")
-    if nonneg and value < 0:
-        raise ScenarioError(f"{where}: field '{key}' must not be negative, got {value}")
-    return float(value)
+    """core.params.number for a scenario: within +-MAGNITUDE_MAX, so that products of a few stay finite."""
+    return params.number(where, key, value, ScenarioError, MAGNITUDE_MAX, positive=positive, nonneg=nonneg)
 
 
 def vector(where, table, key, n, default=None, **kw) -> np.ndarray:

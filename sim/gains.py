@@ -2,23 +2,18 @@
 the RISE gains and the extensions' gains, checked as tri_controller_init checks them."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import short
-from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, gain_violation
+from tririse.core.params import file_key, file_value, short
+from tririse.core.layout import GAIN_DEFAULTS, GAIN_SIZES, LAW_NAMES, gain_violation
 
 from .fields import ScenarioError, get_table, number, vector
 
-#: The [gains] fields of the extensions beyond the paper: (field of tri_gains, scenario key, factor
-#: from the file's unit to the struct's).  Each defaults to tri_gains_default()'s; sizes are GAIN_FIELDS'.
-EXTENSION_GAINS = (("envelope", "envelope", 1.0), ("tilt_max", "tilt_max_deg", math.pi / 180),
-                   ("thrust_range", "thrust_range", 1.0), ("observer", "observer_rad_s", 1.0),
-                   ("filter_hz", "filter_hz", 1.0), ("motor_lead", "motor_lead_s", 1.0),
-                   ("servo_lag", "servo_lag_s", 1.0))
-_GAIN_SIZE = {f.name: f.size for f in GAIN_FIELDS}
+#: The tri_gains fields of the extensions beyond the paper, each defaulting to tri_gains_default()'s; their
+#: [gains] keys and units are core.params.FILE_UNITS'.
+EXTENSION_GAINS = ("envelope", "tilt_max", "thrust_range", "observer", "filter_hz", "motor_lead", "servo_lag")
 
 
 def place_position_poles(poles) -> np.ndarray:
@@ -40,30 +35,38 @@ def _extension_gains(where: str, gains: dict) -> dict:
     """The extensions' gains of a [gains] table, tri_gains_default()'s where absent, checked as
     tri_controller_init checks them (core.layout.GAIN_RELATIONS)."""
     out = {}
-    for name, key, unit in EXTENSION_GAINS:
-        n = _GAIN_SIZE[name]
+    for name in EXTENSION_GAINS:
+        n, key = GAIN_SIZES[name], file_key(name)
         if name == "envelope":
             value = gains.get(key, bool(GAIN_DEFAULTS[name][0]))
             if not isinstance(value, bool):
                 raise ScenarioError(f"{where}: field '{key}' must be true or false, got {short(value)}")
             out[name] = np.array([float(value)])
         elif n == 1:
-            out[name] = np.array([number(where, key, gains[key]) * unit if key in gains else GAIN_DEFAULTS[name][0]])
+            out[name] = np.array([file_value(name, number(where, key, gains[key])) if key in gains
+                                  else GAIN_DEFAULTS[name][0]])
         else:
-            out[name] = vector(where, gains, key, n, default=GAIN_DEFAULTS[name]) * unit
+            out[name] = file_value(name, vector(where, gains, key, n, default=GAIN_DEFAULTS[name]))
     broken = gain_violation({k: list(v) if v.size > 1 else float(v[0]) for k, v in out.items()})
     if broken is not None:
-        key = next(k for name, k, _ in EXTENSION_GAINS if name == broken.field)
-        raise ScenarioError(f"{where}: field '{key}' {broken.why}")
+        raise ScenarioError(f"{where}: field '{file_key(broken.field)}' {broken.why}")
     return out
 
 
+#: The RISE gains' keys before they were named for the paper's alpha_eta, beta_eta and h_eta (alpha is the
+#: arm angle of tri_params): a file that still uses one is refused, naming the new key.
+RENAMED_GAINS = {"alpha": "alpha_eta", "beta": "beta_eta", "h": "h_eta"}
+
+
 def load_gains(path: Path, data: dict) -> dict:
-    """The [gains] table as the Scenario's fields of the same names: law (its code), K_xi, alpha, beta,
-    k_s, h and the extensions'."""
-    gains = get_table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha", "beta", "k_s", "h",
-                                                 *(key for _, key, _ in EXTENSION_GAINS)))
+    """The [gains] table as the Scenario's fields of the same names: law (its code), K_xi, alpha_eta, beta_eta,
+    k_s, h_eta and the extensions'."""
     where = f"{path} [gains]"
+    if isinstance(data.get("gains"), dict) and (old := sorted(set(data["gains"]) & set(RENAMED_GAINS))):
+        raise ScenarioError(f"{where}: field '{old[0]}' is now called '{RENAMED_GAINS[old[0]]}' (the paper's "
+                            f"{RENAMED_GAINS[old[0]]}; rename the key)")
+    gains = get_table(str(path), data, "gains", ("law", "position_poles", "K_xi", "alpha_eta", "beta_eta", "k_s",
+                                                 "h_eta", *map(file_key, EXTENSION_GAINS)))
     law = gains.get("law", "rise")
     if not isinstance(law, str) or law not in LAW_NAMES:
         raise ScenarioError(f"{where}: field 'law' must be one of {', '.join(LAW_NAMES)}, got {short(law)}")
@@ -72,10 +75,10 @@ def load_gains(path: Path, data: dict) -> dict:
     if not np.all(eig.real < 0):
         raise ScenarioError(f"{where}: A1 - B1 K_xi is not Hurwitz (Eq. 29): eigenvalues {np.round(eig, 4)}")
     extensions = _extension_gains(where, gains)
-    return {"law": LAW_NAMES[law], "K_xi": K_xi, "alpha": vector(where, gains, "alpha", 3, positive=True),
-            "beta": vector(where, gains, "beta", 3, positive=True),
+    return {"law": LAW_NAMES[law], "K_xi": K_xi, "alpha_eta": vector(where, gains, "alpha_eta", 3, positive=True),
+            "beta_eta": vector(where, gains, "beta_eta", 3, positive=True),
             "k_s": vector(where, gains, "k_s", 3, positive=True),
-            "h": vector(where, gains, "h", 3, nonneg=True), "extensions": extensions}
+            "h_eta": vector(where, gains, "h_eta", 3, nonneg=True), "extensions": extensions}
 
 
 def _outer_loop_gain(where: str, gains: dict) -> np.ndarray:

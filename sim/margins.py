@@ -43,7 +43,7 @@ def open_loop(sc: Scenario, axis: int, w: np.ndarray) -> np.ndarray:
     g = sc.flown_extensions()
     filters, (tau_m, tau_f) = g["filter_hz"], g["motor_lead"]
     lead = (tau_m * s + 1) / (tau_f * s + 1) if tau_m > 0 else 1.0
-    k, a, b = sc.k_s[axis] + 1.0, sc.alpha[axis], sc.beta[axis]
+    k, a, b = sc.k_s[axis] + 1.0, sc.alpha_eta[axis], sc.beta_eta[axis]
     if sc.law == LAW_NAMES["pd"]:
         b = 0.0  # PD: u = -(k_s + 1) s, no integral
     tau = 0.5 * (sc.effects.motor_tau_up + sc.effects.motor_tau_down)

@@ -121,7 +121,7 @@ def compute(s: Scenario, run: Run) -> dict:
                                       for c in SATURATION_BITS},
         "linear_margins": margins(s),
         "condition_44_bound_rad_s3": dict(zip(axes, condition_44_bound(s).tolist())),
-        "h_rad_s3": dict(zip(axes, s.h.tolist())),
+        "h_rad_s3": dict(zip(axes, s.h_eta.tolist())),
     }
 
 

@@ -47,10 +47,10 @@ class Scenario:
     controller: Vehicle
     law: int
     K_xi: np.ndarray  # (3, 6)
-    alpha: np.ndarray
-    beta: np.ndarray
+    alpha_eta: np.ndarray
+    beta_eta: np.ndarray
     k_s: np.ndarray
-    h: np.ndarray
+    h_eta: np.ndarray
     extensions: dict  # tri_gains field -> np.ndarray, in the struct's units (EXTENSION_GAINS)
     x0: np.ndarray  # (12,) plant state
     reference: dict
@@ -70,8 +70,8 @@ class Scenario:
 
     def gains_vector(self) -> np.ndarray:
         """The gains in the order of derive.symbols.GAIN_FIELDS (struct tri_gains)."""
-        parts = {"K_xi": self.K_xi.ravel(), "alpha": self.alpha, "beta": self.beta,
-                 "k_s": self.k_s, "h": self.h, **self.extensions}
+        parts = {"K_xi": self.K_xi.ravel(), "alpha_eta": self.alpha_eta, "beta_eta": self.beta_eta,
+                 "k_s": self.k_s, "h_eta": self.h_eta, **self.extensions}
         return np.concatenate([parts[f.name] for f in GAIN_FIELDS])
 
     def with_law(self, law: int) -> "Scenario":
@@ -111,16 +111,16 @@ def condition_44_bound(s: Scenario) -> np.ndarray:
         w = 2 * math.pi * d.frequency
         rate[d.axis] += d.amplitude * w / J[d.axis]
         accel[d.axis] += d.amplitude * w * w / J[d.axis]
-    return rate + accel / s.beta
+    return rate + accel / s.beta_eta
 
 
 def gain_warnings(s: Scenario) -> list[str]:
     """Eq. (44) checked for the scenario's disturbance: one line per axis whose h is not above the
     bound (a sufficient condition, so the run may still be fine; it is a warning, not an error)."""
     bound = condition_44_bound(s)
-    return [f"[gains] h[{i}] = {s.h[i]:g} rad/s^3 does not exceed the {axis} bound {bound[i]:.3g} of Eq. (44) "
+    return [f"[gains] h_eta[{i}] = {s.h_eta[i]:g} rad/s^3 does not exceed the {axis} bound {bound[i]:.3g} of Eq. (44) "
             "for this disturbance (sufficient condition, sim/scenario.py::condition_44_bound)"
-            for i, axis in enumerate(AXES) if s.law != LAWS["pd"] and not s.h[i] > bound[i]]
+            for i, axis in enumerate(AXES) if s.law != LAWS["pd"] and not s.h_eta[i] > bound[i]]
 
 
 def _vehicle(path: Path, data: dict, key: str) -> Vehicle:

@@ -228,7 +228,7 @@ int tri_sim_run(const sim_run *run, sim_logs *logs) {
     for (i = 0; i < 3; ++i) logs->tau[3 * k + i] = tau_d[i];
     for (i = 0; i < 3; ++i) { /* this step's errors, from x = x(t_k), counted once the step is flown */
       double e = x[TRI_X_ETA + i] - cmd[ETA_D_AT + i], d = x[TRI_X_XI + i] - ref[k * TRI_N_REFERENCE + i];
-      if (i == 2) e -= 2.0 * 3.141592653589793 * ceil((e - 3.141592653589793) / (2.0 * 3.141592653589793));
+      if (i == 2) e = tri_wrap_angle(e);
       if (fabs(e) > attitude) attitude = fabs(e);
       position += d * d;
     }

@@ -18,7 +18,7 @@ def test_paper_scenario_holds_the_papers_claims(harness, paper):
     m = metrics.compute(paper, harness.run(paper))
     assert metrics.passes_paper_claims(m) == [], m
     assert m["attitude_settle_time_s"] <= 5.0
-    assert np.all(paper.h > condition_44_bound(paper))  # Eq. (44) for the scenario's disturbance
+    assert np.all(paper.h_eta > condition_44_bound(paper))  # Eq. (44) for the scenario's disturbance
 
 
 def test_rise_beats_the_pd_baseline_under_the_same_disturbance(harness, paper):

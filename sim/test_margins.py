@@ -23,7 +23,7 @@ def test_the_ideal_loop_margin_is_the_closed_form_one(paper_law):
     sample of hold): its crossover is the root of |L(j w)| = 1, found here by numpy, and the margin
     180 deg + arg L there."""
     s = replace(paper_law, controller_rate=1e9)  # no hold delay to speak of
-    k, a, b = s.k_s[0] + 1, s.alpha[0], s.beta[0]
+    k, a, b = s.k_s[0] + 1, s.alpha_eta[0], s.beta_eta[0]
     # |L|^2 = 1: k^2 ((a b - w^2)^2 + (a + b)^2 w^2) = w^6
     roots = np.roots([1, 0, -k * k, 0, -k * k * ((a + b) ** 2 - 2 * a * b), 0, -(k * a * b) ** 2])
     wc = max(r.real for r in roots if abs(r.imag) < 1e-9 and r.real > 0)

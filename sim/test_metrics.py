@@ -12,7 +12,7 @@ from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
 from tririse.sim.disturbances import Step
 from tririse.sim.scenario import load_scenario
-from tririse.verify.checks.closed_loop import run_python
+from tririse.verify.checks.closed_loop_check import run_python
 
 
 @pytest.fixture(scope="module")

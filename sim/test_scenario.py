@@ -66,7 +66,11 @@ def _write(tmp_path, old, new):
     ('law = "rise"', 'law = "lqr"', "[gains]: field 'law' must be one of rise, pd"),
     ("position_poles = [[-2.0, -2.0], [-2.0, -2.0], [-2.0, -2.0]]",
      "K_xi = [[-1, 0, 0, 1, 0, 0], [0, 1, 0, 0, 1, 0], [0, 0, 1, 0, 0, 1]]", "not Hurwitz (Eq. 29)"),
-    ("alpha = [5.0, 5.0, 5.0]", "alpha = [5.0, 0.0, 5.0]", "field 'alpha[1]' must be positive"),
+    ("alpha_eta = [5.0, 5.0, 5.0]", "alpha_eta = [5.0, 0.0, 5.0]", "field 'alpha_eta[1]' must be positive"),
+    # the RISE gains' old keys are refused by name, not taken for unknown fields or silently ignored
+    ("alpha_eta = [5.0, 5.0, 5.0]", "alpha = [5.0, 5.0, 5.0]", "[gains]: field 'alpha' is now called 'alpha_eta'"),
+    ("beta_eta = [2.0, 2.0, 2.0]", "beta = [2.0, 2.0, 2.0]", "[gains]: field 'beta' is now called 'beta_eta'"),
+    ("h_eta = [25.0, 3.5, 2.5]", "h = [25.0, 3.5, 2.5]", "[gains]: field 'h' is now called 'h_eta'"),
     ('kind = "circle"', 'kind = "figure8"', "field 'kind' must be one of circle, hover, step"),
     ('axis = "roll"', 'axis = "x"', "[[disturbance.sine]] #1: field 'axis' must be one of roll, pitch, yaw"),
     ("duration_s = 100.0", "duration_s = -1.0", "[simulation]: field 'duration_s' must be positive"),
@@ -85,13 +89,13 @@ def test_controller_parameters_may_differ_from_the_plant(tmp_path):
     assert s.controller.m == 0.6 and s.plant.m == 0.5
 
 
-def test_a_gain_h_below_eq44_gets_a_warning_not_an_error(tmp_path):
+def test_a_gain_h_eta_below_eq44_gets_a_warning_not_an_error(tmp_path):
     from tririse.sim.scenario import gain_warnings
 
     assert gain_warnings(load_scenario(PAPER_SCENARIO)) == []
-    weak = load_scenario(_write(tmp_path, "h = [25.0, 3.5, 2.5]", "h = [25.0, 1.0, 2.5]"))
+    weak = load_scenario(_write(tmp_path, "h_eta = [25.0, 3.5, 2.5]", "h_eta = [25.0, 1.0, 2.5]"))
     (line,) = gain_warnings(weak)
-    assert "h[1] = 1" in line and "pitch bound 2.68" in line and "Eq. (44)" in line
+    assert "h_eta[1] = 1" in line and "pitch bound 2.68" in line and "Eq. (44)" in line
     assert gain_warnings(weak.with_law(1)) == []  # the PD law has no h
 
 

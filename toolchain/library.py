@@ -17,7 +17,7 @@ from .build import compile_shared
 def public_functions(source_dir: Path) -> list[str]:
     """Every function tricopter.h declares."""
     header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
-    return re.findall(r"^(?:int|void) (tri_\w+)\(", header, flags=re.MULTILINE)
+    return re.findall(r"^(?:int|void|tri_real) (tri_\w+)\(", header, flags=re.MULTILINE)
 
 
 def _layout_struct(name: str, fields, extra=()) -> type[ctypes.Structure]:
@@ -216,17 +216,17 @@ class Library:
         status = self.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(p), ctypes.byref(gains), law)
         return status, c
 
-    def controller_update(self, c: ctypes.Structure, y, r, dt: float, first: float,
-                          fresh: float | None = None) -> tuple[int, TriCommand, TriUpdate]:
+    def controller_update(self, c: ctypes.Structure, y, r, dt: float, rise_start: float,
+                          observer_start: float | None = None) -> tuple[int, TriCommand, TriUpdate]:
         """tri_controller_update on the parameters, gains and state of a controller: status, the
         command before saturation (its status and saturation left 0) and the rest of the update.
-        ``fresh`` (the observer's first step) defaults to ``first``."""
+        ``observer_start`` (the observer's first step) defaults to ``rise_start``."""
         cmd, upd = TriCommand(), TriUpdate()
         status = self.lib.tri_controller_update(
             ctypes.byref(c.params), ctypes.byref(c.gains), ctypes.byref(to_struct(TriMeasurement, y)),
             ctypes.byref(to_struct(TriReference, r)), c.A_inv, c.limits, ctypes.c_double(c.side_force),
-            ctypes.c_double(c.thrust_last), c.w, c.z, c.d, ctypes.c_double(first),
-            ctypes.c_double(first if fresh is None else fresh), ctypes.c_double(dt), ctypes.byref(cmd),
+            ctypes.c_double(c.thrust_last), c.w, c.z, c.d, ctypes.c_double(rise_start),
+            ctypes.c_double(rise_start if observer_start is None else observer_start), ctypes.c_double(dt), ctypes.byref(cmd),
             ctypes.byref(upd))
         return status, cmd, upd
 

@@ -124,41 +124,41 @@ static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_
  * tau_theta = A[8] u + A[10] a + A[11] b, tau_psi = A[12] u + A[14] a + A[15] b.  The tail's thrust
  * (a, b) lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
 typedef struct {
-  const tri_real *A, *k;              /* tri_allocation_matrix and tri_allocation_constants of the parameters */
+  const tri_real *A, *consts;         /* tri_allocation_matrix and tri_allocation_constants of the parameters */
   tri_real f_min, f_max, tol;         /* [N]; tol: what rounding may leave off a limit */
   tri_real lo, hi, c_lo, s_lo, c_hi, s_hi; /* the window [rad] and its edges' (cos, sin) */
   tri_real u_lo, u_hi, c;             /* set by tri_saturate's level 1: u's range, the pitch demand */
 } tri_alloc;
 
 /* *s for the window [lo, hi] with edges (c_lo, s_lo), (c_hi, s_hi), the limits of *p. */
-static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[16], const tri_real *k, tri_real lo,
+static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[16], const tri_real *consts, tri_real lo,
                             tri_real hi, const tri_real edges[4]) {
-  s->A = A, s->k = k, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
+  s->A = A, s->consts = consts, s->f_min = p->f_min, s->f_max = p->f_max, s->tol = TRI_ALLOC_TOL * p->f_max;
   s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
 }
 
 /* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
-enum { {% for name in allocation_constants %}TRI_K_{{ name }}, {% endfor %}TRI_N_ALLOC };
+enum { {% for name in allocation_constants %}TRI_ALLOC_{{ name }}, {% endfor %}TRI_N_ALLOC };
 
 /* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
  * delta_max; the point f_max (A[10], A[11]) / rho of the most pitch torque, rho = |(A[10], A[11])|, and its angle;
  * f_max times the unit gradient of the thrust over (a, b) at fixed pitch, (A[8] - A[10], -A[11]) / A[8]
  * up to sign; the determinant A[10] - A[8] > 0 of the rows T and tau_theta in (u, a); a1, how a moves
  * with b at fixed thrust and pitch; yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
-static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real k[TRI_N_ALLOC]) {
+static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real consts[TRI_N_ALLOC]) {
   const tri_real rho = TRI_SQRT(A[10] * A[10] + A[11] * A[11]), ga = A[8] - A[10], gb = -A[11];
   const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
-  k[TRI_K_COS_MAX] = TRI_COS(p->delta_max);
-  k[TRI_K_SIN_MAX] = TRI_SIN(p->delta_max);
-  k[TRI_K_RHO] = rho;
-  k[TRI_K_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
-  k[TRI_K_MOST_A] = p->f_max * A[10] / rho;
-  k[TRI_K_MOST_B] = p->f_max * A[11] / rho;
-  k[TRI_K_GRAD_A] = p->f_max * ga / gn;
-  k[TRI_K_GRAD_B] = p->f_max * gb / gn;
-  k[TRI_K_DET] = A[10] - A[8];
-  k[TRI_K_A1] = -A[11] / k[TRI_K_DET];
-  k[TRI_K_YAW1] = (A[14] - A[12]) * k[TRI_K_A1] + A[15];
+  consts[TRI_ALLOC_COS_MAX] = TRI_COS(p->delta_max);
+  consts[TRI_ALLOC_SIN_MAX] = TRI_SIN(p->delta_max);
+  consts[TRI_ALLOC_RHO] = rho;
+  consts[TRI_ALLOC_MOST_DELTA] = TRI_ATAN2(A[11], A[10]);
+  consts[TRI_ALLOC_MOST_A] = p->f_max * A[10] / rho;
+  consts[TRI_ALLOC_MOST_B] = p->f_max * A[11] / rho;
+  consts[TRI_ALLOC_GRAD_A] = p->f_max * ga / gn;
+  consts[TRI_ALLOC_GRAD_B] = p->f_max * gb / gn;
+  consts[TRI_ALLOC_DET] = A[10] - A[8];
+  consts[TRI_ALLOC_A1] = -A[11] / consts[TRI_ALLOC_DET];
+  consts[TRI_ALLOC_YAW1] = (A[14] - A[12]) * consts[TRI_ALLOC_A1] + A[15];
 }
 
 /* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
@@ -193,7 +193,7 @@ static int tri_circle(tri_real a0, tri_real a1, tri_real n, tri_real R, tri_real
  * from the rows T and tau_theta, a0 = (c - A[8] T) / (A[10] - A[8]), for b in up to two intervals
  * iv[0..1], iv[2..3] (the inner circle f3 = f_min cuts one in two).  Returns the number of intervals. */
 static int tri_thrust_line(const tri_alloc *s, tri_real T, tri_real a0, tri_real iv[4]) {
-  const tri_real a1 = s->k[TRI_K_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
+  const tri_real a1 = s->consts[TRI_ALLOC_A1], n = a1 * a1 + TRI_C(1.0), u0 = T - a0;
   tri_real lo, hi, r0, r1, slack = TRI_C(0.0);
   int pass;
   if (!tri_circle(a0, a1, n, s->f_max, s->tol, &r0, &r1)) return 0;
@@ -266,7 +266,7 @@ static void tri_candidate(const tri_alloc *s, tri_real a, tri_real b, tri_real u
  * strip edge x circle, circle x window edge) or where the outer circle touches a level line of the
  * thrust; the candidates are those in K.  q[2]: the pitch lever g at the window's edges. */
 TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2], tri_pick *pk) {
-  const tri_real *A = s->A, rho = s->k[TRI_K_RHO], na = s->k[TRI_K_MOST_A] / s->f_max, nb = s->k[TRI_K_MOST_B] / s->f_max;
+  const tri_real *A = s->A, rho = s->consts[TRI_ALLOC_RHO], na = s->consts[TRI_ALLOC_MOST_A] / s->f_max, nb = s->consts[TRI_ALLOC_MOST_B] / s->f_max;
   const tri_real edge_c[2] = {s->c_lo, s->c_hi}, edge_s[2] = {s->s_lo, s->s_hi}, radius[2] = {s->f_min, s->f_max};
   int i, j, k;
   for (i = 0; i < 2; ++i) {
@@ -289,7 +289,7 @@ TRI_NOINLINE static void tri_candidates(const tri_alloc *s, const tri_real q[2],
       if (u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, radius[i] * edge_c[j], radius[i] * edge_s[j], u, pk);
     }
     { /* both ends of the outer circle's diameter along the thrust's gradient */
-      const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->k[TRI_K_GRAD_B];
+      const tri_real a = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->consts[TRI_ALLOC_GRAD_A], b = (i ? TRI_C(1.0) : -TRI_C(1.0)) * s->consts[TRI_ALLOC_GRAD_B];
       const tri_real u = (s->c - A[10] * a - A[11] * b) / A[8];
       if (tri_in_window(s, a, b) && u >= s->u_lo - s->tol && u <= s->u_hi + s->tol) tri_candidate(s, a, b, u, pk);
     }
@@ -338,7 +338,7 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
     on_circle = 0;
   } else if (sign * g >= sign * R * (most ? q_max : q_min)) { /* the circle is */
     if (most) { /* the outer circle's most thrust, along the gradient, when it is in the window */
-      const tri_real a = -s->k[TRI_K_GRAD_A], b = -s->k[TRI_K_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
+      const tri_real a = -s->consts[TRI_ALLOC_GRAD_A], b = -s->consts[TRI_ALLOC_GRAD_B], ug = (s->c - A[10] * a - A[11] * b) / A[8];
       if (tri_in_window(s, a, b)) {
         if (!(ug >= s->u_lo - s->tol && ug <= s->u_hi + s->tol && T > ug + a + s->tol)) return 0;
         pk->miss = T - ug - a, pk->a = a, pk->b = b, pk->u = ug;
@@ -373,7 +373,7 @@ static int tri_corner(const tri_alloc *s, const tri_real q[2], tri_real q_min, t
  * and which limits hold. */
 static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_real f[3], tri_real *delta,
                         tri_real *side_force, tri_real *thrust, tri_real servo_cs[2]) {
-  const tri_real *A = s->A, *k = s->k, yaw1 = k[TRI_K_YAW1];
+  const tri_real *A = s->A, *consts = s->consts, yaw1 = consts[TRI_ALLOC_YAW1];
   tri_real v1, x, q[2], q_min, q_max, m0, M0, kappa, lambda = TRI_C(1.0), u, a, b, v, miss = TRI_C(0.0);
   int flags = 0, n = 0, i, most, pinned = 0; /* pinned: 1, 2 if the pitch torque is at its least, most */
   /* Level 1: u in [2 f_min + x, 2 f_max - x] with x = lambda |v1|, and A[8] u + g = lambda tau_theta
@@ -383,8 +383,8 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
   q[0] = A[10] * s->c_lo + A[11] * s->s_lo;
   q[1] = A[10] * s->c_hi + A[11] * s->s_hi;
   q_min = q[0] < q[1] ? q[0] : q[1];
-  most = s->lo <= k[TRI_K_MOST_DELTA] && k[TRI_K_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
-  q_max = most ? k[TRI_K_RHO] : (q[0] > q[1] ? q[0] : q[1]);
+  most = s->lo <= consts[TRI_ALLOC_MOST_DELTA] && consts[TRI_ALLOC_MOST_DELTA] <= s->hi; /* the lever's maximum in the window */
+  q_max = most ? consts[TRI_ALLOC_RHO] : (q[0] > q[1] ? q[0] : q[1]);
   m0 = TRI_C(2.0) * A[8] * s->f_max; /* A[8] < 0: A[8] u over [2 f_min, 2 f_max] is [m0, M0] */
   M0 = TRI_C(2.0) * A[8] * s->f_min;
   kappa = -A[8] * TRI_FABS(v1);
@@ -410,10 +410,10 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
     const tri_real R = low ? s->f_min : s->f_max;
     u = low ? s->u_hi : s->u_lo;
     if (!low && most) {
-      a = k[TRI_K_MOST_A], b = k[TRI_K_MOST_B];
+      a = consts[TRI_ALLOC_MOST_A], b = consts[TRI_ALLOC_MOST_B];
     } else {
       int at_lo = low ? q[0] <= q[1] : q[0] >= q[1];
-      if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * k[TRI_K_RHO]) {
+      if (TRI_FABS(q[0] - q[1]) <= TRI_ALLOC_TOL * consts[TRI_ALLOC_RHO]) {
         const tri_real t_lo = TRI_FABS(u + R * s->c_lo - T), t_hi = TRI_FABS(u + R * s->c_hi - T);
         const tri_real y_lo = TRI_FABS(A[12] * u + R * (A[14] * s->c_lo + A[15] * s->s_lo) - tau[2]);
         const tri_real y_hi = TRI_FABS(A[12] * u + R * (A[14] * s->c_hi + A[15] * s->s_hi) - tau[2]);
@@ -427,7 +427,7 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
        c / A[8], the thrust at the apex of the window's cone and the least in it (tri_corner).  (The
        line would meet the window's edges behind the apex, which for a window of one angle are a line:
        a tail thrust reversed.) */
-    const tri_real a0 = (s->c - A[8] * T) / k[TRI_K_DET];
+    const tri_real a0 = (s->c - A[8] * T) / consts[TRI_ALLOC_DET];
     tri_real iv[4];
     if (a0 >= TRI_C(0.0)) n = tri_thrust_line(s, T, a0, iv);
     if (n > 0) {
@@ -440,7 +440,7 @@ static int tri_saturate(tri_alloc *s, tri_real T, const tri_real tau[3], tri_rea
         if (TRI_FABS(bi - want) < gap) gap = TRI_FABS(bi - want), b = bi;
       }
       if (gap > s->tol) flags |= TRI_SAT_YAW;
-      a = a0 + k[TRI_K_A1] * b, u = T - a;
+      a = a0 + consts[TRI_ALLOC_A1] * b, u = T - a;
     } else {
       /* Else the closest point to T: as the thrust varies along every edge of the feasible set, a
          single one, which fixes the yaw too, but where two are equally close (tri_pick); a corner the
@@ -543,11 +543,11 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
     *saturation = 0;
   } else {
     tri_alloc s;
-    tri_real side_force, thrust, servo_cs[2], A[16], k[TRI_N_ALLOC];
+    tri_real side_force, thrust, servo_cs[2], A[16], consts[TRI_N_ALLOC];
     const tri_real edges[4] = {TRI_COS(delta_lo), TRI_SIN(delta_lo), TRI_COS(delta_hi), TRI_SIN(delta_hi)};
     (void)tri_allocation_matrix_body(p, A);
-    tri_allocation_constants(p, A, k);
-    tri_alloc_setup(&s, p, A, k, delta_lo, delta_hi, edges);
+    tri_allocation_constants(p, A, consts);
+    tri_alloc_setup(&s, p, A, consts, delta_lo, delta_hi, edges);
     *saturation = tri_saturate(&s, wrench[0], wrench + 1, f, delta, &side_force, &thrust, servo_cs);
   }
   if (!{{ all_finite(["f[0]", "f[1]", "f[2]", "*delta"]) }}) return TRI_ERR_NUMERIC;
@@ -574,28 +574,34 @@ static int tri_hold(const tri_controller *c, tri_command *cmd, int status) {
   return status;
 }
 
+tri_real tri_wrap_angle(tri_real angle) {
+  if (angle >= TRI_C(3.141592653589793) || angle < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
+    angle -= TRI_C(6.283185307179586) * TRI_FLOOR((angle + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
+  return angle;
+}
+
 /* The measurement the step uses: each field low-passed from the last good step's by backward Euler,
- * x_f += k (x - x_f) with k = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
+ * x_f += blend (x - x_f) with blend = w dt / (1 + w dt), w = 2 pi filter_hz of the field (stable at any
  * cutoff), the yaw through its difference wrapped to [-pi, pi); a cutoff of 0, or the first step,
  * passes y through. */
 static void tri_filter(const tri_controller *c, const tri_measurement *y, tri_real dt, tri_measurement *out) {
   const tri_real two_pi_dt = TRI_C(6.283185307179586) * dt;
-  tri_real k, step;
+  tri_real blend, step;
   if (!c->started) {
     *out = *y;
     return;
   }
 {% for field in filter_fields %}
   if (c->gains.filter_hz[{{ field.index }}] != TRI_C(0.0)) {
-    k = c->gains.filter_hz[{{ field.index }}] * two_pi_dt;
-    k = k / (TRI_C(1.0) + k);
+    blend = c->gains.filter_hz[{{ field.index }}] * two_pi_dt;
+    blend = blend / (TRI_C(1.0) + blend);
 {% for term in field.terms %}
-    step = {{ term.input }} - {{ term.state }};
 {% if term.wrapped %}
-    if (step >= TRI_C(3.141592653589793) || step < -TRI_C(3.141592653589793)) /* the floor only off [-pi, pi) */
-      step -= TRI_C(6.283185307179586) * TRI_FLOOR((step + TRI_C(3.141592653589793)) / TRI_C(6.283185307179586));
+    step = tri_wrap_angle({{ term.input }} - {{ term.state }});
+{% else %}
+    step = {{ term.input }} - {{ term.state }};
 {% endif %}
-    {{ term.output }} = {{ term.state }} + k * step;
+    {{ term.output }} = {{ term.state }} + blend * step;
 {% endfor %}
   } else {
 {% for term in field.terms %}
@@ -695,7 +701,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     /* the servo's travel, and from the second step its slew from the last command */
     const tri_real slew = c->params.delta_rate_max * dt;
     const tri_real *slew_cs = c->slew_cs;
-    tri_real lo = -c->params.delta_max, hi = c->params.delta_max, thrust, servo_cs[2], fresh[3], servo_est;
+    tri_real lo = -c->params.delta_max, hi = c->params.delta_max, thrust, servo_cs[2], slew_new[3], servo_est;
     if (c->started && c->delta_last - slew > lo) lo = c->delta_last - slew;
     if (c->started && c->delta_last + slew < hi) hi = c->delta_last + slew;
     if (tri_within_limits(&c->params, lo, hi, upd.tail_a, cmd->f, cmd->delta)) {
@@ -707,16 +713,16 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
          turned by the slew, whose cos and sin are kept for the last dt (a loop's dt rarely changes). */
       tri_alloc s;
       tri_real edges[4], cc, ss, sc, cs;
-      if (slew != slew_cs[0]) fresh[0] = slew, fresh[1] = TRI_COS(slew), fresh[2] = TRI_SIN(slew), slew_cs = fresh;
+      if (slew != slew_cs[0]) slew_new[0] = slew, slew_new[1] = TRI_COS(slew), slew_new[2] = TRI_SIN(slew), slew_cs = slew_new;
       cc = c->servo_cs[0] * slew_cs[1], ss = c->servo_cs[1] * slew_cs[2]; /* the turns' products, shared */
       sc = c->servo_cs[1] * slew_cs[1], cs = c->servo_cs[0] * slew_cs[2];
       if (lo == -c->params.delta_max) {
-        edges[0] = c->alloc[TRI_K_COS_MAX], edges[1] = -c->alloc[TRI_K_SIN_MAX];
+        edges[0] = c->alloc[TRI_ALLOC_COS_MAX], edges[1] = -c->alloc[TRI_ALLOC_SIN_MAX];
       } else {
         edges[0] = cc + ss, edges[1] = sc - cs;
       }
       if (hi == c->params.delta_max) {
-        edges[2] = c->alloc[TRI_K_COS_MAX], edges[3] = c->alloc[TRI_K_SIN_MAX];
+        edges[2] = c->alloc[TRI_ALLOC_COS_MAX], edges[3] = c->alloc[TRI_ALLOC_SIN_MAX];
       } else {
         edges[2] = cc - ss, edges[3] = sc + cs;
       }
@@ -733,7 +739,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     c->thrust_last = thrust;
     c->servo_cs[0] = servo_cs[0], c->servo_cs[1] = servo_cs[1];
     c->servo_est = servo_est;
-    if (slew_cs == fresh) for (i = 0; i < 3; ++i) c->slew_cs[i] = fresh[i];
+    if (slew_cs == slew_new) for (i = 0; i < 3; ++i) c->slew_cs[i] = slew_new[i];
   }
   if (c->law != TRI_LAW_PD) {
     const int roll_pitch = cmd->saturation & TRI_SAT_ROLL_PITCH, yaw = cmd->saturation & TRI_SAT_YAW;

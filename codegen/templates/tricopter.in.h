@@ -164,7 +164,7 @@ int {{ fn.name }}({{ fn.c_params }});
  *   {{ r.field }} {{ r.why }};
 {% endfor %}
  * TRI_ERR_GAINS if a gain is not
- * finite, alpha, beta or k_s is not positive, h is negative, or one of the extensions' fails its rule:
+ * finite, alpha_eta, beta_eta or k_s is not positive, h_eta is negative, or one of the extensions' fails its rule:
 {% for r in gain_relations %}
  *   {{ r.field }} {{ r.why }};
 {% endfor %}
@@ -212,6 +212,11 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  * 0 before the first), so f and delta are always finite and within the limits. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd);
+
+/* angle [rad] wrapped to [-pi, pi), the yaw wrap of Eq. (18): returned exactly when it is inside, else
+ * angle - 2 pi floor((angle + pi) / (2 pi)); NaN stays NaN.  The step's measurement filter wraps the yaw
+ * with it; a caller may too (the simulator's error metrics). */
+tri_real tri_wrap_angle(tri_real angle);
 
 #ifdef __cplusplus
 }

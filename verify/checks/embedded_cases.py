@@ -148,7 +148,7 @@ COST_STEPS = 1200
 SERVO_AWARE_STEPS = 200
 #: The steps of the scenario's closed loop the cost measurement replays in order (its typical steps).
 COST_FLIGHT = 800
-#: tri_allocate's demands for the cost measurement: verify/checks/allocation.py's infeasible ones and
+#: tri_allocate's demands for the cost measurement: verify/checks/allocation_check.py's infeasible ones and
 #: feasible ones, half with a slew window.
 COST_ALLOCATIONS = 300
 
@@ -158,12 +158,12 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
     measurements, references, periods and controller (an index of CONTROLLERS); and the first
     COST_FLIGHT states and references of ``flight``, replayed in order."""
     from tririse.core.layout import DT_MAX, STATE
-    from tririse.verify.checks import allocation
+    from tririse.verify.checks import allocation_check
 
     p = np.array(scenario.controller.vector())
     f_max, delta_max = oracle.limits(p)[1:3]
-    # the first batch of allocation.demands is the vehicle's own (scenario.controller, as CTRL_P)
-    infeasible = allocation.demands(scenario.controller, COST_ALLOCATIONS // 2, 0)
+    # the first batch of allocation_check.demands is the vehicle's own (scenario.controller, as CTRL_P)
+    infeasible = allocation_check.demands(scenario.controller, COST_ALLOCATIONS // 2, 0)
     n_feasible = COST_ALLOCATIONS - len(infeasible)
     hover = oracle.wrench(p, np.full(3, 0.4 * f_max), 0.0)
     w = np.vstack([[case[1] for case in infeasible], hover + rng.normal(0.0, [0.5, 0.02, 0.02, 0.02], (n_feasible, 4))])

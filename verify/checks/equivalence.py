@@ -118,7 +118,7 @@ class Sampler:
         return self.rng.uniform(-5, 5, 3)
 
     def gains(self):
-        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha, beta in [1, 10], k_s in [1, 40], h in [0, 30];
+        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha_eta, beta_eta in [1, 10], k_s in [1, 40], h_eta in [0, 30];
         the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in [0.5, 1] (drawn
         again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s, each measurement
         filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in [2, 20] ms,

@@ -223,7 +223,7 @@ def controller_seeds() -> dict[str, bytes]:
         "yaw_flips": b"".join(nudge(psi, 3.0) + step(3) + nudge(psi, -3.0) + step(3) for _ in range(3)),
         "pitch_90": raw(at("measurement", "eta", 1), 1.5707963267948966) + step(),
         "dive": raw(at("reference", "xi_d_ddot", 2), -20.0) + step(2),
-        "bad_gain": raw(at("gains", "alpha", 1), -1.0) + step(),
+        "bad_gain": raw(at("gains", "alpha_eta", 1), -1.0) + step(),
         "nan_gain": raw(at("gains", "observer"), float("nan")) + step(),
         "gain_beyond_range": nudge(at("gains", "filter_hz", 2), doublings=5.0) * 2 + step(),  # 30 Hz -> 30 kHz
         "gains_scaled": nudge(at("gains", "observer"), doublings=3.0) + nudge(at("gains", "motor_lead", 1), doublings=-2.0)

@@ -1,5 +1,5 @@
 """tri_allocate is the priority-optimal allocation: against the brute-force oracle on 10,000 random
-infeasible demands in double and 3,000 in float (verify/checks/allocation.py), also on issue 15's
+infeasible demands in double and 3,000 in float (verify/checks/allocation_check.py), also on issue 15's
 degenerate geometry in float, and the check fails an allocation that is not optimal or flags less; where
 the earlier levels leave two points (equal levers, equal thrusts), the later level chooses, in the C and
 in the numpy twin."""
@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, Phase, assume, given, settings, strategies a
 
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
 from tririse.toolchain.library import FloatAllocate, Library
-from tririse.verify.checks import allocation
+from tririse.verify.checks import allocation_check
 from tririse.verify.oracle import controller, model
 
 
@@ -21,13 +21,13 @@ def lib(generated_dir):
 
 
 def test_tri_allocate_agrees_with_the_oracle_on_10000_infeasible_demands(lib, paper_vehicle):
-    r = allocation.run(allocation.double_allocate(lib), paper_vehicle, n=10_000, seed=0)
+    r = allocation_check.run(allocation_check.double_allocate(lib), paper_vehicle, n=10_000, seed=0)
     assert r.demands == 10_000 and r.ok, r
     assert r.pinned_yaw < 0.02 * r.demands  # the oracle's yaw range is loose only where a smooth optimum pins the angle
 
 
 def test_in_float_it_agrees_with_the_double_optimum_to_float_rounding(generated_dir, paper_vehicle):
-    r = allocation.run(FloatAllocate(generated_dir), paper_vehicle, n=3_000, seed=2, precision="float")
+    r = allocation_check.run(FloatAllocate(generated_dir), paper_vehicle, n=3_000, seed=2, precision="float")
     assert r.ok, r
 
 
@@ -35,7 +35,7 @@ def test_in_float_the_flags_hold_on_the_degenerate_geometry_the_old_allocation_f
     """l = 5 um, alpha = 7e-6 rad: the old re-solve at a clamped servo angle moved the thrust by 0.096 N
     without TRI_SAT_THRUST in float.  Every unflagged level is now met to float's rounding."""
     degenerate = replace(paper_vehicle, l=5e-6, alpha=7e-6)
-    r = allocation.run(FloatAllocate(generated_dir), degenerate, n=1_000, seed=3, precision="float")
+    r = allocation_check.run(FloatAllocate(generated_dir), degenerate, n=1_000, seed=3, precision="float")
     assert r.ok, r
 
 
@@ -43,7 +43,7 @@ class _Mutant:
     """tri_allocate with one change: thrusts 1e-7 low where the command is saturated, or one flag dropped."""
 
     def __init__(self, lib, kind):
-        self.allocate, self.kind = allocation.double_allocate(lib), kind
+        self.allocate, self.kind = allocation_check.double_allocate(lib), kind
 
     def __call__(self, p, w, lo, hi):
         status, f, d, flags = self.allocate(p, w, lo, hi)
@@ -57,7 +57,7 @@ class _Mutant:
 
 @pytest.mark.parametrize("kind", ["thrust", "flag"])
 def test_the_check_fails_an_allocation_that_gives_up_more_or_flags_less(lib, paper_vehicle, kind):
-    r = allocation.run(_Mutant(lib, kind), paper_vehicle, n=250, seed=1)
+    r = allocation_check.run(_Mutant(lib, kind), paper_vehicle, n=250, seed=1)
     assert not r.ok
     assert (sum(r.level_misses) if kind == "thrust" else r.flag_misses) > 0
 
@@ -98,7 +98,7 @@ def test_at_the_least_pitch_torque_thrust_then_yaw_choose_between_edges_of_equal
     most_pitch = float(np.arctan2(A[2, 3], A[2, 2]))
     lo, hi = max(-p[_AT["delta_max"]], most_pitch - slew), min(p[_AT["delta_max"]], most_pitch + slew)
     w = _demand(p, demand)
-    r = allocation.judge(allocation.double_allocate(lib), p, [w], [lo], [hi])
+    r = allocation_check.judge(allocation_check.double_allocate(lib), p, [w], [lo], [hi])
     assert r.ok, r
 
 
@@ -125,8 +125,8 @@ def test_where_two_corners_tie_in_thrust_the_yaw_chooses(lib, paper_vehicle, f_m
     assume(abs(most_thrust) + slew <= p[_AT["delta_max"]])  # the window whole, so symmetric
     w = _demand(p, demand)
     lo, hi = most_thrust - slew, most_thrust + slew
-    for allocate in (allocation.double_allocate(lib), _twin):
-        r = allocation.judge(allocate, p, [w], [lo], [hi])
+    for allocate in (allocation_check.double_allocate(lib), _twin):
+        r = allocation_check.judge(allocate, p, [w], [lo], [hi])
         assert r.ok, (allocate, r)
 
 
@@ -141,5 +141,5 @@ def test_every_sampled_window_is_a_servo_window_also_where_the_lever_peaks_beyon
     tri_allocate rightly refuses (TRI_ERR_ARG): 17 of verify's 2000 demands."""
     vehicle = replace(paper_vehicle, delta_max=np.radians(delta_max), k=k)
     assume(params_valid(np.array(vehicle.vector())))
-    for p, _, lo, hi in allocation.demands(vehicle, n=750, seed=0):
+    for p, _, lo, hi in allocation_check.demands(vehicle, n=750, seed=0):
         assert -p[_AT["delta_max"]] <= lo <= hi <= p[_AT["delta_max"]], (lo, hi, p)

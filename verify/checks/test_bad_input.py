@@ -208,7 +208,7 @@ def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(
     p = good.copy()
     p[at["m"]], p[at["l3"]], p[at["alpha"]] = 211.02482599020004, 70.524509787559509, 5.5335352334219613e-322
     gains = paper.gains_vector()
-    gains[layout_slices(GAIN_FIELDS)["beta"].start + 1] = 107.41283696889877
+    gains[layout_slices(GAIN_FIELDS)["beta_eta"].start + 1] = 107.41283696889877
     assert lib.controller_init(params_struct(p), to_struct(TriGains, gains), 0)[0] == lib.status["ERR_PARAMS"]
     q = good.copy()
     q[at["m"]], q[at["l3"]] = p[at["m"]], p[at["l3"]]

@@ -7,8 +7,8 @@ import pytest
 from tririse.core.paths import REPO
 from tririse.sim.closed_loop import Harness
 from tririse.sim.scenario import load_scenario
-from tririse.verify.checks import closed_loop as cl
-from tririse.verify.checks.closed_loop import AGREEMENT, run_python
+from tririse.verify.checks import closed_loop_check as cl
+from tririse.verify.checks.closed_loop_check import AGREEMENT, run_python
 from tririse.verify.oracle import controller as cr
 
 
@@ -42,7 +42,7 @@ def test_a_wrong_sign_in_the_controller_breaks_the_agreement(mutated_generated):
 
 def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
     """docs/scenarios.md: dropping the previous side force from the acceleration estimate leaves
-    e_phi near b3 / (m g) * k_d / alpha; with it the error settles to ~0 (numpy loop, 4 s hover)."""
+    e_phi near b3 / (m g) * k_d / alpha_eta; with it the error settles to ~0 (numpy loop, 4 s hover)."""
     s = replace(load_scenario(REPO / "scenarios" / "hover.toml").with_law(cr.PAPER), duration=4.0, sines=(),
                 steps=(), plant_substeps=1)  # the observer would estimate the missing side force
 
@@ -59,7 +59,7 @@ def test_acceleration_estimate_without_side_force_biases_the_roll_error(paper):
     e_biased, e_good = np.degrees(biased.field("e")[-1, 0]), np.degrees(good.field("e")[-1, 0])
     m, g = s.plant.m, s.plant.g
     b3 = good.field("f")[-1, 2] * np.sin(good.field("delta")[-1, 0])
-    expected = np.degrees(b3 / (m * g) * -s.K_xi[1, 4] / s.alpha[0])
+    expected = np.degrees(b3 / (m * g) * -s.K_xi[1, 4] / s.alpha_eta[0])
     assert abs(e_good) < 0.05 and abs(abs(e_biased) - abs(expected)) < 0.25 * abs(expected), (e_biased, expected)
 
 

@@ -59,7 +59,7 @@ def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(
     state; a NaN or an overflowing measurement makes it return TRI_ERR_NUMERIC."""
     y, r = _hover(paper)
     c = _init(lib, paper, cr.RISE)
-    status, cmd, upd = lib.controller_update(c, y, r, 1e-3, first=1.0)
+    status, cmd, upd = lib.controller_update(c, y, r, 1e-3, rise_start=1.0)
     step = lib.controller_step(c, y, r, 1e-3)
     assert status == 0 and step.status == 0 and step.saturation == 0
     got, want = from_struct(cmd), from_struct(step)
@@ -71,7 +71,7 @@ def test_update_is_the_unsaturated_step_and_reports_results_that_are_not_finite(
     for field, value in ((8, np.nan), (7, np.inf), (0, 1e300)):
         bad = y.copy()
         bad[field] = value
-        assert lib.controller_update(c, bad, r, 1e-3, first=0.0)[0] == numeric, (field, value)
+        assert lib.controller_update(c, bad, r, 1e-3, rise_start=0.0)[0] == numeric, (field, value)
 
 
 def test_a_vertical_demand_that_overflows_is_numeric_not_a_refused_thrust(lib, paper):
@@ -98,7 +98,7 @@ def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
     first = lib.controller_step(c, y, r, 1e-3)
     assert list(first.u) == [0.0, 0.0, 0.0]
     assert np.allclose(c.w[:], (paper.k_s + 1) * np.array(first.s[:]) - 1e-3 * (
-        (paper.k_s + 1) * paper.beta * np.array(first.s[:]) + paper.h * np.sign(first.s[:])), rtol=1e-14)
+        (paper.k_s + 1) * paper.beta_eta * np.array(first.s[:]) + paper.h_eta * np.sign(first.s[:])), rtol=1e-14)
     c = _init(lib, paper, cr.PD)
     for _ in range(5):
         cmd = lib.controller_step(c, y, r, 1e-3)
@@ -106,8 +106,8 @@ def test_rise_starts_bumpless_and_pd_keeps_no_state(lib, paper):
     assert np.allclose(cmd.u[:], -(paper.k_s + 1) * np.array(cmd.s[:]), rtol=1e-15)
 
 
-@pytest.mark.parametrize("field, index, value", [("alpha", 0, 0.0), ("beta", 2, -1.0), ("k_s", 1, float("nan")),
-                                                ("h", 0, -1e-9), ("K_xi", 7, float("inf"))])
+@pytest.mark.parametrize("field, index, value", [("alpha_eta", 0, 0.0), ("beta_eta", 2, -1.0), ("k_s", 1, float("nan")),
+                                                ("h_eta", 0, -1e-9), ("K_xi", 7, float("inf"))])
 def test_init_rejects_bad_gains_and_disarms_the_controller(lib, paper, field, index, value):
     gains = to_struct(TriGains, paper.gains_vector())
     getattr(gains, field)[index] = value

@@ -1,11 +1,12 @@
 """The Cortex-M4F target: a clean single-precision cross build with no double arithmetic, its size
 and stack, the processor-in-the-loop run on QEMU against the double reference, cppcheck, and the
 float controller in closed loop."""
+import re
 import subprocess
 
 import pytest
 
-from tririse.core.paths import PAPER_SCENARIO
+from tririse.core.paths import PAPER_SCENARIO, REPO
 from tririse.verify.checks import embedded, embedded_build, embedded_cases, embedded_measure
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
@@ -31,6 +32,14 @@ def cases(paper_vehicle, generated_dir):
 def test_cross_build_references_no_double_helpers(cross_object):
     assert embedded_measure.double_helpers(cross_object) == set()
     assert {"sinf", "cosf"} <= embedded_measure.undefined_symbols(cross_object)
+
+
+def test_the_readmes_list_of_called_functions_is_what_nm_finds(cross_object):
+    """The README names every function the float build references, as `nm -u` of the cross-built object lists them."""
+    text = " ".join((REPO / "README.md").read_text(encoding="utf-8").split())
+    listed = re.search(r"then the object references only (.*?): `nm -u`", text)
+    assert listed, "the README's sentence on the float build's references is gone"
+    assert set(re.findall(r"`(\w+)`", listed.group(1))) == embedded_measure.undefined_symbols(cross_object)
 
 
 def test_the_double_helper_check_can_fail(generated_dir, tmp_path):
@@ -89,7 +98,6 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
     """Every public function of the header is counted; the step's worst is over >= 1,000 inputs,
     which include saturated steps and every status the step can refuse with (after a refused init,
     init's)."""
-    import re
 
     from tririse.core.layout import STATUS_CODES
 

@@ -51,9 +51,9 @@ def _reference_probe_removed(src: str) -> str:
 
 def _gain_check_removed(src: str) -> str:
     """tri_controller_init's finiteness test of h dropped: h = +Inf passes h >= 0, and init returns TRI_OK."""
-    check = "if (!(g->h[i] >= TRI_C(0.0) && isfinite(g->h[i])))"
+    check = "if (!(g->h_eta[i] >= TRI_C(0.0) && isfinite(g->h_eta[i])))"
     assert src.count(check) == 1
-    return src.replace(check, "if (!(g->h[i] >= TRI_C(0.0)))")
+    return src.replace(check, "if (!(g->h_eta[i] >= TRI_C(0.0)))")
 
 
 #: Each planted bug, and the harness assertion (a line of fuzz_controller_step.c) that must catch it.

@@ -11,7 +11,7 @@ from tririse.core.paths import REPO
 from tririse.toolchain.build import compile_shared
 
 TESTS = ("verify/checks/test_equivalence.py", "verify/checks/test_controller.py",
-         "verify/checks/test_closed_loop.py::test_c_and_numpy_closed_loops_agree_over_a_whole_run",
+         "verify/checks/test_closed_loop_check.py::test_c_and_numpy_closed_loops_agree_over_a_whole_run",
          "sim/test_closed_loop.py::test_paper_scenario_holds_the_papers_claims")
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from tririse.toolchain.library import Library
-from tririse.verify.checks import allocation, equivalence
+from tririse.verify.checks import allocation_check, equivalence
 from tririse.verify.oracle import model
 
 DEG = np.pi / 180.0
@@ -50,7 +50,7 @@ def test_coriolis_of_a_heavy_vehicle_is_judged_by_the_terms_it_sums(lib, extreme
 def test_the_allocation_of_an_extreme_vehicle_passes(lib, extremes, name, seed):
     """tiny: every flag was wrong (gaps of 1e-15 N against a 'met' of 1e-12 N); alpha_tiny: levels 1.1e-9 ..
     1.9e-9 N m off, under 1e-9 of f_max (l + l3), where a rounding-level tie of the pitch levers chose the edge."""
-    r = allocation.run(allocation.double_allocate(lib), extremes[name], n=250, seed=seed)
+    r = allocation_check.run(allocation_check.double_allocate(lib), extremes[name], n=250, seed=seed)
     assert r.ok, r
 
 
@@ -58,7 +58,7 @@ class _Planted:
     """tri_allocate with thrusts 1e-7 low where unsaturated, or TRI_SAT_THRUST dropped, or every demand refused."""
 
     def __init__(self, lib, kind):
-        self.allocate, self.kind = allocation.double_allocate(lib), kind
+        self.allocate, self.kind = allocation_check.double_allocate(lib), kind
 
     def __call__(self, p, w, lo, hi):
         status, f, d, flags = self.allocate(p, w, lo, hi)
@@ -66,7 +66,7 @@ class _Planted:
         if self.kind == "thrust":
             f = np.where((f > f_min) & (f < f_max), f * (1 - 1e-7), f)
         if self.kind == "flag":
-            flags &= ~allocation.SATURATION["SAT_THRUST"]
+            flags &= ~allocation_check.SATURATION["SAT_THRUST"]
         return (1 if self.kind == "refuse" else status), f, d, flags
 
 
@@ -74,14 +74,14 @@ class _Planted:
                                         ("alpha_tiny", "flag")])
 def test_the_scaled_check_still_fails_a_planted_error(lib, extremes, name, kind):
     # thrusts 1e-7 low on the tiny vehicle are 1e-15 N: seen only since the oracle's TOL is per level (times f_max)
-    r = allocation.run(_Planted(lib, kind), extremes[name], n=250, seed=1)
+    r = allocation_check.run(_Planted(lib, kind), extremes[name], n=250, seed=1)
     assert not r.ok
     assert (sum(r.level_misses) if kind == "thrust" else r.flag_misses) > 0, r
 
 
 def test_a_refused_demand_is_a_counted_failure_with_the_demand(lib, paper_vehicle):
-    cases = allocation.demands(paper_vehicle, 5, 0)
+    cases = allocation_check.demands(paper_vehicle, 5, 0)
     p = cases[0][0]
     W, lo, hi = [c[1] for c in cases], [c[2] for c in cases], [c[3] for c in cases]
-    r = allocation.judge(_Planted(lib, "refuse"), p, W, lo, hi)
+    r = allocation_check.judge(_Planted(lib, "refuse"), p, W, lo, hi)
     assert not r.ok and len(r.refused) == 5 and r.refused[0] == (tuple(W[0]), lo[0], hi[0])

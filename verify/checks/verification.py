@@ -1,6 +1,6 @@
 """`tririse verify`: the generated C against the numpy oracle, in one report: every function on random
-inputs (equivalence.py), the saturating allocation against the brute-force optimum (allocation.py), and
-the paper scenario's first seconds with the C and with numpy in the loop (closed_loop.py)."""
+inputs (equivalence.py), the saturating allocation against the brute-force optimum (allocation_check.py), and
+the paper scenario's first seconds with the C and with numpy in the loop (closed_loop_check.py)."""
 from __future__ import annotations
 
 from collections.abc import Callable
@@ -12,7 +12,7 @@ from tririse.core.params import Vehicle
 from tririse.toolchain.build import strict_builds
 from tririse.toolchain.library import Library
 
-from . import allocation, closed_loop, equivalence
+from . import allocation_check, closed_loop_check, equivalence
 
 #: [s] of the paper scenario flown with the C and with numpy in the loop.
 CLOSED_LOOP_SECONDS = 2.0
@@ -28,7 +28,7 @@ class Verification:
     n: int
     seed: int
     functions: list
-    allocation: allocation.Result
+    allocation: allocation_check.Result
     closed_loop_gap: float
     closed_loop_tolerance: float
 
@@ -55,7 +55,7 @@ class Verification:
                                "worst": list(alloc.worst), "flag_misses": alloc.flag_misses,
                                "outside_limits": alloc.infeasible,
                                "refused": [{"w": list(w), "lo": lo, "hi": hi} for w, lo, hi in alloc.refused],
-                               "tolerance": allocation.TOLERANCE["double"], "ok": alloc.ok},
+                               "tolerance": allocation_check.TOLERANCE["double"], "ok": alloc.ok},
                 "closed_loop": {"seconds": CLOSED_LOOP_SECONDS, "largest_difference": self.closed_loop_gap,
                                 "tolerance": self.closed_loop_tolerance,
                                 "ok": self.closed_loop_gap <= self.closed_loop_tolerance}}
@@ -73,9 +73,9 @@ def run(generated: Path, params: Path, vehicle: Vehicle, n: int, seed: int,
     functions = equivalence.run(lib, vehicle, n=n, seed=seed,
                                 progress=lambda name, i, k: progress(f"  [{i}/{k}] {name}"))
     progress(f"the saturating allocation (tri_allocate) against the brute-force optimum, {n} infeasible demands ...")
-    alloc = allocation.run(allocation.double_allocate(lib), vehicle, n=n, seed=seed,
+    alloc = allocation_check.run(allocation_check.double_allocate(lib), vehicle, n=n, seed=seed,
                            progress=lambda done, k: (done % 2500 == 0 or done == k) and progress(f"  {done}/{k}"))
     s = load_scenario(paths.PAPER_SCENARIO)
     progress(f"closed loop, C against numpy: {s.name} scenario, first {CLOSED_LOOP_SECONDS:g} s ...")
-    gap = closed_loop.agreement(generated, s, CLOSED_LOOP_SECONDS)
-    return Verification(Path(generated), Path(params), n, seed, functions, alloc, gap, closed_loop.AGREEMENT)
+    gap = closed_loop_check.agreement(generated, s, CLOSED_LOOP_SECONDS)
+    return Verification(Path(generated), Path(params), n, seed, functions, alloc, gap, closed_loop_check.AGREEMENT)

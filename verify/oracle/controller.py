@@ -80,6 +80,12 @@ def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
     return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
 
 
+def wrap_angle(a: float) -> float:
+    """a [rad] wrapped to [-pi, pi] by the exact IEEE remainder (derive/ and the C wrap with a floor, to
+    [-pi, pi)): the oracle's one yaw wrap, of the attitude error (18) and of the filter's yaw step."""
+    return math.remainder(a, 2 * math.pi)
+
+
 def measurement_filter(gains, y_f, y, started, dt):
     """The measurement the step uses: each field's first-order low-pass (filter_hz) by backward
     Euler from the last good step's y_f, yaw through its difference wrapped to [-pi, pi); a cutoff of
@@ -88,13 +94,13 @@ def measurement_filter(gains, y_f, y, started, dt):
     cutoff = split_gains(gains)["filter_hz"]
     start, two_pi_dt = 0, 6.283185307179586 * dt
     for j, f in enumerate(STATE_FIELDS):
-        k = cutoff[j] * two_pi_dt
-        k = k / (1.0 + k)
+        blend = cutoff[j] * two_pi_dt
+        blend = blend / (1.0 + blend)
         for i in range(start, start + f.size):
             step = y[i] - y_f[i]
-            if f.name == "eta" and i == start + 2 and not -3.141592653589793 <= step < 3.141592653589793:
-                step -= 6.283185307179586 * math.floor((step + 3.141592653589793) / 6.283185307179586)
-            out[i] = y_f[i] + k * step if started and cutoff[j] != 0.0 else y[i]
+            if f.name == "eta" and i == start + 2:
+                step = wrap_angle(step)
+            out[i] = y_f[i] + blend * step if started and cutoff[j] != 0.0 else y[i]
         start += f.size
     return out
 
@@ -145,9 +151,9 @@ def attitude_error(gains, y, eta_d, eta_d_dot):
     """Eqs. (18), (30): e [rad] (yaw wrapped to [-pi, pi]) and s [rad/s]."""
     eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
     e = eta - eta_d
-    e[2] = math.remainder(e[2], 2 * math.pi)
+    e[2] = wrap_angle(e[2])
     eta_dot = np.linalg.solve(model.psi_matrix(eta), omega)
-    return e, eta_dot - eta_d_dot + split_gains(gains)["alpha"] * e
+    return e, eta_dot - eta_d_dot + split_gains(gains)["alpha_eta"] * e
 
 
 def attitude_loop(p, gains, y, s, s0, nu, T):
@@ -156,7 +162,7 @@ def attitude_loop(p, gains, y, s, s0, nu, T):
     eta, omega = np.asarray(y, float)[STATE["eta"]], np.asarray(y, float)[STATE["omega_body"]]
     gain = G["k_s"] + 1.0
     u = -gain * (s - s0) - nu
-    nu_dot = gain * G["beta"] * s + G["h"] * np.sign(s)
+    nu_dot = gain * G["beta_eta"] * s + G["h_eta"] * np.sign(s)
     P = model.psi_matrix(eta)
     eta_dot = np.linalg.solve(P, omega)
     tau = np.linalg.solve(P.T, model.mass_matrix(p, eta) @ u + model.coriolis(p, eta, eta_dot) @ eta_dot)

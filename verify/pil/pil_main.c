@@ -222,7 +222,7 @@ static void measure_cost(void) {
   p.m = -p.m;
   (void)tri_controller_init(&saved[COST_PARAMS_REFUSED], &p, &CTRL_GAINS, CTRL_LAW);
   g = CTRL_GAINS;
-  g.alpha[0] = -g.alpha[0];
+  g.alpha_eta[0] = -g.alpha_eta[0];
   (void)tri_controller_init(&saved[COST_GAINS_REFUSED], &CTRL_P, &g, CTRL_LAW);
   (void)tri_controller_init(&saved[COST_LAW_REFUSED], &CTRL_P, &CTRL_GAINS, -1);
   for (i = 0; i < COST_N_STEPS; ++i) {
