@@ -339,6 +339,26 @@ def test_an_edit_is_refused_with_its_first_differing_line_and_replaced_only_when
     assert _owned(out) == {"tricopter.c": "line 1\nf = TRI_SIN(y);\nline 3\n"}
 
 
+def test_an_edit_that_already_holds_the_new_output_is_not_refused(tmp_path):
+    # the user hand-applied the change tririse now generates: nothing of theirs is lost, so no --overwrite-edited
+    out = tmp_path / "generated"
+    writer.write_tree({"a.c": "old\n"}, out)
+    (out / "a.c").write_text("new\n")
+    with pytest.raises(OutputError, match="its sha256 is not the one tririse recorded"):
+        writer.preflight(out)  # the new output is not known yet
+    writer.write_tree({"a.c": "new\n"}, out)
+    assert _owned(out) == {"a.c": "new\n"}
+    writer.preflight(out)
+
+
+def test_an_edit_past_the_first_mib_is_named_as_such(tmp_path):
+    out, head = tmp_path / "generated", "x\n" * (1 << 20)
+    writer.write_tree({"big.c": head + "old\n"}, out)
+    (out / "big.c").write_text(head + "mine\n")
+    with pytest.raises(OutputError, match=r"big\.c: differs beyond the first MiB"):
+        writer.write_tree({"big.c": head + "new\n"}, out)
+
+
 def test_a_long_edited_line_is_shortened_in_the_message(tmp_path):
     out = tmp_path / "generated"
     writer.write_tree({"a.c": "x" * 200}, out)

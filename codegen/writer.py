@@ -36,6 +36,7 @@ Every OSError becomes an OutputError naming the path, the cause and the state it
 from __future__ import annotations
 
 import errno
+import hashlib
 import os
 import stat
 from contextlib import ExitStack
@@ -55,6 +56,9 @@ def _inspect(root: _Dir, data: dict[str, bytes] | None, keep_other_files: bool, 
     _check_lock(root)
     _check_kind(root, STAGING, "folder")
     state = _survey(root, _manifest(root), pending)
+    # an edit that already holds the new output loses nothing when replaced by it: not refused
+    refused = {n for n in state.edited
+               if data is None or n not in data or _entry_sha256(root, n) != hashlib.sha256(data[n]).hexdigest()}
     problems = []
     left_edited = {n for n in state.edited if data is not None and n not in data} if overwrite_edited else set()
     if data is not None:
@@ -63,9 +67,9 @@ def _inspect(root: _Dir, data: dict[str, bytes] | None, keep_other_files: bool, 
             more = f" (and {len(clash) - 1} more)" if len(clash) > 1 else ""
             problems.append(f"would replace {_show(clash[0])}{more}, which tririse did not write; choose another "
                             "output folder or move that file")
-    if state.edited and not overwrite_edited:
+    if refused and not overwrite_edited:
         lines = []
-        for n in sorted(state.edited):
+        for n in sorted(refused):
             if data is None:
                 lines.append(f"{_show(n)}: its sha256 is not the one tririse recorded")
             elif n in data:

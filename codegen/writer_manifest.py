@@ -154,7 +154,8 @@ def _first_difference(name: str, have: bytes, want: bytes) -> str:
     for i, (a, b) in enumerate(zip_longest(mine, new), 1):
         if a != b:
             return f"{_show(name)}:{i}: yours {_short(a)}, tririse's {_short(b)}"
-    return f"{_show(name)}: differs beyond the first MiB"
+    return f"{_show(name)}: differs beyond the first MiB" if max(len(have), len(want)) >= 1 << 20 \
+        else f"{_show(name)}: differs"
 
 
 def _blocks(name: str, blocked: set[str]) -> bool:
