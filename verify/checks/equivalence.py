@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
+from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, LAW, PARAM_FIELDS, by_field, layout_slices, params_valid
 from tririse.core.params import Vehicle
 
 from tririse.verify.oracle import model as oracle
@@ -133,9 +133,13 @@ class Sampler:
         filters = np.where(self.rng.random(4) < 0.25, 0.0, self.rng.uniform(0.5, 100, 4))
         lead = [0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.005, 0.08), self.rng.uniform(0.002, 0.02)]
         servo_lag = 0.0 if self.rng.random() < 0.5 else self.rng.uniform(0.005, 0.08)
-        return np.concatenate([K.ravel(), self.rng.uniform(1, 10, 6), self.rng.uniform(1, 40, 3),
-                               self.rng.uniform(0, 30, 3), [float(self.rng.integers(0, 2)), tilt], thrust, [observer],
-                               filters, lead, [servo_lag]])
+        alpha_beta = self.rng.uniform(1, 10, 6)
+        return np.array(by_field(GAIN_FIELDS, {
+            "K_xi": K.ravel(), "alpha_eta": alpha_beta[:3], "beta_eta": alpha_beta[3:],
+            "k_s": self.rng.uniform(1, 40, 3), "h_eta": self.rng.uniform(0, 30, 3),
+            "envelope": float(self.rng.integers(0, 2)), "tilt_max": tilt, "thrust_range": thrust,
+            "observer": observer, "filter_hz": filters, "motor_lead": lead, "servo_lag": servo_lag},
+            "the equivalence sampler's gains"), dtype=float)
 
     def reference(self):
         """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""

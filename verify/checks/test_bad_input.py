@@ -152,6 +152,7 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
     import re
 
     from tririse.verify.oracle import controller as cr
+    from tririse.verify.oracle import saturation as so
     st, sat = lib.status, lib.saturation
     header = (generated_dir / "tricopter.h").read_text()
     assert float(re.search(r"#define TRI_DT_MAX TRI_C\((\S+)\)", header).group(1)) == cr.DT_MAX
@@ -159,7 +160,7 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
     assert (cr.OK, cr.ERR_DT, cr.ERR_MEASUREMENT, cr.ERR_REFERENCE, cr.ERR_ATTITUDE, cr.ERR_THRUST, cr.ERR_NUMERIC) == (
         st["OK"], st["ERR_DT"], st["ERR_MEASUREMENT"], st["ERR_REFERENCE"], st["ERR_ATTITUDE"], st["ERR_THRUST"],
         st["ERR_NUMERIC"])
-    assert (cr.SAT_MOTOR, cr.SAT_SERVO, cr.SAT_THRUST, cr.SAT_ROLL_PITCH, cr.SAT_YAW) == (
+    assert (so.SAT_MOTOR, so.SAT_SERVO, so.SAT_THRUST, so.SAT_ROLL_PITCH, so.SAT_YAW) == (
         sat["SAT_MOTOR"], sat["SAT_SERVO"], sat["SAT_THRUST"], sat["SAT_ROLL_PITCH"], sat["SAT_YAW"])
 
 
