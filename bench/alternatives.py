@@ -10,6 +10,7 @@ from sympy.printing.c import C99CodePrinter
 
 from tririse.derive.symbols import PARAMS
 
+
 class SympyC:
     """sympy's C99 printer over sympy.cse of a spec's expressions, as `void sym_<name>(...)` taking
     the flat parameter vector and flat arrays for every input and output."""

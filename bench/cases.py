@@ -11,9 +11,9 @@ import numpy as np
 from tririse.core.layout import SATURATION, STATE
 from tririse.core.params import Vehicle
 from tririse.toolchain.tools import run_tool
+from tririse.verify.checks.equivalence import Sampler
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import OK, Controller, envelope_limits
-from tririse.verify.checks.equivalence import Sampler
 
 
 def function_inputs(vehicle: Vehicle, specs) -> dict[str, list[np.ndarray]]:
@@ -174,7 +174,6 @@ def step_inputs(generated_dir: Path) -> dict[str, np.ndarray]:
     """tri_controller_step's inputs at t = 50 s of scenarios/paper.toml's closed loop (C in the
     loop): parameters, gains, measurement and reference, as a flight computer would see them."""
     from tririse.core.paths import PAPER_SCENARIO
-
     from tririse.sim.closed_loop import Harness
     from tririse.sim.scenario import load_scenario
 

@@ -14,8 +14,8 @@ from tririse.codegen.outputs import render
 from tririse.core.params import Vehicle, load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive.symbols import PARAMS
-from tririse.verify.oracle import model as oracle
 from tririse.toolchain.tools import CompilerMissing, run_tool
+from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
 
 from .alternatives import SympyC, symforce_sources

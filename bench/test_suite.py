@@ -1,5 +1,4 @@
 """The scenario suite: it runs, judges against each case's bounds, and renders its table and figure."""
-import pytest
 
 from tririse.bench import suite
 from tririse.sim.closed_loop import Harness

@@ -10,9 +10,9 @@ import time
 from pathlib import Path
 
 import tririse
+from tririse.codegen.writer_manifest import OutputError
 from tririse.core import paths
 from tririse.core.layout import LAW_NAMES
-from tririse.codegen.writer_manifest import OutputError
 from tririse.core.params import InputError
 
 from . import bench_commands, check_commands, codegen_commands, flight_commands

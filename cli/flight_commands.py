@@ -18,8 +18,7 @@ def _warn_gains(s) -> None:
 
 
 def simulate(args) -> int:
-    from tririse.sim import metrics
-    from tririse.sim import simulate
+    from tririse.sim import metrics, simulate
     from tririse.sim.scenario import LAWS, load_scenario
 
     s = load_scenario(args.scenario)
@@ -92,8 +91,7 @@ def montecarlo(args) -> int:
 
 def _replay(args, s, how) -> int:
     """One run of a campaign, with the figures of `simulate`."""
-    from tririse.sim import montecarlo
-    from tririse.sim import simulate
+    from tririse.sim import montecarlo, simulate
 
     one = montecarlo.perturbed(s, args.seed, args.run, how)
     say(f"run {args.run} of campaign seed {args.seed}: plant m = {one.plant.m:.4g} kg, J = "

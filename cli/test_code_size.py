@@ -5,7 +5,8 @@ last line, docstring included, and a nested function counts on its own as well a
 import ast
 import tomllib
 
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tririse.core.paths import REPO
 

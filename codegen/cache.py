@@ -27,9 +27,9 @@ from pathlib import Path
 
 from tririse.core.files import Unreadable, read_regular
 
+from .outputs import FunctionStats, Generation, inputs_hash, outputs
 from .writer_manifest import OutputError, check_name
 from .writer_report import write_file
-from .outputs import FunctionStats, Generation, inputs_hash, outputs
 
 SCHEMA = 1
 

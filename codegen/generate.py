@@ -15,17 +15,38 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, GAIN_RULES,
-                                 LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
-                                 PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
-                                 GAIN_SIZES, by_field, layout_size)
 from tririse.core.allocation_entries import REDUCED_ROWS
+from tririse.core.layout import (
+    ALLOCATION_ROUNDING,
+    COMMAND_FIELDS,
+    DT_MAX,
+    GAIN_DEFAULTS,
+    GAIN_FIELDS,
+    GAIN_RELATIONS,
+    GAIN_RULES,
+    GAIN_SIZES,
+    LAW_CODES,
+    MAGNITUDE_MAX,
+    MAGNITUDE_MIN,
+    PAPER_OFF,
+    PARAM_FIELDS,
+    PARAM_RELATIONS,
+    PARAM_RULES,
+    PITCH_LIMIT_DEG,
+    REFERENCE_FIELDS,
+    SATURATION_BITS,
+    STATE_FIELDS,
+    STATUS_CODES,
+    UPDATE_FIELDS,
+    by_field,
+    layout_size,
+)
 from tririse.core.params import Vehicle
 from tririse.derive import allocation, errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 
-from .backend import BACKENDS, C, Backend
+from .backend import BACKENDS, Backend, C
 from .c_printer import MATH_FUNCTIONS, Port, c_condition
 from .nonfinite import inputs_to_test, outputs_to_test
 from .outputs import TEMPLATE_DIR, FunctionStats, Generation, environment, inputs_hash, outputs

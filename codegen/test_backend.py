@@ -6,7 +6,7 @@ import dataclasses
 import pytest
 
 from tririse.codegen import backend
-from tririse.codegen.backend import BACKENDS, C, CPP
+from tririse.codegen.backend import BACKENDS, CPP, C
 from tririse.codegen.generate import all_functions, generate, input_hash
 from tririse.codegen.outputs import outputs
 

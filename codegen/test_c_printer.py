@@ -102,7 +102,8 @@ def test_printed_conditions_decide_as_the_evaluator(condition_program):
     import struct
     import subprocess
 
-    from hypothesis import given, settings, strategies as st
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
 
     from tririse.core.expr import evaluate
     from tririse.core.layout import layout_slices

@@ -3,10 +3,9 @@ import subprocess
 import sys
 
 from conftest import installed_layout
-
-from tririse.core import paths
-from tririse.codegen.writer import write_tree
 from tririse.codegen.drift import check
+from tririse.codegen.writer import write_tree
+from tririse.core import paths
 
 
 def test_committed_generated_folder_is_up_to_date(paper_vehicle):

@@ -7,7 +7,7 @@ from tririse.codegen.outputs import outputs
 
 
 def test_every_file_carries_the_banner(generated):
-    from tririse.codegen.backend import C, CPP
+    from tririse.codegen.backend import CPP, C
 
     assert set(generated.files) == set(outputs())
     for name, text in generated.files.items():

@@ -9,7 +9,8 @@ import shutil
 import stat
 import tempfile
 
-from hypothesis import event, given, settings, strategies as st
+from hypothesis import event, given, settings
+from hypothesis import strategies as st
 
 from tririse.codegen import writer
 from tririse.codegen.writer_lock import LOCK_MARKER

@@ -44,10 +44,25 @@ from pathlib import Path
 
 from .writer_fs import _ancestors, _Dir, _entry_kind, _entry_sha256, _open_root, _parent
 from .writer_lock import _check_lock, _locked
-from .writer_manifest import (LOCK, MANIFEST, STAGING, OutputError, _blocks, _check_kind, _encode,
-                              _first_difference, _listing, _manifest, _read_manifest, _show, _State, _survey,
-                              check_name)
+from .writer_manifest import (
+    LOCK,
+    MANIFEST,
+    STAGING,
+    OutputError,
+    _blocks,
+    _check_kind,
+    _encode,
+    _first_difference,
+    _listing,
+    _manifest,
+    _read_manifest,
+    _show,
+    _State,
+    _survey,
+    check_name,
+)
 from .writer_staging import _clear_staging, _Plan, _stage, _survey_staging
+
 
 def _inspect(root: _Dir, data: dict[str, bytes] | None, keep_other_files: bool, overwrite_edited: bool,
              pending: dict[str, str]) -> _State:

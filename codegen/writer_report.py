@@ -8,7 +8,8 @@ import os
 from pathlib import Path
 
 from .writer_fs import _Dir
-from .writer_manifest import MANIFEST_MAX_BYTES, STAGING, OutputError, _encode, _manifest, _RESERVED
+from .writer_manifest import _RESERVED, MANIFEST_MAX_BYTES, STAGING, OutputError, _encode, _manifest
+
 
 def _replace_file(parent: _Dir, name: str, data: bytes) -> None:
     """Put ``data`` at ``name`` in ``parent`` atomically: a sibling temporary, then a rename."""

@@ -7,8 +7,21 @@ import json
 from dataclasses import dataclass
 
 from .writer_fs import _ancestors, _Dir, _entry_kind, _parent, _same_file
-from .writer_manifest import (MANIFEST, MANIFEST_MAX_BYTES, PLAN, STAGING, OutputError, _check_kind, _is_sha,
-                              _listing, _manifest_text, _read_manifest, _sha256, _walk, check_name)
+from .writer_manifest import (
+    MANIFEST,
+    MANIFEST_MAX_BYTES,
+    PLAN,
+    STAGING,
+    OutputError,
+    _check_kind,
+    _is_sha,
+    _listing,
+    _manifest_text,
+    _read_manifest,
+    _sha256,
+    _walk,
+    check_name,
+)
 
 _PLAN_HEAD = b"tririse staging plan\n"
 

@@ -13,8 +13,16 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from tririse.core.files import MAX_TOML_NESTING, Unreadable, read_regular, toml_nesting, tree_depth
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, POSITIVE, \
-    Relation, by_field, first_violation
+from tririse.core.layout import (
+    MAGNITUDE_MAX,
+    MAGNITUDE_MIN,
+    PARAM_FIELDS,
+    PARAM_RANGES,
+    POSITIVE,
+    Relation,
+    by_field,
+    first_violation,
+)
 
 
 class InputError(ValueError):

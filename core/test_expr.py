@@ -1,7 +1,8 @@
 import math
 
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tririse.core.expr import Fields, Var, all_of, any_of, cos, eq, evaluate, isfinite, sin, variables
 from tririse.core.layout import Field

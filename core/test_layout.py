@@ -1,7 +1,16 @@
 import pytest
 
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, PARAM_RELATIONS, Field, LayoutError, by_field,
-                                 first_violation, layout_size, param_in_range)
+from tririse.core.layout import (
+    GAIN_DEFAULTS,
+    GAIN_FIELDS,
+    PARAM_RELATIONS,
+    Field,
+    LayoutError,
+    by_field,
+    first_violation,
+    layout_size,
+    param_in_range,
+)
 
 FIELDS = (Field("K", 2, "1/s", ""), Field("t", 1, "s", ""), Field("spare", 1, "-", ""))
 

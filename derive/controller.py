@@ -11,10 +11,10 @@ from __future__ import annotations
 import sympy as sp
 
 from tririse.core import layout
+
 from . import allocation, attitude_loop, envelope, observer, ports, position_loop
 from . import symbols as sym
 from .model import FunctionSpec
-
 
 
 def gains() -> ports.Port:

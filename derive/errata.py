@@ -13,6 +13,7 @@ from functools import cache
 import sympy as sp
 
 from tririse.core import layout
+
 from . import allocation, attitude_loop, dynamics, paper, position_loop, rotations
 from . import symbols as sym
 from .trig import matrix_is_identically_zero

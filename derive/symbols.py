@@ -10,7 +10,6 @@ import sympy as sp
 
 from tririse.core.layout import PARAM_FIELDS, STATE_FIELDS, by_field
 
-
 # --- Symbols -------------------------------------------------------------------------------
 m, g = sp.symbols("m g", positive=True)
 Jxx, Jyy, Jzz = sp.symbols("J_xx J_yy J_zz", positive=True)

@@ -6,9 +6,9 @@ import sympy as sp
 
 from tririse.core import allocation_entries as entries
 from tririse.core.params import load_vehicle
+from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive import allocation as a
 from tririse.derive import symbols as sym
-from tririse.core.paths import DEFAULT_PARAMS
 
 PAPER = dict(zip(sym.PARAMS, load_vehicle(DEFAULT_PARAMS).vector()))
 

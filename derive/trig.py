@@ -14,7 +14,6 @@ from collections.abc import Iterable
 
 import sympy as sp
 
-
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.sec, sp.csc, sp.cot)
 
 

@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_slices
-
 from tririse.toolchain.build import compile_object
 from tririse.toolchain.cstruct import Member, from_dataclass, header, structure
 from tririse.toolchain.library import Library, header_enum, public_functions
@@ -97,7 +96,7 @@ class Run:
     init_status: int = 0
     saturation: np.ndarray | None = None  # (n,) enum tri_saturation bits of each step
     servo: np.ndarray | None = None  # (n,) the servo's angle [rad] at the end of each step (the plant's)
-    summary: "Summary | None" = None  # sim_harness.c's, of the steps flown (None from the numpy loop)
+    summary: Summary | None = None  # sim_harness.c's, of the steps flown (None from the numpy loop)
 
     @property
     def status(self) -> int:
@@ -113,7 +112,7 @@ class Run:
     def field(self, name: str) -> np.ndarray:
         return self.command[:, COMMAND[name]]
 
-    def largest_difference(self, other: "Run") -> float:
+    def largest_difference(self, other: Run) -> float:
         """max |self - other| over every state, command and servo sample (compared with AGREEMENT);
         inf when the runs did not fly the same steps or their statuses or saturation bits differ."""
         if (self.x.shape != other.x.shape or not np.array_equal(self.statuses, other.statuses)

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import short
 from tririse.core.layout import N_STATE, STATE
+from tririse.core.params import short
 
 from .fields import ScenarioError, count, number, optional_table, vector
 

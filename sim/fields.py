@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core import params
-from tririse.core.params import ConfigError, short
 from tririse.core.layout import MAGNITUDE_MAX
+from tririse.core.params import ConfigError, short
 
 
 class ScenarioError(ConfigError):

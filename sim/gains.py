@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import file_key, file_value, short
 from tririse.core.layout import GAIN_DEFAULTS, GAIN_SIZES, LAW_NAMES, gain_violation
+from tririse.core.params import file_key, file_value, short
 
 from .fields import ScenarioError, get_table, number, vector
 

@@ -33,8 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import InputError
 from tririse.core.layout import STATE
+from tririse.core.params import InputError
 
 from .closed_loop import Harness
 from .disturbances import Sine

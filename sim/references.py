@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from tririse.core.params import short
 from tririse.core.layout import REFERENCE_FIELDS, layout_size
+from tririse.core.params import short
 
 from .fields import ScenarioError, number, vector
 

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.files import MAX_FROM_CHAIN
-from tririse.core.params import Vehicle, read_toml, short, vehicle_from_table, vehicle_table
 from tririse.core.layout import GAIN_FIELDS, LAW_NAMES, PAPER_OFF
+from tririse.core.params import Vehicle, read_toml, short, vehicle_from_table, vehicle_table
 
 from .disturbances import AXES, Force, Sine, Step, disturbance, load_disturbances, load_forces
 from .effects import Effects, Noise, load_effects, load_noise
@@ -74,7 +74,7 @@ class Scenario:
                  "k_s": self.k_s, "h_eta": self.h_eta, **self.extensions}
         return np.concatenate([parts[f.name] for f in GAIN_FIELDS])
 
-    def with_law(self, law: int) -> "Scenario":
+    def with_law(self, law: int) -> Scenario:
         return replace(self, law=law)
 
     def flown_extensions(self) -> dict:

@@ -8,8 +8,8 @@ import pytest
 
 from tririse.core.layout import LAW
 from tririse.core.paths import REPO
-from tririse.sim.margins import open_loop, phase_margin
 from tririse.sim.effects import Effects
+from tririse.sim.margins import open_loop, phase_margin
 from tririse.sim.scenario import load_scenario
 
 

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from tririse.core.layout import LAW
-
 from tririse.core.paths import REPO
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness

@@ -165,7 +165,7 @@ class Library:
         self.lib.tri_params_default(ctypes.byref(p))
         return p
 
-    def gains_default(self) -> "TriGains":
+    def gains_default(self) -> TriGains:
         g = TriGains()
         self.lib.tri_gains_default(ctypes.byref(g))
         return g

@@ -3,13 +3,13 @@ writes every member by name is read back by name, and a C declaration that stray
 does not compile."""
 import ctypes
 
-from hypothesis import given, settings, strategies as st
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tririse.toolchain.build import STRICT_FLAGS
 from tririse.toolchain.cstruct import Member, declaration, header, structure
 from tririse.toolchain.tools import ToolFailed, run_tool
-
-import pytest
 
 SCALARS = (ctypes.c_double, ctypes.c_int, ctypes.c_long)
 NAMES = st.lists(st.from_regex(r"[a-z][a-z0-9_]{0,8}", fullmatch=True), min_size=1, max_size=6, unique=True)

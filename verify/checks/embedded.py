@@ -13,16 +13,34 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.params import Vehicle
-
-from tririse.verify.checks.embedded_build import build_host, build_plugin, build_target, cross_compile
-from tririse.verify.checks.embedded_cases import CONTROLLERS, make_cases
-from tririse.verify.checks.embedded_measure import (REFILL_CYCLES, Call, PilResult, cppcheck, double_helpers, parse,
-                                                    parse_cost, run_host, run_qemu, section_sizes, static_stack,
-                                                    undefined_symbols)
-# what the report of `tririse embedded` quotes besides this module's report
-from tririse.verify.checks.embedded_build import CROSS_FLAGS  # noqa: F401
-from tririse.verify.checks.embedded_measure import TOLERANCE, measured_functions  # noqa: F401
 from tririse.sim.scenario import Scenario
+
+# CROSS_FLAGS, TOLERANCE and measured_functions are unused here (noqa: F401): the report of `tririse embedded`
+# (cli) quotes them from this module
+from tririse.verify.checks.embedded_build import (
+    CROSS_FLAGS,  # noqa: F401
+    build_host,
+    build_plugin,
+    build_target,
+    cross_compile,
+)
+from tririse.verify.checks.embedded_cases import CONTROLLERS, make_cases
+from tririse.verify.checks.embedded_measure import (
+    REFILL_CYCLES,
+    TOLERANCE,  # noqa: F401
+    Call,
+    PilResult,
+    cppcheck,
+    double_helpers,
+    measured_functions,  # noqa: F401
+    parse,
+    parse_cost,
+    run_host,
+    run_qemu,
+    section_sizes,
+    static_stack,
+    undefined_symbols,
+)
 
 #: The clock the table's times are for (an STM32F4's 168 MHz).
 CLOCK_MHZ = 168.0

@@ -9,14 +9,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from tririse.codegen.outputs import render
-from tririse.core.params import Vehicle
 from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS
-
-from tririse.verify.oracle import model as oracle
-from tririse.verify.oracle.controller import Controller
+from tririse.core.params import Vehicle
+from tririse.sim.scenario import Scenario
 from tririse.verify.checks.embedded_build import PIL_DIR
 from tririse.verify.checks.equivalence import Sampler
-from tririse.sim.scenario import Scenario
+from tririse.verify.oracle import model as oracle
+from tririse.verify.oracle.controller import Controller
 
 #: The step's controllers in the cost measurement, in pil_main.c's order (rendered as COST_<NAME>):
 #: the scenario's law and the paper's (the one law that can refuse a thrust), each having flown a few

@@ -43,9 +43,8 @@ import numpy as np
 
 from tririse.core.layout import COMMAND_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
 from tririse.core.params import Vehicle
-
-from tririse.verify.oracle import model as oracle
 from tririse.toolchain.library import Library, TriGains, from_struct, params_struct, to_struct
+from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
 
 TOLERANCE = 1e-12

@@ -16,9 +16,17 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, PAPER_OFF, PARAM_FIELDS, REFERENCE_FIELDS,
-                                 STATE_FIELDS, layout_size, layout_slices)
-
+from tririse.core.layout import (
+    GAIN_DEFAULTS,
+    GAIN_FIELDS,
+    LAW_NAMES,
+    PAPER_OFF,
+    PARAM_FIELDS,
+    REFERENCE_FIELDS,
+    STATE_FIELDS,
+    layout_size,
+    layout_slices,
+)
 from tririse.toolchain.tools import run_tool
 
 # verify/fuzz, resolved: --merge adds to the checkout's corpus, not to the links of a strict editable install

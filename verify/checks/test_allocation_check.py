@@ -7,7 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, Phase, assume, given, settings
+from hypothesis import strategies as st
 
 from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
-from tririse.verify.oracle import model as oracle
+from tririse.sim.closed_loop import COMMAND
+from tririse.sim.closed_loop import FlatController as Target
 from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
-from tririse.sim.closed_loop import COMMAND, FlatController as Target
+from tririse.verify.oracle import model as oracle
 
 HUGE = {"double": 1e300, "float": 3e38}
 KINDS = ("nan", "+inf", "-inf", "huge")

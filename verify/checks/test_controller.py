@@ -4,14 +4,14 @@ import ctypes
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, Phase, assume, given, settings
+from hypothesis import strategies as st
 
 from tririse.core.layout import GAIN_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
-
+from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
+from tririse.verify.checks import equivalence
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import saturation
-from tririse.verify.checks import equivalence
-from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
 
 
 @pytest.fixture(scope="module")

@@ -7,11 +7,11 @@ import subprocess
 import pytest
 
 from tririse.core.paths import PAPER_SCENARIO, REPO
-from tririse.verify.checks import embedded, embedded_build, embedded_cases, embedded_measure
 from tririse.sim import metrics
 from tririse.sim.closed_loop import Harness
 from tririse.sim.scenario import load_scenario
 from tririse.toolchain.tools import ToolFailed
+from tririse.verify.checks import embedded, embedded_build, embedded_cases, embedded_measure
 
 #: Budgets for the library on the Cortex-M4F (-O2): flash, static RAM, and stack of one call (flash: the
 #: exact saturating allocation of issue 15 took the library from 13.2 to 16.7 KB).

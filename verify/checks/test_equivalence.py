@@ -3,9 +3,9 @@ import ctypes
 import numpy as np
 import pytest
 
+from tririse.toolchain.library import Library, from_struct, params_struct
 from tririse.verify.checks import equivalence
 from tririse.verify.oracle import model as reference
-from tririse.toolchain.library import Library, from_struct, params_struct
 
 
 @pytest.fixture(scope="module")

@@ -2,16 +2,15 @@
 within the actuator limits, the priority is roll and pitch, then thrust, then yaw, the flags say
 what was given up, the servo slew is limited, and the RISE integrator does not wind up."""
 import math
-
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
+from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle import saturation
-from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.toolchain.library import Library, params_struct
