@@ -22,7 +22,7 @@ class SympyC:
         names = {}
         for k, sym in enumerate(PARAMS):
             names[sym] = sp.Symbol(f"p[{k}]")
-        for arg, mat in zip(spec.inputs, spec.input_symbols):
+        for arg, mat in zip(spec.inputs, spec.input_symbols, strict=True):
             for i, sym in enumerate(mat):
                 names[sym] = sp.Symbol(f"{arg.name}[{i}]")
         lines, counter = [], [0]
@@ -37,14 +37,14 @@ class SympyC:
 
         for k, (symbols, values) in enumerate(spec.bindings):
             reduced = emit(list(values))
-            for i, (sym, e) in enumerate(zip(symbols, reduced)):
+            for i, (sym, e) in enumerate(zip(symbols, reduced, strict=True)):
                 var = sp.Symbol(f"b{k}_{i}")
                 lines.append(f"  const double {var} = {self.printer.doprint(e)};")
                 names[sym] = var
         flat = [e for mat in spec.output_exprs for e in mat]
         reduced = emit(flat)
         i = 0
-        for arg, mat in zip(spec.outputs, spec.output_exprs):
+        for arg, mat in zip(spec.outputs, spec.output_exprs, strict=True):
             for j in range(len(mat)):
                 lines.append(f"  {arg.name}[{j}] = {self.printer.doprint(reduced[i])};")
                 i += 1
@@ -73,14 +73,14 @@ def symforce_sources(specs, build_dir: Path) -> tuple[str, dict[str, int]]:
     for spec in specs:
         if spec.name not in SYMFORCE_COMPARED:
             continue
-        args = [("p", sp.Matrix(PARAMS))] + [(a.name, m) for a, m in zip(spec.inputs, spec.input_symbols)]
+        args = [("p", sp.Matrix(PARAMS))] + [(a.name, m) for a, m in zip(spec.inputs, spec.input_symbols, strict=True)]
         inputs, rename = Values(), {}
         for name, mat in args:
             fresh = [sf.Symbol(f"{name}{i}") for i in range(len(mat))]
             inputs[name] = sf.Matrix(len(mat), 1, fresh)
-            rename.update(dict(zip(mat, fresh)))
+            rename.update(dict(zip(mat, fresh, strict=True)))
         outputs = Values()
-        for a, e in zip(spec.outputs, spec.output_exprs):
+        for a, e in zip(spec.outputs, spec.output_exprs, strict=True):
             outputs[a.name] = sf.Matrix(len(e), 1, [x.xreplace(rename) for x in e])
         cg = codegen.Codegen(inputs=inputs, outputs=outputs, config=codegen.CppConfig(), name=f"sf_{spec.name}_impl")
         data = cg.generate_function(output_dir=build_dir / "symforce", skip_directory_nesting=True)

@@ -41,12 +41,12 @@ def _driver(specs, inputs, sympy_c: str, symforce_names=(), step=None) -> str:
         ins = [f"in_{spec.name}_{a.name}" for a in spec.inputs]
         outs = [f"out_{spec.name}_{a.name}" for a in spec.outputs]
         c_args = ["&P"]
-        for a, name in zip(spec.inputs, ins):
+        for a, name in zip(spec.inputs, ins, strict=True):
             c_args.append(f"({a.struct} *){name}" if a.struct else (f"{name}[0]" if a.scalar else name))
-        c_args += [f"&{name}_s" if a.struct else name for a, name in zip(spec.outputs, outs)]
+        c_args += [f"&{name}_s" if a.struct else name for a, name in zip(spec.outputs, outs, strict=True)]
         functions.append({
             "name": spec.name, "outputs": spec.outputs, "first_out": outs[0],
-            "input_arrays": [_c_array(name, val) for name, val in zip(ins, inputs[spec.name])],
+            "input_arrays": [_c_array(name, val) for name, val in zip(ins, inputs[spec.name], strict=True)],
             "perturb": f"{ins[0]}[0] += 1e-12;" if ins else "", "c_args": ", ".join(c_args),
             "flat_args": ", ".join(ins + outs), "symforce": spec.name in symforce_names,
             "sf_params": ", ".join(["const double *p", *(f"const double *{a.name}" for a in spec.inputs),

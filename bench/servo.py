@@ -45,7 +45,8 @@ def _variant(base, lag: float, model: float):
 
 def _label(lag: float, model: float) -> str:
     servo = "ideal servo" if lag == 0 else f"{1e3 * lag:.0f} ms servo"
-    return servo + (", unaware" if model == 0 else (", aware" if model == lag else f", modelled as {1e3 * model:.0f} ms"))
+    return servo + (", unaware" if model == 0 else
+                    (", aware" if model == lag else f", modelled as {1e3 * model:.0f} ms"))
 
 
 def _figures_of(s, run) -> dict:
@@ -92,7 +93,8 @@ def table(result: dict) -> str:
         model = "0 (unaware)" if m["model_lag_s"] == 0 else f"{1e3 * m['model_lag_s']:.0f}" + (
             " (aware)" if m["model_lag_s"] == m["servo_lag_s"] else "")
         lines.append(f"| {1e3 * m['servo_lag_s']:.0f} | {model} | {_cell(m['roll_peak_deg'])} | "
-                     f"{_cell(m['pitch_peak_deg'])} | {_cell(m['yaw_peak_deg'])} | {_cell(m['height_peak_cm'], '.2f')} | "
+                     f"{_cell(m['pitch_peak_deg'])} | {_cell(m['yaw_peak_deg'])} | "
+                     f"{_cell(m['height_peak_cm'], '.2f')} | "
                      f"{_cell(m['saturated_fraction'] and 100 * m['saturated_fraction'], '.2f')} | {flown} |")
     return "\n".join(lines) + "\n"
 
@@ -101,6 +103,7 @@ def outputs(result: dict, traces: dict) -> dict[str, str | bytes]:
     """servo.json, servo.md and the figure servo.png (codegen.writer writes them)."""
     return {"servo.json": json.dumps(result, indent=1) + "\n",
             "servo.md": "# The servo-aware allocation\n\n" + table(result),
-            "servo.png": plots.servo_comparison(traces, (FROM_S, FIGURE_UNTIL_S), f"90 deg heading turn, true attitude error "
+            "servo.png": plots.servo_comparison(traces, (FROM_S, FIGURE_UNTIL_S),
+                                                f"90 deg heading turn, true attitude error "
                                                 f"({1e3 * FIGURE_LAG_S:.0f} ms servo at "
                                                 f"{result['servo_rate_deg_s']:.0f} deg/s)")}

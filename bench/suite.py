@@ -124,7 +124,8 @@ def table(result: dict) -> str:
             f"{_cell(m['saturated_fraction'] and 100 * m['saturated_fraction'], '.2f')} | "
             f"{_cell(m['linear_margins']['roll']['phase_margin_deg'], '.1f')} | "
             + ("met" if not row["misses"] else "**missed**: " + "; ".join(row["misses"])) + " |")
-    lines += ["", "| case | " + " | ".join(f"{law.upper()} after 5 s / peak [°], refused steps" for law in result["laws"])
+    lines += ["", "| case | "
+              + " | ".join(f"{law.upper()} after 5 s / peak [°], refused steps" for law in result["laws"])
               + " |", "|---|" + "---|" * len(result["laws"])]
     for row in result["cases"]:
         cells = []

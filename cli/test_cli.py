@@ -29,7 +29,7 @@ def test_other_parameters_change_only_the_defaults(tmp_path):
     assert main(["generate", "--out", str(a)]) == 0
     assert main(["generate", "--params", str(heavy), "--out", str(b)]) == 0
     lines_a, lines_b = (a / "tricopter.c").read_text().splitlines(), (b / "tricopter.c").read_text().splitlines()
-    changed = [(x, y) for x, y in zip(lines_a, lines_b) if x != y]
+    changed = [(x, y) for x, y in zip(lines_a, lines_b, strict=True) if x != y]
     assert [y for _, y in changed if "Input hash" not in y] == ["  p->m = TRI_C(0.75);"]
 
 

@@ -253,7 +253,8 @@ ROWS = [
      r"field 'from' = 's.toml' builds on itself"),
     ("scenario builds on a number", _text("from = 5\n"), SIMULATE,
      r"field 'from' must be the path of the scenario it builds on, got 5"),
-    ("scenario builds on a missing file", _text('from = "nowhere.toml"\n'), SIMULATE, r"field 'from': .*nowhere.toml: no such file"),
+    ("scenario builds on a missing file", _text('from = "nowhere.toml"\n'), SIMULATE,
+     r"field 'from': .*nowhere.toml: no such file"),
     ("montecarlo no address", _scenario("", ""), ["montecarlo", "{f}", "-n", "2", "--out", "{o}",
                                                   "--scheduler", "notanaddress"],
      r"--scheduler 'notanaddress': not a Dask scheduler address"),
@@ -261,7 +262,8 @@ ROWS = [
      r"--spread 5: the relative perturbation must lie in \[0, 1\)"),
     ("suite over user files", _user_files, ["suite", "--out", "{o}"], r"holds files tririse did not write"),
     ("servo over user files", _user_files, ["servo", "--out", "{o}"], r"holds files tririse did not write"),
-    ("verify without generated C", _folder, ["verify", "--generated", "{f}"], r"no generated C \(tricopter.h, tricopter.c"),
+    ("verify without generated C", _folder, ["verify", "--generated", "{f}"],
+     r"no generated C \(tricopter.h, tricopter.c"),
     ("generate over user files", _user_files,
      ["generate", "--out", "{o}"], r"holds files tririse did not write \(NOTES.md\)"),
 ]
@@ -297,7 +299,8 @@ def test_a_scheduler_that_does_not_answer_is_named_quickly(tmp_path, capsys, mon
     monkeypatch.setattr(montecarlo, "CONNECT_TIMEOUT_S", 1.0)
     f = tmp_path / "s.toml"
     f.write_text(SCENARIO)
-    assert main(["montecarlo", str(f), "-n", "2", "--out", str(tmp_path / "o"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert main(["montecarlo", str(f), "-n", "2", "--out", str(tmp_path / "o"),
+                 "--scheduler", "tcp://127.0.0.1:1"]) == 2
     assert "--scheduler tcp://127.0.0.1:1: no Dask scheduler answered within 1 s" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
 
@@ -360,7 +363,8 @@ def test_a_folder_of_user_files_is_refused_before_the_work(tmp_path, capsys, mon
     """--out holding a user's file is refused before the harness is built or anything flies."""
     from tririse.sim import closed_loop
 
-    monkeypatch.setattr(closed_loop, "Harness", lambda *a, **k: pytest.fail("the work started before --out was checked"))
+    monkeypatch.setattr(closed_loop, "Harness",
+                        lambda *a, **k: pytest.fail("the work started before --out was checked"))
     _user_files(tmp_path)
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
     assert "holds files tririse did not write (NOTES.md)" in capsys.readouterr().err
@@ -384,8 +388,8 @@ def test_ctrl_c_of_a_running_command_exits_130_at_once(tmp_path, generated_dir):
     import time
 
     proc = subprocess.Popen([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO), "--out",
-                             str(tmp_path / "o"), "--generated", str(generated_dir)], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
-                            cwd=tmp_path)
+                             str(tmp_path / "o"), "--generated", str(generated_dir)],
+                            stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=tmp_path)
     time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
     err = proc.communicate(timeout=20)[1]
@@ -440,7 +444,8 @@ def test_a_json_report_never_replaces_a_device_a_fifo_or_a_symlink(tmp_path, cap
     assert main(["check", "--generated", str(tmp_path / "nowhere"), "--json", str(target)]) == 2
     err = capsys.readouterr().err
     assert "report.json: is a " in err and "not a regular file" in err, err
-    assert (target.is_fifo() if kind == "fifo" else target.is_symlink() and (tmp_path / "mine.json").read_text() == "mine")
+    assert (target.is_fifo() if kind == "fifo"
+            else target.is_symlink() and (tmp_path / "mine.json").read_text() == "mine")
 
 
 @pytest.mark.parametrize("how", ["truncated C", "a file size limit"])
@@ -460,11 +465,13 @@ def test_c_that_does_not_compile_exits_2_with_the_compilers_words(tmp_path, gene
         def limit():
             resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))
         prefix = [limit]
-    proc = subprocess.run([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO), "--out", str(tmp_path / "o"),
-                           "--generated", str(gen)], capture_output=True, text=True, cwd=tmp_path, timeout=120,
+    proc = subprocess.run([sys.executable, "-m", "tririse", "simulate", str(PAPER_SCENARIO),
+                           "--out", str(tmp_path / "o"), "--generated", str(gen)],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=120,
                           preexec_fn=prefix[0] if prefix else None)
     assert proc.returncode == 2, proc.stderr
-    assert "failed:" in proc.stderr and "does not compile as it stands" in proc.stderr and "Traceback" not in proc.stderr
+    assert "failed:" in proc.stderr and "does not compile as it stands" in proc.stderr
+    assert "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
 
 
@@ -492,7 +499,8 @@ def test_a_bug_is_reported_as_an_internal_error_with_exit_1(tmp_path, capsys, mo
     monkeypatch.setattr(scenario, "load_scenario", lambda path: {}["no such key"])
     assert main(["simulate", str(PAPER_SCENARIO), "--out", str(tmp_path / "o")]) == 1
     err = capsys.readouterr().err
-    assert err.startswith("tririse: internal error (a bug in tririse, not in the input): KeyError") and "Traceback" in err
+    assert err.startswith("tririse: internal error (a bug in tririse, not in the input): KeyError")
+    assert "Traceback" in err
 
 
 @pytest.mark.parametrize("argv, error", [

@@ -76,7 +76,8 @@ PARAM_DOCS = st.one_of(
 _FIELDS = {
     "simulation": ["duration_s", "controller_rate_hz", "plant_substeps", "log_rate_hz"],
     "plant": [*_VEHICLE_KEYS, "from"], "controller": [*_VEHICLE_KEYS, "from"],
-    "gains": ["law", "position_poles", "K_xi", "alpha_eta", "beta_eta", "k_s", "h_eta", *map(file_key, gains.EXTENSION_GAINS)],
+    "gains": ["law", "position_poles", "K_xi", "alpha_eta", "beta_eta", "k_s", "h_eta",
+              *map(file_key, gains.EXTENSION_GAINS)],
     "initial": ["xi_m", "xi_dot_m_s", "eta_deg", "omega_body_deg_s"],
     "reference": ["kind", "psi_deg", *{f for fields in references.REFERENCE_SCHEMA.values() for f in fields}],
     "actuators": ["motor_time_constant_s", "motor_time_constant_down_s", "servo_rate_deg_s", "servo_time_constant_s"],

@@ -97,7 +97,8 @@ def test_every_command_works_from_the_wheel_outside_the_checkout(installed, down
     tririse = str(venv_bin / "tririse")
     run = lambda *args, **kw: _run([tririse, *args], cwd=downstream, env=env, **kw)  # noqa: E731
     assert run("--version").stdout.strip() == "tririse 0.1.0"
-    assert _run([str(venv_bin / "python"), "-m", "tririse", "--version"], downstream, env).stdout.strip() == "tririse 0.1.0"
+    version = _run([str(venv_bin / "python"), "-m", "tririse", "--version"], downstream, env).stdout
+    assert version.strip() == "tririse 0.1.0"
     run("generate")  # the paper's vehicle, into ./generated
     run("check")
     run("generate", "--params", "params/vehicle.toml", "--out", "firmware/tricopter")
@@ -121,7 +122,8 @@ def test_the_documented_downstream_ci_job_passes_and_fails_when_it_should(instal
     """Runs the tririse steps of examples/downstream/ci.yml in a downstream repository."""
     _, _, env, _ = installed
     job = yaml.safe_load((REPO / "examples" / "downstream" / "ci.yml").read_text())
-    steps = [s["run"] for s in next(iter(job["jobs"].values()))["steps"] if "run" in s and s["run"].startswith("tririse")]
+    steps = [s["run"] for s in next(iter(job["jobs"].values()))["steps"]
+             if "run" in s and s["run"].startswith("tririse")]
     assert len(steps) == 2
     shell = lambda cmd: subprocess.run(cmd, shell=True, cwd=downstream, env=env, capture_output=True, text=True)  # noqa
     assert shell("tririse generate --params params/vehicle.toml --out firmware/tricopter").returncode == 0
@@ -138,8 +140,8 @@ def test_the_documented_downstream_ci_job_passes_and_fails_when_it_should(instal
     proc = shell(steps[0])
     assert proc.returncode == 1 and "tririse generate --params params/vehicle.toml" in proc.stdout
     # every banner carries the input hash, which covers the parameters (the C++ wrapper's chains from the C's)
-    assert json.loads((downstream / "check.json").read_text())["stale"] == ["CMakeLists.txt", "derivation.md",
-                                                                             "tricopter.c", "tricopter.h", "tricopter.hpp"]
+    assert json.loads((downstream / "check.json").read_text())["stale"] == [
+        "CMakeLists.txt", "derivation.md", "tricopter.c", "tricopter.h", "tricopter.hpp"]
 
 
 def test_the_pre_commit_hook_passes_a_fresh_generation_and_blocks_a_stale_one(installed, downstream):

@@ -39,7 +39,8 @@ def banner(filename: str, input_hash: str, comment: tuple[str, str, str]) -> str
         # jinja2 is not stamped: its rendering of these templates does not change between releases
         # (the golden test codegen/test_drift.py would show it), and a stamp would make every patch
         # release report the files stale.
-        f"Generator: tririse {tririse.__version__} (codegen/generate.py); casadi {ca.__version__}, sympy {sp.__version__}.",
+        f"Generator: tririse {tririse.__version__} (codegen/generate.py); "
+        f"casadi {ca.__version__}, sympy {sp.__version__}.",
         f"Input hash: sha256:{input_hash}",
         "Regenerate with `tririse generate`; `tririse check` fails when this file is stale.",
         f"SPDX-License-Identifier: {LICENSE} (the generated code may be embedded in any firmware)",

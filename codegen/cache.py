@@ -7,8 +7,8 @@ casadi, sympy and jinja2 (from the installed metadata, without importing them). 
 the files' banners (codegen.generate.input_hash), though both hash what the output is a function of: that one
 hashes the derived expressions, which cost the derivation the cache is there to skip, while this one hashes the
 sources they are derived from, which change with every edit (a comment too) that leaves the output as it was; as
-a banner's hash it would call the files stale after such an edit, as a key it only costs one derivation.  An entry is one
-JSON file ``<key>.json`` in the user's cache directory (``$TRIRISE_CACHE``, else
+a banner's hash it would call the files stale after such an edit, as a key it only costs one derivation.  An entry
+is one JSON file ``<key>.json`` in the user's cache directory (``$TRIRISE_CACHE``, else
 ``$XDG_CACHE_HOME/tririse``, else ``~/.cache/tririse``), never in the installation.
 
 An entry cannot lie: it is used only when its schema, its key, its file names (exactly those

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from functools import partial
 
 import casadi as ca
 import sympy as sp
@@ -58,7 +59,7 @@ def _enum_lines(codes) -> list[str]:
     the widest entry (the last entry has no comma)."""
     entries = [f"TRI_{c.name} = {c.value}" + ("," if i < len(codes) - 1 else "") for i, c in enumerate(codes)]
     width = max(len(f"TRI_{c.name} = {c.value},") for c in codes) + 1
-    return [f"{e:<{width}}/* {c.doc} */" for e, c in zip(entries, codes)]
+    return [f"{e:<{width}}/* {c.doc} */" for e, c in zip(entries, codes, strict=True)]
 
 
 def _members(ptr: str, fields) -> list[str]:
@@ -104,12 +105,15 @@ def _filter_fields() -> list[dict]:
     """tri_filter's terms per measurement field (filter_hz[j] of field j): the input y->f[i], the
     state c->y_f.f[i], the output out->f[i], and whether it is the yaw, filtered through its wrapped
     difference."""
-    return [{"index": j, "terms": [{"input": f"y->{f.name}[{i}]", "state": f"c->y_f.{f.name}[{i}]", "output": f"out->{f.name}[{i}]",
-                        "wrapped": f.name == "eta" and i == 2} for i in range(f.size)]} for j, f in enumerate(STATE_FIELDS)]
+    return [{"index": j, "terms": [{"input": f"y->{f.name}[{i}]", "state": f"c->y_f.{f.name}[{i}]",
+                                    "output": f"out->{f.name}[{i}]", "wrapped": f.name == "eta" and i == 2}
+                                   for i in range(f.size)]}
+            for j, f in enumerate(STATE_FIELDS)]
 
 
 #: The saturating allocation's constants of the parameters (tri_controller.alloc, TRI_ALLOC_* in the C).
-ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1", "YAW1")
+ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1",
+                        "YAW1")
 
 
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
@@ -121,7 +125,7 @@ def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list
     out = []
     for f in fields:
         loop, index = ("", "") if f.size == 1 else (f"for (i = 0; i < {f.size}; ++i) ", "[i]")
-        cond = c_condition(rules[f.name], lambda v: member(v, index))
+        cond = c_condition(rules[f.name], partial(member, index=index))
         out.append(f"{loop}if (!({cond})) return {status};")
     return out + [f"if (!({c_condition(r.expr, member)})) return {status};" for r in relations]
 
@@ -147,9 +151,9 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
         "vehicle": vehicle.vector(),
         # the core.layout tables rendered into the files (a changed default or code is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
-                        GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
-                        LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING,
-                        REDUCED_ROWS)),
+                        GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES,
+                        SATURATION_BITS, LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX,
+                        ALLOCATION_ROUNDING, REDUCED_ROWS)),
         "templates": backend.template_texts(),
     })
 
@@ -231,7 +235,8 @@ def _context(vehicle: Vehicle, lang: Backend, params: list[str], functions: list
                "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, PARAM_RULES, "TRI_ERR_PARAMS", PARAM_RELATIONS),
                "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS,
-               "allocation_entries": allocation.matrix_entries(), "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
+               "allocation_entries": allocation.matrix_entries(),
+               "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, GAIN_RULES, "TRI_ERR_GAINS", GAIN_RELATIONS),
                "tilt_max_deg": math.degrees(GAIN_DEFAULTS["tilt_max"][0]),
                "thrust_range": "..".join(f"{x:g}" for x in GAIN_DEFAULTS["thrust_range"]),

@@ -170,7 +170,7 @@ def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
         # each input matrix is a port's entries in its layout (derive.ports), as long as its SX vector
         if len(mat) != sx.numel():
             raise ValueError(f"an input of {len(mat)} symbols against an SX input of {sx.numel()} entries")
-    symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs) for i, sym in enumerate(mat)}
+    symbol_map = {sym: sx[i] for mat, sx in zip(inputs, sx_inputs, strict=True) for i, sym in enumerate(mat)}
     bridge = Bridge(symbol_map)
 
     def convert(values: Sequence[sp.Expr], stage: int) -> list[ca.SX]:
@@ -180,7 +180,7 @@ def to_casadi(exprs: Sequence[sp.Matrix], inputs: Sequence[sp.Matrix],
         return [bridge(e) for e in reduced]
 
     for k, (symbols, values) in enumerate(bindings):
-        for sym, value in zip(symbols, convert(list(values), k)):
+        for sym, value in zip(symbols, convert(list(values), k), strict=True):
             bridge.bind(sym, value)
     flat = convert([e for mat in exprs for e in mat], len(bindings))
     out, i = [], 0

@@ -23,7 +23,8 @@ def test_the_c_files_hash_leaves_out_the_wrappers_template(paper_vehicle, monkey
     c_hash, cpp_hash = input_hash(specs, paper_vehicle), CPP.wrapped_hash("c")
     texts = backend.Backend.template_texts
     monkeypatch.setattr(backend.Backend, "template_texts",
-                        lambda self: {k: v + "// edited" for k, v in texts(self).items()} if self is CPP else texts(self))
+                        lambda self: {k: v + "// edited" for k, v in texts(self).items()} if self is CPP
+                        else texts(self))
     assert input_hash(specs, paper_vehicle) == c_hash
     assert CPP.wrapped_hash("c") != cpp_hash
     assert CPP.wrapped_hash("c") != CPP.wrapped_hash("another C hash")

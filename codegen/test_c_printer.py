@@ -77,7 +77,7 @@ def condition_program(tmp_path_factory):
     checks = []
     for name, start, fields, e in _conditions():
         at = layout_slices(fields)
-        text = c_condition(e, lambda v: f"v[{start + at[v.name].start + (v.index or 0)}]")
+        text = c_condition(e, lambda v, start=start, at=at: f"v[{start + at[v.name].start + (v.index or 0)}]")
         checks.append(f"    putchar(({text}) ? '1' : '0'); /* {name} */")
     src = "\n".join(["#include <math.h>", "#include <stdio.h>", "#define TRI_C(x) x", "#define TRI_SIN sin",
                      "#define TRI_COS cos", "int main(void) {", f"  double v[{_row_size()}];",

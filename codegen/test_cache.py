@@ -142,7 +142,8 @@ def test_a_new_vehicle_reuses_the_cached_errata_table_and_generates_the_same_tex
 
 
 def test_the_table_evaluated_beside_the_derivation_is_the_same_and_a_failure_raises_here():
-    assert cache._evaluated_beside(lambda: [{"eq": "1", "status": "reproduced"}])() == [{"eq": "1", "status": "reproduced"}]
+    table = [{"eq": "1", "status": "reproduced"}]
+    assert cache._evaluated_beside(lambda: table)() == table
 
     def failing():
         raise ValueError("a check that cannot be decided")

@@ -28,7 +28,8 @@ def test_no_timestamps_or_machine_paths(generated):
 
 
 def test_output_is_identical_under_different_hash_seeds(tmp_path):
-    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;from tririse.core.paths import DEFAULT_PARAMS;"
+    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;"
+              "from tririse.core.paths import DEFAULT_PARAMS;"
               "from tririse.codegen.generate import generate;g=generate(load_vehicle(DEFAULT_PARAMS));"
               "print(hashlib.sha256(repr(sorted(g.files.items())).encode()).hexdigest())")
     digests = set()

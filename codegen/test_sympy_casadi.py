@@ -22,7 +22,7 @@ def _evaluate(exprs, values):
 def test_bridge_matches_sympy_numerically(expr):
     vals = [0.7, -1.3, 2.1]
     got = _evaluate([expr], vals)[0]
-    want = float(expr.subs(dict(zip((x, y, z), vals))))
+    want = float(expr.subs(dict(zip((x, y, z), vals, strict=True))))
     assert got == pytest.approx(want, rel=1e-15, abs=1e-15)
 
 

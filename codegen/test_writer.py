@@ -395,7 +395,8 @@ def test_a_manifest_entry_that_is_not_a_regular_file_is_the_users(tmp_path, kind
 
 
 @pytest.mark.parametrize("name,make,message", [
-    (STAGING, lambda p, t: p.symlink_to(t, target_is_directory=True), "is a symlink, not the folder tririse makes there"),
+    (STAGING, lambda p, t: p.symlink_to(t, target_is_directory=True),
+     "is a symlink, not the folder tririse makes there"),
     (STAGING, lambda p, t: p.write_text("x"), "is a file, not the folder tririse makes there"),
     (LOCK, lambda p, t: p.symlink_to(t / "lockfile"), "is a symlink, not the file"),
     (LOCK, lambda p, t: p.mkdir(), "is a folder, not the file"),
@@ -500,26 +501,33 @@ def test_a_file_size_limit_is_an_output_error_and_the_output_intact(tmp_path):
     assert _snapshot(out) == before
 
 
+def _full_at(call: str, k: int):
+    """os.<call> on a disk that fills at its k-th write, create or make, and the count of those so far ([n])."""
+    real, count = getattr(os, call), [0]
+
+    def full(*args, **kwargs):
+        # a full disk still lets an existing file be opened and says EEXIST to an existing folder
+        creates = args[1] & os.O_CREAT if call == "open" else \
+            call == "write" or not os.path.lexists(args[0] if kwargs.get("dir_fd") is None
+                                                   else f"/proc/self/fd/{kwargs['dir_fd']}/{args[0]}")
+        count[0] += bool(creates)
+        if creates and count[0] == k:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real(*args, **kwargs)
+
+    return full, count
+
+
 @pytest.mark.parametrize("call", ["write", "open", "mkdir"])
 def test_a_full_disk_at_any_write_leaves_the_output_intact(tmp_path, monkeypatch, call):
     """ENOSPC at the k-th os.write, or the k-th os.open that creates or os.mkdir that makes, for every k."""
-    real, refused = getattr(os, call), 0
+    refused = 0
     new = {**NEW, "new/sub/e.c": "new e"}  # new folders, too, so that making one can fail
     for k in range(1, 60):
         out = tmp_path / f"out-{k}"
         writer.write_tree(OLD, out)
-        before, count = _snapshot(out), [0]
-
-        def full(*args, **kwargs):
-            # a full disk still lets an existing file be opened and says EEXIST to an existing folder
-            creates = args[1] & os.O_CREAT if call == "open" else \
-                call == "write" or not os.path.lexists(args[0] if kwargs.get("dir_fd") is None
-                                                       else f"/proc/self/fd/{kwargs['dir_fd']}/{args[0]}")
-            count[0] += bool(creates)
-            if creates and count[0] == k:
-                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-            return real(*args, **kwargs)
-
+        before = _snapshot(out)
+        full, count = _full_at(call, k)
         monkeypatch.setattr(os, call, full)
         try:
             writer.write_tree(new, out)

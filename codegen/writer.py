@@ -96,8 +96,8 @@ def _inspect(root: _Dir, data: dict[str, bytes] | None, keep_other_files: bool, 
                         "pass --overwrite-edited to replace them (an edited file tririse no longer generates is "
                         "then left in place as yours)")
     if state.foreign and not keep_other_files:
-        problems.append(f"holds files tririse did not write ({_listing(state.foreign)}); choose an empty or new folder, or pass "
-                        "--keep-other-files to write beside them")
+        problems.append(f"holds files tririse did not write ({_listing(state.foreign)}); choose an empty or new "
+                        "folder, or pass --keep-other-files to write beside them")
     if problems:
         raise OutputError(f"{root.path}: " + ";\n  ".join(problems) + "\n  nothing was changed")
     return state
@@ -150,7 +150,7 @@ def _remove_owned(root: _Dir, name: str, sha: str) -> None:
         if chain[-1].sha256(parts[-1]) != sha:
             return
         chain[-1].unlink(parts[-1])
-        for d, part in zip(reversed(chain[:-1]), reversed(parts[:-1])):
+        for d, part in zip(reversed(chain[:-1]), reversed(parts[:-1]), strict=True):
             try:
                 d.rmdir(part)
             except OSError:  # not empty: it holds more

@@ -160,7 +160,8 @@ def _first_difference(name: str, have: bytes, want: bytes) -> str:
 
 def _blocks(name: str, blocked: set[str]) -> bool:
     """Whether writing the file ``name`` would replace, or write into or over, an entry in ``blocked``."""
-    return name in blocked or name + "/" in blocked or any(a in blocked or a + "/" in blocked for a in _ancestors(name)) \
+    return name in blocked or name + "/" in blocked \
+        or any(a in blocked or a + "/" in blocked for a in _ancestors(name)) \
         or any(b.startswith(name + "/") for b in blocked)
 
 

@@ -113,18 +113,19 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("h_eta", 3, "rad/s^3", "h_eta of Eq. (39), the gain of the integral of sign(s)"),
     # Beyond the paper (derive.envelope, derive.observer, the measurement filter and the motor lead of
     # tri_controller_step); TRI_LAW_PAPER switches them off (PAPER_OFF).
-    Field("envelope", 1, "-", "1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); "
-          "0: Eq. (24) on the raw demand, as in the paper"),
+    Field("envelope", 1, "-", "1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before "
+          "Eq. (24); 0: Eq. (24) on the raw demand, as in the paper"),
     Field("tilt_max", 1, "rad", "largest tilt of the commanded thrust axis from the vertical, in (0, pi/2)"),
     Field("thrust_range", 2, "-", "collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration "
           "stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max"),
     Field("observer", 1, "rad/s", "bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off"),
-    Field("filter_hz", len(STATE_FIELDS), "Hz", "cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, "
-          "omega_body) before the step uses it; 0 passes that field through"),
+    Field("filter_hz", len(STATE_FIELDS), "Hz", "cutoff of the first-order low-pass on each measurement field "
+          "(xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through"),
     Field("motor_lead", 2, "s", "(tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a "
           "first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off"),
-    Field("servo_lag", 1, "s", "time constant of the tail servo, modelled as a first-order lag behind its command no faster "
-          "than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous"),
+    Field("servo_lag", 1, "s", "time constant of the tail servo, modelled as a first-order lag behind its command "
+          "no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as "
+          "instantaneous"),
 )
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
 #: -2 rad/s, alpha_eta 5, beta_eta 2, k_s 19, h_eta from Eq. (44) for its disturbance) and the extensions on.
@@ -155,7 +156,8 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
 GAIN_SIZES = {f.name: f.size for f in GAIN_FIELDS}
 #: The gain entries TRI_LAW_PAPER sets to 0 at init (field, entry), which switches every extension
 #: off and leaves the paper's controller exactly.
-PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0), *(("filter_hz", i) for i in range(len(STATE_FIELDS))),
+PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0),
+                                          *(("filter_hz", i) for i in range(len(STATE_FIELDS))),
                                           ("motor_lead", 0), ("servo_lag", 0))
 #: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
 #: sim/sim_harness.c reads the command (f, delta) from the first four entries.
@@ -178,8 +180,8 @@ UPDATE_FIELDS: tuple[Field, ...] = (
     Field("side_force", 1, "N", "b3 = f3 sin(delta), the tail's lateral thrust along -y_B, of this command"),
     Field("w_now", 3, "rad/s^2", "RISE integrator state of this step (the initial one on the first step)"),
     Field("w_next", 3, "rad/s^2", "RISE integrator state for the next step, w_now + dt w_dot"),
-    Field("lift", 1, "m/s^2", "v_z + g after the envelope, the vertical acceleration the thrust must supply; (24) holds "
-          "for lift > 0"),
+    Field("lift", 1, "m/s^2", "v_z + g after the envelope, the vertical acceleration the thrust must supply; "
+          "(24) holds for lift > 0"),
     Field("z_next", 3, "m/s", "observer velocity estimate for the next step, before its thrust is known"),
     Field("d_next", 3, "m/s^2", "observer disturbance estimate for the next step"),
 )
@@ -224,7 +226,8 @@ SATURATION_BITS: tuple[Code, ...] = (
 LAW_CODES: tuple[Code, ...] = (
     Code("LAW_RISE", 0, "Eq. (39) in integral form: u = -(k_s+1) s + w, w' = -(k_s+1) beta_eta s - h_eta sign(s)"),
     Code("LAW_PD", 1, "baseline without the integral: u = -(k_s+1) s"),
-    Code("LAW_PAPER", 2, "the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off"),
+    Code("LAW_PAPER", 2,
+         "the paper's controller exactly: LAW_RISE with the envelope, observer, filter and motor lead off"),
 )
 STATUS = {c.name: c.value for c in STATUS_CODES}
 #: The laws by the names scenarios and the CLI use: rise, pd, paper.

@@ -35,7 +35,8 @@ def rotor_positions() -> list[sp.Matrix]:
 
 
 def rotor_axes(delta: sp.Expr) -> list[sp.Matrix]:
-    """Eq. (3), its geometry: unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle ``delta`` [rad]."""
+    """Eq. (3), its geometry: unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle
+    ``delta`` [rad]."""
     e3 = sp.Matrix([0, 0, 1])
     return [e3, e3, elementary_rotation(0, delta) * e3]
 
@@ -48,7 +49,7 @@ def _wrench_from_rotor_forces(forces: list[sp.Matrix]) -> tuple[sp.Matrix, sp.Ma
     """
     force = sp.zeros(3, 1)
     torque = sp.zeros(3, 1)
-    for r, F, sigma in zip(rotor_positions(), forces, SPIN):
+    for r, F, sigma in zip(rotor_positions(), forces, SPIN, strict=True):
         force += F
         torque += r.cross(F) - sigma * sym.k * F
     return force, torque
@@ -58,7 +59,7 @@ def _wrench_from_rotor_forces(forces: list[sp.Matrix]) -> tuple[sp.Matrix, sp.Ma
 def force_torque_body() -> tuple[sp.Matrix, sp.Matrix]:
     """Eq. (3) as vectors: total rotor force F_B [N] and torque tau [N m] in {B} for thrusts f_i [N] and servo
     angle delta [rad].  F_B = (0, -f_3 sin(delta), T), including the tail's side force."""
-    forces = [fi * n for fi, n in zip(sym.f_rotor, rotor_axes(sym.delta))]
+    forces = [fi * n for fi, n in zip(sym.f_rotor, rotor_axes(sym.delta), strict=True)]
     force, torque = _wrench_from_rotor_forces(forces)
     return force.applyfunc(sp.expand), torque.applyfunc(sp.expand)
 
@@ -95,8 +96,8 @@ def _tail_linear_wrench() -> sp.Matrix:
 
 @cache
 def linear_inverse() -> sp.Matrix:
-    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) [N] of the wrench (T, tau): the solution of w = A (f_1, f_2, a_3, b_3),
-    a_3 = f_3 cos(delta), b_3 = f_3 sin(delta) (the tail's side force along -y_B)."""
+    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) [N] of the wrench (T, tau): the solution of
+    w = A (f_1, f_2, a_3, b_3), a_3 = f_3 cos(delta), b_3 = f_3 sin(delta) (the tail's side force along -y_B)."""
     return allocation_matrix().LUsolve(sp.Matrix([sym.T, *sym.tau])).applyfunc(sp.factor)
 
 
@@ -120,14 +121,15 @@ def wrench_inverse() -> tuple[sp.Matrix, sp.Expr]:
 
 @cache
 def inverse_matrix() -> sp.Matrix:
-    """Eq. (3) inverted, linear part: A^-1 [1/m, 1/N...]: (f_1, f_2, a_3, b_3) = A^-1 (T, tau).  It depends on the parameters only,
-    so the controller computes it once (tri_controller_init); two entries are structurally zero."""
+    """Eq. (3) inverted, linear part: A^-1 [1/m, 1/N...]: (f_1, f_2, a_3, b_3) = A^-1 (T, tau).  It depends on
+    the parameters only, so the controller computes it once (tri_controller_init); two entries are structurally
+    zero."""
     return allocation_matrix().inv().applyfunc(sp.factor)
 
 
 def linear_inverse_with(A_inv: sp.Matrix) -> sp.Matrix:
-    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) = A_inv (T, tau) for a run-time matrix A_inv, keeping the structural zeros
-    of ``inverse_matrix``."""
+    """Eq. (3) inverted, linear part: (f_1, f_2, a_3, b_3) = A_inv (T, tau) for a run-time matrix A_inv, keeping
+    the structural zeros of ``inverse_matrix``."""
     zeros = inverse_matrix()
     structured = sp.Matrix(4, 4, lambda i, j: 0 if zeros[i, j] == 0 else A_inv[i, j])
     return structured * sp.Matrix([sym.T, *sym.tau])

@@ -44,7 +44,8 @@ def measured_euler_rates() -> sp.Matrix:
 
 
 def wrap_angle(a: sp.Expr) -> sp.Expr:
-    """Eq. (18), its yaw wrap: a - 2 pi floor((a + pi) / (2 pi)) [rad]: a wrapped to [-pi, pi), one floor and no trigonometry."""
+    """Eq. (18), its yaw wrap: a - 2 pi floor((a + pi) / (2 pi)) [rad]: a wrapped to [-pi, pi), one floor and
+    no trigonometry."""
     return a - 2 * sp.pi * sp.floor((a + sp.pi) / (2 * sp.pi))
 
 
@@ -74,12 +75,13 @@ def rise_law() -> tuple[sp.Matrix, sp.Matrix]:
 
 @cache
 def rise_state_now() -> sp.Matrix:
-    """Eq. (39), integrated: the state this step uses, w + rise_start (k_s + 1) s [rad/s^2]: w on later steps (rise_start = 0),
-    and on the first step (rise_start = 1, w = 0) the initial value (k_s + 1) s, which gives u(0) = 0.
+    """Eq. (39), integrated: the state this step uses, w + rise_start (k_s + 1) s [rad/s^2]: w on later steps
+    (rise_start = 0), and on the first step (rise_start = 1, w = 0) the initial value (k_s + 1) s, which gives
+    u(0) = 0.
     Exact in floating point: w + 0 x = w and 0 + x = x; a product, where a branch would cost a
     compare and two selects per axis."""
     gain = sym.k_s + sp.ones(3, 1)
-    return sp.Matrix([wi + sym.rise_start * g * si for g, si, wi in zip(gain, sym.s_eta, sym.w_rise)])
+    return sp.Matrix([wi + sym.rise_start * g * si for g, si, wi in zip(gain, sym.s_eta, sym.w_rise, strict=True)])
 
 
 @cache
@@ -94,7 +96,7 @@ def torque_map() -> sp.Matrix:
     """Eq. (15): tau = J (Psi u + Psi_dot eta_dot) + Omega x J Omega [N m], the body torque that
     makes Eq. (11) read eta_ddot = u + T_d with tau_d = J Psi T_d; eta_dot = Phi Omega."""
     omega = sym.omega_body
-    psi_dot_eta_dot = (Psi_dot() * sym.eta_dot).subs(dict(zip(sym.eta_dot, measured_euler_rates())))
+    psi_dot_eta_dot = (Psi_dot() * sym.eta_dot).subs(dict(zip(sym.eta_dot, measured_euler_rates(), strict=True)))
     return sym.J * (Psi() * sym.u_ctrl + psi_dot_eta_dot) + omega.cross(sym.J * omega)
 
 

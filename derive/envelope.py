@@ -69,7 +69,8 @@ class Projection(NamedTuple):
 
 @cache
 def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
-    """Not in the paper: the envelope applied to the components (a, b, c) [m/s^2] with rates (a_dot, b_dot, c_dot) [m/s^3]."""
+    """Not in the paper: the envelope applied to the components (a, b, c) [m/s^2] with rates
+    (a_dot, b_dot, c_dot) [m/s^3]."""
     a_e, b_e, c_e = PROJECTED
     c_proj = vertical(c)
     sigma = horizontal_scale(a, b, c_e)

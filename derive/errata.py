@@ -45,7 +45,7 @@ def _zero(mat, angles=ANGLES) -> bool:
 
 def check_eq1() -> bool:
     derived = dynamics.plant()[layout.STATE["xi_dot"], :].subs(
-        dict(zip(sym.omega_body, sp.zeros(3, 1))))
+        dict(zip(sym.omega_body, sp.zeros(3, 1), strict=True)))
     return _zero(paper.eq1_translational_acceleration() - derived)
 
 
@@ -156,7 +156,7 @@ def check_eq29() -> bool:
     B1 = sp.Matrix.vstack(sp.zeros(3, 3), sp.eye(3))
     K = sp.Matrix.hstack(sp.diag(*kp), sp.diag(*kd))
     charpoly = (A1 - B1 * K).charpoly(lam).as_expr()
-    return sp.expand(charpoly - sp.prod([lam**2 + d * lam + p for p, d in zip(kp, kd)])) == 0
+    return sp.expand(charpoly - sp.prod([lam**2 + d * lam + p for p, d in zip(kp, kd, strict=True)])) == 0
 
 
 @cache
@@ -350,7 +350,8 @@ def rows() -> tuple[Row, ...]:
         Row("39", "RISE law u̇ = −(g+1)r − h sign(s)", attitude_loop.check_integral_form_is_eq39, "",
             "Reproduced by the implemented integral form u = −(g+1)s + w, ẇ = −(g+1)βs − h sign(s), "
             "w(0) = (g+1)s(0), i.e. u = −(g+1)(s − s(0)) − ∫((g+1)βs + h sign s), which needs no η̈ "
-            "(derive/attitude_loop.py). The gain g is called k_s in the toolchain: g is gravity.", "test_eq39_integral_form_differentiates_to_eq39"),
+            "(derive/attitude_loop.py). The gain g is called k_s in the toolchain: g is gravity.",
+            "test_eq39_integral_form_differentiates_to_eq39"),
         Row("40", "Closed-loop error dynamics", check_eq40, "", "Reproduced: (38) with (39).",
             "test_eq37_to_eq40_follow_with_the_derived_n"),
         Row("41", "‖Ñ‖ ≤ ρ(‖η_φ‖)‖η_φ‖", _always_consistent, "",

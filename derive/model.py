@@ -92,7 +92,8 @@ def model_functions() -> tuple[FunctionSpec, ...]:
     force_body, torque_body = allocation.force_torque_body()
     return (
         FunctionSpec("rotation", "Eq. (1)", "R_inertial_body(eta): maps body vectors to {I}",
-                     (eta,), (ports.array("R", "-", "rotation matrix {B} -> {I}, row-major", rotations.R_inertial_body()),)),
+                     (eta,),
+                     (ports.array("R", "-", "rotation matrix {B} -> {I}, row-major", rotations.R_inertial_body()),)),
         FunctionSpec("mass_matrix", "Eq. (12)", "M(eta) = Psi^T J Psi",
                      (eta,), (ports.array("M", "kg m^2", "row-major", dynamics.mass_matrix()),)),
         FunctionSpec("coriolis", "Eq. (13)", "C(eta, eta_dot) = Psi^T J Psi_dot + Psi^T S(Psi eta_dot) J Psi",
@@ -115,5 +116,6 @@ def model_functions() -> tuple[FunctionSpec, ...]:
         FunctionSpec("rigid_body", "Eqs. (1), (8)", "rigid body x_dot = f(x, F_B, tau_B) under a body wrench",
                      (state, ports.array("F_B", "N", "body force in {B}", sym.force_body),
                       ports.array("tau_B", "N m", "body torque in {B}", sym.torque_body)),
-                     (ports.array("xdot", "SI", "state derivative", dynamics.rigid_body(sym.force_body, sym.torque_body)),)),
+                     (ports.array("xdot", "SI", "state derivative",
+                                  dynamics.rigid_body(sym.force_body, sym.torque_body)),)),
     )

@@ -31,7 +31,8 @@ from .rotations import R_inertial_body
 
 
 def observer_gains() -> tuple[sp.Expr, sp.Expr]:
-    """Not in the paper: (l1 [1/s], l2 [1/s^2]) = (2 omega_o, omega_o^2): both poles of the error at -omega_o [rad/s]."""
+    """Not in the paper: (l1 [1/s], l2 [1/s^2]) = (2 omega_o, omega_o^2): both poles of the error at
+    -omega_o [rad/s]."""
     return 2 * sym.observer_bandwidth, sym.observer_bandwidth**2
 
 
@@ -44,8 +45,8 @@ def applied_acceleration() -> sp.Matrix:
 
 @cache
 def velocity_estimate() -> sp.Matrix:
-    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step (observer_start = 1).
-    (1 - observer_start) x + observer_start y is x or y exactly for observer_start in {0, 1}."""
+    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step
+    (observer_start = 1).  (1 - observer_start) x + observer_start y is x or y exactly for observer_start in {0, 1}."""
     predicted = sym.z_obs + sym.dt * applied_acceleration()
     return (1 - sym.observer_start) * predicted + sym.observer_start * sym.xi_dot
 

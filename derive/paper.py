@@ -82,7 +82,7 @@ def eq15_torque(P: sp.Matrix, Phi: sp.Matrix, C: sp.Matrix, u: sp.Matrix) -> sp.
 
 def eq22(F: sp.Expr) -> sp.Matrix:
     """Eq. (22) as printed: v = -(1/m) F R(eta_d) e3 + g e3."""
-    R_d = R_inertial_body().subs(dict(zip(sym.eta, sym.eta_d)), simultaneous=True)
+    R_d = R_inertial_body().subs(dict(zip(sym.eta, sym.eta_d, strict=True)), simultaneous=True)
     return -F / sym.m * R_d * E3 + sym.g * E3
 
 

@@ -31,7 +31,7 @@ from .trig import is_identically_zero
 
 def R_at(angles: sp.Matrix) -> sp.Matrix:
     """Eq. (1): R(eta) evaluated at other angles, e.g. the reference attitude eta_d."""
-    return R_inertial_body().subs(dict(zip(sym.eta, angles)), simultaneous=True)
+    return R_inertial_body().subs(dict(zip(sym.eta, angles, strict=True)), simultaneous=True)
 
 
 @cache
@@ -81,8 +81,8 @@ def acceleration_estimate() -> sp.Matrix:
 
 @cache
 def virtual_control_rate() -> sp.Matrix:
-    """Eq. (29), differentiated: v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot - d_hat_dot [m/s^3], with the
-    unmeasured xi_ddot replaced by ``acceleration_estimate`` and d_hat_dot = l2 eps of the observer."""
+    """Eq. (29), differentiated: v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot - d_hat_dot [m/s^3],
+    with the unmeasured xi_ddot replaced by ``acceleration_estimate`` and d_hat_dot = l2 eps of the observer."""
     E_xi_dot = sp.Matrix.vstack(sym.xi_dot - sym.xi_d_dot, acceleration_estimate() - sym.xi_d_ddot)
     return -sym.K_xi * E_xi_dot + sym.xi_d_dddot - observer.disturbance_rate()
 
@@ -106,7 +106,8 @@ class AttitudeStages(NamedTuple):
 
 @cache
 def attitude_stages() -> AttitudeStages:
-    """Eq. (24), staged: the stages of ``staged_attitude``, in evaluation order.  Every derivative is sympy's chain rule."""
+    """Eq. (24), staged: the stages of ``staged_attitude``, in evaluation order.  Every derivative is sympy's
+    chain rule."""
     abc = sp.Matrix(_attitude_components())
     inputs, rates = [*sym.v_ctrl, sym.psi_d], [*sym.v_ctrl_dot, sym.psi_d_dot]
     _, b_e, c_e = envelope.PROJECTED
@@ -151,7 +152,7 @@ def unstage(expr):
     stages = attitude_stages()
     flat = [*stages[:2], *stages.envelope, *stages[3:]]
     for symbols, values in reversed(flat):
-        expr = expr.subs(dict(zip(symbols, values)))
+        expr = expr.subs(dict(zip(symbols, values, strict=True)))
     return expr
 
 
@@ -168,7 +169,7 @@ def check_thrust_and_attitude_invert_virtual_control() -> bool:
     (sin(phi_d), cos(phi_d) sin(theta_d), cos(phi_d) cos(theta_d)) T/m, so on the principal
     branches (T > 0, |phi_d| < pi/2, |theta_d| < pi/2) (24) returns (T, phi_d, theta_d).
     """
-    at_eta_d = dict(zip(sym.v_ctrl, virtual_control()))
+    at_eta_d = dict(zip(sym.v_ctrl, virtual_control(), strict=True))
     a, b, c = (x.subs(at_eta_d) for x in _attitude_components())
     angles = (sym.phi_d, sym.theta_d, sym.psi_d)
     T_m = sym.T / sym.m
@@ -186,7 +187,7 @@ def check_phi_d_equals_printed_asin() -> bool:
 
 
 def paper(expr):
-    """Eqs. (24), (29) as printed: an expression of the position loop with the extensions off (envelope 0, observer 0: the paper's
-    Eqs. (24), (29)); the envelope's pieces then select their arguments."""
+    """Eqs. (24), (29) as printed: an expression of the position loop with the extensions off (envelope 0,
+    observer 0: the paper's Eqs. (24), (29)); the envelope's pieces then select their arguments."""
     return expr.subs({sym.envelope_on: 0, sym.observer_bandwidth: 0, sym.d_obs[0]: 0, sym.d_obs[1]: 0,
                       sym.d_obs[2]: 0})

@@ -60,7 +60,8 @@ def _controller_sections() -> list[dict]:
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
         {"eq": "(24)", "title": "Thrust and reference attitude",
          "latex": r"T = " + _tex(T) + r",\quad \phi_d = " + _tex(phi_d) + r",\quad \theta_d = " + _tex(theta_d),
-         "note": "φ_d = arctan(a/ρ) equals the printed arcsin; θ_d is the printed arctan; both hold while v_z + g > 0."},
+         "note": "φ_d = arctan(a/ρ) equals the printed arcsin; θ_d is the printed arctan; "
+                 "both hold while v_z + g > 0."},
         {"eq": "(29)", "title": "Outer loop", "latex": r"v = " + _tex(position_loop.outer_loop()),
          "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains); d̂ is the disturbance observer's (0 when off)."},
         {"eq": "(24), envelope", "title": "Thrust and tilt envelope (not in the paper)",
@@ -69,7 +70,8 @@ def _controller_sections() -> list[dict]:
          "note": "Applied to (a, b, c) of (24) before the arctangents when tri_gains.envelope = 1; "
                  "its rates are sympy's chain rule of these pieces (derive/envelope.py)."},
         {"eq": "(1), observer", "title": "Disturbance observer (not in the paper)",
-         "latex": r"z_k = " + _tex(observer.velocity_estimate()) + r",\quad \hat d_{k+1} = " + _tex(observer.observer_update()[1]),
+         "latex": r"z_k = " + _tex(observer.velocity_estimate())
+                  + r",\quad \hat d_{k+1} = " + _tex(observer.observer_update()[1]),
          "note": "l₁ = 2ω_o, l₂ = ω_o²: the error has a double pole at −ω_o (derive/observer.py)."},
         {"eq": "d(24)/dt", "title": "Reference attitude rates",
          "latex": r"\dot v = " + _tex(position_loop.virtual_control_rate()) + r",\quad \hat{\ddot\xi} = "
@@ -77,7 +79,8 @@ def _controller_sections() -> list[dict]:
          "note": "η̇_d is the chain rule of (24) in (v, ψ_d), derived by sympy; the unmeasured ξ̈ in v̇ is "
                  "the model acceleration at the measured attitude, with the previous command's side force."},
         {"eq": "(18), (30)", "title": "Attitude error and filtered error",
-         "latex": r"e_\eta = " + _tex(attitude_loop.attitude_error()) + r",\quad s_\eta = \Phi(\eta)\Omega - \dot\eta_d + \alpha_\eta e_\eta",
+         "latex": r"e_\eta = " + _tex(attitude_loop.attitude_error())
+                  + r",\quad s_\eta = \Phi(\eta)\Omega - \dot\eta_d + \alpha_\eta e_\eta",
          "note": "Yaw error wrapped to [−π, π) with one floor."},
         {"eq": "(39)", "title": "RISE law, integrated",
          "latex": r"u = " + _tex(attitude_loop.rise_law()[0]) + r",\quad \dot w = " + _tex(attitude_loop.rise_law()[1]),

@@ -37,7 +37,7 @@ def time_derivative(expr, q: sp.Matrix, q_dot: sp.Matrix):
     """Not in the paper: d/dt of an expression (or matrix) in q(t): sum_i d(expr)/dq_i * q_dot_i."""
     if isinstance(expr, sp.MatrixBase):
         return expr.applyfunc(lambda e: time_derivative(e, q, q_dot))
-    return sum((sp.diff(expr, qi) * qdi for qi, qdi in zip(q, q_dot)), sp.Integer(0))
+    return sum((sp.diff(expr, qi) * qdi for qi, qdi in zip(q, q_dot, strict=True)), sp.Integer(0))
 
 
 @cache

@@ -105,8 +105,9 @@ thrust_prev = sp.Symbol(r"T_\mathrm{prev}", real=True)
 observer_start = sp.Symbol("observer_start", real=True)
 
 #: The gain symbols by field of GAIN_FIELDS (struct tri_gains); K_xi row-major.
-GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta, "envelope": envelope_on,
-                "tilt_max": tilt_max, "thrust_range": thrust_range, "observer": observer_bandwidth}
+GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta,
+                "envelope": envelope_on, "tilt_max": tilt_max, "thrust_range": thrust_range,
+                "observer": observer_bandwidth}
 #: The gains no derived expression reads: the measurement filter, the motor lead and the servo lag live in
 #: the hand-written tri_controller_step (codegen/templates/tricopter.in.c).
 GAINS_UNUSED = ("filter_hz", "motor_lead", "servo_lag")

@@ -10,12 +10,12 @@ from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive import allocation as a
 from tririse.derive import symbols as sym
 
-PAPER = dict(zip(sym.PARAMS, load_vehicle(DEFAULT_PARAMS).vector()))
+PAPER = dict(zip(sym.PARAMS, load_vehicle(DEFAULT_PARAMS).vector(), strict=True))
 
 
 def test_wrench_of_exact_inverse_is_identity_symbolically():
     f, delta = a.wrench_inverse()
-    back = a.wrench().subs({**dict(zip(sym.f_rotor, f)), sym.delta: delta}, simultaneous=True)
+    back = a.wrench().subs({**dict(zip(sym.f_rotor, f, strict=True)), sym.delta: delta}, simultaneous=True)
     # cos(atan2(b, a)) sqrt(a^2 + b^2) = a and sin(...) sqrt(...) = b hold for all (a, b).
     back = back.applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
     assert (back - sp.Matrix([sym.T, *sym.tau])).applyfunc(sp.simplify) == sp.zeros(4, 1)
@@ -78,13 +78,16 @@ def _planted(row: str, variable: str, coefficient):
 
 @pytest.mark.parametrize("row, variable, coefficient, message", [
     # an entry at the wrong column of A: tau_psi's b3 coefficient is l3, A's a3 column there is k
-    ("tau_psi", "b3", replace(entries.YAW_B, column="a3"), r"tau_psi's coefficient of b3 \(TRI_A_YAW_B, A\[14\]\) is l_3, not k"),
+    ("tau_psi", "b3", replace(entries.YAW_B, column="a3"),
+     r"tau_psi's coefficient of b3 \(TRI_A_YAW_B, A\[14\]\) is l_3, not k"),
     # a structural zero declared an entry
-    ("T", "b3", replace(entries.YAW_B, name="THRUST_B", row="T"), r"T's coefficient of b3 \(TRI_A_THRUST_B, A\[3\]\) is structurally 0"),
+    ("T", "b3", replace(entries.YAW_B, name="THRUST_B", row="T"),
+     r"T's coefficient of b3 \(TRI_A_THRUST_B, A\[3\]\) is structurally 0"),
     # an entry declared zero
     ("tau_theta", "u", 0, r"tau_theta's coefficient of u is -l\*sin\(alpha\), not 0"),
     # the wrong sign
-    ("tau_theta", "u", replace(entries.PITCH_U, sign=1), r"tau_theta's coefficient of u \(TRI_A_PITCH_U, A\[8\]\).*is not positive"),
+    ("tau_theta", "u", replace(entries.PITCH_U, sign=1),
+     r"tau_theta's coefficient of u \(TRI_A_PITCH_U, A\[8\]\).*is not positive"),
 ])
 def test_a_declared_structure_the_derivation_does_not_have_fails_naming_the_entry(monkeypatch, row, variable,
                                                                                    coefficient, message):

@@ -17,7 +17,8 @@ def test_integral_form_differentiates_to_eq39():
 
 def test_rise_law_starts_at_zero_and_integrates_sign_of_s():
     u, w_dot = al.rise_law()
-    first = dict(zip(sym.w_rise, al.rise_state_now().subs({sym.rise_start: 1, **dict.fromkeys(sym.w_rise, 0)})))
+    first = dict(zip(sym.w_rise, al.rise_state_now().subs({sym.rise_start: 1, **dict.fromkeys(sym.w_rise, 0)}),
+                     strict=True))
     assert u.subs(first) == sp.zeros(3, 1)  # bumpless: u(0) = 0
     assert al.rise_state_now().subs(sym.rise_start, 0) == sym.w_rise  # later steps keep their state
     assert w_dot.diff(sym.h_eta[0]) == sp.Matrix([-sp.sign(sym.s_eta[0]), 0, 0])

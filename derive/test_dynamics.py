@@ -40,18 +40,20 @@ def test_hover_needs_servo_tilt_whose_side_force_the_level_attitude_leaves():
     # acceleration, but delta != 0 is needed to cancel the rotors' net reaction torque, and its
     # side force accelerates the level vehicle along -y_B.
     vehicle = load_vehicle(DEFAULT_PARAMS)
-    paper = dict(zip(sym.PARAMS, vehicle.vector()))
+    paper = dict(zip(sym.PARAMS, vehicle.vector(), strict=True))
     f, delta = allocation.wrench_inverse()
-    at_hover = {sym.T: sym.m * sym.g, **dict(zip(sym.tau, [0, 0, 0]))}
+    at_hover = {sym.T: sym.m * sym.g, **dict(zip(sym.tau, [0, 0, 0], strict=True))}
     f_h = [sp.N(e.subs(at_hover).subs(paper)) for e in f]
     delta_h = sp.N(delta.subs(at_hover).subs(paper))
-    xdot = d.plant().subs({**dict(zip(sym.x_state, [0] * 12)), **dict(zip(sym.tau_d, [0, 0, 0])),
-                           **dict(zip(sym.f_rotor, f_h)), sym.delta: delta_h}).subs(paper)
+    xdot = d.plant().subs({**dict(zip(sym.x_state, [0] * 12, strict=True)),
+                           **dict(zip(sym.tau_d, [0, 0, 0], strict=True)),
+                           **dict(zip(sym.f_rotor, f_h, strict=True)), sym.delta: delta_h}).subs(paper)
     assert abs(delta_h) > 0.01
     assert all(abs(xdot[i]) < 1e-12 for i in (5, 9, 10, 11))
     assert abs(xdot[4] + f_h[2] * sp.sin(delta_h) / vehicle.m) < 1e-12 and abs(xdot[4]) > 0.01
 
 
 def test_plant_includes_tail_side_force():
-    acc = d.plant()[layout.STATE["xi_dot"], :].subs({**dict(zip(sym.eta, [0, 0, 0])), sym.f_rotor[0]: 0, sym.f_rotor[1]: 0})
+    acc = d.plant()[layout.STATE["xi_dot"], :].subs({**dict(zip(sym.eta, [0, 0, 0], strict=True)),
+                                                     sym.f_rotor[0]: 0, sym.f_rotor[1]: 0})
     assert sp.simplify(acc[1] + sym.f_rotor[2] * sp.sin(sym.delta) / sym.m) == 0

@@ -48,8 +48,8 @@ def test_rates_are_the_time_derivative_of_the_commanded_attitude():
     regions = {"inside": 0, "low": 0, "high": 0, "tilted": 0}
     for _ in range(400):
         c = rng.normal(0, 1, (4, 3)) * [[8, 8, 15], [3, 3, 3], [1, 1, 1], [1, 1, 1]]
-        v = lambda t: c[0] + c[1] * t + c[2] * t * t  # noqa: E731
-        psi = lambda t: c[3] @ [1, t, t * t]  # noqa: E731
+        v = lambda t, c=c: c[0] + c[1] * t + c[2] * t * t  # noqa: E731
+        psi = lambda t, c=c: c[3] @ [1, t, t * t]  # noqa: E731
         t0, h = rng.uniform(-1, 1), 1e-6
         vz = v(t0)[2] + G
         n = math.hypot(*v(t0)[:2])

@@ -21,7 +21,7 @@ def test_eq1_printed_translation_has_gravity_upwards_and_no_side_force():
     assert errata.check_eq1_rotational()
     assert not errata.check_eq1()
     # At rest with no thrust the printed equation accelerates the vehicle upwards at g.
-    idle = {**dict(zip(sym.f_rotor, [0, 0, 0])), **dict(zip(sym.eta, [0, 0, 0]))}
+    idle = {**dict(zip(sym.f_rotor, [0, 0, 0], strict=True)), **dict(zip(sym.eta, [0, 0, 0], strict=True))}
     assert paper.eq1_translational_acceleration().subs(idle) == sp.Matrix([0, 0, sym.g])
     # Apart from gravity, the difference is exactly the tail's side force R (0, -f3 sin(delta), 0)/m.
     side = rotations.R_inertial_body() * sp.Matrix([0, -sym.f_rotor[2] * sp.sin(sym.delta), 0]) / sym.m
@@ -38,9 +38,9 @@ def test_eq3_geometry_reproduces_printed_wrench():
     assert errata.check_eq3()
     # With the spins the text states read from above, the yaw reaction torques flip sign.
     flipped = [-x for x in allocation.SPIN]
-    forces = [fi * n for fi, n in zip(sym.f_rotor, allocation.rotor_axes(sym.delta))]
+    forces = [fi * n for fi, n in zip(sym.f_rotor, allocation.rotor_axes(sym.delta), strict=True)]
     torque = sp.zeros(3, 1)
-    for r, F, sigma in zip(allocation.rotor_positions(), forces, flipped):
+    for r, F, sigma in zip(allocation.rotor_positions(), forces, flipped, strict=True):
         torque += r.cross(F) - sigma * sym.k * F
     assert sp.expand(torque[2] - allocation.wrench()[3]) != 0
 
@@ -77,7 +77,7 @@ def test_eq13_printed_without_transposes_is_not_the_coriolis_matrix():
     _, c_el = dynamics.euler_lagrange_terms()
     assert not matrix_is_identically_zero(printed * sym.eta_dot - c_el, sym.eta)
     # At a concrete attitude the two differ numerically, e.g. phi = 0.3, theta = 0.2.
-    at = {sym.phi: 0.3, sym.theta: 0.2, sym.psi: 0, **dict(zip(sym.eta_dot, [1, 0.5, 0.2])),
+    at = {sym.phi: 0.3, sym.theta: 0.2, sym.psi: 0, **dict(zip(sym.eta_dot, [1, 0.5, 0.2], strict=True)),
           sym.Jxx: 2e-3, sym.Jyy: 8.3e-3, sym.Jzz: 8.2e-3}
     gap = (printed - dynamics.coriolis_matrix()).subs(at)
     assert max(abs(float(x)) for x in gap) > 1e-4

@@ -22,7 +22,8 @@ def test_the_gains_port_covers_every_field_of_tri_gains():
 
 def test_a_new_gain_field_without_a_symbol_names_the_field(monkeypatch):
     monkeypatch.setattr(layout, "GAIN_FIELDS", (*layout.GAIN_FIELDS, Field("yaw_trim", 1, "rad", "a new gain")))
-    with pytest.raises(LayoutError, match="^tri_gains gains: field 'yaw_trim' has no symbol and is not declared unused"):
+    with pytest.raises(LayoutError,
+                       match="^tri_gains gains: field 'yaw_trim' has no symbol and is not declared unused"):
         controller.gains()
 
 

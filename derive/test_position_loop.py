@@ -21,8 +21,8 @@ def test_reference_rates_are_the_time_derivative_of_eq24():
     rng = np.random.default_rng(3)
     for _ in range(50):
         c = rng.uniform(-3, 3, (4, 3))  # v(t) = c0 + c1 t + c2 t^2, psi_d(t) = c3 . (1, t, t^2)
-        v = lambda t: c[0] + c[1] * t + c[2] * t * t  # noqa: E731
-        psi = lambda t: c[3] @ [1, t, t * t]  # noqa: E731
+        v = lambda t, c=c: c[0] + c[1] * t + c[2] * t * t  # noqa: E731
+        psi = lambda t, c=c: c[3] @ [1, t, t * t]  # noqa: E731
         t0, h = rng.uniform(-1, 1), 1e-5
         fd = (np.array(angles(*v(t0 + h), psi(t0 + h), 9.81, 0.5))
               - np.array(angles(*v(t0 - h), psi(t0 - h), 9.81, 0.5))) / (2 * h)
@@ -37,7 +37,8 @@ def test_acceleration_estimate_vanishes_at_a_tilted_hover_only_with_the_side_for
     b3, T, phi = sp.symbols("b3 T phi0", positive=True)
     at = {sym.phi: -phi, sym.theta: 0, sym.psi: 0, sym.side_force: b3, sym.T: T}  # roll left against b3
     est = pl.paper(pl.acceleration_estimate()).subs(at)
-    balance = {b3: sym.m * sym.g * sp.sin(phi), T: sym.m * sym.g * sp.cos(phi)}  # R_x(phi)(0, -b3, T) = (0, 0, m g) at roll -phi0
+    # R_x(phi)(0, -b3, T) = (0, 0, m g) at roll -phi0
+    balance = {b3: sym.m * sym.g * sp.sin(phi), T: sym.m * sym.g * sp.cos(phi)}
     assert sp.simplify(est.subs(balance)) == sp.zeros(3, 1)
     without = est.subs(b3, 0).subs(balance)
     assert sp.simplify(without.dot(without) - (sym.g * sp.sin(phi)) ** 2) == 0  # |bias| = b3 / m

@@ -92,7 +92,7 @@ def compute(s: Scenario, run: Run) -> dict:
         "steps_flown": int(t.size),
         "steps_planned": run.planned,
         "stopped_at_s": None if run.completed else float(t.size * s.dt),
-        "failed_steps": {_STATUS_NAME[int(c)]: int(n) for c, n in zip(codes, counts)},
+        "failed_steps": {_STATUS_NAME[int(c)]: int(n) for c, n in zip(codes, counts, strict=True)},
         "init_status": _STATUS_NAME[run.init_status],
         "all_finite": finite,
         "attitude_error_max_deg_after_5s": _max(e_deg[late]),
@@ -120,8 +120,8 @@ def compute(s: Scenario, run: Run) -> dict:
         "saturated_fraction_by_bit": {f"TRI_{c.name}": float(np.mean(sat & c.value != 0)) if t.size else None
                                       for c in SATURATION_BITS},
         "linear_margins": margins(s),
-        "condition_44_bound_rad_s3": dict(zip(axes, condition_44_bound(s).tolist())),
-        "h_rad_s3": dict(zip(axes, s.h_eta.tolist())),
+        "condition_44_bound_rad_s3": dict(zip(axes, condition_44_bound(s).tolist(), strict=True)),
+        "h_rad_s3": dict(zip(axes, s.h_eta.tolist(), strict=True)),
     }
 
 
@@ -145,7 +145,8 @@ def flight_limits(m: dict) -> list[str]:
         if m[key] is not None and m[key] > m["servo_limit_deg"] + slack:
             failures.append(f"servo angle {m[key]:.2f} deg outside +-{m['servo_limit_deg']:g} deg")
     lo, hi = m["motor_thrust_limits_N"]
-    if m["motor_thrust_min_N"] is not None and not lo - slack <= m["motor_thrust_min_N"] <= m["motor_thrust_max_N"] <= hi + slack:
+    if m["motor_thrust_min_N"] is not None \
+            and not lo - slack <= m["motor_thrust_min_N"] <= m["motor_thrust_max_N"] <= hi + slack:
         failures.append(f"motor thrusts {m['motor_thrust_min_N']:.3f} .. {m['motor_thrust_max_N']:.3f} N outside "
                         f"[{lo:g}, {hi:g}] N")
     return failures

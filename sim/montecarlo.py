@@ -65,7 +65,8 @@ def perturbed(s: Scenario, seed: int, index: int, how: Perturbation = Perturbati
     """The scenario of run ``index`` of the campaign ``seed``."""
     rng = np.random.default_rng([seed, index])
     lo, hi = 1 - how.spread, 1 + how.spread
-    plant = replace(s.plant, m=s.plant.m * rng.uniform(lo, hi), J=tuple(float(j) * rng.uniform(lo, hi) for j in s.plant.J),
+    plant = replace(s.plant, m=s.plant.m * rng.uniform(lo, hi),
+                    J=tuple(float(j) * rng.uniform(lo, hi) for j in s.plant.J),
                     l=s.plant.l * rng.uniform(lo, hi), l3=s.plant.l3 * rng.uniform(lo, hi),
                     k=s.plant.k * rng.uniform(lo, hi))
     sines = tuple(Sine(d.axis, d.amplitude * rng.uniform(*how.amplitude), d.frequency * rng.uniform(*how.frequency),
@@ -73,7 +74,8 @@ def perturbed(s: Scenario, seed: int, index: int, how: Perturbation = Perturbati
     x0 = s.x0.copy()
     x0[STATE["xi"]] += rng.uniform(-how.position_m, how.position_m, 3)
     x0[STATE["xi_dot"]] += rng.uniform(-how.velocity_m_s, how.velocity_m_s, 3)
-    x0[STATE["eta"]] += np.radians([*rng.uniform(-how.tilt_deg, how.tilt_deg, 2), rng.uniform(-how.yaw_deg, how.yaw_deg)])
+    x0[STATE["eta"]] += np.radians([*rng.uniform(-how.tilt_deg, how.tilt_deg, 2),
+                                    rng.uniform(-how.yaw_deg, how.yaw_deg)])
     x0[STATE["omega_body"]] += rng.uniform(-how.rate_rad_s, how.rate_rad_s, 3)
     return replace(s, plant=plant, sines=sines, x0=x0)
 

@@ -35,7 +35,7 @@ def _stack(t, series, labels, title, band=None, zoom_from=None):
     fig, axes = plt.subplots(len(series), cols, sharex="col", squeeze=False,
                              figsize=(7.5 if cols == 1 else 10.5, 1.9 * len(series) + 0.6))
     windows = [np.ones(t.size, bool)] + ([t >= zoom_from] if cols == 2 else [])
-    for row, (y, label) in enumerate(zip(series, labels)):
+    for row, (y, label) in enumerate(zip(series, labels, strict=True)):
         for col, window in enumerate(windows):
             ax = axes[row, col]
             for values, name, style in y:
@@ -106,7 +106,8 @@ def servo_comparison(runs: dict[str, Run], span: tuple[float, float], title: str
     servo-aware allocation against the unaware one, bench/servo.py)."""
     names = list(runs)
     styles = ["k:", "C3-", "C0-", "C2--"]
-    series = [[(np.degrees(true_attitude_error(runs[n])[:, i]), n, styles[j % len(styles)]) for j, n in enumerate(names)]
+    series = [[(np.degrees(true_attitude_error(runs[n])[:, i]), n, styles[j % len(styles)])
+               for j, n in enumerate(names)]
               for i in range(3)]
     t = runs[names[0]].t
     window = (t >= span[0]) & (t <= span[1])
@@ -143,7 +144,7 @@ def suite_bars(names, late: dict, peak: dict, bounds, title: str) -> bytes:
         at = x - 0.4 + width * (i + 0.5)
         ax.bar(at, np.maximum(late[law], 1e-4), width, label=f"{law.upper()} after 5 s", color=f"C{i}")
         ax.plot(at, np.maximum(peak[law], 1e-4), "v", color=f"C{i}", ms=4, label=f"{law.upper()} peak")
-    for xi, b in zip(x, bounds):
+    for xi, b in zip(x, bounds, strict=True):
         if b is not None:
             ax.hlines(b, xi - 0.45, xi + 0.45, colors="k", linestyles="--", lw=0.8)
     ax.set_yscale("log")

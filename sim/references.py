@@ -144,7 +144,7 @@ def reference_bounds(spec: dict) -> list[float]:
 
 
 def _check_reference_bounds(where: str, spec: dict) -> None:
-    for bound, (name, (limit, unit)) in zip(reference_bounds(spec), REFERENCE_LIMITS.items()):
+    for bound, (name, (limit, unit)) in zip(reference_bounds(spec), REFERENCE_LIMITS.items(), strict=True):
         if not bound <= limit:
             raise ScenarioError(f"{where}: the reference's {name} reaches {bound:.3g} {unit}, beyond the {limit:g} "
                                 f"{unit} tririse simulates (docs/scenarios.md#limits)")

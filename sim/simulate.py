@@ -77,8 +77,9 @@ def comparison_table(by_law: dict[str, dict]) -> str:
              "|---|---|---|---|---|---|---|---|"]
     for law, m in by_law.items():
         rms, mx = m["attitude_error_rms_deg_after_5s_per_axis"], m["attitude_error_max_deg_after_5s_per_axis"]
-        cells = [_degrees(rms[a]) for a in ("roll", "pitch", "yaw")] + [_degrees(mx[a]) for a in ("roll", "pitch", "yaw")]
-        lines.append(f"| {law.upper()} | " + " | ".join([*cells, _degrees(m["attitude_error_max_deg_after_5s"])]) + " |")
+        cells = [_degrees(per_axis[a]) for per_axis in (rms, mx) for a in ("roll", "pitch", "yaw")]
+        lines.append(f"| {law.upper()} | "
+                     + " | ".join([*cells, _degrees(m["attitude_error_max_deg_after_5s"])]) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -96,6 +97,7 @@ def compare(s: Scenario, harness: Harness, say: Callable[[str], None]) -> tuple[
     table = comparison_table(by_law)
     files["comparison.md"] = (f"# {s.name}: RISE, PD and the paper's law\n\nAttitude error after "
                               f"{metrics.ATTITUDE_FROM_S:g} s, same disturbance and gains; RISE and PD with the "
-                              f"extensions of the gains (envelope, observer, measurement filter, motor lead), PAPER without.\n\n{table}")
+                              f"extensions of the gains (envelope, observer, measurement filter, motor lead), "
+                              f"PAPER without.\n\n{table}")
     files["attitude_by_law.png"] = plots.comparison(runs, f"Attitude errors, {s.name}: RISE, PD and the paper's law")
     return by_law, files

@@ -27,7 +27,7 @@ def test_perturbations_stay_within_the_spread_and_leave_the_controller_alone(pap
                            s.plant.l3 / paper.plant.l3, s.plant.k / paper.plant.k])
         assert np.all((ratios >= 0.8) & (ratios <= 1.2))
         assert s.controller == paper.controller and s.plant.f_max == paper.plant.f_max
-        assert all(0 <= d.amplitude <= 2 * b.amplitude for d, b in zip(s.sines, paper.sines))
+        assert all(0 <= d.amplitude <= 2 * b.amplitude for d, b in zip(s.sines, paper.sines, strict=True))
         assert np.all(np.abs(s.x0[0:3] - paper.x0[0:3]) <= 0.5)
 
 

@@ -145,18 +145,20 @@ def judge(allocate, p, W, lo, hi, precision: str = "double") -> Result:
     """``allocate`` (double_allocate, or toolchain.library.FloatAllocate) on the demands W (N, 4) of one vehicle p, with
     windows [lo, hi] (N,), against the oracle."""
     tolerance = TOLERANCE[precision]
-    W, lo, hi = np.atleast_2d(np.asarray(W, float)), np.atleast_1d(np.asarray(lo, float)), np.atleast_1d(np.asarray(hi, float))
+    W = np.atleast_2d(np.asarray(W, float))
+    lo, hi = np.atleast_1d(np.asarray(lo, float)), np.atleast_1d(np.asarray(hi, float))
     f_min, f_max, delta_max, _ = model.limits(p)
     # the limits as the C has them: in float, the parameters and the window rounded
     limit = np.float32 if precision == "float" else np.float64
     f_lim = (float(limit(f_min)), float(limit(f_max)))
-    window = (np.maximum(limit(lo), -limit(delta_max)).astype(float), np.minimum(limit(hi), limit(delta_max)).astype(float))
-    got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi)]
+    window = (np.maximum(limit(lo), -limit(delta_max)).astype(float),
+              np.minimum(limit(hi), limit(delta_max)).astype(float))
+    got = [allocate(p, w, a, b) for w, a, b in zip(W, lo, hi, strict=True)]
     accepted = np.array([g[0] == 0 for g in got], bool)
     refused = tuple((tuple(float(x) for x in W[i]), float(lo[i]), float(hi[i])) for i in np.flatnonzero(~accepted))
     if not np.any(accepted):
         return Result(len(W), refused, 0, (0, 0, 0), 0, (0.0, 0.0, 0.0), 0)
-    got = [g for g, a in zip(got, accepted) if a]
+    got = [g for g, a in zip(got, accepted, strict=True) if a]
     W, lo, hi = W[accepted], lo[accepted], hi[accepted]
     window = (window[0][accepted], window[1][accepted])
     best = oracle.optimal(p, W, lo, hi)

@@ -106,7 +106,7 @@ class Cases:
             for k, v in rows.items():
                 out.setdefault(k, []).append(np.asarray(v, float))
         ctl = Controller(self.params, self.gains, self.law)
-        for y, r, dt in zip(self.y, self.r, self.dt):
+        for y, r, dt in zip(self.y, self.r, self.dt, strict=True):
             cmd = ctl.step(y, r, dt)
             out.setdefault("tri_controller_step", []).append(
                 np.concatenate([np.ravel(cmd[f.name]) for f in COMMAND_FIELDS]))
@@ -186,7 +186,8 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
     at = CONTROLLERS.index
     laws = [at("scenario")] * len(ys)
     y0, r0 = ys[0], rs[0]
-    overflow = np.where(np.arange(y0.size) == xi.start + 2, 3e38, np.where(np.arange(y0.size) == xi_dot.start + 2, -3e38, y0))
+    entry = np.arange(y0.size)
+    overflow = np.where(entry == xi.start + 2, 3e38, np.where(entry == xi_dot.start + 2, -3e38, y0))
     for law in (at("scenario"), at("paper")):  # every failure status: each refusal's path through the step
         for y_bad, r_bad, dt in (
                 (y0, r0, 0.0), (y0, r0, 2 * DT_MAX),                                        # TRI_ERR_DT

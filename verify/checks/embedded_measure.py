@@ -170,9 +170,9 @@ def parse_cost(output: str) -> list[Call]:
     diff = np.diff(np.array(marks, dtype=np.int64).reshape(len(lines), 2, -1), axis=1)[:, 0, :]
     diff -= diff[0]
     calls = []
-    for (_, name, case, status, saturation), d in zip(lines[1:], diff[1:]):
+    for (_, name, case, status, saturation), d in zip(lines[1:], diff[1:], strict=True):
         calls.append(Call(name, int(case), int(status), int(saturation), int(d[0]), int(d[1]),
-                          dict(zip(CLASSES, (int(x) for x in d[3:])))))
+                          dict(zip(CLASSES, (int(x) for x in d[3:]), strict=True))))
     return calls
 
 

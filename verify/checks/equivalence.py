@@ -7,10 +7,10 @@ file's (alpha capped at 89 deg so that it stays a valid geometry) but f_min, whi
 uniform in [0, 0.5] (0 in a quarter of the vehicles) whatever the file's, drawn again until the vehicle is
 one tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality, the rule on
 f_min).  A positive f_min leaves the tail's thrusts an annulus, not a disc: at the least pitch torque the
-tail thrust is f_min, not 0, and its direction counts (a file with f_min = 0 would never test that).  tri_controller_step: three
-steps of a fresh controller (any law at random) with random gains, references and measurements
-(Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared,
-and the status and saturation bits must be equal.  The actuator limits are sampled with the other
+tail thrust is f_min, not 0, and its direction counts (a file with f_min = 0 would never test that).
+tri_controller_step: three steps of a fresh controller (any law at random) with random gains, references and
+measurements (Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared, and
+the status and saturation bits must be equal.  The actuator limits are sampled with the other
 parameters, so most controller samples saturate (the positions lie up to 20 m from the reference).
 Error metric per sample: max over outputs of |c - ref| / (1 + |ref|) (ERROR_METRIC).  For the
 forward evaluations that error is itself the rounding error and must stay <= TOLERANCE.  Two
@@ -117,11 +117,11 @@ class Sampler:
         return self.rng.uniform(-5, 5, 3)
 
     def gains(self):
-        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha_eta, beta_eta in [1, 10], k_s in [1, 40], h_eta in [0, 30];
-        the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in [0.5, 1] (drawn
-        again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s, each measurement
-        filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in [2, 20] ms,
-        the servo-aware allocation off or servo_lag in [5, 80] ms."""
+        """K_xi = [diag(kp) diag(kd)] + small couplings; alpha_eta, beta_eta in [1, 10], k_s in [1, 40],
+        h_eta in [0, 30]; the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in
+        [0.5, 1] (drawn again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s, each
+        measurement filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in
+        [2, 20] ms, the servo-aware allocation off or servo_lag in [5, 80] ms."""
         K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
         K += self.rng.uniform(-0.3, 0.3, K.shape)
         while True:

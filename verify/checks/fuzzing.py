@@ -74,8 +74,8 @@ def switches_header() -> str:
     rows = []
     for name, entry in PAPER_OFF:
         on = GAIN_DEFAULTS[name][entry] or SWITCH_ON[name, entry]
-        rows.append(f"  {{{EXTENSIONS.index(name)}, offsetof(tri_gains, {name}) / sizeof(tri_real) + {entry}, {on!r}}}, "
-                    f"/* {name}[{entry}] */")
+        rows.append(f"  {{{EXTENSIONS.index(name)}, offsetof(tri_gains, {name}) / sizeof(tri_real) + {entry}, "
+                    f"{on!r}}}, /* {name}[{entry}] */")
     laws = ", ".join(f"TRI_LAW_{name.upper()}" for name in LAW_NAMES)
     return "\n".join([
         "/* fuzz_switches.h: written by verify/checks/fuzzing.py from core.layout (LAW_NAMES, PAPER_OFF,",
@@ -118,9 +118,10 @@ def _rss_limit_mb() -> int:
 def run(target: str, generated_dir: Path, seconds: float, merge: bool = False, seed: int = 1,
         runs: int | None = None, precisions: tuple[str, ...] | None = None) -> FuzzRun:
     """Fuzz ``target`` for ``seconds`` (and at most ``runs`` executions), shared equally by its
-    precisions, one after the other on one scratch copy of its committed corpus, so that the float build starts from what the double one found.  With ``merge``, add the
-    inputs that cover new code in either build to the committed corpus.  With ``runs`` and a fixed
-    seed, every machine fast enough to reach the budget explores as much, along nearly the same path.
+    precisions, one after the other on one scratch copy of its committed corpus, so that the float build
+    starts from what the double one found.  With ``merge``, add the inputs that cover new code in either
+    build to the committed corpus.  With ``runs`` and a fixed seed, every machine fast enough to reach the
+    budget explores as much, along nearly the same path.
     ``precisions``: a subset of PRECISIONS[target] to run (default all)."""
     precisions = tuple(PRECISIONS[target]) if precisions is None else precisions
     share_seconds = max(1, int(seconds / len(precisions)))
@@ -234,8 +235,8 @@ def controller_seeds() -> dict[str, bytes]:
         "bad_gain": raw(at("gains", "alpha_eta", 1), -1.0) + step(),
         "nan_gain": raw(at("gains", "observer"), float("nan")) + step(),
         "gain_beyond_range": nudge(at("gains", "filter_hz", 2), doublings=5.0) * 2 + step(),  # 30 Hz -> 30 kHz
-        "gains_scaled": nudge(at("gains", "observer"), doublings=3.0) + nudge(at("gains", "motor_lead", 1), doublings=-2.0)
-        + step(8),
+        "gains_scaled": nudge(at("gains", "observer"), doublings=3.0)
+        + nudge(at("gains", "motor_lead", 1), doublings=-2.0) + step(8),
         "tiny_f_max": raw(at("params", "f_max"), 0.5) + step(4),
         "nan_param": raw(at("params", "m"), float("nan")) + step(),
         "long_dt": raw(at("dt", "dt"), 5.0) + step(),
@@ -243,7 +244,8 @@ def controller_seeds() -> dict[str, bytes]:
         # the envelope's tilt bound in float at tilt_max near pi/2, where cos(tilt) is off by 1.9e-5 relative (CI's
         # fuzzer found it against a relative bound; the angle is within 0.2 ulp)
         "tilt_near_vertical": raw(at("gains", "tilt_max"), 1.5691873091789337)
-        + raw(at("gains", "thrust_range", 0), 0.0013522401873721952) + raw(at("measurement", "xi", 0), -426.8065811676515)
+        + raw(at("gains", "thrust_range", 0), 0.0013522401873721952)
+        + raw(at("measurement", "xi", 0), -426.8065811676515)
         + raw(at("measurement", "xi", 1), 366.1683573665721) + step(3),
         "servo_lag_turns": raw(at("gains", "servo_lag"), 0.05) + b"".join(nudge(psi, 2.0) + step(4) for _ in range(4)),
     }

@@ -81,7 +81,8 @@ def _demand(p, demand):
     """A wrench (T, tau) from fractions of the most thrust and of the torques its lever arms give."""
     l, l3 = model.unpack(p)[3:5]
     f_top = p[_AT["f_max"]]
-    return np.array(demand) * [f_top, 0.4 * f_top * (l + l3) / 2, 0.6 * f_top * (l + l3) / 2, 0.8 * f_top * (l + l3) / 2]
+    return np.array(demand) * [f_top, 0.4 * f_top * (l + l3) / 2, 0.6 * f_top * (l + l3) / 2,
+                               0.8 * f_top * (l + l3) / 2]
 
 
 @settings(max_examples=60, deadline=None, derandomize=True, phases=[Phase.generate],

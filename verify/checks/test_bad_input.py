@@ -94,7 +94,8 @@ def _state_is_finite(c):
                          [c for c in CASES if c[0] in ("measurement", "reference")],
                          ids=[f"{g}.{n}={k}" for g, _, n, k in CASES if g in ("measurement", "reference")])
 def test_bad_value_leaves_the_state_finite_and_unchanged(lib, paper, group, index, name, kind):
-    status, c = lib.controller_init(params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector()), 0)
+    status, c = lib.controller_init(params_struct(paper.controller.vector()),
+                                    to_struct(TriGains, paper.gains_vector()), 0)
     assert status == 0
     y, r = paper.x0.copy(), paper.reference_samples()[0].copy()
     lib.controller_step(c, y, r, 1e-3)
@@ -116,7 +117,8 @@ def test_bad_period(target, paper, dt):
 
 
 @pytest.mark.parametrize("pitch_deg, expected", [(84.9, "OK"), (85.0, "ERR_ATTITUDE"), (-89.99, "ERR_ATTITUDE"),
-                                                 (90.0, "ERR_ATTITUDE"), (-90.0, "ERR_ATTITUDE"), (270.0, "ERR_ATTITUDE")])
+                                                 (90.0, "ERR_ATTITUDE"), (-90.0, "ERR_ATTITUDE"),
+                                                 (270.0, "ERR_ATTITUDE")])
 def test_pitch_near_the_singularity(target, paper, pitch_deg, expected):
     precision, t = target
     assert t.init(paper.controller.vector(), paper.gains_vector()) == 0
@@ -156,7 +158,8 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
     st, sat = lib.status, lib.saturation
     header = (generated_dir / "tricopter.h").read_text()
     assert float(re.search(r"#define TRI_DT_MAX TRI_C\((\S+)\)", header).group(1)) == cr.DT_MAX
-    assert float(re.search(r"#define TRI_PITCH_LIMIT TRI_C\((\S+)\)", header).group(1)) == pytest.approx(cr.PITCH_LIMIT, abs=1e-15)
+    assert float(re.search(r"#define TRI_PITCH_LIMIT TRI_C\((\S+)\)", header).group(1)) \
+        == pytest.approx(cr.PITCH_LIMIT, abs=1e-15)
     assert (cr.OK, cr.ERR_DT, cr.ERR_MEASUREMENT, cr.ERR_REFERENCE, cr.ERR_ATTITUDE, cr.ERR_THRUST, cr.ERR_NUMERIC) == (
         st["OK"], st["ERR_DT"], st["ERR_MEASUREMENT"], st["ERR_REFERENCE"], st["ERR_ATTITUDE"], st["ERR_THRUST"],
         st["ERR_NUMERIC"])
@@ -224,7 +227,8 @@ def test_a_tiny_period_with_servo_lag_flies_as_its_limit(target, paper):
         _check_command(params, out, precision)
         commands.append(out[:4])
     assert np.allclose(commands, commands[-1], rtol=1e-6, atol=1e-6), commands
-    for dt, expected in ((DT_MAX, "OK"), (np.nextafter(DT_MAX, 1.0) if precision == "double" else DT_MAX * 1.001, "ERR_DT")):
+    beyond = np.nextafter(DT_MAX, 1.0) if precision == "double" else DT_MAX * 1.001
+    for dt, expected in ((DT_MAX, "OK"), (beyond, "ERR_DT")):
         assert t.init(params, gains) == 0
         assert t.step(y, r, 1e-3)[0] == 0
         status, out = t.step(y, turn, dt)

@@ -31,7 +31,8 @@ def _program() -> str:
     reads = " &&\n         ".join(f"read({v}.{f.name}(), c{v}.{f.name})" for v, f in INPUTS)
     wrapped = "\n".join(f"    put(cmd.{f.name}());" for f in COMMAND_FIELDS)
     plain = "\n".join(f"    put(ccmd.{f.name});" for f in COMMAND_FIELDS)
-    bits = "\n".join(f'    std::printf("%d ", static_cast<int>(cmd.saturated(tri::Saturation::{b.name.removeprefix("SAT_")})));'
+    bits = "\n".join(f'    std::printf("%d ", static_cast<int>(cmd.saturated('
+                     f'tri::Saturation::{b.name.removeprefix("SAT_")})));'
                      for b in SATURATION_BITS)
     c_bits = "\n".join(f'    std::printf("%d ", (ccmd.saturation & TRI_{b.name}) != 0);' for b in SATURATION_BITS)
     return f"""#include <cstdio>
@@ -113,7 +114,8 @@ def c_objects(generated_dir, tmp_path_factory):
 def _build(cxx, std, precision, generated_dir, c_objects, build, source) -> str:
     exe = build / f"{cxx}{std}-{precision}"
     proc = subprocess.run([find_tool(cxx), std, *CXX_FLAGS, *PRECISIONS[precision], f"-I{generated_dir}",
-                           str(source), str(c_objects[precision]), "-lm", "-o", str(exe)], capture_output=True, text=True)
+                           str(source), str(c_objects[precision]), "-lm", "-o", str(exe)],
+                          capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     return str(exe)
 
@@ -129,8 +131,8 @@ def _steps(n: int):
     """n steps of a hover 10 cm below the setpoint, drifting, then a NaN measurement (refused)."""
     steps = []
     for k in range(n):
-        y = {"xi": [0.01 * k, -0.02 * k, 1.9 + 0.001 * k], "xi_dot": [0.1, 0.0, 0.05], "eta": [0.01, -0.02, 3.1 + 0.01 * k],
-             "omega_body": [0.1, -0.1, 0.05]}
+        y = {"xi": [0.01 * k, -0.02 * k, 1.9 + 0.001 * k], "xi_dot": [0.1, 0.0, 0.05],
+             "eta": [0.01, -0.02, 3.1 + 0.01 * k], "omega_body": [0.1, -0.1, 0.05]}
         r = {"xi_d": [0.0, 0.0, 2.0], "xi_d_dot": [0.0] * 3, "xi_d_ddot": [0.0] * 3, "xi_d_dddot": [0.0] * 3,
              "psi_d": -3.1, "psi_d_dot": 0.2}
         steps.append((y, r, 0.001 * (1 + k % 5)))

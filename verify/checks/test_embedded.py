@@ -114,7 +114,8 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
     refusals = {c.name for c in STATUS_CODES} - {"OK"}
     assert set(rows["tri_controller_step", "refused"]["statuses"]) == refusals
     aware = rows["tri_controller_step", "servo_lag 30 ms"]
-    assert aware["calls"] == embedded_cases.SERVO_AWARE_STEPS and aware["instructions_typical"] > saturated["instructions_typical"]
+    assert aware["calls"] == embedded_cases.SERVO_AWARE_STEPS
+    assert aware["instructions_typical"] > saturated["instructions_typical"]
     for r in cost:
         assert 0 < r["instructions_typical"] <= r["instructions_worst"] < r["cycles_worst"], r
         assert r["us_worst_at_168MHz"] == pytest.approx(r["cycles_worst"] / 168.0)
@@ -131,15 +132,17 @@ def test_the_cycle_model_times_each_kind_of_instruction(tmp_path):
     expected = [("adds r0, r1, r2", "alu", 1), ("add.w r0, r1, r2, lsl #2", "alu", 1), ("mul r0, r1, r0", "mul", 1),
                 ("mla r0, r1, r2, r3", "mul", 2), ("sdiv r0, r1, r2", "div", 12), ("udiv r0, r1, r2", "div", 12),
                 ("umull r0, r1, r2, r3", "mul", 1), ("ldr r0, [r1]", "load", 2), ("ldr.w r0, [r1, #1024]", "load", 2),
-                ("str r0, [r1, #4]", "store", 2), ("str.w r0, [r1, #1024]", "store", 2), ("ldrd r0, r1, [r2]", "load", 3),
-                ("push {r4, r5, r6, lr}", "store", 5), ("pop {r4, r5, r6, pc}", "load", 5),
-                ("ldmia.w r0, {r1, r2, r3, r4, r5}", "load", 6), ("b .", "branch", 1), ("bl .", "branch", 1),
-                ("bx lr", "branch", 1), ("vadd.f32 s0, s1, s2", "fp_arith", 1), ("vmul.f32 s0, s1, s2", "fp_arith", 1),
+                ("str r0, [r1, #4]", "store", 2), ("str.w r0, [r1, #1024]", "store", 2),
+                ("ldrd r0, r1, [r2]", "load", 3), ("push {r4, r5, r6, lr}", "store", 5),
+                ("pop {r4, r5, r6, pc}", "load", 5), ("ldmia.w r0, {r1, r2, r3, r4, r5}", "load", 6),
+                ("b .", "branch", 1), ("bl .", "branch", 1), ("bx lr", "branch", 1),
+                ("vadd.f32 s0, s1, s2", "fp_arith", 1), ("vmul.f32 s0, s1, s2", "fp_arith", 1),
                 ("vmla.f32 s0, s1, s2", "fp_mac", 3), ("vfma.f32 s0, s1, s2", "fp_mac", 3),
                 ("vdiv.f32 s0, s1, s2", "fp_div_sqrt", 14), ("vsqrt.f32 s0, s1", "fp_div_sqrt", 14),
-                ("vabs.f32 s0, s1", "fp_other", 1), ("vcvt.s32.f32 s0, s1", "fp_other", 1), ("vldr s0, [r0]", "fp_load", 2),
-                ("vstr s0, [r0, #8]", "fp_store", 2), ("vpush {s16-s19}", "fp_store", 5), ("vpop {s16-s19}", "fp_load", 5),
-                ("vmov r0, s0", "fp_move", 1), ("vmov.f32 s0, s1", "fp_other", 1), ("vmov r0, r1, d0", "fp_move", 2),
+                ("vabs.f32 s0, s1", "fp_other", 1), ("vcvt.s32.f32 s0, s1", "fp_other", 1),
+                ("vldr s0, [r0]", "fp_load", 2), ("vstr s0, [r0, #8]", "fp_store", 2),
+                ("vpush {s16-s19}", "fp_store", 5), ("vpop {s16-s19}", "fp_load", 5), ("vmov r0, s0", "fp_move", 1),
+                ("vmov.f32 s0, s1", "fp_other", 1), ("vmov r0, r1, d0", "fp_move", 2),
                 ("vmrs APSR_nzcv, fpscr", "fp_move", 1), ("vcmp.f32 s0, s1", "fp_other", 1)]
     src = tmp_path / "insns.s"
     src.write_text(".syntax unified\n.thumb\n.fpu fpv4-sp-d16\n" + "\n".join(i for i, _, _ in expected) + "\n")

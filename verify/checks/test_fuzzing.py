@@ -38,7 +38,8 @@ def _clamp_removed(src: str) -> str:
     clamp = "      if (f[i] >= at_max) f[i] = s->f_max, flags |= TRI_SAT_MOTOR;\n"
     tail = "  f[2] = TRI_SQRT(a * a + b * b);\n"
     assert clamp in src and tail in src
-    return src.replace(clamp, "      (void)at_max;\n").replace(tail, "  f[2] = TRI_SQRT(a * a + b * b) + TRI_C(1e-3);\n")
+    return src.replace(clamp, "      (void)at_max;\n").replace(tail,
+                                                            "  f[2] = TRI_SQRT(a * a + b * b) + TRI_C(1e-3);\n")
 
 
 def _reference_probe_removed(src: str) -> str:
@@ -91,7 +92,8 @@ def test_a_fuzzer_started_from_a_large_process_is_not_out_of_memory_at_once(gene
     script = ("import numpy as np, pathlib\n"
               "a = np.ones(int(2.5e9 // 8)); a[:] = 2.0; del a\n"
               "from tririse.verify.checks import fuzzing\n"
-              f"r = fuzzing.run('wrench_inverse', pathlib.Path({str(generated_dir)!r}), 4)\n"  # libFuzzer checks its RSS each second
+              # libFuzzer checks its RSS each second
+              f"r = fuzzing.run('wrench_inverse', pathlib.Path({str(generated_dir)!r}), 4)\n"
               "assert r.ok, r.log[-2000:]\n")
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-3000:]

@@ -91,7 +91,8 @@ def test_every_nonfinite_input_is_refused_and_the_last_command_held(target, pape
             status, out, _ = t.step_saturation(y, r, DT)
             f, delta = out[COMMAND["f"]], out[COMMAND["delta"]][0]
             if status == 0 or not np.array_equal(out[:4], held) or not np.all(np.isfinite(out)) or \
-                    np.any(f < f_min - slack) or np.any(f > f_max * (1 + slack)) or abs(delta) > delta_max * (1 + slack):
+                    np.any(f < f_min - slack) or np.any(f > f_max * (1 + slack)) or \
+                    abs(delta) > delta_max * (1 + slack):
                 slips.append((group, index, kind, status, out[:4].tolist()))
     assert not slips, f"{len(slips)} of {3 * len(ENTRIES)} cases: {slips}"
 

@@ -16,7 +16,8 @@ TESTS = ("verify/checks/test_equivalence.py", "verify/checks/test_controller.py"
 
 
 def _runtime(name: str) -> str:
-    path = subprocess.run(["gcc", f"-print-file-name={name}"], capture_output=True, text=True, check=True).stdout.strip()
+    path = subprocess.run(["gcc", f"-print-file-name={name}"], capture_output=True, text=True,
+                          check=True).stdout.strip()
     assert os.path.isabs(path), f"gcc has no {name} (Debian: apt-get install gcc)"
     return path
 

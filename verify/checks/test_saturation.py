@@ -104,7 +104,8 @@ def test_allocate_refuses_bad_input(lib, p):
 
 
 def _controller(lib, paper, law=cr.RISE):
-    status, c = lib.controller_init(params_struct(paper.controller.vector()), to_struct(TriGains, paper.gains_vector()), law)
+    status, c = lib.controller_init(params_struct(paper.controller.vector()),
+                                    to_struct(TriGains, paper.gains_vector()), law)
     assert status == 0
     return c
 

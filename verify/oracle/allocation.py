@@ -252,7 +252,7 @@ def levels_of(p, W, f, delta) -> np.ndarray:
     """The levels (N, 3) that allocations (f, delta) reach for demands W: lambda as the projection
     of the delivered roll-pitch torque on the demanded one, -|T - T_d|, -|yaw - yaw_d|."""
     W = np.atleast_2d(np.asarray(W, float))
-    got = np.array([achieved(p, fi, di) for fi, di in zip(np.atleast_2d(f), np.atleast_1d(delta))])
+    got = np.array([achieved(p, fi, di) for fi, di in zip(np.atleast_2d(f), np.atleast_1d(delta), strict=True)])
     rho2 = W[:, 1] ** 2 + W[:, 2] ** 2
     lam = np.where(rho2 > 0, (got[:, 1] * W[:, 1] + got[:, 2] * W[:, 2]) / np.where(rho2 > 0, rho2, 1.0), 1.0)
     return np.stack([lam, -np.abs(got[:, 0] - W[:, 0]), -np.abs(got[:, 3] - W[:, 3])], axis=1)

@@ -39,7 +39,8 @@ from .saturation import SAT_MOTOR, SAT_ROLL_PITCH, SAT_THRUST, SAT_YAW, allocate
 # The codes and limits of the generated header, read from the one table that renders it.
 RISE, PD, PAPER = LAW["LAW_RISE"], LAW["LAW_PD"], LAW["LAW_PAPER"]
 OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERIC = (
-    STATUS[n] for n in ("OK", "ERR_DT", "ERR_MEASUREMENT", "ERR_REFERENCE", "ERR_ATTITUDE", "ERR_THRUST", "ERR_NUMERIC"))
+    STATUS[n] for n in ("OK", "ERR_DT", "ERR_MEASUREMENT", "ERR_REFERENCE", "ERR_ATTITUDE", "ERR_THRUST",
+                        "ERR_NUMERIC"))
 PITCH_LIMIT = math.radians(PITCH_LIMIT_DEG)
 _GAIN = layout_slices(GAIN_FIELDS)
 _REF = layout_slices(REFERENCE_FIELDS)
@@ -240,7 +241,8 @@ class Controller:
         with np.errstate(all="ignore"):
             eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
                                                 self.side_force, not self.started, dt)
-            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force, self.d, eps)
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force,
+                                                      self.d, eps)
             if lift <= 0:  # a NaN lift is an overflow: ERR_NUMERIC below, as in C
                 return self._hold(ERR_THRUST)
             e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
@@ -256,16 +258,20 @@ class Controller:
         # direction turned by the slew
         (cl, sl), slew = self.servo_cs, rate * dt
         cs, ss = math.cos(slew), math.sin(slew)
-        edges = ((math.cos(delta_max), -math.sin(delta_max)) if lo == -delta_max else (cl * cs + sl * ss, sl * cs - cl * ss),
-                 (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max else (cl * cs - sl * ss, sl * cs + cl * ss))
+        edges = ((math.cos(delta_max), -math.sin(delta_max)) if lo == -delta_max
+                 else (cl * cs + sl * ss, sl * cs - cl * ss),
+                 (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max
+                 else (cl * cs - sl * ss, sl * cs + cl * ss))
         with np.errstate(all="ignore"):
             f, delta, side_force, thrust, flags, servo_cs = saturate(self.p, T, tau, alloc, (lo, hi), edges)
             servo_est, tau_servo = delta, split_gains(self.gains)["servo_lag"][0]
             if tau_servo > 0:  # the thrusts for where the servo is estimated to be over this step
-                mean, servo_est = servo_estimate(self.p, tau_servo, self.servo_est if self.started else delta, delta, dt)
+                mean, servo_est = servo_estimate(self.p, tau_servo, self.servo_est if self.started else delta,
+                                                 delta, dt)
                 if mean != delta:
                     held = (math.cos(mean), math.sin(mean))
-                    f, _, side_force, thrust, at_mean, _ = allocate_in_window(self.p, T, tau, (mean, mean), (held, held))
+                    f, _, side_force, thrust, at_mean, _ = allocate_in_window(self.p, T, tau, (mean, mean),
+                                                                              (held, held))
                     flags |= at_mean & (SAT_ROLL_PITCH | SAT_THRUST | SAT_MOTOR)
         if not np.all(np.isfinite([*f, delta, side_force, thrust])):  # an overflow, as in C
             return self._hold(ERR_NUMERIC)

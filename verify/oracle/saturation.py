@@ -112,7 +112,7 @@ def _closest_thrust(A, T, yaw, c, box, f_lim, window, tol):
     for u in box:
         G = c - A[PITCH_U.at] * u
         foot, across = G / (n @ n) * n, np.array([-n[1], n[0]]) / np.linalg.norm(n)
-        for e, R in zip(edges, f_lim):
+        for e, R in zip(edges, f_lim, strict=True):
             r = G / (n @ e)
             if f_min - tol <= r <= f_max + tol:
                 cands.append((*(r * e), u))
@@ -193,7 +193,8 @@ def _extreme_pitch(A, pitch, most, T, yaw, box, f_lim, edges, q, tol):
         return a, b, box[0]
     R, u = (f_lim[0], box[1]) if pitch == "least" else (f_lim[1], box[0])
     extreme = q.min() if pitch == "least" else q.max()
-    points = [R * e for e, qe in zip(edges, q) if abs(qe - extreme) <= ALLOCATION_ROUNDING * EPS * math.hypot(*lever)]
+    points = [R * e for e, qe in zip(edges, q, strict=True)
+              if abs(qe - extreme) <= ALLOCATION_ROUNDING * EPS * math.hypot(*lever)]
 
     def thrust_gap(ab):
         return abs(u + ab[0] - T)

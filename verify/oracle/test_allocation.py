@@ -36,7 +36,8 @@ def test_it_keeps_the_thrust_that_clamping_the_servo_gives_up(p, lib):
     assert np.allclose(al.achieved(p, best.f[0], best.delta[0])[:3], w[:3], atol=1e-9)
     _, f, d, flags = lib.allocate(params_struct(p), w, -delta_max, delta_max)
     assert np.allclose(al.achieved(p, f, d)[:3], w[:3], atol=1e-12)
-    assert al.achieved(p, f, d)[3] == pytest.approx(0.3587, abs=1e-4) and math.degrees(d) == pytest.approx(23.2187, abs=1e-3)
+    assert al.achieved(p, f, d)[3] == pytest.approx(0.3587, abs=1e-4)
+    assert math.degrees(d) == pytest.approx(23.2187, abs=1e-3)
     assert flags == lib.saturation["SAT_YAW"] | lib.saturation["SAT_MOTOR"]
 
 
@@ -53,7 +54,7 @@ def test_a_window_of_one_angle_leaves_only_the_thrusts_to_choose(p, lib):
     W = np.column_stack([rng.uniform(0, 14, 40), rng.uniform(-0.4, 0.4, 40), rng.uniform(-0.6, 0.6, 40),
                          rng.uniform(-0.8, 0.8, 40)])
     best = al.optimal(p, W, 0.2, 0.2)
-    for w, f_o in zip(W, best.f):
+    for w, f_o in zip(W, best.f, strict=True):
         _, f, d, _ = lib.allocate(params_struct(p), w, 0.2, 0.2)
         assert d == 0.2 and np.allclose(f_o, f, atol=1e-9)
 
@@ -87,4 +88,5 @@ def test_a_smooth_thrust_maximum_in_a_narrow_window_pins_the_angle_for_the_yaw(p
     assume(lam[0, 0] == 1.0 and f[0, 0, 2] == f_max and np.all(f[0, 0, :2] < f_max))
     best = al.optimal(p, w, most - half, most + half)
     at_most = np.array([1.0, -abs(T[0, 0] - w[0]), -abs(yaw[0, 0] - w[3])])
-    assert np.all(best.low[0] - 1e-12 <= at_most) and np.all(at_most <= best.high[0] + 1e-12), (best.low, at_most, best.high)
+    assert np.all(best.low[0] - 1e-12 <= at_most) and np.all(at_most <= best.high[0] + 1e-12), \
+        (best.low, at_most, best.high)
