@@ -184,6 +184,16 @@ def attitude_loop(p, gains, y, s, s0, nu, T):
     return u, tau, model.allocation_solve(p, np.array([T, *tau])), nu_dot
 
 
+def _window_edges(servo_cs, lo: float, hi: float, delta_max: float, slew: float):
+    """The servo window's edges (cos, sin) as tri_controller_step makes them: +-delta_max's where the
+    window reaches them, else the last command's direction ``servo_cs`` turned by the ``slew`` [rad]."""
+    (cl, sl), cs, ss = servo_cs, math.cos(slew), math.sin(slew)
+    return ((math.cos(delta_max), -math.sin(delta_max)) if lo == -delta_max
+            else (cl * cs + sl * ss, sl * cs - cl * ss),
+            (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max
+            else (cl * cs - sl * ss, sl * cs + cl * ss))
+
+
 @dataclass
 class Controller:
     """tri_controller: parameters, gains, law, the RISE state s0, nu, and the last good command."""
@@ -254,20 +264,12 @@ class Controller:
         lo, hi = -delta_max, delta_max
         if self.started:
             lo, hi = max(lo, self.delta_last - rate * dt), min(hi, self.delta_last + rate * dt)
-        # the window's edges as tri_controller_step makes them: +-delta_max's, or the last command's
-        # direction turned by the slew
-        (cl, sl), slew = self.servo_cs, rate * dt
-        cs, ss = math.cos(slew), math.sin(slew)
-        edges = ((math.cos(delta_max), -math.sin(delta_max)) if lo == -delta_max
-                 else (cl * cs + sl * ss, sl * cs - cl * ss),
-                 (math.cos(delta_max), math.sin(delta_max)) if hi == delta_max
-                 else (cl * cs - sl * ss, sl * cs + cl * ss))
+        edges = _window_edges(self.servo_cs, lo=lo, hi=hi, delta_max=delta_max, slew=rate * dt)
         with np.errstate(all="ignore"):
             f, delta, side_force, thrust, flags, servo_cs = saturate(self.p, T, tau, alloc, (lo, hi), edges)
             servo_est, tau_servo = delta, split_gains(self.gains)["servo_lag"][0]
             if tau_servo > 0:  # the thrusts for where the servo is estimated to be over this step
-                mean, servo_est = servo_estimate(self.p, tau_servo, self.servo_est if self.started else delta,
-                                                 delta, dt)
+                mean, servo_est = servo_estimate(self.p, tau_servo, self.servo_est if started else delta, delta, dt)
                 if mean != delta:
                     held = (math.cos(mean), math.sin(mean))
                     f, _, side_force, thrust, at_mean, _ = allocate_in_window(self.p, T, tau, (mean, mean),
