@@ -7,7 +7,7 @@ from tririse.codegen.outputs import outputs
 
 
 def test_every_file_carries_the_banner(generated):
-    from tririse.codegen.backend import C, CPP
+    from tririse.codegen.backend import CPP, C
 
     assert set(generated.files) == set(outputs())
     for name, text in generated.files.items():
@@ -28,7 +28,8 @@ def test_no_timestamps_or_machine_paths(generated):
 
 
 def test_output_is_identical_under_different_hash_seeds(tmp_path):
-    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;from tririse.core.paths import DEFAULT_PARAMS;"
+    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;"
+              "from tririse.core.paths import DEFAULT_PARAMS;"
               "from tririse.codegen.generate import generate;g=generate(load_vehicle(DEFAULT_PARAMS));"
               "print(hashlib.sha256(repr(sorted(g.files.items())).encode()).hexdigest())")
     digests = set()

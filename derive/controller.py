@@ -11,10 +11,10 @@ from __future__ import annotations
 import sympy as sp
 
 from tririse.core import layout
+
 from . import allocation, attitude_loop, envelope, observer, ports, position_loop
 from . import symbols as sym
 from .model import FunctionSpec
-
 
 
 def gains() -> ports.Port:
@@ -51,8 +51,8 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             "and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next "
             "RISE and observer states",
             (gains(),
-             ports.struct_input("y", "tri_measurement", layout.STATE_FIELDS, "measured state (xi, xi_dot, eta, omega_body)",
-                                sym.STATE_SYMBOLS),
+             ports.struct_input("y", "tri_measurement", layout.STATE_FIELDS,
+                                "measured state (xi, xi_dot, eta, omega_body)", sym.STATE_SYMBOLS),
              ports.struct_input("r", "tri_reference", layout.REFERENCE_FIELDS,
                                 "position and yaw reference with derivatives", sym.REFERENCE_SYMBOLS),
              ports.array("A_inv", "1, 1/m", "tri_allocation_inverse of the parameters", sym.A_inv),
@@ -65,10 +65,12 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                          sym.z_obs),
              ports.array("d", "m/s^2", "observer disturbance estimate (d_next of the previous step; 0 at the first)",
                          sym.d_obs),
-             ports.scalar("rise_start", "-", "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; "
-                          "else 0", sym.rise_start),
-             ports.scalar("observer_start", "-", "1 on the first step of any law, which starts the observer at z = xi_dot; "
-                          "else 0", sym.observer_start),
+             ports.scalar("rise_start", "-",
+                          "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0",
+                          sym.rise_start),
+             ports.scalar("observer_start", "-",
+                          "1 on the first step of any law, which starts the observer at z = xi_dot; else 0",
+                          sym.observer_start),
              ports.scalar("dt", "s", "step period", sym.dt)),
             (ports.struct_output(
                 "cmd", "tri_command", layout.COMMAND_FIELDS,
@@ -87,13 +89,14 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                     "z_next": observer.observer_update()[0], "d_next": observer.observer_update()[1]})),
             bindings=((sym.v_ctrl, position_loop.outer_loop()),
                       stages.components, stages.envelope.vertical, stages.envelope.horizontal, stages.rho,
-                      (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]), sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),
+                      (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]),
+                       sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),
                       (sym.v_ctrl_dot, position_loop.virtual_control_rate()),
                       stages.components_rate, stages.envelope.vertical_rate, stages.envelope.horizontal_rate,
                       stages.rho_rate,
                       (sym.eta_d_dot[0:2, 0], attitude.eta_d_dot[0:2, 0]),
                       (sym.s_eta, attitude_loop.filtered_error()),
-                      (sym.u_ctrl, u.subs(dict(zip(sym.w_rise, attitude_loop.rise_state_now())))),
+                      (sym.u_ctrl, u.subs(dict(zip(sym.w_rise, attitude_loop.rise_state_now(), strict=True)))),
                       (sym.tau, attitude_loop.torque_map()),
                       (sp.Matrix([allocation.tail_a, allocation.tail_b]), sp.Matrix([a3, b3]))),
             checked=True),
