@@ -5,7 +5,7 @@ import tomllib
 
 import pytest
 
-from tririse.core.params import load_vehicle
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 
 

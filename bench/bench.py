@@ -26,7 +26,8 @@ from pathlib import Path
 
 from tririse.codegen.c_printer import n_operations
 from tririse.codegen.generate import all_functions, casadi_function
-from tririse.core.params import InputError, Vehicle, load_vehicle
+from tririse.core.inputs import InputError
+from tririse.airframes.tricopter.vehicle import Vehicle, load_vehicle
 from tririse.toolchain.tools import run_tool
 from tririse.verify.oracle.controller import Controller
 
@@ -44,7 +45,7 @@ def regeneration_seconds(params: Path, repeats: int = 2) -> dict[str, float]:
     import sys
     import time
 
-    from tririse.core.params import read_toml
+    from tririse.core.inputs import read_toml
 
     out = {}
     with tempfile.TemporaryDirectory(prefix="tririse-regen-") as tmp:

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.layout import SATURATION, STATE
-from tririse.core.params import Vehicle
+from tririse.core.layout import STATE
+from tririse.airframes.tricopter.tables import SATURATION
+from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.toolchain.tools import run_tool
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import OK, Controller, envelope_limits

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from tririse.codegen.outputs import render
-from tririse.core.params import Vehicle, load_vehicle
+from tririse.airframes.tricopter.vehicle import Vehicle, load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive.symbols import PARAMS
 from tririse.verify.oracle import model as oracle

@@ -4,7 +4,8 @@ from __future__ import annotations
 import sys
 
 from tririse.core import paths
-from tririse.core.params import InputError, load_vehicle
+from tririse.core.inputs import InputError
+from tririse.airframes.tricopter.vehicle import load_vehicle
 
 from .output import generated_c, print_metrics, report, say
 

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import tririse
 from tririse.core import paths
-from tririse.core.layout import LAW_NAMES
+from tririse.airframes.tricopter.tables import LAW_NAMES
 from tririse.codegen.writer_manifest import OutputError
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 
 from . import bench_commands, check_commands, codegen_commands, flight_commands
 from .output import report, say

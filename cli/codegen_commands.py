@@ -5,7 +5,8 @@ import sys
 import time
 
 from tririse.codegen.writer import preflight
-from tririse.core.params import InputError, load_vehicle
+from tririse.core.inputs import InputError
+from tririse.airframes.tricopter.vehicle import load_vehicle
 
 from .output import report, say, warn, write
 

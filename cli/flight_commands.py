@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import sys
 
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 
 from .output import generated_c, harness, print_metrics, refuse_out, say, write
 

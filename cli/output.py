@@ -7,7 +7,7 @@ from pathlib import Path
 
 from tririse.codegen.writer import preflight, write_tree
 from tririse.codegen.writer_report import report_text, write_report
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 
 
 def say(msg: str) -> None:

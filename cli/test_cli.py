@@ -46,7 +46,7 @@ def test_main_job_generates_verifies_and_reproduces_the_paper(tmp_path, capsys):
 def test_simulate_writes_metrics_csv_and_figures(tmp_path, generated_dir, capsys):
     scenario = tmp_path / "short.toml"
     scenario.write_text(PAPER_SCENARIO.read_text().replace("duration_s = 100.0", "duration_s = 6.0")
-                        .replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"'))
+                        .replace('"../airframes/tricopter/paper.toml"', f'"{DEFAULT_PARAMS}"'))
     out = tmp_path / "sim"
     assert main(["simulate", str(scenario), "--out", str(out), "--generated", str(generated_dir), "--strict"]) == 0
     names = {p.name for p in out.iterdir()} - {".tririse-manifest.json"}
@@ -69,7 +69,7 @@ def test_compare_of_a_flight_shorter_than_5_s_says_n_a(tmp_path, generated_dir, 
     """The after-5-s figures of a 2 s flight are None: the table says n/a instead of failing on them."""
     scenario = tmp_path / "short.toml"
     scenario.write_text(PAPER_SCENARIO.read_text().replace("duration_s = 100.0", "duration_s = 2.0")
-                        .replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"'))
+                        .replace('"../airframes/tricopter/paper.toml"', f'"{DEFAULT_PARAMS}"'))
     assert main(["compare", str(scenario), "--out", str(tmp_path / "c"), "--generated", str(generated_dir)]) == 0
     rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith(("| RISE", "| PD", "| PAPER"))]
     assert len(rows) == 3 and all(row.count("n/a") == 7 for row in rows), rows

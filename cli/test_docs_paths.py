@@ -2,14 +2,14 @@
 the scenarios' comments, and the comments and docstrings of the code (Python, C, templates).  A path is
 a top-level folder of the checkout followed by folders and a file (sim/scenario.py, .ci/run) or a
 folder ending in '/' (verify/checks/); one inside a longer path or URL (../params/x.toml, https://…/docs/x)
-is not the repository's.  And every gain field of core.layout is in the README's list of tri_gains."""
+is not the repository's.  And every gain field of airframes.tricopter.tables is in the README's list of tri_gains."""
 import ast
 import io
 import re
 import subprocess
 import tokenize
 
-from tririse.core.layout import GAIN_FIELDS
+from tririse.airframes.tricopter.tables import GAIN_FIELDS
 from tririse.core.paths import REPO
 
 #: Paths that are not in the checkout on purpose: the outputs tririse writes when it runs, and the

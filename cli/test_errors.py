@@ -8,12 +8,12 @@ import pytest
 
 from tririse.cli import main
 from tririse.core.files import MAX_FILE_BYTES, MAX_FROM_CHAIN, MAX_TOML_NESTING
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 from tririse.sim.disturbances import MAX_SINES
 
 PARAMS = DEFAULT_PARAMS.read_text()
-SCENARIO = PAPER_SCENARIO.read_text().replace('"../params/paper.toml"', f'"{DEFAULT_PARAMS}"')
+SCENARIO = PAPER_SCENARIO.read_text().replace('"../airframes/tricopter/paper.toml"', f'"{DEFAULT_PARAMS}"')
 
 
 def _params(text):

@@ -10,7 +10,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tririse.cli import main
-from tririse.core.params import InputError, file_key, load_vehicle
+from tririse.core.inputs import InputError
+from tririse.airframes.tricopter.vehicle import file_key, load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS, PAPER_SCENARIO
 from tririse.sim import effects, gains, references
 from tririse.sim.scenario import load_scenario

@@ -74,7 +74,7 @@ def downstream(tmp_path):
     """A firmware repository outside the checkout, with its own vehicle parameters and scenario."""
     root = tmp_path / "firmware-repo"
     (root / "params").mkdir(parents=True)
-    (root / "params" / "vehicle.toml").write_text((REPO / "params" / "paper.toml").read_text()
+    (root / "params" / "vehicle.toml").write_text((REPO / "airframes" / "tricopter" / "paper.toml").read_text()
                                                   .replace("m = 0.5 ", "m = 0.6 "))
     (root / "hover.toml").write_text(SCENARIO)
     (root / "NOTES.md").write_text("the user's own notes")
@@ -84,8 +84,8 @@ def downstream(tmp_path):
 def test_the_wheel_ships_data_and_no_tests(installed):
     _, pkg, _, _ = installed
     files = set(_snapshot(pkg))
-    assert {"params/paper.toml", "scenarios/paper.toml", "scenarios/suite/hover.toml", "scenarios/suite/combined.toml",
-            "sim/sim_harness.c", "verify/pil/pil_main.c",
+    assert {"airframes/tricopter/paper.toml", "scenarios/paper.toml", "scenarios/suite/hover.toml",
+            "scenarios/suite/combined.toml", "sim/sim_harness.c", "verify/pil/pil_main.c",
             "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c"} <= files
     assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_")]
     assert (pkg.parent / "tririse-0.1.0.dist-info" / "licenses" / "LICENSE").is_file()

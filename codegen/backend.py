@@ -19,7 +19,7 @@ import jinja2
 import sympy as sp
 
 import tririse
-from tririse.core.layout import LAW_CODES, SATURATION_BITS, STATUS_CODES
+from tririse.airframes.tricopter.tables import LAW_CODES, SATURATION_BITS, STATUS_CODES
 
 from .c_printer import PrintedBody, c_literal, print_body
 from .outputs import TEMPLATE_DIR, inputs_hash, outputs

@@ -2,8 +2,8 @@
 (or checking) with nothing changed costs a hash of the sources instead of a derivation.
 
 The key is codegen.outputs.inputs_hash over the derivation and generator sources (the installed tririse.core,
-tririse.derive and tririse.codegen: *.py and the templates), the parameter vector, and the versions of tririse,
-casadi, sympy and jinja2 (from the installed metadata, without importing them).  It is not the input hash of
+tririse.airframes, tririse.derive and tririse.codegen: *.py and the templates), the parameter vector, and the
+versions of tririse, casadi, sympy and jinja2 (from the installed metadata, without importing them).  It is not the input hash of
 the files' banners (codegen.generate.input_hash), though both hash what the output is a function of: that one
 hashes the derived expressions, which cost the derivation the cache is there to skip, while this one hashes the
 sources they are derived from, which change with every edit (a comment too) that leaves the output as it was; as
@@ -41,8 +41,10 @@ def cache_dir() -> Path:
 
 
 def _sources() -> list[Path]:
-    # core too: its layout tables (fields, relations, defaults, codes) are rendered into the output
-    return [Path(str(resources.files(pkg))) for pkg in ("tririse.core", "tririse.derive", "tririse.codegen")]
+    # core and the airframes too: their layout tables (fields, relations, defaults, codes) and an airframe's C
+    # fragments are rendered into the output
+    return [Path(str(resources.files(pkg))) for pkg in ("tririse.core", "tririse.airframes", "tririse.derive",
+                                                        "tririse.codegen")]
 
 
 def key(vehicle_vector, sources=None) -> str:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from tririse.codegen import writer
 from tririse.codegen.cache import generation
-from tririse.core.params import Vehicle
+from tririse.airframes.tricopter.vehicle import Vehicle
 
 
 @dataclass(frozen=True)

@@ -15,12 +15,13 @@ import casadi as ca
 import sympy as sp
 
 import tririse
-from tririse.core.layout import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS, GAIN_RELATIONS, GAIN_RULES,
-                                 LAW_CODES, MAGNITUDE_MAX, MAGNITUDE_MIN, PAPER_OFF, PARAM_FIELDS, PARAM_RELATIONS, PARAM_RULES,
-                                 PITCH_LIMIT_DEG, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS_CODES, UPDATE_FIELDS,
-                                 GAIN_SIZES, by_field, layout_size)
-from tririse.core.allocation_entries import REDUCED_ROWS
-from tririse.core.params import Vehicle
+from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, STATE_FIELDS, by_field, layout_size
+from tririse.airframes.tricopter.tables import (ALLOCATION_ROUNDING, COMMAND_FIELDS, DT_MAX, GAIN_DEFAULTS, GAIN_FIELDS,
+                                                GAIN_RELATIONS, GAIN_RULES, LAW_CODES, PAPER_OFF, PARAM_FIELDS,
+                                                PARAM_RELATIONS, PARAM_RULES, PITCH_LIMIT_DEG, REFERENCE_FIELDS,
+                                                SATURATION_BITS, STATUS_CODES, UPDATE_FIELDS, GAIN_SIZES)
+from tririse.airframes.tricopter.allocation_entries import REDUCED_ROWS
+from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.derive import allocation, errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import PARAMS, FunctionSpec, model_functions
@@ -71,7 +72,7 @@ def _c_params(spec: FunctionSpec) -> str:
 
 
 def _paper_off_doc() -> str:
-    """core.layout.PAPER_OFF in words: each field whole, or its entries."""
+    """airframes.tricopter.tables.PAPER_OFF in words: each field whole, or its entries."""
     entries: dict[str, list[int]] = {}
     for name, i in PAPER_OFF:
         entries.setdefault(name, []).append(i)
@@ -92,7 +93,7 @@ ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MO
 
 
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
-    """C statements that return ``status`` when an entry of a field of ``ptr`` breaks its rule (core.layout's
+    """C statements that return ``status`` when an entry of a field of ``ptr`` breaks its rule (airframes.tricopter.tables'
     PARAM_RULES, GAIN_RULES: a loop over the entries of a field of size > 1), or a relation fails."""
     def member(v, index: str = "") -> str:
         return f"{ptr}->{v.name}" + (index if v.index is None else f"[{v.index}]")
@@ -124,7 +125,8 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
                        [sp.srepr(e) for e in s.output_exprs],
                        [[sp.srepr(k), sp.srepr(v)] for k, v in s.bindings]] for s in specs],
         "vehicle": vehicle.vector(),
-        # the core.layout tables rendered into the files (a changed default or code is a new input)
+        # the layout tables rendered into the files (core.layout, airframes.tricopter.tables: a changed default or code
+        # is a new input)
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
                         GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES, SATURATION_BITS,
                         LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX, ALLOCATION_ROUNDING,

@@ -1,5 +1,5 @@
 """The saturating allocation in tricopter.c indexes the derived matrix A only by the names of
-core.allocation_entries, rendered from the table that the derivation checks; a structure the derivation
+airframes.tricopter.allocation_entries, rendered from the table that the derivation checks; a structure the derivation
 does not have stops generation, naming the entry."""
 import re
 from dataclasses import replace
@@ -8,7 +8,7 @@ import pytest
 
 from tririse.codegen.generate import generate
 from tririse.codegen.outputs import TEMPLATE_DIR
-from tririse.core import allocation_entries as entries
+from tririse.airframes.tricopter import allocation_entries as entries
 from tririse.derive import allocation
 
 

@@ -43,20 +43,22 @@ def test_every_math_macro_the_printer_uses_is_defined_by_the_template():
 
 # --- core.expr conditions: the printed C and core.expr.evaluate decide alike -------------------------------
 def _conditions():
-    """Every condition core.layout declares: (name, offset of its layout in a row, layout, expr).  A row is
+    """Every condition airframes.tricopter.tables declares: (name, offset of its layout in a row, layout, expr).  A row is
     a params vector, then a gains vector; a rule's Var(field) reads the field's first entry."""
+    from tririse.airframes.tricopter import tables
     from tririse.core import layout
 
-    gains = layout.layout_size(layout.PARAM_FIELDS)
-    out = [(f"param_rule_{n}", 0, layout.PARAM_FIELDS, e) for n, e in layout.PARAM_RULES.items()]
-    out += [(f"gain_rule_{n}", gains, layout.GAIN_FIELDS, e) for n, e in layout.GAIN_RULES.items()]
-    out += [(f"param_relation_{r.field}", 0, layout.PARAM_FIELDS, r.expr) for r in layout.PARAM_RELATIONS]
-    out += [(f"gain_relation_{r.field}", gains, layout.GAIN_FIELDS, r.expr) for r in layout.GAIN_RELATIONS]
+    gains = layout.layout_size(tables.PARAM_FIELDS)
+    out = [(f"param_rule_{n}", 0, tables.PARAM_FIELDS, e) for n, e in tables.PARAM_RULES.items()]
+    out += [(f"gain_rule_{n}", gains, tables.GAIN_FIELDS, e) for n, e in tables.GAIN_RULES.items()]
+    out += [(f"param_relation_{r.field}", 0, tables.PARAM_FIELDS, r.expr) for r in tables.PARAM_RELATIONS]
+    out += [(f"gain_relation_{r.field}", gains, tables.GAIN_FIELDS, r.expr) for r in tables.GAIN_RELATIONS]
     return out
 
 
 def _row_size():
-    from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, layout_size
+    from tririse.core.layout import layout_size
+    from tririse.airframes.tricopter.tables import GAIN_FIELDS, PARAM_FIELDS
 
     return layout_size(PARAM_FIELDS) + layout_size(GAIN_FIELDS)
 
@@ -98,7 +100,7 @@ _EDGES = (0.0, -0.0, 1e-15, 1e-16, 1e15, 2e15, 0.001, 0.0009, 0.0001, 1.0, 1.000
 
 def test_printed_conditions_decide_as_the_evaluator(condition_program):
     """For rows whose entries sit on and around the bounds, and random ones, the compiled C of each
-    condition of core.layout (through c_condition) and core.expr.evaluate give the same answer."""
+    condition of airframes.tricopter.tables (through c_condition) and core.expr.evaluate give the same answer."""
     import struct
     import subprocess
 

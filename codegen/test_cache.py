@@ -106,7 +106,7 @@ def test_check_uses_the_cache(tmp_path, stored, capsys, monkeypatch):
 
 
 def test_the_key_covers_every_package_whose_tables_are_rendered():
-    """core.layout's fields, relations and codes are rendered into generated/: a change there must miss
+    """The airframe's tables (fields, relations, codes) and C fragments are rendered into generated/: a change there must miss
     the cache (it once did not, and `tririse generate` kept a stale rule on thrust_range)."""
     from tririse.core import layout
 

@@ -28,7 +28,7 @@ def test_no_timestamps_or_machine_paths(generated):
 
 
 def test_output_is_identical_under_different_hash_seeds(tmp_path):
-    script = ("import hashlib,sys;from tririse.core.params import load_vehicle;from tririse.core.paths import DEFAULT_PARAMS;"
+    script = ("import hashlib,sys;from tririse.airframes.tricopter.vehicle import load_vehicle;from tririse.core.paths import DEFAULT_PARAMS;"
               "from tririse.codegen.generate import generate;g=generate(load_vehicle(DEFAULT_PARAMS));"
               "print(hashlib.sha256(repr(sorted(g.files.items())).encode()).hexdigest())")
     digests = set()
@@ -101,7 +101,7 @@ def test_a_reordered_gain_table_reads_the_same_members(monkeypatch):
     body of tri_envelope_limits reading the same members (by position, it would read others)."""
     from tririse.codegen import generate as gen
     from tririse.codegen.c_printer import Port
-    from tririse.core import layout
+    from tririse.airframes.tricopter import tables
     from tririse.derive import controller, envelope, ports
     from tririse.derive.model import PARAMS, FunctionSpec
 
@@ -114,5 +114,5 @@ def test_a_reordered_gain_table_reads_the_same_members(monkeypatch):
 
     before = body()
     assert "gains->tilt_max" in before and "gains->thrust_range[1]" in before
-    monkeypatch.setattr(layout, "GAIN_FIELDS", tuple(reversed(layout.GAIN_FIELDS)))
+    monkeypatch.setattr(tables, "GAIN_FIELDS", tuple(reversed(tables.GAIN_FIELDS)))
     assert body() == before

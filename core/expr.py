@@ -1,4 +1,4 @@
-"""A small expression tree for the conditions core.layout declares (parameter relations, range rules):
+"""A small expression tree for the conditions core.layout and the airframes' tables declare (parameter relations, range rules):
 built with Python operators, evaluated here, printed as C by codegen.c_printer.c_condition.
 
 Not sympy: core is imported by every command at start, and sympy would add 0.3 s to each (0.017 s for

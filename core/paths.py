@@ -12,7 +12,7 @@ def _data(package: str, name: str) -> Path:
     return Path(str(resources.files(package) / name))
 
 
-DEFAULT_PARAMS = _data("tririse.params", "paper.toml")
+DEFAULT_PARAMS = _data("tririse.airframes.tricopter", "paper.toml")  # the paper's vehicle
 PAPER_SCENARIO = _data("tririse.scenarios", "paper.toml")
 SCENARIOS = PAPER_SCENARIO.parent  # scenarios/, with the suite in scenarios/suite/
 GENERATED = Path("generated")  # relative to the current directory

@@ -1,7 +1,8 @@
 import pytest
 
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, PARAM_RELATIONS, Field, LayoutError, by_field,
-                                 first_violation, layout_size, param_in_range)
+from tririse.core.layout import Field, LayoutError, by_field, layout_size
+from tririse.airframes.tricopter.tables import (GAIN_DEFAULTS, GAIN_FIELDS, PARAM_RELATIONS, first_violation,
+                                                param_in_range)
 
 FIELDS = (Field("K", 2, "1/s", ""), Field("t", 1, "s", ""), Field("spare", 1, "-", ""))
 

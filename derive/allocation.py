@@ -15,7 +15,7 @@ from functools import cache
 
 import sympy as sp
 
-from tririse.core.allocation_entries import ENTRIES, REDUCED_ROWS, ROWS, VARIABLES, Entry
+from tririse.airframes.tricopter.allocation_entries import ENTRIES, REDUCED_ROWS, ROWS, VARIABLES, Entry
 
 from . import symbols as sym
 from .rotations import elementary_rotation
@@ -150,13 +150,13 @@ def reduced_rows() -> sp.Matrix:
 
 def matrix_entries() -> tuple[Entry, ...]:
     """Not in the paper: the entries of ``allocation_matrix`` that tri_controller_step's allocation reads
-    (core.allocation_entries), once the structure of ``reduced_rows`` it relies on is checked: each row is
-    the sum of its declared coefficients (core.allocation_entries.REDUCED_ROWS: 0, 1 or an entry of A)
+    (airframes.tricopter.allocation_entries), once the structure of ``reduced_rows`` it relies on is checked: each row is
+    the sum of its declared coefficients (airframes.tricopter.allocation_entries.REDUCED_ROWS: 0, 1 or an entry of A)
     times (u, v, a_3, b_3), and each entry has its declared sign for alpha in (0, pi/2).  Raises
     RuntimeError naming the row, the variable and the entry where the derivation says otherwise."""
     A = allocation_matrix()
     variables = dict(zip(VARIABLES, (sum_front, diff_front, tail_a, tail_b), strict=True))
-    # alpha in (0, pi/2) (core.layout's rule): its sine and cosine are positive
+    # alpha in (0, pi/2) (airframes.tricopter.tables' rule): its sine and cosine are positive
     trig = {sp.sin(sym.alpha): sp.Symbol("sin_alpha", positive=True),
             sp.cos(sym.alpha): sp.Symbol("cos_alpha", positive=True)}
     for row_name, row in zip(ROWS, reduced_rows(), strict=True):

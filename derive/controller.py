@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from tririse.airframes.tricopter import tables
 from tririse.core import layout
 from . import allocation, attitude_loop, envelope, observer, ports, position_loop
 from . import symbols as sym
@@ -18,8 +19,8 @@ from .model import FunctionSpec
 
 
 def gains() -> ports.Port:
-    """``const tri_gains *gains``, by field of core.layout.GAIN_FIELDS (read when the functions are built)."""
-    return ports.struct_input("gains", "tri_gains", layout.GAIN_FIELDS, "controller gains", sym.GAIN_SYMBOLS,
+    """``const tri_gains *gains``, by field of airframes.tricopter.tables.GAIN_FIELDS (read when the functions are built)."""
+    return ports.struct_input("gains", "tri_gains", tables.GAIN_FIELDS, "controller gains", sym.GAIN_SYMBOLS,
                               unused=sym.GAINS_UNUSED)
 
 
@@ -53,7 +54,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             (gains(),
              ports.struct_input("y", "tri_measurement", layout.STATE_FIELDS, "measured state (xi, xi_dot, eta, omega_body)",
                                 sym.STATE_SYMBOLS),
-             ports.struct_input("r", "tri_reference", layout.REFERENCE_FIELDS,
+             ports.struct_input("r", "tri_reference", tables.REFERENCE_FIELDS,
                                 "position and yaw reference with derivatives", sym.REFERENCE_SYMBOLS),
              ports.array("A_inv", "1, 1/m", "tri_allocation_inverse of the parameters", sym.A_inv),
              ports.array("limits", "m/s^2, m/s^2, -", "tri_envelope_limits of the gains", sym.envelope_limits),
@@ -71,7 +72,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                           "else 0", sym.observer_start),
              ports.scalar("dt", "s", "step period", sym.dt)),
             (ports.struct_output(
-                "cmd", "tri_command", layout.COMMAND_FIELDS,
+                "cmd", "tri_command", tables.COMMAND_FIELDS,
                 "the command before saturation: its tri_real members (status and saturation are not written); "
                 "delta = arctan(b3 / a3), the branch a3 > 0 of the tail rotor pushing up (tri_wrench_inverse keeps "
                 "atan2)", {
@@ -80,7 +81,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
                     "T": sym.T, "tau": sym.tau, "eta_d": sym.eta_d, "eta_d_dot": sym.eta_d_dot,
                     "e": attitude_loop.attitude_error(), "s": sym.s_eta, "u": sym.u_ctrl, "d_hat": sym.d_obs}),
              ports.struct_output(
-                "next", "tri_update", layout.UPDATE_FIELDS, "what the step needs to saturate, check and advance", {
+                "next", "tri_update", tables.UPDATE_FIELDS, "what the step needs to saturate, check and advance", {
                     "tail_a": allocation.tail_a, "side_force": allocation.tail_b,
                     "w_now": attitude_loop.rise_state_now(), "w_next": attitude_loop.rise_state_update(),
                     "lift": envelope.PROJECTED[2:3, 0],

@@ -11,13 +11,14 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from tririse.airframes.tricopter import tables
 from tririse.core import layout
 from . import allocation, dynamics, ports, rotations
 from . import symbols as sym
 
 
 #: ``const tri_params *p``, the first argument of every generated function: the run-time parameters.
-PARAMS = ports.struct_input("p", "tri_params", layout.PARAM_FIELDS, "vehicle parameters", sym.PARAM_SYMBOLS)
+PARAMS = ports.struct_input("p", "tri_params", tables.PARAM_FIELDS, "vehicle parameters", sym.PARAM_SYMBOLS)
 
 
 class SpecError(ValueError):

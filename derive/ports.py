@@ -2,9 +2,10 @@
 its C name and type, its fields, the sympy symbols (an input) or expressions (an output) bound to each
 field BY NAME, and its units.
 
-A struct port's fields are a core.layout table; its entries are laid out in that table's order from the
-names, never by zipping a flat matrix against the fields, so that a field without a symbol, a symbol
-without a field or a wrong size stops generation with an error naming the field (core.layout.LayoutError).
+A struct port's fields are a layout table (core.layout, airframes.tricopter.tables); its entries are laid
+out in that table's order from the names, never by zipping a flat matrix against the fields, so that a
+field without a symbol, a symbol without a field or a wrong size stops generation with an error naming
+the field (core.layout.LayoutError).
 A struct field no generated expression reads (only the hand-written C of the template does) is declared
 ``unused`` and stands in the port as placeholder symbols.
 """

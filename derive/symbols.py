@@ -1,4 +1,4 @@
-"""The sympy symbols shared by every derivation, defined once, in the orders of core.layout.
+"""The sympy symbols shared by every derivation, defined once, in the orders of core.layout and airframes.tricopter.tables.
 
 Conventions (docs/conventions.md): inertial frame {I} with z up, body frame {B} with x forward
 and z up, ZYX Euler angles eta = (phi, theta, psi), R = Rz(psi) Ry(theta) Rx(phi) maps {B} to {I}.
@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from tririse.core.layout import PARAM_FIELDS, STATE_FIELDS, by_field
+from tririse.core.layout import STATE_FIELDS, by_field
+from tririse.airframes.tricopter.tables import PARAM_FIELDS
 
 
 # --- Symbols -------------------------------------------------------------------------------

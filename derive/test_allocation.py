@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from tririse.core import allocation_entries as entries
-from tririse.core.params import load_vehicle
+from tririse.airframes.tricopter import allocation_entries as entries
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.derive import allocation as a
 from tririse.derive import symbols as sym
 from tririse.core.paths import DEFAULT_PARAMS
@@ -70,7 +70,7 @@ def test_pitch_lever_is_positive_up_to_the_servo_angle_where_the_tail_stops_lift
 
 
 def _planted(row: str, variable: str, coefficient):
-    """core.allocation_entries.REDUCED_ROWS with one coefficient declared otherwise."""
+    """airframes.tricopter.allocation_entries.REDUCED_ROWS with one coefficient declared otherwise."""
     table = {r: dict(c) for r, c in entries.REDUCED_ROWS.items()}
     table[row][variable] = coefficient
     return table

@@ -1,7 +1,7 @@
 import sympy as sp
 
 from tririse.core import layout
-from tririse.core.params import load_vehicle
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive import allocation
 from tririse.derive import dynamics as d

@@ -3,6 +3,7 @@ stops generation with an error naming the field or the symbol, and a reordered f
 import pytest
 import sympy as sp
 
+from tririse.airframes.tricopter import tables
 from tririse.core import layout
 from tririse.core.layout import Field, LayoutError, layout_slices
 from tririse.derive import controller, envelope, ports
@@ -12,16 +13,16 @@ from tririse.derive.model import PARAMS, FunctionSpec, SpecError
 
 def test_the_gains_port_covers_every_field_of_tri_gains():
     port = controller.gains()
-    assert port.size == layout.layout_size(layout.GAIN_FIELDS) == len(port.entries)
-    at = layout_slices(layout.GAIN_FIELDS)
+    assert port.size == layout.layout_size(tables.GAIN_FIELDS) == len(port.entries)
+    at = layout_slices(tables.GAIN_FIELDS)
     for name, symbols in sym.GAIN_SYMBOLS.items():
         want = list(symbols) if isinstance(symbols, sp.MatrixBase) else [symbols]
         assert list(port.entries[at[name].start:at[name].stop]) == want, name
-    assert set(sym.GAINS_UNUSED) | set(sym.GAIN_SYMBOLS) == {f.name for f in layout.GAIN_FIELDS}
+    assert set(sym.GAINS_UNUSED) | set(sym.GAIN_SYMBOLS) == {f.name for f in tables.GAIN_FIELDS}
 
 
 def test_a_new_gain_field_without_a_symbol_names_the_field(monkeypatch):
-    monkeypatch.setattr(layout, "GAIN_FIELDS", (*layout.GAIN_FIELDS, Field("yaw_trim", 1, "rad", "a new gain")))
+    monkeypatch.setattr(tables, "GAIN_FIELDS", (*tables.GAIN_FIELDS, Field("yaw_trim", 1, "rad", "a new gain")))
     with pytest.raises(LayoutError, match="^tri_gains gains: field 'yaw_trim' has no symbol and is not declared unused"):
         controller.gains()
 
@@ -45,16 +46,16 @@ def test_a_field_declared_unused_and_bound_names_the_field(monkeypatch):
 
 
 def test_a_struct_output_missing_a_field_names_it():
-    exprs = {f.name: sp.zeros(f.size, 1) for f in layout.UPDATE_FIELDS if f.name != "lift"}
+    exprs = {f.name: sp.zeros(f.size, 1) for f in tables.UPDATE_FIELDS if f.name != "lift"}
     with pytest.raises(LayoutError, match="^tri_update next: field 'lift' has no expression"):
-        ports.struct_output("next", "tri_update", layout.UPDATE_FIELDS, "", exprs)
+        ports.struct_output("next", "tri_update", tables.UPDATE_FIELDS, "", exprs)
 
 
 def test_a_reordered_field_table_binds_each_symbol_to_its_field(monkeypatch):
     """Reversing tri_gains moves every symbol with its field: the entries at each field's new offset are
     that field's symbols (a zip against the field list would have bound K_xi's to servo_lag and onwards)."""
-    reordered = tuple(reversed(layout.GAIN_FIELDS))
-    monkeypatch.setattr(layout, "GAIN_FIELDS", reordered)
+    reordered = tuple(reversed(tables.GAIN_FIELDS))
+    monkeypatch.setattr(tables, "GAIN_FIELDS", reordered)
     port = controller.gains()
     at = layout_slices(reordered)
     assert list(port.entries[at["K_xi"].start:at["K_xi"].stop]) == list(sym.K_xi)
@@ -80,7 +81,7 @@ def test_an_expression_of_a_symbol_no_port_binds_is_named():
 
 
 def test_the_parameters_are_bound_by_name():
-    at = layout_slices(layout.PARAM_FIELDS)
+    at = layout_slices(tables.PARAM_FIELDS)
     assert list(PARAMS.entries[at["J"].start:at["J"].stop]) == [sym.Jxx, sym.Jyy, sym.Jzz]
     assert PARAMS.entries[at["delta_rate_max"].start] == sym.delta_rate_max
     assert tuple(PARAMS.entries) == sym.PARAMS

@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:d47ea34da94de70ac5da179619e34bd568338cb8db112f4cfd07e115a9a5b6d7
+# Input hash: sha256:5281e642ba266a4fa7557570abce9b6cf6cfce1c5742e6d874af54862eac701a
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

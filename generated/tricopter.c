@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:d47ea34da94de70ac5da179619e34bd568338cb8db112f4cfd07e115a9a5b6d7
+ * Input hash: sha256:5281e642ba266a4fa7557570abce9b6cf6cfce1c5742e6d874af54862eac701a
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -72,7 +72,7 @@
 #define TRI_EPS DBL_EPSILON
 #endif
 #define TRI_INF ((tri_real)HUGE_VAL)
-#define TRI_ALLOC_TOL (TRI_C(64.0) * TRI_EPS) /* core.layout.ALLOCATION_ROUNDING */
+#define TRI_ALLOC_TOL (TRI_C(64.0) * TRI_EPS) /* airframes.tricopter.tables.ALLOCATION_ROUNDING */
 /* Out of line: the allocation's rare last resort, whose registers would otherwise be saved on its
    common paths too. */
 #if defined(__GNUC__)
@@ -1700,7 +1700,7 @@ static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_
  * tau_theta = PITCH_U u + PITCH_A a + PITCH_B b, tau_psi = YAW_U u + YAW_A a + YAW_B b, where NAME
  * (in the comments) is the entry A[TRI_A_NAME] of tri_allocation_matrix.  The tail's thrust (a, b)
  * lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
-/* The entries of A the allocation reads, named from the derivation (core.allocation_entries, whose
+/* The entries of A the allocation reads, named from the derivation (airframes.tricopter.allocation_entries, whose
  * structure derive.allocation.matrix_entries checks: generation fails where it does not hold). */
 enum {
   TRI_A_ROLL_V = 4, /* tau_phi per v [m]: the front motors' lever l cos(alpha) */

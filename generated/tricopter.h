@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:d47ea34da94de70ac5da179619e34bd568338cb8db112f4cfd07e115a9a5b6d7
+ * Input hash: sha256:5281e642ba266a4fa7557570abce9b6cf6cfce1c5742e6d874af54862eac701a
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -174,7 +174,7 @@ enum tri_law {
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;  /* as given, but with the extensions off (core.layout.PAPER_OFF) for TRI_LAW_PAPER */
+  tri_gains gains;  /* as given, but with the extensions off (airframes.tricopter.tables.PAPER_OFF) for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */

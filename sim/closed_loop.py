@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, N_STATE, layout_size, layout_slices
+from tririse.core.layout import N_STATE, layout_size, layout_slices
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS
 
 from tririse.toolchain.build import compile_object
 from tririse.toolchain.cstruct import Member, from_dataclass, header, structure

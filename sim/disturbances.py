@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import short
+from tririse.core.inputs import short
 
 from .fields import ScenarioError, choice, number
 

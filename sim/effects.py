@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import short
+from tririse.core.inputs import short
 from tririse.core.layout import N_STATE, STATE
 
 from .fields import ScenarioError, count, number, optional_table, vector

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core import params
-from tririse.core.params import ConfigError, short
+from tririse.core import inputs
+from tririse.core.inputs import ConfigError, short
 from tririse.core.layout import MAGNITUDE_MAX
 
 
@@ -16,8 +16,8 @@ class ScenarioError(ConfigError):
 
 
 def number(where, key, value, positive=False, nonneg=False) -> float:
-    """core.params.number for a scenario: within +-MAGNITUDE_MAX, so that products of a few stay finite."""
-    return params.number(where, key, value, ScenarioError, MAGNITUDE_MAX, positive=positive, nonneg=nonneg)
+    """core.inputs.number for a scenario: within +-MAGNITUDE_MAX, so that products of a few stay finite."""
+    return inputs.number(where, key, value, ScenarioError, MAGNITUDE_MAX, positive=positive, nonneg=nonneg)
 
 
 def vector(where, table, key, n, default=None, **kw) -> np.ndarray:

@@ -6,13 +6,14 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import file_key, file_value, short
-from tririse.core.layout import GAIN_DEFAULTS, GAIN_SIZES, LAW_NAMES, gain_violation
+from tririse.core.inputs import short
+from tririse.airframes.tricopter.vehicle import file_key, file_value
+from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_SIZES, LAW_NAMES, gain_violation
 
 from .fields import ScenarioError, get_table, number, vector
 
 #: The tri_gains fields of the extensions beyond the paper, each defaulting to tri_gains_default()'s; their
-#: [gains] keys and units are core.params.FILE_UNITS'.
+#: [gains] keys and units are airframes.tricopter.vehicle.FILE_UNITS'.
 EXTENSION_GAINS = ("envelope", "tilt_max", "thrust_range", "observer", "filter_hz", "motor_lead", "servo_lag")
 
 
@@ -33,7 +34,7 @@ def outer_loop_eigenvalues(K_xi: np.ndarray) -> np.ndarray:
 
 def _extension_gains(where: str, gains: dict) -> dict:
     """The extensions' gains of a [gains] table, tri_gains_default()'s where absent, checked as
-    tri_controller_init checks them (core.layout.GAIN_RELATIONS)."""
+    tri_controller_init checks them (airframes.tricopter.tables.GAIN_RELATIONS)."""
     out = {}
     for name in EXTENSION_GAINS:
         n, key = GAIN_SIZES[name], file_key(name)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.core.layout import LAW_NAMES
+from tririse.airframes.tricopter.tables import LAW_NAMES
 
 from .scenario import Scenario
 

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from tririse.core.layout import LAW_NAMES, SATURATION_BITS, STATE, STATUS_CODES
+from tririse.core.layout import STATE
+from tririse.airframes.tricopter.tables import LAW_NAMES, SATURATION_BITS, STATUS_CODES
 
 from .closed_loop import Run
 from .margins import margins

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 from tririse.core.layout import STATE
 
 from .closed_loop import Harness

@@ -12,7 +12,7 @@ matplotlib.use("Agg")  # no display; selected before pyplot is imported
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from tririse.core.layout import STATE  # noqa: E402
+from tririse.core.layout import STATE
 
 from .closed_loop import Run  # noqa: E402
 from .metrics import ATTITUDE_BAND_DEG, ATTITUDE_FROM_S, position_error, true_attitude_error  # noqa: E402

@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 
-from tririse.core.params import short
-from tririse.core.layout import REFERENCE_FIELDS, layout_size
+from tririse.core.inputs import short
+from tririse.core.layout import layout_size
+from tririse.airframes.tricopter.tables import REFERENCE_FIELDS
 
 from .fields import ScenarioError, number, vector
 

@@ -2,7 +2,7 @@
 
 Schema (docs/scenarios.md).  Tables: [simulation], [plant], [controller], [gains], [initial],
 [reference], and optional [[disturbance.sine]] / [[disturbance.step]] / [[disturbance.force]] arrays,
-[actuators], [aerodynamics] and [sensors].  [plant] and [controller] are vehicle tables (params/*.toml's
+[actuators], [aerodynamics] and [sensors].  [plant] and [controller] are vehicle tables (the parameter files'
 [vehicle] schema); either may name a parameter file with ``from`` (relative to the scenario) and override
 any of its fields, so a model mismatch is one line.  Every error names the file, the table and the field.
 Each table's loader lives beside this module: gains.py, references.py, disturbances.py, effects.py
@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from tririse.core.files import MAX_FROM_CHAIN
-from tririse.core.params import Vehicle, read_toml, short, vehicle_from_table, vehicle_table
-from tririse.core.layout import GAIN_FIELDS, LAW_NAMES, PAPER_OFF
+from tririse.core.inputs import read_toml, short
+from tririse.airframes.tricopter.vehicle import Vehicle, vehicle_from_table, vehicle_table
+from tririse.airframes.tricopter.tables import GAIN_FIELDS, LAW_NAMES, PAPER_OFF
 
 from .disturbances import AXES, Force, Sine, Step, disturbance, load_disturbances, load_forces
 from .effects import Effects, Noise, load_effects, load_noise
@@ -79,7 +80,7 @@ class Scenario:
 
     def flown_extensions(self) -> dict:
         """The extensions' gains as tri_controller_init keeps them: with law "paper", the entries of
-        core.layout.PAPER_OFF set to 0."""
+        airframes.tricopter.tables.PAPER_OFF set to 0."""
         out = {k: np.array(v, float) for k, v in self.extensions.items()}
         if self.law == LAWS["paper"]:
             for name, i in PAPER_OFF:

@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from tririse.core.layout import LAW
+from tririse.airframes.tricopter.tables import LAW
 from tririse.core.paths import REPO
 from tririse.sim.margins import open_loop, phase_margin
 from tririse.sim.effects import Effects

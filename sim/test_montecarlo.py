@@ -51,7 +51,7 @@ def test_a_campaign_on_a_local_cluster_is_reproducible(generated_dir, short):
 def test_the_command_writes_the_summary_and_the_histogram(generated_dir, tmp_path, capsys):
     scenario = tmp_path / "short.toml"
     scenario.write_text(STEP.read_text().replace("duration_s = 12.0", "duration_s = 6.0")
-                        .replace('"../params/', f'"{REPO}/params/'))
+                        .replace('"../airframes/', f'"{REPO}/airframes/'))
     out = tmp_path / "mc"
     assert cli.main(["montecarlo", str(scenario), "-n", "4", "--workers", "2", "--out", str(out),
                      "--generated", str(generated_dir)]) == 0
@@ -109,7 +109,7 @@ def test_a_campaign_runs_on_a_dask_cluster_of_separate_processes(generated_dir, 
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) for _ in range(2)]
         scenario = tmp_path / "short.toml"
         scenario.write_text(STEP.read_text().replace("duration_s = 12.0", "duration_s = 6.0")
-                            .replace('"../params/', f'"{REPO}/params/'))
+                            .replace('"../airframes/', f'"{REPO}/airframes/'))
         out = tmp_path / "mc"
         from dask.distributed import Client
 

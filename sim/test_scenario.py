@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from tririse.core.params import ConfigError
+from tririse.core.inputs import ConfigError
 from tririse.core.paths import PAPER_SCENARIO, REPO
 from tririse.sim.disturbances import disturbance
 from tririse.sim.gains import outer_loop_eigenvalues, place_position_poles
@@ -56,7 +56,8 @@ def test_pole_placement_puts_the_poles_where_asked():
 
 def _write(tmp_path, old, new):
     path = tmp_path / "s.toml"
-    text = PAPER_SCENARIO.read_text().replace('"../params/paper.toml"', f'"{REPO / "params" / "paper.toml"}"')
+    text = PAPER_SCENARIO.read_text().replace('"../airframes/tricopter/paper.toml"',
+                                           f'"{REPO / "airframes" / "tricopter" / "paper.toml"}"')
     assert old in text
     path.write_text(text.replace(old, new))
     return path
@@ -101,9 +102,9 @@ def test_a_gain_h_eta_below_eq44_gets_a_warning_not_an_error(tmp_path):
 
 def test_the_paper_scenario_flies_the_default_gains():
     """scenarios/paper.toml spells out the paper's gains and leaves the extensions at their defaults: its
-    gains are tri_gains_default()'s (core.layout.GAIN_DEFAULTS, rendered into C), so the C examples
+    gains are tri_gains_default()'s (airframes.tricopter.tables.GAIN_DEFAULTS, rendered into C), so the C examples
     and the fuzz harness, which start from tri_gains_default(), fly the paper's experiment."""
-    from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS
+    from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_FIELDS
 
     want = [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]]
     assert list(load_scenario(PAPER_SCENARIO).gains_vector()) == want

@@ -6,7 +6,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from tririse.core.params import InputError
+from tririse.core.inputs import InputError
 
 from .tools import ToolFailed, find_tool, run_tool
 

@@ -1,4 +1,4 @@
-"""Loading the compiled generated C with ctypes: its structs mirrored from core.layout and from the
+"""Loading the compiled generated C with ctypes: its structs mirrored from airframes.tricopter.tables and from the
 header, its functions typed from the header's declarations."""
 from __future__ import annotations
 
@@ -9,7 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, UPDATE_FIELDS
+from tririse.core.layout import STATE_FIELDS
+from tririse.airframes.tricopter.tables import (COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS,
+                                                UPDATE_FIELDS)
 
 from .build import compile_shared
 
@@ -118,7 +120,7 @@ def _ptr(a: np.ndarray):
 
 class FloatAllocate:
     """tri_allocate of the generated C built in float (TRI_SINGLE_PRECISION), called on a flat parameter
-    vector (core.layout.PARAM_FIELDS) and rounded inputs: (status, f, delta, saturation bits)."""
+    vector (airframes.tricopter.tables.PARAM_FIELDS) and rounded inputs: (status, f, delta, saturation bits)."""
 
     def __init__(self, source_dir: Path, compiler: str = "gcc"):
         self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-float-")

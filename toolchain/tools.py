@@ -6,7 +6,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from tririse.core.params import ToolMissing
+from tririse.core.inputs import ToolMissing
 
 #: Debian packages of the tools whose package is not named like the tool.
 PACKAGES = {"arm-none-eabi-gcc": "gcc-arm-none-eabi libnewlib-arm-none-eabi", "clang++": "clang",

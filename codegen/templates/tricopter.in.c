@@ -37,7 +37,7 @@
 #define TRI_EPS DBL_EPSILON
 #endif
 #define TRI_INF ((tri_real)HUGE_VAL)
-#define TRI_ALLOC_TOL (TRI_C({{ allocation_rounding }}) * TRI_EPS) /* core.layout.ALLOCATION_ROUNDING */
+#define TRI_ALLOC_TOL (TRI_C({{ allocation_rounding }}) * TRI_EPS) /* airframes.tricopter.tables.ALLOCATION_ROUNDING */
 /* Out of line: the allocation's rare last resort, whose registers would otherwise be saved on its
    common paths too. */
 #if defined(__GNUC__)
@@ -124,7 +124,7 @@ static int tri_within_limits(const tri_params *p, tri_real lo, tri_real hi, tri_
  * tau_theta = PITCH_U u + PITCH_A a + PITCH_B b, tau_psi = YAW_U u + YAW_A a + YAW_B b, where NAME
  * (in the comments) is the entry A[TRI_A_NAME] of tri_allocation_matrix.  The tail's thrust (a, b)
  * lies in the sector annulus S: f3 in [f_min, f_max], delta in the window [lo, hi]. */
-/* The entries of A the allocation reads, named from the derivation (core.allocation_entries, whose
+/* The entries of A the allocation reads, named from the derivation (airframes.tricopter.allocation_entries, whose
  * structure derive.allocation.matrix_entries checks: generation fails where it does not hold). */
 enum {
 {% for e in allocation_entries %}

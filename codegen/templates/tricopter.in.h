@@ -111,7 +111,7 @@ enum tri_law {
  * tri_controller_init; plain data, so it may live anywhere and be copied. */
 typedef struct tri_controller {
   tri_params params;
-  tri_gains gains;  /* as given, but with the extensions off (core.layout.PAPER_OFF) for TRI_LAW_PAPER */
+  tri_gains gains;  /* as given, but with the extensions off (airframes.tricopter.tables.PAPER_OFF) for TRI_LAW_PAPER */
   int law;          /* enum tri_law */
   int status;       /* TRI_OK, or the tri_controller_init failure every step then returns */
   int started;      /* 0 until the first good step */

@@ -41,9 +41,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
-from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
-from tririse.core.params import Vehicle
+from tririse.airframes.tricopter.allocation_entries import PITCH_A, PITCH_B, PITCH_U
+from tririse.core.layout import layout_slices
+from tririse.airframes.tricopter.tables import PARAM_FIELDS, SATURATION, params_valid
+from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.toolchain.library import Library, params_struct
 from tririse.verify.oracle import allocation as oracle
 from tririse.verify.oracle import model

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, N_STATE, STATE
+from tririse.core.layout import N_STATE, STATE
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS
 from tririse.sim.closed_loop import COMMAND, N_COMMAND, Harness, Run
 from tririse.sim.disturbances import force
 from tririse.sim.scenario import Scenario

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.core.params import Vehicle
+from tririse.airframes.tricopter.vehicle import Vehicle
 
 from tririse.verify.checks.embedded_build import build_host, build_plugin, build_target, cross_compile
 from tririse.verify.checks.embedded_cases import CONTROLLERS, make_cases
@@ -43,7 +43,7 @@ def cost_table(calls: list[Call], step_law=()) -> list[dict]:
     """One row per public function (typical = median over its calls, worst = the maximum), and the
     controller step split into unsaturated, saturated and refused steps, and the steps with the
     servo-aware allocation on (``step_law``: cost_inputs' controller of each sampled step case)."""
-    from tririse.core.layout import STATUS_CODES
+    from tririse.airframes.tricopter.tables import STATUS_CODES
 
     by: dict[str, list[Call]] = {}
     for c in calls:

@@ -9,8 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from tririse.codegen.outputs import render
-from tririse.core.params import Vehicle
-from tririse.core.layout import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS
+from tririse.airframes.tricopter.vehicle import Vehicle
+from tririse.core.layout import STATE_FIELDS
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS, GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS
 
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
@@ -157,7 +158,8 @@ def cost_inputs(scenario: Scenario, s: Sampler, rng: np.random.Generator, flight
     """Inputs of the cost measurement: demands and windows of tri_allocate; the step's sampled
     measurements, references, periods and controller (an index of CONTROLLERS); and the first
     COST_FLIGHT states and references of ``flight``, replayed in order."""
-    from tririse.core.layout import DT_MAX, STATE
+    from tririse.core.layout import STATE
+    from tririse.airframes.tricopter.tables import DT_MAX
     from tririse.verify.checks import allocation_check
 
     p = np.array(scenario.controller.vector())

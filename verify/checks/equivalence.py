@@ -5,7 +5,7 @@ Sampling (per function, N draws): roll and pitch uniform in +-80 deg, yaw in +-1
 velocity in +-5 m/s, tau_d in +-0.5 N m, and every parameter uniform within +-50 % of the
 file's (alpha capped at 89 deg so that it stays a valid geometry) but f_min, which is r f_max with r
 uniform in [0, 0.5] (0 in a quarter of the vehicles) whatever the file's, drawn again until the vehicle is
-one tri_controller_init accepts (core.layout.params_valid: J within the triangle inequality, the rule on
+one tri_controller_init accepts (airframes.tricopter.tables.params_valid: J within the triangle inequality, the rule on
 f_min).  A positive f_min leaves the tail's thrusts an annulus, not a disc: at the least pitch torque the
 tail thrust is f_min, not 0, and its direction counts (a file with f_min = 0 would never test that).  tri_controller_step: three
 steps of a fresh controller (any law at random) with random gains, references and measurements
@@ -41,8 +41,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.core.layout import COMMAND_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
-from tririse.core.params import Vehicle
+from tririse.core.layout import layout_slices
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS, LAW, PARAM_FIELDS, params_valid
+from tririse.airframes.tricopter.vehicle import Vehicle
 
 from tririse.verify.oracle import model as oracle
 from tririse.toolchain.library import Library, TriGains, from_struct, params_struct, to_struct

@@ -16,8 +16,9 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from tririse.core.layout import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, PAPER_OFF, PARAM_FIELDS, REFERENCE_FIELDS,
-                                 STATE_FIELDS, layout_size, layout_slices)
+from tririse.core.layout import STATE_FIELDS, layout_size, layout_slices
+from tririse.airframes.tricopter.tables import (GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, PAPER_OFF, PARAM_FIELDS,
+                                                REFERENCE_FIELDS)
 
 from tririse.toolchain.tools import run_tool
 
@@ -70,8 +71,8 @@ def switches_header() -> str:
                     f"/* {name}[{entry}] */")
     laws = ", ".join(f"TRI_LAW_{name.upper()}" for name in LAW_NAMES)
     return "\n".join([
-        "/* fuzz_switches.h: written by verify/checks/fuzzing.py from core.layout (LAW_NAMES, PAPER_OFF,",
-        " * GAIN_DEFAULTS) for verify/fuzz/fuzz_controller_step.c. */",
+        "/* fuzz_switches.h: written by verify/checks/fuzzing.py from airframes.tricopter.tables (LAW_NAMES,",
+        " * PAPER_OFF, GAIN_DEFAULTS) for verify/fuzz/fuzz_controller_step.c. */",
         f"#define FUZZ_N_LAWS {len(LAW_NAMES)}",
         f"static const int fuzz_laws[FUZZ_N_LAWS] = {{{laws}}};",
         f"#define FUZZ_N_SWITCH {len(PAPER_OFF)}",

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
-from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
-from tririse.core.layout import PARAM_FIELDS, SATURATION, layout_slices, params_valid
+from tririse.airframes.tricopter.allocation_entries import PITCH_A, PITCH_B, PITCH_U
+from tririse.core.layout import layout_slices
+from tririse.airframes.tricopter.tables import PARAM_FIELDS, SATURATION, params_valid
 from tririse.toolchain.library import FloatAllocate, Library
 from tririse.verify.checks import allocation_check
 from tririse.verify.oracle import model, saturation

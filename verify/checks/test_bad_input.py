@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from tririse.core.layout import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
+from tririse.core.layout import STATE_FIELDS, layout_size, layout_slices
+from tririse.airframes.tricopter.tables import GAIN_FIELDS, PARAM_FIELDS, REFERENCE_FIELDS
 from tririse.verify.oracle import model as oracle
 from tririse.toolchain.library import Library, TriGains, params_struct, to_struct
 from tririse.sim.closed_loop import COMMAND, FlatController as Target
@@ -129,7 +130,7 @@ def test_pitch_near_the_singularity(target, paper, pitch_deg, expected):
 def test_a_demand_for_downward_thrust(target, paper):
     """g + v_z <= 0: the reference accelerates down faster than gravity.  The paper's law has no thrust
     for it (TRI_ERR_THRUST); with the envelope (the default) it is flown at the lowest thrust."""
-    from tririse.core.layout import LAW_NAMES
+    from tririse.airframes.tricopter.tables import LAW_NAMES
 
     precision, t = target
     r = paper.reference_samples()[0].copy()
@@ -166,7 +167,7 @@ def test_the_reference_controller_uses_the_header_codes(lib, generated_dir):
 def test_a_degenerate_geometry_is_refused_at_init_and_never_reaches_the_command(lib, paper):
     """The fuzzer's finding: alpha = 5.5e-322 rad (subnormal), with a 211 kg vehicle and a reference 3.5e30 m
     away, made the re-solve at a clamped servo angle divide by l sin(alpha) = 0: f3 was NaN with status
-    TRI_OK.  tri_controller_init now refuses such parameters (core.layout's magnitude bound).  The
+    TRI_OK.  tri_controller_init now refuses such parameters (core.layout's magnitude bound, MAGNITUDE_MIN).  The
     allocation uses the matrices init computed, so the same parameters written into the plain-data
     controller after init do not reach it: every step's command is finite, and a step that fails
     leaves the controller as it was."""
@@ -206,7 +207,7 @@ def test_a_tiny_period_with_servo_lag_flies_as_its_limit(target, paper):
     """dt -> 0 with the servo lag on: the servo's mean angle tends to where it is (1 - exp(-dt / tau) by
     expm1), so a subnormal dt gives the command of any tiny dt; before, 1e-320 gave f3 = 2.48 N against
     0.64 N at 1e-300.  Both ends of (0, TRI_DT_MAX] fly, 0 and beyond TRI_DT_MAX are refused."""
-    from tririse.core.layout import DT_MAX
+    from tririse.airframes.tricopter.tables import DT_MAX
 
     precision, t = target
     params, gains = np.array(paper.controller.vector()), paper.gains_vector()

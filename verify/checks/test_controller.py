@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings, strategies as st
 
-from tririse.core.layout import GAIN_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
+from tririse.core.layout import layout_slices
+from tririse.airframes.tricopter.tables import GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
 
 from tririse.verify.oracle import controller as cr
 from tririse.verify.oracle import saturation

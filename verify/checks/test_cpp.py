@@ -10,7 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tririse.core.layout import COMMAND_FIELDS, LAW, REFERENCE_FIELDS, SATURATION_BITS, STATE_FIELDS, STATUS
+from tririse.core.layout import STATE_FIELDS
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS, LAW, REFERENCE_FIELDS, SATURATION_BITS, STATUS
 from tririse.core.paths import REPO
 from tririse.toolchain.build import STRICT_FLAGS
 from tririse.toolchain.tools import find_tool

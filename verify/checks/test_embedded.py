@@ -99,7 +99,7 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
     which include saturated steps and every status the step can refuse with (after a refused init,
     init's)."""
 
-    from tririse.core.layout import STATUS_CODES
+    from tririse.airframes.tricopter.tables import STATUS_CODES
 
     public = set(re.findall(r"^(?:int|void) (tri_\w+)\(", (generated_dir / "tricopter.h").read_text(), re.M))
     rows = {(r["function"], r["cases"]): r for r in cost}

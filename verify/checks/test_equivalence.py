@@ -34,8 +34,8 @@ def test_params_default_is_the_parameter_file(lib, paper_vehicle):
 
 
 def test_gains_default_is_the_default_registry(lib):
-    """tri_gains_default() is core.layout.GAIN_DEFAULTS, rendered."""
-    from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS
+    """tri_gains_default() is airframes.tricopter.tables.GAIN_DEFAULTS, rendered."""
+    from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_FIELDS
 
     got = np.concatenate([np.ravel(v) for v in from_struct(lib.gains_default()).values()]).tolist()
     assert got == [x for f in GAIN_FIELDS for x in GAIN_DEFAULTS[f.name]]

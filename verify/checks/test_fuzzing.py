@@ -98,7 +98,7 @@ def test_a_fuzzer_started_from_a_large_process_is_not_out_of_memory_at_once(gene
 
 
 def test_the_committed_seeds_are_those_the_layout_produces():
-    """The hand-made seeds address v by field name (fuzzing.at, from core.layout); a field added to a struct
+    """The hand-made seeds address v by field name (fuzzing.at, from airframes.tricopter.tables); a field added to a struct
     shifts the positions they encode, and this names the seeds to rewrite with `tririse fuzz --write-seeds`."""
     for target, seeds in (("controller_step", fuzzing.controller_seeds()), ("wrench_inverse", fuzzing.wrench_seeds())):
         committed = {p.name.removeprefix("seed_"): p.read_bytes() for p in fuzzing.corpus_dir(target).glob("seed_*")}

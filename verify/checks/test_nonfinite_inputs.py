@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from tririse.core.layout import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, REFERENCE_FIELDS, STATE_FIELDS, layout_size, layout_slices
+from tririse.core.layout import STATE_FIELDS, layout_size, layout_slices
+from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_FIELDS, LAW_NAMES, REFERENCE_FIELDS
 from tririse.sim.closed_loop import COMMAND
 from tririse.sim.closed_loop import FlatController as Target
 from tririse.verify.oracle import model as oracle

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tririse.core import paths
-from tririse.core.params import Vehicle
+from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.toolchain.build import strict_builds
 from tririse.toolchain.library import Library
 

@@ -1,12 +1,12 @@
 /* libFuzzer harness for tri_controller_init / tri_controller_step (verify/checks/fuzzing.py builds it with
  * clang -fsanitize=fuzzer,address,undefined, once in double and once with -DTRI_SINGLE_PRECISION, and
- * writes fuzz_switches.h beside it from core.layout).
+ * writes fuzz_switches.h beside it from airframes.tricopter.tables).
  *
  * The input is a 2-byte header, then 9-byte records over one flat vector v = [tri_params | tri_gains |
  * tri_measurement | tri_reference | dt] of tri_real, which starts at the default vehicle, the default
  * gains (tri_gains_default), a tilted hover and dt = 1 ms.
- *   - header byte 0: the law, fuzz_laws[byte % FUZZ_N_LAWS] (core.layout.LAW_NAMES: RISE, PD, PAPER);
- *   - header byte 1: bit e switches extension e of fuzz_switches.h (core.layout.PAPER_OFF's fields, in
+ *   - header byte 0: the law, fuzz_laws[byte % FUZZ_N_LAWS] (airframes.tricopter.tables.LAW_NAMES: RISE, PD, PAPER);
+ *   - header byte 1: bit e switches extension e of fuzz_switches.h (airframes.tricopter.tables.PAPER_OFF's fields, in
  *     order: envelope, observer, filter_hz, motor_lead, servo_lag) on, at its fuzz_switch on-value, or off
  *     (its PAPER_OFF entries 0); the records may then move any gain within its valid range or out of it.
  *   - record (op, 8 bytes), index = (op & 127) % (N_V + 1): index N_V runs 1 + (byte 1 % 16) steps (after

@@ -20,8 +20,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tririse.core.layout import DT_MAX, GAIN_FIELDS, LAW, PAPER_OFF, PITCH_LIMIT_DEG, STATE_FIELDS, REFERENCE_FIELDS, STATE, STATUS, \
-    layout_slices
+from tririse.core.layout import STATE_FIELDS, STATE, layout_slices
+from tririse.airframes.tricopter.tables import (DT_MAX, GAIN_FIELDS, LAW, PAPER_OFF, PITCH_LIMIT_DEG, REFERENCE_FIELDS,
+                                                STATUS)
 
 from . import model
 from .saturation import SAT_MOTOR, SAT_ROLL_PITCH, SAT_THRUST, SAT_YAW, allocate_in_window, saturate, servo_estimate

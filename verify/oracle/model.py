@@ -4,13 +4,14 @@ The formulas are written again by hand and, where possible, computed another way
 does: Psi from composing the three elementary angular velocities (derive/ uses R^T dR/dt),
 Psi_dot column by column from dRx/dphi = Rx S(e1), the inverse allocation by solving the 4x4
 linear system numerically (derive/ has a closed form), Phi by a linear solve.
-Parameters are the flat vector of core.layout.PARAM_FIELDS, read by name (``param``).
+Parameters are the flat vector of airframes.tricopter.tables.PARAM_FIELDS, read by name (``param``).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from tririse.core.layout import PARAM_FIELDS, STATE, layout_slices
+from tririse.core.layout import STATE, layout_slices
+from tririse.airframes.tricopter.tables import PARAM_FIELDS
 
 E1, E2, E3 = np.eye(3)
 SPIN = np.array([1.0, 1.0, -1.0])  # propeller spin along each thrust axis (+1: anticlockwise from above)

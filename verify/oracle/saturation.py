@@ -4,7 +4,7 @@ the servo): the twin that the C's allocation is compared with, bit for bit in it
 In (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos, f3 sin) roll fixes v, and the allocation is a 2-D problem
 in the tail's thrust (a, b) (docs/conventions.md).  Written again from that description in numpy; its
 rounding conventions (ALLOCATION_ROUNDING) are tri_saturate's, so that the flags agree.  The entries of
-A are read by the names core.allocation_entries gives them (the C's TRI_A_*), from the oracle's own A
+A are read by the names airframes.tricopter.allocation_entries gives them (the C's TRI_A_*), from the oracle's own A
 (model.allocation_matrix).  Both this twin and the C are judged against the brute-force optimum of
 verify/oracle/allocation.py, the specification of what the allocation must achieve.
 """
@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U, ROLL_V, YAW_A, YAW_B, YAW_U
-from tririse.core.layout import ALLOCATION_ROUNDING, SATURATION
+from tririse.airframes.tricopter.allocation_entries import PITCH_A, PITCH_B, PITCH_U, ROLL_V, YAW_A, YAW_B, YAW_U
+from tririse.airframes.tricopter.tables import ALLOCATION_ROUNDING, SATURATION
 
 from . import model
 

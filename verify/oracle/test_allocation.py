@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from tririse.core.allocation_entries import PITCH_A, PITCH_B, PITCH_U
+from tririse.airframes.tricopter.allocation_entries import PITCH_A, PITCH_B, PITCH_U
 from tririse.toolchain.library import Library, params_struct
 from tririse.verify.oracle import allocation as al
 from tririse.verify.oracle import model

@@ -1,38 +1,25 @@
-"""Vehicle parameter files (TOML): loading and validation.
+"""The tricopter's vehicle parameter files (TOML): its parameter model, loading and validation.
 
 Schema (docs/conventions.md#parameter-file): one table ``[vehicle]`` with every field of
-core.layout.PARAM_FIELDS, in SI units, except the angles ``alpha_deg``, ``delta_max_deg`` and
-``delta_rate_max_deg_s``, in degrees.  Every error names the
-file and the field.
+airframes.tricopter.tables.PARAM_FIELDS, in SI units, except the angles ``alpha_deg``, ``delta_max_deg`` and
+``delta_rate_max_deg_s``, in degrees.  Every error names the file and the field.  The paper's vehicle is
+paper.toml beside this module (core.paths.DEFAULT_PARAMS).
 """
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from tririse.core.files import MAX_TOML_NESTING, Unreadable, read_regular, toml_nesting, tree_depth
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, PARAM_FIELDS, PARAM_RANGES, POSITIVE, \
-    Relation, by_field, first_violation
+from tririse.core.inputs import ConfigError, FileUnit, number, read_toml, short
+from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, POSITIVE, Relation, by_field
 
-
-class InputError(ValueError):
-    """Input that tririse cannot use (a file, a field, an argument); the command exits 2 with the
-    message, which names what is wrong."""
-
-
-class ToolMissing(InputError):
-    """A program or library a command needs is not installed; the message names it and its Debian package."""
-
-
-class ConfigError(InputError):
-    """A parameter file that cannot be used; the message names the field."""
+from .tables import PARAM_FIELDS, PARAM_RANGES, first_violation
 
 
 @dataclass(frozen=True)
 class Vehicle:
-    """Vehicle parameters in the order of core.layout.PARAM_FIELDS (alpha in radians)."""
+    """Vehicle parameters in the order of tables.PARAM_FIELDS (alpha in radians)."""
 
     m: float
     g: float
@@ -49,16 +36,6 @@ class Vehicle:
     def vector(self) -> list[float]:
         """The flat run-time parameter vector (J expanded), in PARAM_FIELDS order."""
         return by_field(PARAM_FIELDS, asdict(self), "Vehicle")
-
-
-@dataclass(frozen=True)
-class FileUnit:
-    """How a TOML file gives a struct field in a unit it names in the key: ``key`` [``unit``], ``factor`` times
-    the file's value is the struct's."""
-
-    key: str
-    unit: str
-    factor: float
 
 
 _DEG = math.pi / 180.0
@@ -84,35 +61,6 @@ def file_value(field: str, x):
 
 
 _TOML_KEY = {f.name: file_key(f.name) for f in PARAM_FIELDS}
-
-
-def short(value) -> str:
-    """repr(value), cut to about 40 characters for a message."""
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
-
-
-def number(where: str, key: str, value, error: type[ConfigError] = ConfigError, limit: float = math.inf,
-           positive: bool = False, nonneg: bool = False) -> float:
-    """A number field of a TOML file (a parameter file's, a scenario's: every loader's one check of a number):
-    an int or float but not a bool, finite and within +-``limit``; with ``positive`` at least MAGNITUDE_MIN
-    (so that dividing by it stays finite), with ``nonneg`` not negative.  ``error`` is the loader's error."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise error(f"{where}: field '{key}' must be a number, got {type(value).__name__} {short(value)}")
-    try:
-        x = float(value)
-    except OverflowError:  # an integer too large for a float
-        x = math.inf
-    if not (math.isfinite(x) and abs(x) <= limit):
-        bound = "be finite" if math.isinf(limit) else f"lie within +-{limit:g}"
-        raise error(f"{where}: field '{key}' must {bound}, got {short(value)}")
-    if positive and x <= 0:
-        raise error(f"{where}: field '{key}' must be positive, got {value}")
-    if positive and x < MAGNITUDE_MIN:
-        raise error(f"{where}: field '{key}' must be at least {MAGNITUDE_MIN:g}, got {value}")
-    if nonneg and x < 0:
-        raise error(f"{where}: field '{key}' must not be negative, got {value}")
-    return x
 
 
 _AXES = ("Jxx", "Jyy", "Jzz")
@@ -153,7 +101,7 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
             values[f.name] = tuple(number(where, f"{key}[{i}]", x) for i, x in enumerate(raw))
     shown = dict(values)  # in the file's units, for the messages
     values = {name: file_value(name, x) for name, x in values.items()}
-    # core.layout's ranges and relations, which tri_controller_init checks too
+    # the tables' ranges and relations, which tri_controller_init checks too
     bad = first_violation(values)
     if isinstance(bad, Relation):
         raise ConfigError(f"{where}: field '{_TOML_KEY[bad.field]}' {bad.why}, got {shown[bad.field]}")
@@ -164,33 +112,6 @@ def vehicle_from_table(table: dict, where: str = "[vehicle]") -> Vehicle:
         raise ConfigError(f"{where}: field {label} {_range_error(name, x)}, got "
                           f"{(shown[name] if size == 1 else shown[name][i]):g}")
     return Vehicle(**values)
-
-
-def read_toml(path: Path, error: type[ConfigError] = ConfigError) -> dict:
-    """The parsed file; ``error`` names the file when it cannot be read (core.files.read_regular: a
-    regular file of at most MAX_FILE_BYTES), is not UTF-8 TOML, or nests deeper than MAX_TOML_NESTING."""
-    path = Path(path)
-    try:
-        raw = read_regular(path)
-    except Unreadable as exc:
-        raise error(str(exc)) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise error(f"{path}: not UTF-8 text (byte {exc.start}); TOML files are UTF-8") from None
-    too_deep = error(f"{path}: arrays, tables or dotted keys nest deeper than {MAX_TOML_NESTING} levels, "
-                     "the most tririse reads")
-    if toml_nesting(text) > MAX_TOML_NESTING:
-        raise too_deep
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise error(f"{path}: not valid TOML: {exc}") from None
-    except RecursionError:  # what the scan above did not count, should tomllib recurse on it
-        raise too_deep from None
-    if tree_depth(data) > MAX_TOML_NESTING:
-        raise too_deep
-    return data
 
 
 def load_vehicle(path: Path | str) -> Vehicle:

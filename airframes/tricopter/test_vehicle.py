@@ -1,6 +1,7 @@
 import pytest
 
-from tririse.core.params import ConfigError, load_vehicle
+from tririse.core.inputs import ConfigError
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 
 GOOD = DEFAULT_PARAMS.read_text()
@@ -86,7 +87,7 @@ def test_the_nesting_scan_ignores_brackets_in_strings_and_comments():
 
 def test_a_file_nested_up_to_the_cap_is_read_and_one_deeper_is_refused(tmp_path):
     from tririse.core.files import MAX_TOML_NESTING
-    from tririse.core.params import read_toml
+    from tririse.core.inputs import read_toml
 
     ok, deep = tmp_path / "ok.toml", tmp_path / "deep.toml"
     ok.write_text("a = " + "[" * MAX_TOML_NESTING + "]" * MAX_TOML_NESTING + "\n")

@@ -1,1 +1,0 @@
-"""Vehicle parameter files (data; read through tririse.paths)."""
