@@ -86,7 +86,8 @@ def test_the_wheel_ships_data_and_no_tests(installed):
     files = set(_snapshot(pkg))
     assert {"airframes/tricopter/paper.toml", "scenarios/paper.toml", "scenarios/suite/hover.toml",
             "scenarios/suite/combined.toml", "sim/sim_harness.c", "verify/pil/pil_main.c",
-            "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c"} <= files
+            "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c",
+            "airframes/tricopter/templates/allocation.in.c"} <= files
     assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_")]
     assert (pkg.parent / "tririse-0.1.0.dist-info" / "licenses" / "LICENSE").is_file()
 

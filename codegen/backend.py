@@ -16,13 +16,14 @@ from pathlib import Path
 
 import casadi as ca
 import jinja2
+from jinja2 import meta
 import sympy as sp
 
 import tririse
 from tririse.airframes.tricopter.tables import LAW_CODES, SATURATION_BITS, STATUS_CODES
 
 from .c_printer import PrintedBody, c_literal, print_body
-from .outputs import TEMPLATE_DIR, inputs_hash, outputs
+from .outputs import AIRFRAMES, TEMPLATE_DIR, environment, inputs_hash, outputs
 
 #: The license of tririse and of the code it generates (LICENSE).
 LICENSE = "MIT"
@@ -71,8 +72,17 @@ class Backend:
         return {out: tpl for out, tpl in outputs().items() if tpl in self.templates}
 
     def template_texts(self) -> dict[str, str]:
-        """Template name -> its text: what the output is a function of besides the context."""
-        return {name: (TEMPLATE_DIR / name).read_text(encoding="utf-8") for name in sorted(self.templates)}
+        """Template name -> its text, for its templates and every template they include (an airframe's C
+        fragments, by their path under airframes/): what the output is a function of besides the context."""
+        env = environment(TEMPLATE_DIR, AIRFRAMES)
+        texts: dict[str, str] = {}
+        todo = list(self.templates)
+        while todo:
+            name = todo.pop()
+            if name not in texts:
+                texts[name] = env.loader.get_source(env, name)[0]
+                todo += [n for n in meta.find_referenced_templates(env.parse(texts[name])) if n is not None]
+        return dict(sorted(texts.items()))
 
     def wrapped_hash(self, input_hash: str) -> str:
         """The input hash of a wrapping backend's files: the printing backend's (``input_hash``), which covers

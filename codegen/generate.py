@@ -29,7 +29,7 @@ from tririse.derive.model import PARAMS, FunctionSpec, model_functions
 from .backend import BACKENDS, C, Backend
 from .c_printer import MATH_FUNCTIONS, Port, c_condition
 from .nonfinite import inputs_to_test, outputs_to_test
-from .outputs import TEMPLATE_DIR, FunctionStats, Generation, environment, inputs_hash, outputs
+from .outputs import AIRFRAMES, TEMPLATE_DIR, FunctionStats, Generation, environment, inputs_hash, outputs
 from .sympy_casadi import to_casadi
 
 
@@ -163,7 +163,7 @@ def generate(vehicle: Vehicle, progress: Callable[[str], None] = lambda msg: Non
         progress("checking the paper's equations (errata)")
         errata_rows = errata.table
     context = _context(vehicle, lang, params, functions, errata_rows)
-    env = environment(TEMPLATE_DIR)
+    env = environment(TEMPLATE_DIR, AIRFRAMES)
     files = lang.render(env, context, digest)
     for b in wrappers:
         files.update(b.render(env, context, b.wrapped_hash(digest)))

@@ -1,5 +1,5 @@
-"""The files one generation makes: each template ``templates/<name>.in.<ext>`` renders ``<name>.<ext>``;
-and the one jinja2 environment every C file tririse writes is rendered with (the generated sources,
+"""The files one generation makes: each template ``templates/<name>.in.<ext>`` renders ``<name>.<ext>``
+(including, by their path under airframes/, an airframe's C fragments); and the one jinja2 environment every C file tririse writes is rendered with (the generated sources,
 the checks' and the bench's drivers).  Without casadi or sympy, so that the cache can check an entry
 without them."""
 from __future__ import annotations
@@ -14,6 +14,9 @@ from typing import NamedTuple
 import jinja2
 
 TEMPLATE_DIR = Path(str(resources.files("tririse.codegen") / "templates"))
+#: The airframes' folders: a template includes an airframe's C fragments by their path in it
+#: ("tricopter/templates/allocation.in.c").
+AIRFRAMES = Path(str(resources.files("tririse.airframes")))
 
 
 class FunctionStats(NamedTuple):
@@ -45,10 +48,10 @@ def outputs() -> dict[str, str]:
     return {t.name.replace(".in.", ".", 1): t.name for t in sorted(TEMPLATE_DIR.glob("*.in.*"))}
 
 
-def environment(folder: Path) -> jinja2.Environment:
-    """jinja2 over the templates of ``folder``: StrictUndefined (a missing variable is an error), blocks
-    trimmed, the trailing newline kept."""
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(folder), undefined=jinja2.StrictUndefined,
+def environment(*folders: Path) -> jinja2.Environment:
+    """jinja2 over the templates of ``folders`` (the first holding a name wins): StrictUndefined (a missing
+    variable is an error), blocks trimmed, the trailing newline kept."""
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(folders), undefined=jinja2.StrictUndefined,
                               keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True)
 
 

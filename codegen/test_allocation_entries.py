@@ -1,4 +1,4 @@
-"""The saturating allocation in tricopter.c indexes the derived matrix A only by the names of
+"""The saturating allocation in tricopter.c (airframes/tricopter/templates/allocation.in.c) indexes the derived matrix A only by the names of
 airframes.tricopter.allocation_entries, rendered from the table that the derivation checks; a structure the derivation
 does not have stops generation, naming the entry."""
 import re
@@ -7,7 +7,7 @@ from dataclasses import replace
 import pytest
 
 from tririse.codegen.generate import generate
-from tririse.codegen.outputs import TEMPLATE_DIR
+from tririse.codegen.backend import C
 from tririse.airframes.tricopter import allocation_entries as entries
 from tririse.derive import allocation
 
@@ -16,7 +16,8 @@ def test_the_c_names_each_entry_at_its_index_and_indexes_a_by_no_number(generate
     c = generated.files["tricopter.c"]
     rendered = dict(re.findall(r"^  TRI_A_(\w+) = (\d+),? /\*", c, flags=re.M))
     assert rendered == {e.name: str(e.index) for e in entries.ENTRIES}
-    template = (TEMPLATE_DIR / "tricopter.in.c").read_text()
+    # the template and the fragments it includes (airframes/tricopter/templates/allocation.in.c)
+    template = "\n".join(C.template_texts().values())
     # A[16] declares the matrix; every read of an entry is by name
     assert re.findall(r"\bA\[(\d+)\]", template) and set(re.findall(r"\bA\[(\d+)\]", template)) == {"16"}
     assert all(f"A[TRI_A_{e.name}]" in c for e in entries.ENTRIES)

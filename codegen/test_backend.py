@@ -8,7 +8,7 @@ import pytest
 from tririse.codegen import backend
 from tririse.codegen.backend import BACKENDS, C, CPP
 from tririse.codegen.generate import all_functions, generate, input_hash
-from tririse.codegen.outputs import outputs
+from tririse.codegen.outputs import AIRFRAMES, outputs
 
 
 def test_the_backends_render_each_template_once():
@@ -27,6 +27,14 @@ def test_the_c_files_hash_leaves_out_the_wrappers_template(paper_vehicle, monkey
     assert input_hash(specs, paper_vehicle) == c_hash
     assert CPP.wrapped_hash("c") != cpp_hash
     assert CPP.wrapped_hash("c") != CPP.wrapped_hash("another C hash")
+
+
+def test_the_c_files_hash_covers_every_fragment_of_an_airframe():
+    """tricopter.in.c includes the tricopter's hand-written C (airframes/tricopter/templates/): each fragment
+    there is one of the C backend's template texts, so an edited fragment is a new input hash."""
+    fragments = {p.relative_to(AIRFRAMES).as_posix() for p in AIRFRAMES.glob("*/templates/*.in.*")}
+    assert {"tricopter/templates/allocation.in.c", "tricopter/templates/actuators.in.c"} <= fragments
+    assert fragments <= set(C.template_texts())
 
 
 def test_a_generation_needs_a_printing_backend_first_and_every_template(paper_vehicle):

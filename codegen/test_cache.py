@@ -106,14 +106,16 @@ def test_check_uses_the_cache(tmp_path, stored, capsys, monkeypatch):
 
 
 def test_the_key_covers_every_package_whose_tables_are_rendered():
-    """The airframe's tables (fields, relations, codes) and C fragments are rendered into generated/: a change there must miss
-    the cache (it once did not, and `tririse generate` kept a stale rule on thrust_range)."""
+    """The airframe's tables (fields, relations, codes) and C fragments are rendered into generated/: a change
+    there must miss the cache (it once did not, and `tririse generate` kept a stale rule on thrust_range)."""
+    from tririse.airframes.tricopter import tables
     from tririse.core import layout
 
     # by file: a strict editable install links each file into a tree of its own (setup.py)
-    covered = {f.resolve() for folder in cache._sources() for f in Path(str(folder)).rglob("*.py")}
-    assert Path(layout.__file__).resolve() in covered
+    covered = {f.resolve() for folder in cache._sources() for f in Path(str(folder)).rglob("*")}
+    assert Path(layout.__file__).resolve() in covered and Path(tables.__file__).resolve() in covered
     assert Path(generate.__file__).resolve() in covered
+    assert (Path(tables.__file__).parent / "templates" / "allocation.in.c").resolve() in covered
 
 
 def test_a_new_vehicle_reuses_the_cached_errata_table_and_generates_the_same_text(tmp_path, cache_home,

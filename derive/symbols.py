@@ -110,5 +110,6 @@ observer_start = sp.Symbol("observer_start", real=True)
 GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta, "envelope": envelope_on,
                 "tilt_max": tilt_max, "thrust_range": thrust_range, "observer": observer_bandwidth}
 #: The gains no derived expression reads: the measurement filter, the motor lead and the servo lag live in
-#: the hand-written tri_controller_step (codegen/templates/tricopter.in.c).
+#: the hand-written tri_controller_step (codegen/templates/tricopter.in.c; the motor lead and the servo lag in
+#: the fragment it includes, airframes/tricopter/templates/actuators.in.c).
 GAINS_UNUSED = ("filter_hz", "motor_lead", "servo_lag")

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:5281e642ba266a4fa7557570abce9b6cf6cfce1c5742e6d874af54862eac701a
+ * Input hash: sha256:eb99072af7b80441ca0c1fa431e1265c6527870731293c86bdc971c3683b7abf
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

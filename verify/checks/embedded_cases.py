@@ -1,7 +1,7 @@
 """The inputs of the processor-in-the-loop program, float-rounded, and what the double reference says
 of them: model inputs as tririse verify draws them, a controller run, and the cost measurement's inputs
 (tri_allocate's demands and windows, the step's sampled states and a stretch of the closed loop);
-rendered into verify/pil/pil_cases.h."""
+rendered from verify/pil/pil_cases.in.h into the build's pil_cases.h."""
 from __future__ import annotations
 
 from dataclasses import dataclass

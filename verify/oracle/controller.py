@@ -7,9 +7,10 @@ IEEE remainder (derive/ uses floor); eta_dot and the torque map by linear solves
 tau = Psi^-T (M u + C eta_dot) (derive/ has J (Psi u + Psi_dot eta_dot) + Omega x J Omega);
 the inverse allocation by a numerical 4x4 solve.  Vectors follow derive.symbols' layouts.
 
-This oracle is the specification of the template's hand-written C (codegen/templates/tricopter.in.c:
-the measurement filter, the motor lead, the servo-aware step, the step logic here, the saturating
-allocation in saturation.py, itself judged against allocation.py's brute-force optimum); the C is the
+This oracle is the specification of the template's hand-written C (codegen/templates/tricopter.in.c and
+the fragments it includes from airframes/tricopter/templates/: the measurement filter, the motor lead, the
+servo-aware step, the step logic here, the saturating allocation in saturation.py, itself judged against
+allocation.py's brute-force optimum); the C is the
 implementation tested against it, field by field and bit by bit (docs/conventions.md, "Which
 implementation is the specification").
 """

@@ -4,8 +4,8 @@ the servo): the twin that the C's allocation is compared with, bit for bit in it
 In (u, v, a, b) = (f1 + f2, f1 - f2, f3 cos, f3 sin) roll fixes v, and the allocation is a 2-D problem
 in the tail's thrust (a, b) (docs/conventions.md).  Written again from that description in numpy; its
 rounding conventions (ALLOCATION_ROUNDING) are tri_saturate's, so that the flags agree.  The entries of
-A are read by the names airframes.tricopter.allocation_entries gives them (the C's TRI_A_*), from the oracle's own A
-(model.allocation_matrix).  Both this twin and the C are judged against the brute-force optimum of
+A are read by the names airframes.tricopter.allocation_entries gives them (the C's TRI_A_*), from the
+oracle's own A (model.allocation_matrix).  Both this twin and the C are judged against the brute-force optimum of
 verify/oracle/allocation.py, the specification of what the allocation must achieve.
 """
 from __future__ import annotations
