@@ -26,10 +26,10 @@ def test_edited_file_is_reported_with_a_diff(generated, tmp_path, paper_vehicle)
 
 def test_check_fails_after_an_edit_to_the_derivation(tmp_path):
     pkg = installed_layout(tmp_path / "site")
-    alloc = pkg / "derive" / "allocation.py"
-    text = alloc.read_text()
-    assert "SPIN = (1, 1, -1)" in text
-    alloc.write_text(text.replace("SPIN = (1, 1, -1)", "SPIN = (-1, -1, 1)"))
+    geometry = pkg / "airframes" / "tricopter" / "geometry.py"  # every propeller spun the other way
+    text = geometry.read_text()
+    assert text.count("spin=1)") == 2 and text.count("spin=-1,") == 1
+    geometry.write_text(text.replace("spin=1)", "spin=+1)").replace("spin=-1,", "spin=1,").replace("spin=+1)", "spin=-1)"))
     env = {**os.environ, "PYTHONPATH": str(tmp_path / "site"), "TRIRISE_CACHE": str(tmp_path / "cache")}
     cmd = [sys.executable, "-c", "import sys; from tririse.cli import main; sys.exit(main(sys.argv[1:]))",
            "check", "--params", str(paths.DEFAULT_PARAMS), "--generated", str(paths.REPO / "generated")]

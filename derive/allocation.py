@@ -1,13 +1,8 @@
 """Rotor and servo allocation: Eqs. (3)-(7) of Hao et al., from the rotor
 geometry, and the exact closed-form inverse that the paper does not give.
 
-Geometry (docs/conventions.md).  Front motors 1 (left) and 2 (right) sit at distance l from the
-centre of mass; the angle between the line motor1-motor2 (parallel to y_B) and the line
-motor1-origin is alpha, so r_1,2 = (l sin(alpha), +-l cos(alpha), 0).  The tail motor 3 sits at
-r_3 = (-l3, 0, 0) on a servo that tilts its thrust axis about x_B by delta:
-n_3 = Rx(delta) e_3 = (0, -sin(delta), cos(delta)).  Every rotor's reaction torque on the body is
-mu_i = k f_i along -sigma_i n_i, where sigma_i = +1 when the propeller spins about +n_i
-(anticlockwise seen from above).  Eq. (3) holds for sigma = (+1, +1, -1).
+The geometry (rotor positions, spins, the servo's axis) is the airframe's: airframes/tricopter/geometry.py
+(docs/conventions.md).  Every rotor's reaction torque on the body is mu_i = k f_i along -sigma_i n_i.
 """
 from __future__ import annotations
 
@@ -16,28 +11,28 @@ from functools import cache
 import sympy as sp
 
 from tririse.airframes.tricopter.allocation_entries import ENTRIES, REDUCED_ROWS, ROWS, VARIABLES, Entry
+from tririse.airframes.tricopter.geometry import ROTORS
 
 from . import symbols as sym
 from .rotations import elementary_rotation
 
 #: Spin direction of each propeller along its thrust axis (+1: anticlockwise seen from above).
-SPIN = (1, 1, -1)
+SPIN = tuple(r.spin for r in ROTORS)
 
 #: Horizontal (a) and lateral (b) components of the tail rotor's thrust: f_3 cos(delta), f_3 sin(delta).
 tail_a, tail_b = sp.symbols("a_3 b_3", real=True)
 
 
 def rotor_positions() -> list[sp.Matrix]:
-    """Eq. (3), its geometry: positions r_i [m] of the three rotors in {B}."""
-    return [sp.Matrix([sym.l * sp.sin(sym.alpha), sym.l * sp.cos(sym.alpha), 0]),
-            sp.Matrix([sym.l * sp.sin(sym.alpha), -sym.l * sp.cos(sym.alpha), 0]),
-            sp.Matrix([-sym.l3, 0, 0])]
+    """Eq. (3), its geometry: positions r_i [m] of the three rotors in {B} (airframes.tricopter.geometry)."""
+    return [sp.Matrix([sym.of_params(x) for x in r.position]) for r in ROTORS]
 
 
 def rotor_axes(delta: sp.Expr) -> list[sp.Matrix]:
-    """Eq. (3), its geometry: unit thrust axes n_i in {B}; the tail axis is tilted by the servo angle ``delta`` [rad]."""
+    """Eq. (3), its geometry: unit thrust axes n_i in {B}; the servo's rotor's is e_3 turned by the servo angle
+    ``delta`` [rad] about its axis (airframes.tricopter.geometry)."""
     e3 = sp.Matrix([0, 0, 1])
-    return [e3, e3, elementary_rotation(0, delta) * e3]
+    return [e3 if r.servo_axis is None else elementary_rotation(r.servo_axis, delta) * e3 for r in ROTORS]
 
 
 def _wrench_from_rotor_forces(forces: list[sp.Matrix]) -> tuple[sp.Matrix, sp.Matrix]:

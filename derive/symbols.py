@@ -8,8 +8,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from tririse.core.layout import STATE_FIELDS, by_field
 from tririse.airframes.tricopter.tables import PARAM_FIELDS
+from tririse.core import expr as ex
+from tririse.core.layout import STATE_FIELDS, by_field
 
 
 # --- Symbols -------------------------------------------------------------------------------
@@ -27,6 +28,24 @@ PARAM_SYMBOLS = {"m": m, "g": g, "J": (Jxx, Jyy, Jzz), "l": l, "l3": l3, "alpha"
 #: ... flattened in the order of PARAM_FIELDS (J expands to its three entries): the run-time parameter vector.
 PARAMS: tuple[sp.Symbol, ...] = tuple(by_field(PARAM_FIELDS, PARAM_SYMBOLS, "tri_params p", "symbol"))
 J = sp.diag(Jxx, Jyy, Jzz)
+
+
+def of_params(e: ex.Expr | float) -> sp.Expr:
+    """The sympy expression of ``e``, a core.expr expression of the parameter fields (an airframe's fact,
+    such as airframes.tricopter.geometry's rotor positions), or a number; integral numbers stay exact."""
+    if not isinstance(e, ex.Expr):
+        return sp.Integer(int(e)) if float(e).is_integer() else sp.Float(e)
+    if isinstance(e, ex.Const):
+        return of_params(e.value)
+    if isinstance(e, ex.Var):
+        symbol = PARAM_SYMBOLS[e.name]
+        return symbol if e.index is None else symbol[e.index]
+    if isinstance(e, ex.Call) and e.fn in ("sin", "cos"):
+        return getattr(sp, e.fn)(of_params(e.arg))
+    if isinstance(e, ex.Binary):
+        a, b = of_params(e.left), of_params(e.right)
+        return {"+": a + b, "-": a - b, "*": a * b, "/": a / b}[e.op]
+    raise TypeError(f"not an expression of the parameters: {e!r}")
 
 phi, theta, psi = sp.symbols("phi theta psi", real=True)
 phi_dot, theta_dot, psi_dot = sp.symbols(r"\dot{\phi} \dot{\theta} \dot{\psi}", real=True)
