@@ -163,7 +163,7 @@ def allocate_rows(c_ns: dict, ir: dict) -> list[dict]:
     rows = []
     for c in ALLOCATE_CASES:
         count = ir.get(f"c_{c.name}")
-        rows.append({"function": "tri_allocate", "inputs": f"params/paper.toml, {c.doc}", "case": c.name,
+        rows.append({"function": "tri_allocate", "inputs": f"airframes/tricopter/paper.toml, {c.doc}", "case": c.name,
                      "saturation": list(c.bits), "generated_ns": c_ns[f"c_{c.name}"],
                      "generated_instructions_per_call": count,
                      "over_line_instructions": count - line if count is not None and line is not None else None,
