@@ -12,8 +12,7 @@ from __future__ import annotations
 import math
 
 from tririse.core.expr import Expr, Fields, Var, all_of, any_of, cos, eq, evaluate, isfinite, sin
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, POSITIVE, STATE_FIELDS, Code, Field, Range, Relation, \
-    layout_slices, relation_holds
+from tririse.core.layout import POSITIVE, STATE_FIELDS, Code, Field, Range, Relation, layout_slices, relation_holds
 
 
 # Vehicle parameters: the order of the run-time parameter vector and of struct tri_params.
