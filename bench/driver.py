@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tririse.airframes.tricopter.vehicle import Vehicle, load_vehicle
 from tririse.codegen.outputs import render
-from tririse.core.params import Vehicle, load_vehicle
 from tririse.core.paths import DEFAULT_PARAMS
 from tririse.derive.symbols import PARAMS
 from tririse.toolchain.tools import CompilerMissing, run_tool

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import sys
 
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.core import paths
-from tririse.core.params import InputError, load_vehicle
+from tririse.core.inputs import InputError
 
 from .output import generated_c, print_metrics, report, say
 

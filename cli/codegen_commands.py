@@ -4,8 +4,9 @@ from __future__ import annotations
 import sys
 import time
 
+from tririse.airframes.tricopter.vehicle import load_vehicle
 from tririse.codegen.writer import preflight
-from tririse.core.params import InputError, load_vehicle
+from tririse.core.inputs import InputError
 
 from .output import report, say, warn, write
 

@@ -7,9 +7,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.codegen import writer
 from tririse.codegen.cache import generation
-from tririse.core.params import Vehicle
 
 
 @dataclass(frozen=True)

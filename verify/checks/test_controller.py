@@ -7,7 +7,8 @@ import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
-from tririse.core.layout import GAIN_FIELDS, LAW, PARAM_FIELDS, layout_slices, params_valid
+from tririse.airframes.tricopter.tables import GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
+from tririse.core.layout import layout_slices
 from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
 from tririse.verify.checks import equivalence
 from tririse.verify.oracle import controller as cr

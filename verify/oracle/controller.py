@@ -7,9 +7,10 @@ IEEE remainder (derive/ uses floor); eta_dot and the torque map by linear solves
 tau = Psi^-T (M u + C eta_dot) (derive/ has J (Psi u + Psi_dot eta_dot) + Omega x J Omega);
 the inverse allocation by a numerical 4x4 solve.  Vectors follow derive.symbols' layouts.
 
-This oracle is the specification of the template's hand-written C (codegen/templates/tricopter.in.c:
-the measurement filter, the motor lead, the servo-aware step, the step logic here, the saturating
-allocation in saturation.py, itself judged against allocation.py's brute-force optimum); the C is the
+This oracle is the specification of the template's hand-written C (codegen/templates/tricopter.in.c and
+the fragments it includes from airframes/tricopter/templates/: the measurement filter, the motor lead, the
+servo-aware step, the step logic here, the saturating allocation in saturation.py, itself judged against
+allocation.py's brute-force optimum); the C is the
 implementation tested against it, field by field and bit by bit (docs/conventions.md, "Which
 implementation is the specification").
 """
@@ -20,18 +21,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tririse.core.layout import (
+from tririse.airframes.tricopter.tables import (
     DT_MAX,
     GAIN_FIELDS,
     LAW,
     PAPER_OFF,
     PITCH_LIMIT_DEG,
     REFERENCE_FIELDS,
-    STATE,
-    STATE_FIELDS,
     STATUS,
-    layout_slices,
 )
+from tririse.core.layout import STATE, STATE_FIELDS, layout_slices
 
 from . import model
 from .saturation import SAT_MOTOR, SAT_ROLL_PITCH, SAT_THRUST, SAT_YAW, allocate_in_window, saturate, servo_estimate
