@@ -78,7 +78,14 @@ def test_the_controller_is_judged_by_its_conditioning(lib):
     import json
     from pathlib import Path
 
+    from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_FIELDS, PARAM_FIELDS
+    from tririse.core.layout import by_field
+
+    # the vehicle and the gains by field name: a gain field added since takes tri_gains_default()'s value
     case = json.loads((Path(__file__).parent / "ill_conditioned_step.json").read_text())
     steps = [(np.array(y), np.array(r), dt) for y, r, dt in case["steps"]]
-    raw, scaled = equivalence.controller_error(lib, np.array(case["p"]), np.array(case["gains"]), case["law"], steps)
+    p = np.array(by_field(PARAM_FIELDS, case["p"], "ill_conditioned_step.json p"), dtype=float)
+    gains = np.array(by_field(GAIN_FIELDS, {**GAIN_DEFAULTS, **case["gains"]}, "ill_conditioned_step.json gains"),
+                     dtype=float)
+    raw, scaled = equivalence.controller_error(lib, p, gains, case["law"], steps)
     assert raw > 1e-12 and scaled <= 1e-15, (raw, scaled)
