@@ -6,15 +6,22 @@ from pathlib import Path
 
 import numpy as np
 
-from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_SIZES, LAW_NAMES, gain_violation
+from tririse.airframes.tricopter.tables import (
+    GAIN_DEFAULTS,
+    GAIN_FIELDS,
+    GAIN_SIZES,
+    LAW_NAMES,
+    PAPER_GAINS,
+    gain_violation,
+)
 from tririse.airframes.tricopter.vehicle import file_key, file_value
 from tririse.core.inputs import short
 
 from .fields import ScenarioError, get_table, number, vector
 
-#: The tri_gains fields of the extensions beyond the paper, each defaulting to tri_gains_default()'s; their
-#: [gains] keys and units are airframes.tricopter.vehicle.FILE_UNITS'.
-EXTENSION_GAINS = ("envelope", "tilt_max", "thrust_range", "observer", "filter_hz", "motor_lead", "servo_lag")
+#: The tri_gains fields of the extensions beyond the paper (every field but PAPER_GAINS), each defaulting to
+#: tri_gains_default()'s; their [gains] keys and units are airframes.tricopter.vehicle.FILE_UNITS'.
+EXTENSION_GAINS = tuple(f.name for f in GAIN_FIELDS if f.name not in PAPER_GAINS)
 
 
 def place_position_poles(poles) -> np.ndarray:

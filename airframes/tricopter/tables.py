@@ -60,6 +60,8 @@ GAIN_FIELDS: tuple[Field, ...] = (
           "no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as "
           "instantaneous"),
 )
+#: The gains of the paper's controller (Eqs. 29-39); every other field is an extension beyond it.
+PAPER_GAINS = ("K_xi", "alpha_eta", "beta_eta", "k_s", "h_eta")
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
 #: -2 rad/s, alpha_eta 5, beta_eta 2, k_s 19, h_eta from Eq. (44) for its disturbance) and the extensions on.
 GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
