@@ -14,7 +14,6 @@ MODULE_MAX_LINES = 400
 FUNCTION_MAX_LINES = 60
 #: (module, function): why it may be longer.  A table of data, one entry a line, reads best whole.
 DATA_TABLES = {
-    ("derive/controller.py", "controller_functions"): "the declarations of the generated functions, one each",
     ("derive/errata.py", "rows"): "the errata table, one row per equation of the paper that is checked",
 }
 
