@@ -26,43 +26,56 @@ EXAMPLE = REPO / "examples" / "cmake_consumer" / "main.cpp"
 INPUTS = [("y", f) for f in STATE_FIELDS] + [("r", f) for f in REFERENCE_FIELDS]
 
 
-def _program() -> str:
-    """Reads steps from stdin (a law code, then per step the measurement and reference fields and dt, as
-    hex floats), steps a tri::Controller and a tri_controller with them, and prints both commands' bits."""
-    reads = " &&\n         ".join(f"read({v}.{f.name}(), c{v}.{f.name})" for v, f in INPUTS)
-    wrapped = "\n".join(f"    put(cmd.{f.name}());" for f in COMMAND_FIELDS)
-    plain = "\n".join(f"    put(ccmd.{f.name});" for f in COMMAND_FIELDS)
-    bits = "\n".join(f'    std::printf("%d ", static_cast<int>(cmd.saturated('
-                     f'tri::Saturation::{b.name.removeprefix("SAT_")})));'
-                     for b in SATURATION_BITS)
-    c_bits = "\n".join(f'    std::printf("%d ", (ccmd.saturation & TRI_{b.name}) != 0);' for b in SATURATION_BITS)
-    return f"""#include <cstdio>
+#: The program's includes and its input and output of reals: ``read`` sets a wrapper value and the C member
+#: beside it from one hex float of stdin (each field through both APIs), ``put`` prints a real's bytes in hex
+#: (bit for bit, not rounded through decimal).
+_IO = """#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include "tricopter.hpp"
 
-static bool read(tri::real& x, tri::real& c) {{
+static bool read(tri::real& x, tri::real& c) {
   char buf[64];
   if (std::scanf("%63s", buf) != 1) return false;
   x = c = static_cast<tri::real>(std::strtod(buf, nullptr));
   return true;
-}}
+}
 template <std::size_t N>
-static bool read(tri::field<N>& x, tri::real (&c)[N]) {{
+static bool read(tri::field<N>& x, tri::real (&c)[N]) {
   for (std::size_t i = 0; i < N; ++i) if (!read(x[i], c[i])) return false;
   return true;
-}}
-static void put(tri::real x) {{
+}
+static void put(tri::real x) {
   unsigned char b[sizeof x];
   std::memcpy(b, &x, sizeof x);
   for (unsigned char v : b) std::printf("%02x", v);
   std::printf(" ");
-}}
+}
 template <std::size_t N>
-static void put(const tri::field<N>& x) {{
+static void put(const tri::field<N>& x) {
   for (tri::real v : tri::to_array(x)) put(v);
-}}
+}
+"""
 
+
+def _print_commands() -> tuple[str, str]:
+    """The statements that print the wrapper's command ``cmd`` and the C API's ``ccmd``, each its saturation
+    bits by name, then every command field's bits."""
+    bits = "\n".join(f'    std::printf("%d ", static_cast<int>(cmd.saturated('
+                     f'tri::Saturation::{b.name.removeprefix("SAT_")})));'
+                     for b in SATURATION_BITS)
+    c_bits = "\n".join(f'    std::printf("%d ", (ccmd.saturation & TRI_{b.name}) != 0);' for b in SATURATION_BITS)
+    wrapped = "\n".join(f"    put(cmd.{f.name}());" for f in COMMAND_FIELDS)
+    plain = "\n".join(f"    put(ccmd.{f.name});" for f in COMMAND_FIELDS)
+    return f"{bits}\n{wrapped}", f"{c_bits}\n{plain}"
+
+
+def _program() -> str:
+    """Reads steps from stdin (a law code, then per step the measurement and reference fields and dt, as
+    hex floats), steps a tri::Controller and a tri_controller with them, and prints both commands' bits."""
+    reads = " &&\n         ".join(f"read({v}.{f.name}(), c{v}.{f.name})" for v, f in INPUTS)
+    wrapped, plain = _print_commands()
+    return _IO + f"""
 int main() {{
   int law = 0;
   if (std::scanf("%d", &law) != 1) return 2;
@@ -88,10 +101,8 @@ int main() {{
     const tri::Status s = ctl.step(y, r, dt, cmd);
     const int cs = tri_controller_step(&c, &cy, &cr, cdt, &ccmd);
     std::printf("wrapper %d %d ", static_cast<int>(s), static_cast<int>(cmd.status()));
-{bits}
 {wrapped}
     std::printf("\\nC %d %d ", cs, ccmd.status);
-{c_bits}
 {plain}
     std::printf("\\n");
   }}
