@@ -130,39 +130,60 @@ def _perturb(base, out, old, kind, i, text, user):
     outside = os.path.join(base, "outside")
     owned = sorted(old)
     pick = owned[i % len(owned)] if owned else None
-    path = os.path.join(out, pick) if pick else None
-    if kind == "edit" and pick and _regular(out, pick) is not None:
+    if kind in ("edit", "delete", "read_only"):
+        _change_owned(out, pick, kind, text)
+    elif kind in ("foreign", "banner", "link_in_file", "link_out_file", "link_out_dir", "link_over_owned"):
+        _add_foreign(out, outside, pick, kind, i, text)
+    elif kind in ("staging_user_file", "staging_link", "lock_user"):
+        _occupy_reserved_name(out, outside, kind, i, text, user)
+    elif kind in ("tamper_manifest", "truncate_manifest", "wrong_hash"):
+        _alter_manifest(out, kind, i)
+    elif kind in STALE:
+        return _leave_killed_run(out, kind, i)
+    return None
+
+
+def _change_owned(out, pick, kind, text):
+    """Edit, delete or make read-only the owned file ``pick``, if it is still a regular file."""
+    if pick is None or _regular(out, pick) is None:
+        return
+    path = os.path.join(out, pick)
+    if kind == "edit":
         with open(path, "a") as fh:
             fh.write(text)
-    elif kind == "delete" and pick and _regular(out, pick) is not None:
+    elif kind == "delete":
         os.unlink(path)
-    elif kind in ("foreign", "banner"):
-        name = FOREIGN[i % len(FOREIGN)]
-        p = os.path.join(out, name)
+    else:
+        os.chmod(path, 0o444)
+
+
+def _add_foreign(out, outside, pick, kind, i, text):
+    """Put a user's file (one with a generated banner for "banner") or a symlink (to an owned file, a file or
+    a folder outside) at a free name, or replace the folder of the owned file ``pick`` by a symlink outside."""
+    name = FOREIGN[i % len(FOREIGN)]
+    p = os.path.join(out, name)
+    if kind in ("foreign", "banner"):
         if not os.path.lexists(p) and os.path.isdir(os.path.dirname(p)) or _mkdirs(os.path.dirname(p)):
             if not os.path.lexists(p):
                 with open(p, "w") as fh:
                     fh.write(BANNER if kind == "banner" else text)
-    elif kind in ("link_in_file", "link_out_file", "link_out_dir"):
-        name = FOREIGN[i % len(FOREIGN)]
-        p = os.path.join(out, name)
+    elif kind == "link_over_owned":
+        folder = os.path.join(out, pick.split("/")[0]) if pick and "/" in pick else None
+        if folder and os.path.isdir(folder) and not os.path.islink(folder):
+            shutil.rmtree(folder)
+            os.symlink(outside, folder)
+    else:
         target = {"link_in_file": os.path.join(out, pick or "nothing"), "link_out_file": os.path.join(outside, "f.txt"),
                   "link_out_dir": outside}[kind]
         if not os.path.lexists(p) and _mkdirs(os.path.dirname(p)):
             os.symlink(target, p)
-    elif kind == "link_over_owned" and pick and "/" in pick:
-        folder = os.path.join(out, pick.split("/")[0])
-        if os.path.isdir(folder) and not os.path.islink(folder):
-            shutil.rmtree(folder)
-            os.symlink(outside, folder)
-    elif kind in ("stale_incomplete", "stale_cut_plan") and not os.path.lexists(os.path.join(out, STAGING)):
-        staged = {n: f"staged {n}" for n in NAMES[i % 3:i % 3 + 3]}
-        # killed at its k-th fsync, before the staged manifest: at the plan's (1), then while staging files
-        k = 1 if kind == "stale_cut_plan" else 2 + i
-        if _killed_write(staged, out, k, ["fsync"], keep=True, overwrite=True) == 9 and kind == "stale_cut_plan":
-            os.truncate(os.path.join(out, STAGING, PLAN), 9 * i)  # as if killed as it wrote it
-    elif kind == "staging_user_file":
-        staging = os.path.join(out, STAGING)
+
+
+def _occupy_reserved_name(out, outside, kind, i, text, user):
+    """Put a user's entry at a name tririse reserves: a file inside the staging folder, a symlink as the
+    staging folder, a file of the user's as the lock; each goes into ``user``."""
+    staging = os.path.join(out, STAGING)
+    if kind == "staging_user_file":
         if not os.path.lexists(staging) or os.path.isdir(staging) and not os.path.islink(staging):
             os.makedirs(staging, exist_ok=True)
             rel = os.path.join(STAGING, FOREIGN[i % len(FOREIGN)].replace("/", "_"))
@@ -170,37 +191,53 @@ def _perturb(base, out, old, kind, i, text, user):
                 with open(os.path.join(out, rel), "w") as fh:
                     fh.write(text)
                 user.add(rel)
-    elif kind == "staging_link" and not os.path.lexists(os.path.join(out, STAGING)):
-        os.symlink(outside, os.path.join(out, STAGING))
+    elif kind == "staging_link" and not os.path.lexists(staging):
+        os.symlink(outside, staging)
         user.add(STAGING)
-    elif kind in ("lock_user", "lock_stale") and not os.path.lexists(os.path.join(out, LOCK)):
+    elif kind == "lock_user" and not os.path.lexists(os.path.join(out, LOCK)):
         with open(os.path.join(out, LOCK), "wb") as fh:
-            fh.write(text.encode() if kind == "lock_user" else LOCK_MARKER)
-        if kind == "lock_user":
-            user.add(LOCK)
-    elif kind == "stale_complete" and not os.path.lexists(os.path.join(out, STAGING)):
-        staged = {n: f"staged {n}" for n in NAMES[i % 3:i % 3 + 3]}
+            fh.write(text.encode())
+        user.add(LOCK)
+
+
+def _alter_manifest(out, kind, i):
+    """Tamper with the manifest (its generator), cut it in half, or make it name a user's file with a hash
+    that is not the file's."""
+    mp = os.path.join(out, MANIFEST)
+    if not os.path.isfile(mp) or os.path.islink(mp):
+        return
+    with open(mp, "rb") as fh:
+        raw = fh.read()
+    if kind == "tamper_manifest":
+        raw = raw.replace(b'"tririse"', b'"someone"')
+    elif kind == "truncate_manifest":
+        raw = raw[:len(raw) // 2]
+    elif _manifest(mp):
+        body = json.loads(raw)
+        body["files"][FOREIGN[i % len(FOREIGN)]] = "0" * 64
+        raw = json.dumps(body).encode()
+    with open(mp, "wb") as fh:
+        fh.write(raw)
+
+
+def _leave_killed_run(out, kind, i):
+    """Leave what a run killed before its commit leaves: an incomplete staging (its plan cut for
+    "stale_cut_plan"), a complete one (returned: a recovery commits it), or its lock."""
+    if kind == "lock_stale":
+        if not os.path.lexists(os.path.join(out, LOCK)):
+            with open(os.path.join(out, LOCK), "wb") as fh:
+                fh.write(LOCK_MARKER)
+        return None
+    if os.path.lexists(os.path.join(out, STAGING)):
+        return None
+    staged = {n: f"staged {n}" for n in NAMES[i % 3:i % 3 + 3]}
+    if kind == "stale_complete":
         # killed at its first rename: the staging is complete, the old files no longer generated deleted
-        if _killed_write(staged, out, 1, ["replace"], keep=True, overwrite=True) == 9:
-            return staged
-    elif kind in ("tamper_manifest", "truncate_manifest", "wrong_hash"):
-        mp = os.path.join(out, MANIFEST)
-        if os.path.isfile(mp) and not os.path.islink(mp):
-            with open(mp, "rb") as fh:
-                raw = fh.read()
-            if kind == "tamper_manifest":
-                raw = raw.replace(b'"tririse"', b'"someone"')
-            elif kind == "truncate_manifest":
-                raw = raw[:len(raw) // 2]
-            elif _manifest(mp):  # the manifest names a user's file with a hash that is not its own
-                body = json.loads(raw)
-                body["files"][FOREIGN[i % len(FOREIGN)]] = "0" * 64
-                raw = json.dumps(body).encode()
-            with open(mp, "wb") as fh:
-                fh.write(raw)
-    elif kind == "read_only":
-        if pick and _regular(out, pick) is not None:
-            os.chmod(path, 0o444)
+        return staged if _killed_write(staged, out, 1, ["replace"], keep=True, overwrite=True) == 9 else None
+    # killed at its k-th fsync, before the staged manifest: at the plan's (1), then while staging files
+    k = 1 if kind == "stale_cut_plan" else 2 + i
+    if _killed_write(staged, out, k, ["fsync"], keep=True, overwrite=True) == 9 and kind == "stale_cut_plan":
+        os.truncate(os.path.join(out, STAGING, PLAN), 9 * i)  # as if killed as it wrote it
     return None
 
 
