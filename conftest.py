@@ -69,5 +69,5 @@ def installed_layout(root):
     for package, folder in sorted(mapping.items()):  # parents first, so that children land inside them
         target = root.joinpath(*package.split("."))
         shutil.copytree(REPO / folder, target, dirs_exist_ok=True,
-                        ignore=shutil.ignore_patterns("test_*", "__pycache__", "corpus"))
+                        ignore=shutil.ignore_patterns("test_*", "conftest.py", "__pycache__", "corpus"))
     return root / "tririse"

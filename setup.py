@@ -1,9 +1,10 @@
-"""Only what pyproject.toml cannot say: the wheel leaves out the test modules (``test_*.py``), which
-live beside the code they test; and an editable install is strict by default, a tree of links laid out
-as the wheel installs the package (build/__editable__.*), so that tools that walk the package's folder
-(lint-imports, run from the checkout) see every subpackage that package-dir maps from its own top-level
-folder.  Adding a module then needs the editable install again (make does it when pyproject.toml changes);
-``pip install -e . --config-settings editable_mode=lenient`` still gives the other kind."""
+"""Only what pyproject.toml cannot say: the wheel leaves out the test modules (``test_*.py``, and a folder's
+``conftest.py`` of fixtures), which live beside the code they test; and an editable install is strict by
+default, a tree of links laid out as the wheel installs the package (build/__editable__.*), so that tools that
+walk the package's folder (lint-imports, run from the checkout) see every subpackage that package-dir maps from
+its own top-level folder.  Adding a module then needs the editable install again (make does it when
+pyproject.toml changes); ``pip install -e . --config-settings editable_mode=lenient`` still gives the other
+kind."""
 import warnings
 
 from setuptools import setup
@@ -17,7 +18,8 @@ warnings.filterwarnings("ignore", "Editable installation", InformationOnly)
 
 class BuildPyWithoutTests(build_py):
     def find_package_modules(self, package, package_dir):
-        return [m for m in super().find_package_modules(package, package_dir) if not m[1].startswith("test_")]
+        return [m for m in super().find_package_modules(package, package_dir)
+                if not m[1].startswith("test_") and m[1] != "conftest"]
 
 
 class StrictEditable(editable_wheel):

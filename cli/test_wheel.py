@@ -88,7 +88,7 @@ def test_the_wheel_ships_data_and_no_tests(installed):
             "scenarios/suite/combined.toml", "sim/sim_harness.c", "verify/pil/pil_main.c",
             "verify/fuzz/fuzz_controller_step.c", "codegen/templates/tricopter.in.c",
             "airframes/tricopter/templates/allocation.in.c"} <= files
-    assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_")]
+    assert not [f for f in files if f.rsplit("/", 1)[-1].startswith("test_") or f.endswith("conftest.py")]
     assert (pkg.parent / "tririse-0.1.0.dist-info" / "licenses" / "LICENSE").is_file()
 
 
