@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from tririse.airframes.tricopter.tables import LAW_NAMES, SATURATION_BITS, STATUS_CODES
+from tririse.core.angles import wrap_angle
 from tririse.core.layout import STATE
 
 from .closed_loop import Run
@@ -21,10 +22,10 @@ def position_error(run: Run) -> np.ndarray:
 
 
 def true_attitude_error(run: Run) -> np.ndarray:
-    """eta(t_k) - eta_d(t_k) [rad] of the plant's true attitude, yaw wrapped to (-pi, pi] as Eq. (18)
+    """eta(t_k) - eta_d(t_k) [rad] of the plant's true attitude, yaw wrapped to [-pi, pi] as Eq. (18)
     wraps the controller's e, (n, 3): the same as e when the controller measures the state exactly."""
     e = run.x[:-1, STATE["eta"]] - run.field("eta_d")
-    e[:, 2] = -np.remainder(-e[:, 2] + np.pi, 2 * np.pi) + np.pi
+    e[:, 2] = wrap_angle(e[:, 2])
     return e
 
 

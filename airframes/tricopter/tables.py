@@ -202,6 +202,27 @@ PARAM_RELATIONS: tuple[Relation, ...] = (
 
 
 _g = Fields(GAIN_FIELDS)
+#: The gains bounded entry by entry, [lo, hi] in the field's unit: each is a relation of GAIN_RELATIONS, and the
+#: range from which verify's equivalence sampler draws a gain it has no rule of its own for.
+GAIN_BOUNDS: dict[str, tuple[float, float]] = {
+    # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
+    "observer": (0.0, 1000.0),
+    # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
+    "filter_hz": (0.0, 10000.0),
+    "servo_lag": (0.0, 1.0),
+}
+
+
+def _within(name: str) -> Relation:
+    """The relation of GAIN_BOUNDS[name]: every entry of the field within [lo, hi]."""
+    (lo, hi), size = GAIN_BOUNDS[name], GAIN_SIZES[name]
+    unit, x = next(f.unit for f in GAIN_FIELDS if f.name == name), getattr(_g, name)
+    if size == 1:
+        return Relation(name, all_of(x >= lo, x <= hi), f"must lie in [{lo:g}, {hi:g}] {unit}")
+    return Relation(name, all_of(*(all_of(x[i] >= lo, x[i] <= hi) for i in range(size))),
+                    f"must each lie in [{lo:g}, {hi:g}] {unit}")
+
+
 #: Conditions on the gains beyond the paper's (GAIN_RULES), checked in order after those.
 GAIN_RELATIONS: tuple[Relation, ...] = (
     Relation("envelope", any_of(eq(_g.envelope, 0.0), eq(_g.envelope, 1.0)), "must be 0 (off) or 1 (on)"),
@@ -212,16 +233,12 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
     Relation("thrust_range", all_of(_g.thrust_range[0] >= 0.001, _g.thrust_range[1] <= 1.0,
                                     _g.thrust_range[0] < _g.thrust_range[1] * cos(_g.tilt_max)),
              "must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
-    # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
-    Relation("observer", all_of(_g.observer >= 0.0, _g.observer <= 1000.0), "must lie in [0, 1000] rad/s"),
-    # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
-    Relation("filter_hz", all_of(*(all_of(_g.filter_hz[i] >= 0.0, _g.filter_hz[i] <= 10000.0)
-                                   for i in range(len(STATE_FIELDS)))),
-             "must each lie in [0, 10000] Hz"),
+    _within("observer"),
+    _within("filter_hz"),
     # tau_f >= 0.1 ms bounds the lead's gain tau_m / tau_f to 10^4 (a subnormal tau_f made it Inf: the fuzzer)
     Relation("motor_lead", all_of(_g.motor_lead[0] >= 0.0, _g.motor_lead[0] <= 1.0, _g.motor_lead[1] >= 0.0001,
                                   _g.motor_lead[1] <= 1.0), "must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s"),
-    Relation("servo_lag", all_of(_g.servo_lag >= 0.0, _g.servo_lag <= 1.0), "must lie in [0, 1] s"),
+    _within("servo_lag"),
 )
 
 

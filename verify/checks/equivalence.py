@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.airframes.tricopter.tables import COMMAND_FIELDS, GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
+from tririse.airframes.tricopter.tables import COMMAND_FIELDS, GAIN_BOUNDS, GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
 from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.core.layout import by_field, layout_slices
 from tririse.toolchain.library import Library, TriGains, from_struct, params_struct, to_struct
@@ -134,12 +134,15 @@ class Sampler:
         lead = [0.0 if self.rng.random() < 0.25 else self.rng.uniform(0.005, 0.08), self.rng.uniform(0.002, 0.02)]
         servo_lag = 0.0 if self.rng.random() < 0.5 else self.rng.uniform(0.005, 0.08)
         alpha_beta = self.rng.uniform(1, 10, 6)
-        return np.array(by_field(GAIN_FIELDS, {
-            "K_xi": K.ravel(), "alpha_eta": alpha_beta[:3], "beta_eta": alpha_beta[3:],
-            "k_s": self.rng.uniform(1, 40, 3), "h_eta": self.rng.uniform(0, 30, 3),
-            "envelope": float(self.rng.integers(0, 2)), "tilt_max": tilt, "thrust_range": thrust,
-            "observer": observer, "filter_hz": filters, "motor_lead": lead, "servo_lag": servo_lag},
-            "the equivalence sampler's gains"), dtype=float)
+        drawn = {"K_xi": K.ravel(), "alpha_eta": alpha_beta[:3], "beta_eta": alpha_beta[3:],
+                 "k_s": self.rng.uniform(1, 40, 3), "h_eta": self.rng.uniform(0, 30, 3),
+                 "envelope": float(self.rng.integers(0, 2)), "tilt_max": tilt, "thrust_range": thrust,
+                 "observer": observer, "filter_hz": filters, "motor_lead": lead, "servo_lag": servo_lag}
+        # a gain with no rule here but bounds in the tables is drawn uniformly within them (a new gain needs no
+        # edit here); one with neither stops the sampler, naming it
+        bounded = [name for name in GAIN_BOUNDS if name not in drawn]
+        return np.array(by_field(GAIN_FIELDS, drawn, "the equivalence sampler's gains", unused=bounded,
+                                 fill=lambda f, i: self.rng.uniform(*GAIN_BOUNDS[f.name])), dtype=float)
 
     def reference(self):
         """xi_d in +-10 m, its derivatives in +-2, psi_d in +-pi, psi_d_dot in +-1 rad/s."""

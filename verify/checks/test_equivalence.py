@@ -3,6 +3,8 @@ import ctypes
 import numpy as np
 import pytest
 
+from tririse.airframes.tricopter.tables import GAIN_BOUNDS, GAIN_FIELDS
+from tririse.core.layout import Field, LayoutError
 from tririse.toolchain.library import Library, from_struct, params_struct
 from tririse.verify.checks import equivalence
 from tririse.verify.oracle import model as reference
@@ -89,3 +91,14 @@ def test_the_controller_is_judged_by_its_conditioning(lib):
                      dtype=float)
     raw, scaled = equivalence.controller_error(lib, p, gains, case["law"], steps)
     assert raw > 1e-12 and scaled <= 1e-15, (raw, scaled)
+
+
+def test_a_new_bounded_gain_is_sampled_within_its_bounds_without_a_rule_of_its_own(monkeypatch, paper_vehicle):
+    trim = Field("attitude_trim", 2, "rad", "a gain the sampler has never heard of")
+    monkeypatch.setattr(equivalence, "GAIN_FIELDS", (*GAIN_FIELDS, trim))
+    monkeypatch.setattr(equivalence, "GAIN_BOUNDS", {**GAIN_BOUNDS, "attitude_trim": (-0.2, 0.2)})
+    draws = np.array([equivalence.Sampler(paper_vehicle, seed).gains()[-2:] for seed in range(200)])
+    assert draws.shape == (200, 2) and np.all(np.abs(draws) <= 0.2) and draws.std() > 0.05
+    monkeypatch.setattr(equivalence, "GAIN_BOUNDS", GAIN_BOUNDS)
+    with pytest.raises(LayoutError, match="attitude_trim"):
+        equivalence.Sampler(paper_vehicle, 0).gains()

@@ -30,6 +30,7 @@ from tririse.airframes.tricopter.tables import (
     REFERENCE_FIELDS,
     STATUS,
 )
+from tririse.core.angles import wrap_angle
 from tririse.core.layout import STATE, STATE_FIELDS, layout_slices
 
 from . import model
@@ -92,12 +93,6 @@ def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
     z_k = xi_dot.copy() if fresh else z + dt * applied
     eps = xi_dot - z_k
     return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
-
-
-def wrap_angle(a: float) -> float:
-    """a [rad] wrapped to [-pi, pi] by the exact IEEE remainder (derive/ and the C wrap with a floor, to
-    [-pi, pi)): the oracle's one yaw wrap, of the attitude error (18) and of the filter's yaw step."""
-    return math.remainder(a, 2 * math.pi)
 
 
 def measurement_filter(gains, y_f, y, started, dt):
