@@ -94,11 +94,11 @@ def test_the_controller_is_judged_by_its_conditioning(lib):
 
 
 def test_a_new_bounded_gain_is_sampled_within_its_bounds_without_a_rule_of_its_own(monkeypatch, paper_vehicle):
-    trim = Field("attitude_trim", 2, "rad", "a gain the sampler has never heard of")
-    monkeypatch.setattr(equivalence, "GAIN_FIELDS", (*GAIN_FIELDS, trim))
-    monkeypatch.setattr(equivalence, "GAIN_BOUNDS", {**GAIN_BOUNDS, "attitude_trim": (-0.2, 0.2)})
+    new = Field("a_new_gain", 2, "rad", "a gain the sampler has never heard of")
+    monkeypatch.setattr(equivalence, "GAIN_FIELDS", (*GAIN_FIELDS, new))
+    monkeypatch.setattr(equivalence, "GAIN_BOUNDS", {**GAIN_BOUNDS, "a_new_gain": (-0.2, 0.2)})
     draws = np.array([equivalence.Sampler(paper_vehicle, seed).gains()[-2:] for seed in range(200)])
     assert draws.shape == (200, 2) and np.all(np.abs(draws) <= 0.2) and draws.std() > 0.05
     monkeypatch.setattr(equivalence, "GAIN_BOUNDS", GAIN_BOUNDS)
-    with pytest.raises(LayoutError, match="attitude_trim"):
+    with pytest.raises(LayoutError, match="a_new_gain"):
         equivalence.Sampler(paper_vehicle, 0).gains()
