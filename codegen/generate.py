@@ -18,6 +18,7 @@ import sympy as sp
 import tririse
 from tririse.airframes.tricopter.allocation_entries import REDUCED_ROWS
 from tririse.airframes.tricopter.tables import (
+    ALLOCATION_CONSTANT_FIELDS,
     ALLOCATION_ROUNDING,
     COMMAND_FIELDS,
     DT_MAX,
@@ -38,7 +39,7 @@ from tririse.airframes.tricopter.tables import (
     UPDATE_FIELDS,
 )
 from tririse.airframes.tricopter.vehicle import Vehicle
-from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, STATE_FIELDS, by_field, layout_size
+from tririse.core.layout import MAGNITUDE_MAX, MAGNITUDE_MIN, STATE_FIELDS, by_field, layout_size, layout_slices
 from tririse.derive import allocation, errata, report
 from tririse.derive.controller import controller_functions
 from tririse.derive.model import PARAMS, FunctionSpec, model_functions
@@ -107,11 +108,6 @@ def _filter_fields() -> list[dict]:
             for j, f in enumerate(STATE_FIELDS)]
 
 
-#: The saturating allocation's constants of the parameters (tri_controller.alloc, TRI_ALLOC_* in the C).
-ALLOCATION_CONSTANTS = ("COS_MAX", "SIN_MAX", "RHO", "MOST_DELTA", "MOST_A", "MOST_B", "GRAD_A", "GRAD_B", "DET", "A1",
-                        "YAW1")
-
-
 def _validity_checks(ptr: str, fields, rules, status: str, relations=()) -> list[str]:
     """C statements that return ``status`` when an entry of a field of ``ptr`` breaks its rule
     (airframes.tricopter.tables' PARAM_RULES, GAIN_RULES: a loop over the entries of a field of size > 1), or a
@@ -142,7 +138,7 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
     parameter defaults, its templates and the generator's own version."""
     return inputs_hash({
         "generator": tririse.__version__,
-        "functions": [[s.name, [a.name for a in s.inputs], [a.name for a in s.outputs],
+        "functions": [[s.name, s.internal, [a.name for a in s.inputs], [a.name for a in s.outputs],
                        [sp.srepr(e) for e in s.output_exprs],
                        [[sp.srepr(k), sp.srepr(v)] for k, v in s.bindings]] for s in specs],
         "vehicle": vehicle.vector(),
@@ -151,7 +147,7 @@ def input_hash(specs, vehicle: Vehicle, backend: Backend = C) -> str:
         "layout": repr((PARAM_FIELDS, STATE_FIELDS, REFERENCE_FIELDS, GAIN_FIELDS, COMMAND_FIELDS, UPDATE_FIELDS,
                         GAIN_DEFAULTS, GAIN_RELATIONS, GAIN_RULES, PARAM_RULES, PARAM_RELATIONS, STATUS_CODES,
                         SATURATION_BITS, LAW_CODES, DT_MAX, PITCH_LIMIT_DEG, MAGNITUDE_MIN, MAGNITUDE_MAX,
-                        ALLOCATION_ROUNDING, REDUCED_ROWS)),
+                        ALLOCATION_ROUNDING, ALLOCATION_CONSTANT_FIELDS, REDUCED_ROWS)),
         "templates": backend.template_texts(),
     })
 
@@ -209,7 +205,7 @@ def _printed_functions(specs: Sequence[FunctionSpec], params: list[str], lang: B
                           "arg_names": ", ".join([*inputs, *(a.name for a in spec.outputs)]),
                           "unused": [n for i, n in enumerate(inputs) if i not in body.inputs_read],
                           "n_instructions": body.n_instructions, "n_operations": body.n_operations,
-                          "checked": spec.checked})
+                          "checked": spec.checked, "internal": spec.internal})
         stats.append(FunctionStats(f"tri_{spec.name}", body.n_instructions, body.n_operations))
     return functions, stats
 
@@ -232,7 +228,12 @@ def _context(vehicle: Vehicle, lang: Backend, params: list[str], functions: list
                "reference_fields": REFERENCE_FIELDS, "command_fields": COMMAND_FIELDS,
                "update_fields": UPDATE_FIELDS,
                "invalid_params": _validity_checks("p", PARAM_FIELDS, PARAM_RULES, "TRI_ERR_PARAMS", PARAM_RELATIONS),
-               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}", "allocation_constants": ALLOCATION_CONSTANTS,
+               "allocation_rounding": f"{ALLOCATION_ROUNDING:.1f}",
+               "allocation_constants": [{"name": f.name.upper(), "offset": sl.start, "unit": f.unit, "doc": f.doc}
+                                        for f, sl in zip(ALLOCATION_CONSTANT_FIELDS,
+                                                         layout_slices(ALLOCATION_CONSTANT_FIELDS).values(),
+                                                         strict=True)],
+               "n_allocation_constants": layout_size(ALLOCATION_CONSTANT_FIELDS),
                "allocation_entries": allocation.matrix_entries(),
                "magnitude_min": f"{MAGNITUDE_MIN:g}", "magnitude_max": f"{MAGNITUDE_MAX:g}",
                "invalid_gains": _validity_checks("g", GAIN_FIELDS, GAIN_RULES, "TRI_ERR_GAINS", GAIN_RELATIONS),

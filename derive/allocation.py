@@ -10,7 +10,19 @@ from functools import cache
 
 import sympy as sp
 
-from tririse.airframes.tricopter.allocation_entries import ENTRIES, REDUCED_ROWS, ROWS, VARIABLES, Entry
+from tririse.airframes.tricopter.allocation_entries import (
+    ENTRIES,
+    PITCH_A,
+    PITCH_B,
+    PITCH_U,
+    REDUCED_ROWS,
+    ROWS,
+    VARIABLES,
+    YAW_A,
+    YAW_B,
+    YAW_U,
+    Entry,
+)
 from tririse.airframes.tricopter.geometry import ROTORS
 
 from . import symbols as sym
@@ -181,6 +193,44 @@ def pitch_lever(delta: sp.Expr) -> sp.Expr:
     k tan(delta) < l3, which tri_controller_init requires of delta_max (86.3 deg for the paper's
     vehicle): then over the servo's window it is concave, its minimum at an end of the window."""
     return reduced_rows()[2].subs({sum_front: 0, tail_a: sp.cos(delta), tail_b: sp.sin(delta)})
+
+
+#: a1 of ``saturation_constants``, bound as a stage: yaw1 scales the rounded a1, as the saturating allocation's
+#: own a1, where sympy would fold the quotient into yaw1's product (and round yaw1 otherwise).
+saturation_a1 = sp.Symbol(r"a_{1,\mathrm{alloc}}", real=True)
+
+
+def saturation_constants(A: sp.Matrix) -> tuple[tuple[sp.Matrix, sp.Matrix], dict[str, sp.Expr]]:
+    """Eq. (3) in the variables of ``reduced_rows``: what tri_controller_step's saturating allocation needs of the
+    parameters alone (tri_controller.alloc, by the names of airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS),
+    from the entries of the allocation matrix ``A`` (row-major 4x4, read by the names of
+    airframes.tricopter.allocation_entries: ``allocation_matrix`` itself, or the run-time tri_allocation_matrix)
+    and the limits f_max [N], delta_max [rad].  With tau_theta = PITCH_U u + PITCH_A a + PITCH_B b:
+
+    - cos_max, sin_max [-]: cos(delta_max), sin(delta_max), the servo travel's edges;
+    - rho [m] = |(PITCH_A, PITCH_B)|: the largest pitch torque of a unit tail thrust, at the servo angle
+      most_delta [rad] = atan2(PITCH_B, PITCH_A), where the tail thrust f_max is (most_a, most_b) [N] =
+      f_max (PITCH_A, PITCH_B) / rho;
+    - (grad_a, grad_b) [N] = f_max (PITCH_U - PITCH_A, -PITCH_B) / |(PITCH_U - PITCH_A, -PITCH_B)|: f_max times
+      the unit gradient of the thrust T = u + a over (a, b) at fixed pitch torque, up to sign;
+    - det [m] = PITCH_A - PITCH_U: the determinant of the rows T and tau_theta in (u, a), l3 + l sin(alpha) > 0;
+    - a1 [-] = -PITCH_B / det: how a moves with b at fixed thrust and pitch torque;
+    - yaw1 [m] = (YAW_A - YAW_U) a1 + YAW_B: how the yaw torque moves with b there,
+      l3 + 2 k^2 / (l3 + l sin(alpha)) > 0.
+
+    Returns the stage (``saturation_a1``, a1), to be bound first (FunctionSpec.bindings), and the constants by name
+    over it."""
+    pitch_u, pitch_a, pitch_b = A[PITCH_U.at], A[PITCH_A.at], A[PITCH_B.at]
+    rho = sp.sqrt(pitch_a**2 + pitch_b**2)
+    grad_a, grad_b = pitch_u - pitch_a, -pitch_b
+    grad = sp.sqrt(grad_a**2 + grad_b**2)
+    det = pitch_a - pitch_u
+    stage = (sp.Matrix([saturation_a1]), sp.Matrix([-pitch_b / det]))
+    return stage, {
+        "cos_max": sp.cos(sym.delta_max), "sin_max": sp.sin(sym.delta_max), "rho": rho,
+        "most_delta": sp.atan2(pitch_b, pitch_a), "most_a": sym.f_max * pitch_a / rho,
+        "most_b": sym.f_max * pitch_b / rho, "grad_a": sym.f_max * grad_a / grad, "grad_b": sym.f_max * grad_b / grad,
+        "det": det, "a1": saturation_a1, "yaw1": (A[YAW_A.at] - A[YAW_U.at]) * saturation_a1 + A[YAW_B.at]}
 
 
 def allocation_matrix() -> sp.Matrix:

@@ -31,6 +31,7 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
     f1, f2, a3, b3 = allocation.linear_inverse_with(sym.A_inv)
     side = "the tail's lateral thrust b3 = f3 sin(delta) along -y_B"
     limits = "(c_lo, c_top, tan(tilt_max))"
+    constants_stage, constants = allocation.saturation_constants(sym.A_matrix)
     return (
         FunctionSpec(
             "allocation_inverse", "Eq. (3) inverted, linear part",
@@ -42,6 +43,15 @@ def controller_functions() -> tuple[FunctionSpec, ...]:
             "the matrix A with (T, tau) = A (f1, f2, f3 cos(delta), f3 sin(delta)); tri_controller_init computes it "
             "once for the saturating allocation",
             (), (ports.array("A", "1, m", "row-major 4x4", allocation.allocation_matrix()),)),
+        FunctionSpec(
+            "allocation_constants", "Eq. (3) in the variables (u, v, a3, b3) of the saturating allocation",
+            "what the saturating allocation needs of the parameters alone (tri_controller.alloc, TRI_ALLOC_*); "
+            "tri_controller_init computes it once",
+            (ports.array("A", "1, m", "tri_allocation_matrix of the parameters", sym.A_matrix),),
+            (ports.layout_array("consts", tables.ALLOCATION_CONSTANT_FIELDS,
+                                "the constants, by airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS",
+                                constants),),
+            bindings=(constants_stage,), internal=True),
         FunctionSpec(
             "envelope_limits", "Not in the paper: the thrust and tilt envelope (derive/envelope.py)",
             "the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; "

@@ -40,6 +40,9 @@ class FunctionSpec:
     bindings: tuple[tuple[sp.Matrix, sp.Matrix], ...] = ()
     #: The C function returns TRI_ERR_NUMERIC when an output is not finite.
     checked: bool = False
+    #: Only the static tri_<name>_body of tricopter.c, for its own callers: not declared in the header (its
+    #: output is laid out by an enum of tricopter.c).
+    internal: bool = False
 
     def __post_init__(self):
         known = set(_owners(self))

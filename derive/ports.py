@@ -55,6 +55,12 @@ def struct_output(name: str, ctype: str, fields: tuple[Field, ...], doc: str, ex
     return Port(name, "SI", doc, fields, _entries(name, ctype, fields, exprs, "expression"), struct=ctype)
 
 
+def layout_array(name: str, fields: tuple[Field, ...], doc: str, exprs: Mapping[str, object]) -> Port:
+    """``tri_real name[n]`` laid out by a layout table (each field at its offset, as the C's enum of it names
+    them), every entry written: ``exprs`` by field name."""
+    return Port(name, "SI", doc, fields, _entries(name, "tri_real", fields, exprs, "expression"))
+
+
 def array(name: str, unit: str, doc: str, values) -> Port:
     """``tri_real name[n]``: ``values`` a matrix (flattened row-major) of symbols or expressions."""
     entries = sp.Matrix(list(values))

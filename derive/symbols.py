@@ -108,6 +108,8 @@ dt, rise_start = sp.symbols("dt rise_start", real=True)
 u_ctrl = sp.Matrix(sp.symbols("u_phi u_theta u_psi", real=True))
 #: The inverse allocation matrix A^-1 (derive.allocation.inverse_matrix), row-major, at run time.
 A_inv = sp.Matrix(4, 4, sp.symbols("Ainv_1:17", real=True))
+#: The allocation matrix A (derive.allocation.allocation_matrix), row-major, at run time.
+A_matrix = sp.Matrix(4, 4, sp.symbols("A_1:17", real=True))
 #: The tail's side force f_3 sin(delta) [N] (along -y_B) of the previous command.
 side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)
 

@@ -109,3 +109,16 @@ def test_a_geometry_without_the_mirror_symmetry_fails_naming_the_row(monkeypatch
         monkeypatch.undo()
         for cached in (a._tail_linear_wrench, a.reduced_rows):
             cached.cache_clear()
+
+
+def test_the_saturation_constants_of_the_derived_matrix_are_the_closed_forms_they_document():
+    (stage, value), constants = a.saturation_constants(a.allocation_matrix())
+    closed = {name: sp.simplify(e.subs(dict(zip(stage, value, strict=True)))) for name, e in constants.items()}
+    lift = sym.l3 + sym.l * sp.sin(sym.alpha)  # det: l3 + l sin(alpha), positive for alpha in (0, pi/2)
+    assert sp.simplify(closed["det"] - lift) == 0
+    assert sp.simplify(closed["yaw1"] - (sym.l3 + 2 * sym.k**2 / lift)) == 0
+    assert sp.simplify(closed["rho"] - sp.sqrt(sym.l3**2 + sym.k**2)) == 0
+    # the most pitch torque's point and the thrust's gradient are f_max from the centre, the latter along -(det, -k)
+    for x, y in (("most_a", "most_b"), ("grad_a", "grad_b")):
+        assert sp.simplify(closed[x]**2 + closed[y]**2 - sym.f_max**2) == 0
+    assert sp.simplify(closed["grad_b"] / closed["grad_a"] + sym.k / lift) == 0

@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:eb99072af7b80441ca0c1fa431e1265c6527870731293c86bdc971c3683b7abf
+ * Input hash: sha256:8d29e8bc127d4e75bb6983d8b1b03e951f0cefa550b924fc5939dc86f289cfbf
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -955,6 +955,58 @@ int tri_allocation_matrix(const tri_params *p, tri_real A[16]) {
   return tri_allocation_matrix_body(p, A);
 }
 
+/* Eq. (3) in the variables (u, v, a3, b3) of the saturating allocation: what the saturating allocation needs of the parameters alone (tri_controller.alloc, TRI_ALLOC_*); tri_controller_init computes it once.  CasADi: 43 instructions, 24 operations.
+ * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
+static int tri_allocation_constants_body(const tri_params *p, const tri_real A[16], tri_real consts[11]) {
+  {
+    tri_real a0, a1, a2, a3, a4, a5;
+    a0 = p->delta_max;
+    a1 = TRI_COS(a0);
+    consts[0] = a1;
+    a0 = TRI_SIN(a0);
+    consts[1] = a0;
+    a0 = A[11];
+    a1 = a0*a0;
+    a2 = A[10];
+    a3 = a2*a2;
+    a3 = a1+a3;
+    a3 = TRI_SQRT(a3);
+    consts[2] = a3;
+    a4 = TRI_ATAN2(a0,a2);
+    consts[3] = a4;
+    a4 = p->f_max;
+    a3 = a4/a3;
+    a5 = a3*a2;
+    consts[4] = a5;
+    a3 = a3*a0;
+    consts[5] = a3;
+    a3 = A[8];
+    a2 = a2-a3;
+    a3 = a2*a2;
+    a1 = a1+a3;
+    a1 = TRI_SQRT(a1);
+    a4 = a4/a1;
+    a1 = a2*a4;
+    a1 = -a1;
+    consts[6] = a1;
+    a4 = a4*a0;
+    a4 = -a4;
+    consts[7] = a4;
+    consts[8] = a2;
+    a0 = a0/a2;
+    a2 = -a0;
+    consts[9] = a2;
+    a2 = A[15];
+    a4 = A[14];
+    a1 = A[12];
+    a4 = a4-a1;
+    a0 = a0*a4;
+    a2 = a2-a0;
+    consts[10] = a2;
+  }
+  return TRI_OK;
+}
+
 /* Not in the paper: the thrust and tilt envelope (derive/envelope.py): the vertical acceleration range and tan(tilt_max) of the thrust and tilt envelope; tri_controller_init computes them once.  CasADi: 16 instructions, 7 operations.
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
 static int tri_envelope_limits_body(const tri_params *p, const tri_gains *gains, tri_real limits[3]) {
@@ -1725,31 +1777,22 @@ static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[
   s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
 }
 
-/* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
-enum { TRI_ALLOC_COS_MAX, TRI_ALLOC_SIN_MAX, TRI_ALLOC_RHO, TRI_ALLOC_MOST_DELTA, TRI_ALLOC_MOST_A, TRI_ALLOC_MOST_B, TRI_ALLOC_GRAD_A, TRI_ALLOC_GRAD_B, TRI_ALLOC_DET, TRI_ALLOC_A1, TRI_ALLOC_YAW1, TRI_N_ALLOC };
-
-/* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
- * delta_max; the point f_max (PITCH_A, PITCH_B) / rho of the most pitch torque,
- * rho = |(PITCH_A, PITCH_B)|, and its angle; f_max times the unit gradient of the thrust over (a, b) at
- * fixed pitch, (PITCH_U - PITCH_A, -PITCH_B) / PITCH_U up to sign; the determinant PITCH_A - PITCH_U > 0
- * of the rows T and tau_theta in (u, a); a1, how a moves with b at fixed thrust and pitch;
- * yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
-static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real consts[TRI_N_ALLOC]) {
-  const tri_real rho = TRI_SQRT(A[TRI_A_PITCH_A] * A[TRI_A_PITCH_A] + A[TRI_A_PITCH_B] * A[TRI_A_PITCH_B]),
-                 ga = A[TRI_A_PITCH_U] - A[TRI_A_PITCH_A], gb = -A[TRI_A_PITCH_B];
-  const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
-  consts[TRI_ALLOC_COS_MAX] = TRI_COS(p->delta_max);
-  consts[TRI_ALLOC_SIN_MAX] = TRI_SIN(p->delta_max);
-  consts[TRI_ALLOC_RHO] = rho;
-  consts[TRI_ALLOC_MOST_DELTA] = TRI_ATAN2(A[TRI_A_PITCH_B], A[TRI_A_PITCH_A]);
-  consts[TRI_ALLOC_MOST_A] = p->f_max * A[TRI_A_PITCH_A] / rho;
-  consts[TRI_ALLOC_MOST_B] = p->f_max * A[TRI_A_PITCH_B] / rho;
-  consts[TRI_ALLOC_GRAD_A] = p->f_max * ga / gn;
-  consts[TRI_ALLOC_GRAD_B] = p->f_max * gb / gn;
-  consts[TRI_ALLOC_DET] = A[TRI_A_PITCH_A] - A[TRI_A_PITCH_U];
-  consts[TRI_ALLOC_A1] = -A[TRI_A_PITCH_B] / consts[TRI_ALLOC_DET];
-  consts[TRI_ALLOC_YAW1] = (A[TRI_A_YAW_A] - A[TRI_A_YAW_U]) * consts[TRI_ALLOC_A1] + A[TRI_A_YAW_B];
-}
+/* tri_controller.alloc, tri_allocation_constants of the parameters: what the saturating allocation needs of them
+ * alone (airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS, derive.allocation.saturation_constants). */
+enum {
+  TRI_ALLOC_COS_MAX = 0, /* [-] cos(delta_max) */
+  TRI_ALLOC_SIN_MAX = 1, /* [-] sin(delta_max) */
+  TRI_ALLOC_RHO = 2, /* [m] |(PITCH_A, PITCH_B)|, the largest pitch torque of a unit tail thrust */
+  TRI_ALLOC_MOST_DELTA = 3, /* [rad] the servo angle of that largest pitch lever, atan2(PITCH_B, PITCH_A) */
+  TRI_ALLOC_MOST_A = 4, /* [N] a of the tail thrust f_max along that angle, f_max PITCH_A / rho */
+  TRI_ALLOC_MOST_B = 5, /* [N] b of it, f_max PITCH_B / rho */
+  TRI_ALLOC_GRAD_A = 6, /* [N] a of f_max times the unit gradient of the thrust over (a, b) at fixed pitch torque, f_max (PITCH_U - PITCH_A) / |(PITCH_U - PITCH_A, -PITCH_B)| */
+  TRI_ALLOC_GRAD_B = 7, /* [N] b of it, -f_max PITCH_B / |(PITCH_U - PITCH_A, -PITCH_B)| */
+  TRI_ALLOC_DET = 8, /* [m] PITCH_A - PITCH_U > 0, the determinant of the rows T and tau_theta in (u, a) */
+  TRI_ALLOC_A1 = 9, /* [-] -PITCH_B / det: how a moves with b at fixed thrust and pitch torque */
+  TRI_ALLOC_YAW1 = 10, /* [m] (YAW_A - YAW_U) a1 + YAW_B > 0: how the yaw torque moves with b there */
+  TRI_N_ALLOC = 11
+};
 
 /* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
  * ahead (a >= 0: |delta| < pi/2), which a window of one angle, whose edges bound a line, needs. */
@@ -2158,7 +2201,7 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
   (void)tri_allocation_matrix_body(p, c->A);
-  tri_allocation_constants(p, c->A, c->alloc);
+  (void)tri_allocation_constants_body(p, c->A, c->alloc);
   (void)tri_envelope_limits_body(p, &c->gains, c->limits);
   return TRI_OK;
 }
@@ -2181,7 +2224,7 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
     tri_real side_force, thrust, servo_cs[2], A[16], consts[TRI_N_ALLOC];
     const tri_real edges[4] = {TRI_COS(delta_lo), TRI_SIN(delta_lo), TRI_COS(delta_hi), TRI_SIN(delta_hi)};
     (void)tri_allocation_matrix_body(p, A);
-    tri_allocation_constants(p, A, consts);
+    (void)tri_allocation_constants_body(p, A, consts);
     tri_alloc_setup(&s, p, A, consts, delta_lo, delta_hi, edges);
     *saturation = tri_saturate(&s, wrench[0], wrench + 1, f, delta, &side_force, &thrust, servo_cs);
   }

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:eb99072af7b80441ca0c1fa431e1265c6527870731293c86bdc971c3683b7abf
+ * Input hash: sha256:8d29e8bc127d4e75bb6983d8b1b03e951f0cefa550b924fc5939dc86f289cfbf
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:97120659e5f9ed999f1df9ab49d85c446840614c51c4a10f1bd1fc770c2e2ca5
+ * Input hash: sha256:b1fefe79521239556693fc5db300757d7c7efd3871db327e516c92f043c43f15
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -27,9 +27,10 @@ def public_functions(source_dir: Path) -> list[str]:
     return re.findall(r"^(?:int|void|tri_real) (tri_\w+)\(", header, flags=re.MULTILINE)
 
 
-def _layout_struct(name: str, fields, extra=()) -> type[ctypes.Structure]:
-    """A ctypes mirror of the C struct the template renders from a layout (double precision)."""
-    members = [(f.name, ctypes.c_double * f.size if f.size > 1 else ctypes.c_double) for f in fields]
+def _layout_struct(name: str, fields, extra=(), real=ctypes.c_double) -> type[ctypes.Structure]:
+    """A ctypes mirror of the C struct the template renders from a layout, tri_real being ``real`` (double
+    precision by default)."""
+    members = [(f.name, real * f.size if f.size > 1 else real) for f in fields]
     return type(name, (ctypes.Structure,), {"_fields_": members + list(extra), "layout": fields})
 
 
@@ -45,25 +46,29 @@ TriUpdate = _layout_struct("TriUpdate", UPDATE_FIELDS)
 _STRUCTS = {"tri_params": TriParams, "tri_gains": TriGains, "tri_measurement": TriMeasurement,
             "tri_reference": TriReference, "tri_command": TriCommand, "tri_update": TriUpdate}
 _SCALARS = {"tri_real": ctypes.c_double, "int": ctypes.c_int}
+#: The structs tri_controller holds, in a float build (TRI_SINGLE_PRECISION).
+_FLOAT_STRUCTS = {"tri_params": _layout_struct("TriParamsFloat", PARAM_FIELDS, real=ctypes.c_float),
+                  "tri_gains": _layout_struct("TriGainsFloat", GAIN_FIELDS, real=ctypes.c_float),
+                  "tri_measurement": _layout_struct("TriMeasurementFloat", STATE_FIELDS, real=ctypes.c_float)}
 
 
-def _c_type(name: str, structs: dict):
+def _c_type(name: str, structs: dict, real=ctypes.c_double):
     if name in structs:
         return structs[name]
     if name in _SCALARS:
-        return _SCALARS[name]
+        return real if name == "tri_real" else _SCALARS[name]
     raise RuntimeError(f"tricopter.h uses the type {name}, which the bindings do not know")
 
 
-def header_struct(header: str, name: str, structs: dict) -> type[ctypes.Structure]:
+def header_struct(header: str, name: str, structs: dict, real=ctypes.c_double) -> type[ctypes.Structure]:
     """A ctypes mirror of ``typedef struct <name> {...} <name>;`` as the header declares it (one
-    member per line: ``type member;`` or ``type member[N];``)."""
+    member per line: ``type member;`` or ``type member[N];``), tri_real being ``real``."""
     body = re.search(rf"typedef struct {name} {{(.*?)}} {name};", header, flags=re.DOTALL)
     if not body:
         raise RuntimeError(f"tricopter.h declares no struct {name}")
     fields = []
     for ctype, member, count in re.findall(r"^\s*(\w+) (\w+)(?:\[(\d+)\])?;", body.group(1), flags=re.MULTILINE):
-        t = _c_type(ctype, structs)
+        t = _c_type(ctype, structs, real)
         fields.append((member, t * int(count) if count else t))
     return type(name, (ctypes.Structure,), {"_fields_": fields})
 
@@ -123,15 +128,21 @@ def _ptr(a: np.ndarray):
     return a.ctypes.data_as(_D)
 
 
+def _float_library(source_dir: Path, compiler: str) -> tuple[tempfile.TemporaryDirectory, ctypes.CDLL]:
+    """The generated C compiled in float (TRI_SINGLE_PRECISION) into a temporary folder, and loaded."""
+    tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-float-")
+    so = compile_shared(source_dir, Path(tmp.name) / "libtricopter_float.so", compiler,
+                        extra=("-DTRI_SINGLE_PRECISION",))
+    return tmp, ctypes.CDLL(str(so))
+
+
 class FloatAllocate:
     """tri_allocate of the generated C built in float (TRI_SINGLE_PRECISION), called on a flat parameter
     vector (airframes.tricopter.tables.PARAM_FIELDS) and rounded inputs: (status, f, delta, saturation bits)."""
 
     def __init__(self, source_dir: Path, compiler: str = "gcc"):
-        self._tmp = tempfile.TemporaryDirectory(prefix="tririse-clib-float-")
-        so = compile_shared(source_dir, Path(self._tmp.name) / "libtricopter_float.so", compiler,
-                            extra=("-DTRI_SINGLE_PRECISION",))
-        self.fn = ctypes.CDLL(str(so)).tri_allocate
+        self._tmp, lib = _float_library(source_dir, compiler)
+        self.fn = lib.tri_allocate
         self.fn.restype = ctypes.c_int
 
     def __call__(self, p, w, delta_lo: float, delta_hi: float) -> tuple[int, np.ndarray, float, int]:
@@ -140,6 +151,25 @@ class FloatAllocate:
         f, delta, flags = (F * 3)(), F(), ctypes.c_int(0)
         status = self.fn(params, wrench, F(delta_lo), F(delta_hi), f, ctypes.byref(delta), ctypes.byref(flags))
         return status, np.array(f[:], float), float(delta.value), flags.value
+
+
+class FloatControllerInit:
+    """tri_controller_init of the generated C built in float (TRI_SINGLE_PRECISION), called on flat parameter and
+    gain vectors (their layouts' order): (status, the struct tri_controller it set up, mirrored in float from the
+    header)."""
+
+    def __init__(self, source_dir: Path, compiler: str = "gcc"):
+        self._tmp, lib = _float_library(source_dir, compiler)
+        self.fn = lib.tri_controller_init
+        self.fn.restype = ctypes.c_int
+        header = (Path(source_dir) / "tricopter.h").read_text(encoding="utf-8")
+        self.TriController = header_struct(header, "tri_controller", _FLOAT_STRUCTS, ctypes.c_float)
+
+    def __call__(self, p, gains, law: int) -> tuple[int, ctypes.Structure]:
+        c = self.TriController()
+        status = self.fn(ctypes.byref(c), ctypes.byref(to_struct(_FLOAT_STRUCTS["tri_params"], p)),
+                         ctypes.byref(to_struct(_FLOAT_STRUCTS["tri_gains"], gains)), ctypes.c_int(law))
+        return status, c
 
 
 class Library:

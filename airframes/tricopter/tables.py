@@ -162,6 +162,24 @@ LAW = {c.name: c.value for c in LAW_CODES}
 #: that far outside still counts as on the limit, and a level that close to its demand as met (the
 #: TRI_SAT_* bits).
 ALLOCATION_ROUNDING = 64.0
+#: tri_controller.alloc: what the saturating allocation needs of the parameters alone, computed once by
+#: tri_controller_init (tri_allocation_constants, derive.allocation.saturation_constants; TRI_ALLOC_<NAME> in
+#: tricopter.c).  (a, b) = (f3 cos(delta), f3 sin(delta)) is the tail's thrust, PITCH_A .. YAW_B the entries of A
+#: (airframes.tricopter.allocation_entries).
+ALLOCATION_CONSTANT_FIELDS: tuple[Field, ...] = (
+    Field("cos_max", 1, "-", "cos(delta_max)"),
+    Field("sin_max", 1, "-", "sin(delta_max)"),
+    Field("rho", 1, "m", "|(PITCH_A, PITCH_B)|, the largest pitch torque of a unit tail thrust"),
+    Field("most_delta", 1, "rad", "the servo angle of that largest pitch lever, atan2(PITCH_B, PITCH_A)"),
+    Field("most_a", 1, "N", "a of the tail thrust f_max along that angle, f_max PITCH_A / rho"),
+    Field("most_b", 1, "N", "b of it, f_max PITCH_B / rho"),
+    Field("grad_a", 1, "N", "a of f_max times the unit gradient of the thrust over (a, b) at fixed pitch torque, "
+          "f_max (PITCH_U - PITCH_A) / |(PITCH_U - PITCH_A, -PITCH_B)|"),
+    Field("grad_b", 1, "N", "b of it, -f_max PITCH_B / |(PITCH_U - PITCH_A, -PITCH_B)|"),
+    Field("det", 1, "m", "PITCH_A - PITCH_U > 0, the determinant of the rows T and tau_theta in (u, a)"),
+    Field("a1", 1, "-", "-PITCH_B / det: how a moves with b at fixed thrust and pitch torque"),
+    Field("yaw1", 1, "m", "(YAW_A - YAW_U) a1 + YAW_B > 0: how the yaw torque moves with b there"),
+)
 
 #: Longest controller period tri_controller_step accepts [s] (TRI_DT_MAX); a longer one means a
 #: stalled loop.

@@ -84,11 +84,13 @@ static int {{ fn.name }}_body({{ fn.c_params }}) {
 {% endif %}
   return TRI_OK;
 }
+{% if not fn.internal %}
 
 int {{ fn.name }}({{ fn.c_params }}) {
   if ({{ fn.null_check }}) return TRI_ERR_NULL;
   return {{ fn.name }}_body({{ fn.arg_names }});
 }
+{% endif %}
 {% endfor %}
 
 /* Disarm *c: every step returns status and holds f = 0, delta = 0. */
@@ -151,7 +153,7 @@ int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains 
   for (i = 0; i < 3; ++i) c->f_last[i] = p->f_min;
   (void)tri_allocation_inverse_body(p, c->A_inv);
   (void)tri_allocation_matrix_body(p, c->A);
-  tri_allocation_constants(p, c->A, c->alloc);
+  (void)tri_allocation_constants_body(p, c->A, c->alloc);
   (void)tri_envelope_limits_body(p, &c->gains, c->limits);
   return TRI_OK;
 }
@@ -174,7 +176,7 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
     tri_real side_force, thrust, servo_cs[2], A[16], consts[TRI_N_ALLOC];
     const tri_real edges[4] = {TRI_COS(delta_lo), TRI_SIN(delta_lo), TRI_COS(delta_hi), TRI_SIN(delta_hi)};
     (void)tri_allocation_matrix_body(p, A);
-    tri_allocation_constants(p, A, consts);
+    (void)tri_allocation_constants_body(p, A, consts);
     tri_alloc_setup(&s, p, A, consts, delta_lo, delta_hi, edges);
     *saturation = tri_saturate(&s, wrench[0], wrench + 1, f, delta, &side_force, &thrust, servo_cs);
   }

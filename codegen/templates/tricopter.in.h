@@ -122,7 +122,7 @@ typedef struct tri_controller {
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
   tri_real A[16];       /* tri_allocation_matrix of params, computed once */
-  tri_real alloc[{{ allocation_constants|length }}];    /* the saturating allocation's constants of params, computed once */
+  tri_real alloc[{{ n_allocation_constants }}];    /* the saturating allocation's constants of params, computed once */
   tri_real limits[3];   /* tri_envelope_limits of gains, computed once */
   tri_measurement y_f; /* the low-passed measurement of the last good step (filter_hz) */
   tri_real q[3];       /* [N] the motor lead's low-passed thrusts (motor_lead) */
@@ -143,7 +143,7 @@ void tri_gains_default(tri_gains *g);
 /* Fill *p with the default vehicle ({{ "%.6g"|format(vehicle.m) }} kg, the paper's unless regenerated from another file). */
 void tri_params_default(tri_params *p);
 
-{% for fn in functions %}
+{% for fn in functions if not fn.internal %}
 /* {{ fn.eq }}: {{ fn.doc }}.
 {% for kind, args in (("in ", fn.inputs), ("out", fn.outputs)) %}
 {% for a in args %}

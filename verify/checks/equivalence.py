@@ -8,6 +8,11 @@ uniform in [0, 0.5] (0 in a quarter of the vehicles) whatever the file's, drawn 
 one tri_controller_init accepts (airframes.tricopter.tables.params_valid: J within the triangle inequality, the rule on
 f_min).  A positive f_min leaves the tail's thrusts an annulus, not a disc: at the least pitch torque the
 tail thrust is f_min, not 0, and its direction counts (a file with f_min = 0 would never test that).
+tri_allocation_constants (static in tricopter.c): the constants tri_controller_init stores in tri_controller.alloc,
+against the oracle's (verify/oracle/saturation.py allocation_constants), by the names of
+airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS; every one is well conditioned (no sum cancels: det and yaw1 add
+positive terms), so the error is the rounding, within TOLERANCE, and in a float build (``float_constants_error``)
+within FLOAT_CONSTANTS_TOLERANCE of the oracle on the float-rounded parameters.
 tri_controller_step: three steps of a fresh controller (any law at random) with random gains, references and
 measurements (Sampler.gains, .reference, .measurement) and dt in [0.1, 10] ms; every command field compared, and
 the status and saturation bits must be equal.  The actuator limits are sampled with the other
@@ -41,15 +46,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tririse.airframes.tricopter.tables import COMMAND_FIELDS, GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
+from tririse.airframes.tricopter.tables import (
+    ALLOCATION_CONSTANT_FIELDS,
+    COMMAND_FIELDS,
+    GAIN_FIELDS,
+    LAW,
+    PARAM_FIELDS,
+    params_valid,
+)
 from tririse.airframes.tricopter.vehicle import Vehicle
 from tririse.core.layout import by_field, layout_slices
 from tririse.toolchain.library import Library, TriGains, from_struct, params_struct, to_struct
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
+from tririse.verify.oracle.saturation import allocation_constants
 
 TOLERANCE = 1e-12
 INVERSE_TOLERANCE = 1e-14
+#: The float build's allocation constants against the oracle's on the same (float-rounded) parameters: 8 float
+#: epsilons (1.2e-7), a few roundings of float arithmetic.
+FLOAT_CONSTANTS_TOLERANCE = 8 * float(np.finfo(np.float32).eps)
 ERROR_METRIC = ("max |c - ref| / (1 + |ref|) over the outputs, divided by the sample's condition number for "
                 "tri_coriolis (sum of the terms' magnitudes / (1 + |ref|), per entry), "
                 "tri_wrench_inverse (||w||_inf (1 + 1/f3)) and tri_controller_step (1 / (cos phi_d cos theta_d)^2)")
@@ -206,6 +222,22 @@ def controller_error(lib: Library, p, gains, law: int, steps) -> tuple[float, fl
     return raw, scaled
 
 
+def constants_error(alloc, p) -> float:
+    """tri_controller.alloc (``alloc``, as tri_controller_init set it up for the parameters p) against the
+    oracle's allocation constants of p."""
+    want = by_field(ALLOCATION_CONSTANT_FIELDS, allocation_constants(p), "the oracle's allocation constants")
+    return relative_error(np.array(alloc[:], float), want)
+
+
+def float_constants_error(init, p, gains) -> float:
+    """``constants_error`` of a float build (``init``: toolchain.library.FloatControllerInit) against the oracle
+    on the parameters as the float build holds them, rounded to float."""
+    status, c = init(p, gains, LAW["LAW_RISE"])
+    if status != 0:
+        raise RuntimeError(f"tri_controller_init (float) returned {status}")
+    return constants_error(c.alloc, np.asarray(p, np.float32).astype(float))
+
+
 def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
     def one(c_fn, r_fn, *draws):
         def run():
@@ -227,6 +259,14 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
         steps = [(s.measurement(), s.reference(), float(s.rng.uniform(1e-4, 1e-2))) for _ in range(3)]
         return controller_error(lib, p, gains, law, steps)[1]
 
+    def constants():
+        """tri_allocation_constants, which tri_controller_init calls (it is not exported)."""
+        p = s.params()
+        status, c = lib.controller_init(params_struct(p), lib.gains_default(), LAW["LAW_RISE"])
+        if status != 0:
+            raise RuntimeError(f"tri_controller_init returned {status}")
+        return constants_error(c.alloc, p)
+
     return {
         "tri_rotation": one(lib.rotation, lambda p, e: oracle.rotation(e), s.eta),
         "tri_mass_matrix": one(lib.mass_matrix, oracle.mass_matrix, s.eta),
@@ -238,6 +278,8 @@ def _cases(lib: Library, s: Sampler) -> dict[str, Callable[[], float]]:
                                 s.thrusts, s.delta),
         "tri_rigid_body": one(lib.rigid_body, oracle.rigid_body, s.state, s.wrench_vector, s.wrench_vector),
         "tri_controller_step": controller,
+        # last, so that the draws of the cases before it are the same as without it
+        "tri_allocation_constants": constants,
     }
 
 

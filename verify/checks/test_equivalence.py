@@ -16,8 +16,32 @@ def lib(generated_dir):
 def test_generated_c_matches_reference_on_10000_random_inputs(lib, paper_vehicle):
     results = equivalence.run(lib, paper_vehicle, n=10_000, seed=7)
     worst = {r.function: r.worst_error for r in results}
-    assert len(results) == 9
+    assert len(results) == 10
     assert all(r.ok for r in results), worst
+
+
+def test_the_allocation_constants_match_the_oracle_in_float(generated_dir, paper_vehicle):
+    """tri_controller_init's allocation constants of a float build (TRI_SINGLE_PRECISION), on 5,000 random
+    vehicles, within FLOAT_CONSTANTS_TOLERANCE of the oracle on the float-rounded parameters."""
+    from tririse.airframes.tricopter.tables import GAIN_DEFAULTS, GAIN_FIELDS
+    from tririse.core.layout import by_field
+    from tririse.toolchain.library import FloatControllerInit
+
+    init, gains = FloatControllerInit(generated_dir), by_field(GAIN_FIELDS, GAIN_DEFAULTS, "GAIN_DEFAULTS")
+    s = equivalence.Sampler(paper_vehicle, 11)
+    worst = max(equivalence.float_constants_error(init, s.params(), gains) for _ in range(5000))
+    assert worst <= equivalence.FLOAT_CONSTANTS_TOLERANCE, worst
+
+
+def test_a_wrong_allocation_constant_is_caught(mutated_generated, paper_vehicle):
+    # yaw1, how the yaw torque moves along a line of fixed thrust and pitch, off by 1e-7 of itself
+    from tririse.airframes.tricopter.tables import ALLOCATION_CONSTANT_FIELDS
+    from tririse.core.layout import layout_slices
+
+    yaw1 = layout_slices(ALLOCATION_CONSTANT_FIELDS)["yaw1"].start
+    broken = mutated_generated("tri_allocation_constants", rf"consts\[{yaw1}\] = \w+(;)", "*TRI_C(1.0000001);")
+    results = {r.function: r for r in equivalence.run(Library(broken), paper_vehicle, n=50)}
+    assert not results["tri_allocation_constants"].ok and results["tri_wrench"].ok
 
 
 def test_a_wrong_sign_in_the_generated_c_is_caught(mutated_generated, paper_vehicle):

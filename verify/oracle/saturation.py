@@ -29,10 +29,57 @@ def _lever(A) -> np.ndarray:
     return np.array([A[PITCH_A.at], A[PITCH_B.at]])
 
 
+def _rho(A) -> float:
+    """|(PITCH_A, PITCH_B)| [m]: the pitch lever's maximum over the servo angles."""
+    return math.hypot(*_lever(A))
+
+
+def _most_pitch_angle(A) -> float:
+    """The servo angle [rad] of the pitch lever's maximum."""
+    return math.atan2(A[PITCH_B.at], A[PITCH_A.at])
+
+
+def _most_pitch(A, f_max) -> np.ndarray:
+    """The tail thrust (a, b) [N] of the most pitch torque: f_max along the lever's maximum."""
+    return f_max * _lever(A) / _rho(A)
+
+
+def _thrust_gradient(A) -> np.ndarray:
+    """(PITCH_U - PITCH_A, -PITCH_B) [m]: the gradient of the thrust u + a over (a, b) along a level line of the
+    pitch torque (u = (c - PITCH_A a - PITCH_B b) / PITCH_U), times PITCH_U < 0."""
+    return np.array([A[PITCH_U.at] - A[PITCH_A.at], -A[PITCH_B.at]])
+
+
+def _most_thrust(A, f_max) -> np.ndarray:
+    """f_max times the unit ``_thrust_gradient`` [N]: the outer circle's points along it are this and its negative."""
+    grad = _thrust_gradient(A)
+    return f_max * grad / np.linalg.norm(grad)
+
+
+def _det(A) -> float:
+    """PITCH_A - PITCH_U [m]: the determinant of the rows T and tau_theta in (u, a) (positive)."""
+    return A[PITCH_A.at] - A[PITCH_U.at]
+
+
+def _a_per_b(A) -> float:
+    """a1 [-]: how a moves with b along a line of fixed thrust and pitch torque."""
+    return -A[PITCH_B.at] / _det(A)
+
+
 def _yaw_per_b(A) -> float:
     """yaw1 [m]: how the yaw torque moves with b along a line of fixed thrust and pitch torque (positive)."""
-    det = A[PITCH_A.at] - A[PITCH_U.at]
-    return (A[YAW_A.at] - A[YAW_U.at]) * (-A[PITCH_B.at] / det) + A[YAW_B.at]
+    return (A[YAW_A.at] - A[YAW_U.at]) * _a_per_b(A) + A[YAW_B.at]
+
+
+def allocation_constants(p) -> dict[str, float]:
+    """What the saturating allocation needs of the parameters p alone (tri_controller.alloc), by the names of
+    airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS: this twin's own pieces, on the oracle's A."""
+    _, f_max, delta_max, _ = model.limits(p)
+    A = model.allocation_matrix(p)
+    (most_a, most_b), (grad_a, grad_b) = _most_pitch(A, f_max), _most_thrust(A, f_max)
+    return {"cos_max": math.cos(delta_max), "sin_max": math.sin(delta_max), "rho": _rho(A),
+            "most_delta": _most_pitch_angle(A), "most_a": most_a, "most_b": most_b, "grad_a": grad_a,
+            "grad_b": grad_b, "det": _det(A), "a1": _a_per_b(A), "yaw1": _yaw_per_b(A)}
 
 
 def _yaw(A, u, a, b):
@@ -44,8 +91,7 @@ def _line(A, lam_tau_theta, t, box, f_lim, window):
     """The b-intervals [(lo, hi)] of the tail thrusts (a0 + a1 b, b) with collective thrust t and the pitch
     demand of level 1, front sum u = t - a in box, |(a, b)| in f_lim, the angle in window (cos, sin
     pairs); and (a0, a1).  The same sets as tri_saturate's, computed in one pass over the constraints."""
-    det = A[PITCH_A.at] - A[PITCH_U.at]
-    a0, a1 = (lam_tau_theta - A[PITCH_U.at] * t) / det, -A[PITCH_B.at] / det
+    a0, a1 = (lam_tau_theta - A[PITCH_U.at] * t) / _det(A), _a_per_b(A)
     tol = ALLOCATION_ROUNDING * EPS * f_lim[1]
     (c_lo, s_lo), (c_hi, s_hi) = window
 
@@ -127,10 +173,9 @@ def _closest_thrust(A, T, yaw, c, box, f_lim, window, tol):
             a, b = R * e
             if box[0] - tol <= u_of(a, b) <= box[1] + tol:
                 cands.append((a, b, u_of(a, b)))
-    grad = np.array([A[PITCH_U.at] - A[PITCH_A.at], -A[PITCH_B.at]])
-    if np.linalg.norm(grad) > 0:
+    if np.linalg.norm(_thrust_gradient(A)) > 0:
         for sign in (-1.0, 1.0):
-            a, b = sign * f_max * grad / np.linalg.norm(grad)
+            a, b = sign * _most_thrust(A, f_max)
             if in_window(a, b) and box[0] - tol <= u_of(a, b) <= box[1] + tol:
                 cands.append((a, b, u_of(a, b)))
     if not cands:
@@ -168,7 +213,7 @@ def _level1(A, tau, f_lim, q, most):
     left), else None; q: the pitch lever at the window's edges, most: whether its maximum is inside."""
     f_min, f_max = f_lim
     v1 = tau[0] / A[ROLL_V.at]
-    q_max = float(np.hypot(*_lever(A))) if most else q.max()
+    q_max = _rho(A) if most else q.max()
     g_min, g_max = f_min * q.min(), f_max * q_max
     m0, M0 = 2.0 * A[PITCH_U.at] * f_max, 2.0 * A[PITCH_U.at] * f_min
     kappa = -A[PITCH_U.at] * abs(v1)
@@ -187,14 +232,13 @@ def _extreme_pitch(A, pitch, most, T, yaw, box, f_lim, edges, q, tol):
     (most, inside the window), else at an edge of the window (the smaller lever for the least torque); at
     both edges where their levers are equal to rounding (a window centred on the lever's maximum), and
     then levels 2 and 3 choose between the two points: the thrust nearer T (to tol), then the yaw nearer."""
-    lever = _lever(A)
     if pitch == "most" and most:
-        a, b = f_lim[1] * lever / math.hypot(*lever)
+        a, b = _most_pitch(A, f_lim[1])
         return a, b, box[0]
     R, u = (f_lim[0], box[1]) if pitch == "least" else (f_lim[1], box[0])
     extreme = q.min() if pitch == "least" else q.max()
     points = [R * e for e, qe in zip(edges, q, strict=True)
-              if abs(qe - extreme) <= ALLOCATION_ROUNDING * EPS * math.hypot(*lever)]
+              if abs(qe - extreme) <= ALLOCATION_ROUNDING * EPS * _rho(A)]
 
     def thrust_gap(ab):
         return abs(u + ab[0] - T)
@@ -245,7 +289,7 @@ def allocate_in_window(p, T, tau, delta_range, edges=None):
         edges = ((math.cos(lo), math.sin(lo)), (math.cos(hi), math.sin(hi)))
     window = tuple(tuple(e) for e in edges)
     edges = np.array(window)
-    most = lo <= math.atan2(A[PITCH_B.at], A[PITCH_A.at]) <= hi  # the pitch lever's maximum is in the window
+    most = lo <= _most_pitch_angle(A) <= hi  # the pitch lever's maximum is in the window
     q = edges @ _lever(A)  # the pitch lever at the window's edges
     lam, pitch, v1 = _level1(A, tau, f_lim, q, most)
     flags = SAT_ROLL_PITCH if lam < 1.0 else 0

@@ -37,31 +37,14 @@ static void tri_alloc_setup(tri_alloc *s, const tri_params *p, const tri_real A[
   s->lo = lo, s->hi = hi, s->c_lo = edges[0], s->s_lo = edges[1], s->c_hi = edges[2], s->s_hi = edges[3];
 }
 
-/* tri_controller.alloc: what the saturating allocation needs of the parameters alone. */
-enum { {% for name in allocation_constants %}TRI_ALLOC_{{ name }}, {% endfor %}TRI_N_ALLOC };
-
-/* The parameters' part of the saturating allocation, for tri_controller_init: cos and sin of
- * delta_max; the point f_max (PITCH_A, PITCH_B) / rho of the most pitch torque,
- * rho = |(PITCH_A, PITCH_B)|, and its angle; f_max times the unit gradient of the thrust over (a, b) at
- * fixed pitch, (PITCH_U - PITCH_A, -PITCH_B) / PITCH_U up to sign; the determinant PITCH_A - PITCH_U > 0
- * of the rows T and tau_theta in (u, a); a1, how a moves with b at fixed thrust and pitch;
- * yaw1 = l3 + 2 k^2 / (l3 + l sin(alpha)) > 0, how the yaw does. */
-static void tri_allocation_constants(const tri_params *p, const tri_real A[16], tri_real consts[TRI_N_ALLOC]) {
-  const tri_real rho = TRI_SQRT(A[TRI_A_PITCH_A] * A[TRI_A_PITCH_A] + A[TRI_A_PITCH_B] * A[TRI_A_PITCH_B]),
-                 ga = A[TRI_A_PITCH_U] - A[TRI_A_PITCH_A], gb = -A[TRI_A_PITCH_B];
-  const tri_real gn = TRI_SQRT(ga * ga + gb * gb);
-  consts[TRI_ALLOC_COS_MAX] = TRI_COS(p->delta_max);
-  consts[TRI_ALLOC_SIN_MAX] = TRI_SIN(p->delta_max);
-  consts[TRI_ALLOC_RHO] = rho;
-  consts[TRI_ALLOC_MOST_DELTA] = TRI_ATAN2(A[TRI_A_PITCH_B], A[TRI_A_PITCH_A]);
-  consts[TRI_ALLOC_MOST_A] = p->f_max * A[TRI_A_PITCH_A] / rho;
-  consts[TRI_ALLOC_MOST_B] = p->f_max * A[TRI_A_PITCH_B] / rho;
-  consts[TRI_ALLOC_GRAD_A] = p->f_max * ga / gn;
-  consts[TRI_ALLOC_GRAD_B] = p->f_max * gb / gn;
-  consts[TRI_ALLOC_DET] = A[TRI_A_PITCH_A] - A[TRI_A_PITCH_U];
-  consts[TRI_ALLOC_A1] = -A[TRI_A_PITCH_B] / consts[TRI_ALLOC_DET];
-  consts[TRI_ALLOC_YAW1] = (A[TRI_A_YAW_A] - A[TRI_A_YAW_U]) * consts[TRI_ALLOC_A1] + A[TRI_A_YAW_B];
-}
+/* tri_controller.alloc, tri_allocation_constants of the parameters: what the saturating allocation needs of them
+ * alone (airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS, derive.allocation.saturation_constants). */
+enum {
+{% for c in allocation_constants %}
+  TRI_ALLOC_{{ c.name }} = {{ c.offset }}, /* [{{ c.unit }}] {{ c.doc }} */
+{% endfor %}
+  TRI_N_ALLOC = {{ n_allocation_constants }}
+};
 
 /* Whether (a, b) lies between the window's edges (a convex cone: the window is narrower than pi), and
  * ahead (a >= 0: |delta| < pi/2), which a window of one angle, whose edges bound a line, needs. */
