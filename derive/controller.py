@@ -27,12 +27,15 @@ def gains() -> ports.Port:
 
 def controller_functions() -> tuple[FunctionSpec, ...]:
     """Eqs. (3), (15), (18), (24), (29)-(39): the controller's generated functions, in the header's order: the
-    allocation's matrices and the envelope's limits, which tri_controller_init computes once, then the step."""
+    allocation's matrices and constants and the envelope's limits, which tri_controller_init computes once, then
+    the step."""
     return (*_allocation_matrices(), _envelope_limits(), _controller_update())
 
 
-def _allocation_matrices() -> tuple[FunctionSpec, FunctionSpec]:
-    """Eq. (3), linear part: A^-1 and A, each a row-major 4x4 of the parameters."""
+def _allocation_matrices() -> tuple[FunctionSpec, FunctionSpec, FunctionSpec]:
+    """Eq. (3), linear part: A^-1 and A, each a row-major 4x4 of the parameters, and the saturating allocation's
+    constants of A."""
+    constants_stage, constants = allocation.saturation_constants(sym.A_matrix)
     return (
         FunctionSpec(
             "allocation_inverse", "Eq. (3) inverted, linear part",
@@ -44,6 +47,15 @@ def _allocation_matrices() -> tuple[FunctionSpec, FunctionSpec]:
             "the matrix A with (T, tau) = A (f1, f2, f3 cos(delta), f3 sin(delta)); tri_controller_init computes it "
             "once for the saturating allocation",
             (), (ports.array("A", "1, m", "row-major 4x4", allocation.allocation_matrix()),)),
+        FunctionSpec(
+            "allocation_constants", "Eq. (3) in the variables (u, v, a3, b3) of the saturating allocation",
+            "what the saturating allocation needs of the parameters alone (tri_controller.alloc, TRI_ALLOC_*); "
+            "tri_controller_init computes it once",
+            (ports.array("A", "1, m", "tri_allocation_matrix of the parameters", sym.A_matrix),),
+            (ports.layout_array("consts", tables.ALLOCATION_CONSTANT_FIELDS,
+                                "the constants, by airframes.tricopter.tables.ALLOCATION_CONSTANT_FIELDS",
+                                constants),),
+            bindings=(constants_stage,), internal=True),
     )
 
 
