@@ -31,7 +31,8 @@ system-deps:
 
 # The editable install is strict (setup.py: a tree of links), so a module or data file added, removed or renamed
 # needs it again: the stamp also depends on the list of the package's files, rewritten only when it changes.
-PACKAGE_DIRS := cli core derive codegen toolchain verify sim bench params scenarios
+# The package's folders are pyproject.toml's package-dir, read from there.
+PACKAGE_DIRS := $(shell sed -n 's/^"tririse[a-z.]*" = "\([a-z_]*\)"$$/\1/p' pyproject.toml)
 $(VENV)/.files: FORCE
 	@mkdir -p $(VENV)
 	@find $(PACKAGE_DIRS) -type f ! -path '*/__pycache__/*' ! -name 'test_*' | LC_ALL=C sort > $@.new

@@ -1,6 +1,7 @@
 """Packaging prints no warnings: building the wheel and `pip install -e .` (what `make` runs) say nothing
 on stderr and no setuptools warning on stdout."""
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -39,3 +40,18 @@ def test_an_editable_install_prints_no_warnings(source, tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "VIRTUAL_ENV"))}
     _quiet(subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "--no-deps", "--no-build-isolation",
                            "-e", str(source)], capture_output=True, text=True, timeout=600, cwd=tmp_path, env=env))
+
+
+def test_makes_list_of_the_package_files_covers_every_package_folder_and_prints_nothing(tmp_path):
+    """The Makefile's stamp of the package's files (the strict editable install is redone when it changes) reads
+    its folders from pyproject.toml's package-dir: a folder moved or added there is listed, and make says nothing
+    (a stale folder name made find print an error before every run)."""
+    make = shutil.which("make")
+    assert make, "make is not installed"
+    venv = tmp_path / "venv"
+    proc = subprocess.run([make, "-s", f"VENV={venv}", f"{venv}/.files"], cwd=REPO, capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout == proc.stderr == "", proc.stdout + proc.stderr
+    listed = {line.split("/", 1)[0] for line in (venv / ".files").read_text().splitlines()}
+    text = (REPO / "pyproject.toml").read_text(encoding="utf-8")
+    folders = set(re.findall(r'^"tririse[a-z.]*" = "([a-z_]+)"$', text, flags=re.MULTILINE))
+    assert folders and listed == folders, (listed, folders)

@@ -1,5 +1,5 @@
-"""Fixtures of the writer's tests (codegen/test_writer_*.py): the two outputs they write one over the other, the
-readers of a folder they compare before and after a run, and a run killed part-way."""
+"""Fixtures of the writer's tests (the test_writer_*.py files of this folder): the two outputs they write one
+over the other, the readers of a folder they compare before and after a run, and a run killed part-way."""
 import json
 import os
 import subprocess
