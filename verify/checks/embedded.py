@@ -83,6 +83,18 @@ def cost_table(calls: list[Call], step_law=()) -> list[dict]:
     return rows
 
 
+def markdown_rows(cost: list[dict]) -> list[str]:
+    """The README's cost table, a line per row of ``cost_table`` (the figures are deterministic: the plugin counts
+    instructions and the model prices them, so a test compares the README with a fresh run)."""
+    label = {"sampled inputs": "all sampled", "refused": "refused (every status)"}
+    def cells(r: dict) -> list[str]:
+        return [f"`{r['function']}`", label.get(r["cases"], r["cases"]), f"{r['calls']:,}",
+                f"{r['instructions_typical']:,}", f"{r['instructions_worst']:,}", f"{r['cycles_typical']:,}",
+                f"{r['cycles_worst']:,}", f"{r['us_worst_at_168MHz']:.1f}"]
+
+    return ["| " + " | ".join(cells(r)) + " |" for r in cost]
+
+
 @dataclass(frozen=True)
 class EmbeddedReport:
     """What ``run`` found: the object's symbols and sizes, both PIL runs, the static stack, and the

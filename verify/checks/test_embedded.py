@@ -121,6 +121,16 @@ def test_the_cost_table_has_every_public_function_and_every_kind_of_step(cost, g
         assert r["us_worst_at_168MHz"] == pytest.approx(r["cycles_worst"] / 168.0)
 
 
+def test_the_readmes_cost_table_is_this_commits(cost):
+    """Every row of the README's cost table on the Cortex-M4F is what a fresh run measures, to the instruction and
+    the cycle."""
+    rows = embedded.markdown_rows(cost)
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    readme = [line for line in text.splitlines() if re.match(r"\| `tri_\w+` \| (all sampled|unsaturated|saturated|"
+                                                               r"refused|servo_lag)", line)]
+    assert readme == rows, "the README's cost table is stale; replace its rows by:\n" + "\n".join(rows)
+
+
 def test_the_cycle_model_times_each_kind_of_instruction(tmp_path):
     """m4_timing.c on instructions assembled by arm-none-eabi-as: class and cycles as the Cortex-M4
     TRM's tables give them (the choices of its header where they give a range)."""
