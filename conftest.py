@@ -1,5 +1,7 @@
 """Fixtures shared by the test folders: one generation per session, the paper's vehicle, and the
 package laid out as installed."""
+import json
+import math
 import shutil
 import tomllib
 
@@ -71,3 +73,33 @@ def installed_layout(root):
         shutil.copytree(REPO / folder, target, dirs_exist_ok=True,
                         ignore=shutil.ignore_patterns("test_*", "conftest.py", "__pycache__", "corpus"))
     return root / "tririse"
+
+
+def _close(a, b) -> bool:
+    """JSON values equal, floats to 1e-9 relative (loop margins pass through a numerical root search)."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(_close(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(map(_close, a, b))
+    if isinstance(a, float) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+    return a == b
+
+
+@pytest.fixture(scope="session")
+def assert_committed():
+    """assert_committed(folder, fresh, command): the outputs ``fresh`` (name -> text or bytes) of a figure
+    command are what ``folder`` of the checkout holds: Markdown to the character, JSON to 1e-9; PNGs are not
+    compared (their bytes follow matplotlib's version).  The message says how to regenerate (make figures)."""
+    from tririse.core.paths import REPO
+
+    def check(folder: str, fresh: dict, command: str) -> None:
+        how = f"{folder} is stale: make figures (or {command} --out {folder} --overwrite-edited)"
+        for name, data in sorted(fresh.items()):
+            committed = REPO / folder / name
+            if name.endswith(".md"):
+                assert data == committed.read_text(encoding="utf-8"), f"{name}: {how}"
+            elif name.endswith(".json"):
+                assert _close(json.loads(data), json.loads(committed.read_text(encoding="utf-8"))), f"{name}: {how}"
+
+    return check

@@ -4,7 +4,8 @@ from tririse.bench import servo
 from tririse.sim.closed_loop import Harness
 
 
-def test_the_aware_allocation_keeps_roll_and_pitch_closer_to_the_ideal_servo(generated_dir):
+def test_the_aware_allocation_keeps_roll_and_pitch_closer_to_the_ideal_servo(generated_dir, assert_committed):
+    """... and docs/figures/servo holds this commit's run."""
     said = []
     result, traces = servo.run(Harness(generated_dir), said.append)
     rows = {(m["servo_lag_s"], m["model_lag_s"]): m for m in result["rows"]}
@@ -18,6 +19,7 @@ def test_the_aware_allocation_keeps_roll_and_pitch_closer_to_the_ideal_servo(gen
     files = servo.outputs(result, traces)
     assert files["servo.png"].startswith(b"\x89PNG") and "| 50 | 50 (aware) |" in files["servo.md"]
     assert len(traces) == 3
+    assert_committed("docs/figures/servo", files, "tririse servo")
 
 
 def test_a_run_that_stopped_or_refused_steps_says_so_in_the_table():

@@ -35,31 +35,13 @@ def test_the_suite_runs_and_renders(generated_dir, monkeypatch):
     assert "**missed**: attitude peak" in files["suite.md"] and len(said) == 2
 
 
-def test_the_committed_suite_and_the_readmes_tables_are_a_fresh_runs(generated_dir):
-    """docs/figures/suite holds what `tririse suite` gives on this commit (suite.md to the character, suite.json to
-    1e-9 relative: the loop-shape margins go through a numerical root search), and the README's two suite tables
-    are suite.md's."""
-    import json
-    import math
-
+def test_the_committed_suite_and_the_readmes_tables_are_a_fresh_runs(generated_dir, assert_committed):
+    """docs/figures/suite holds what `tririse suite` gives on this commit, and the README's two suite tables are
+    its suite.md's."""
     from tririse.core.paths import REPO
 
-    committed = REPO / "docs" / "figures" / "suite"
     fresh = suite.outputs(suite.run(Harness(generated_dir), lambda msg: None))
-    how = "regenerate with: tririse suite --out docs/figures/suite --overwrite-edited, and copy suite.md's tables " \
-          "into the README"
-    assert fresh["suite.md"] == (committed / "suite.md").read_text(encoding="utf-8"), how
-
-    def same(a, b):
-        if isinstance(a, dict):
-            return isinstance(b, dict) and a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-        if isinstance(a, list):
-            return isinstance(b, list) and len(a) == len(b) and all(map(same, a, b))
-        if isinstance(a, float) and isinstance(b, (int, float)):
-            return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
-        return a == b
-
-    assert same(json.loads(fresh["suite.json"]), json.loads((committed / "suite.json").read_text())), how
+    assert_committed("docs/figures/suite", fresh, "tririse suite")
     readme = (REPO / "README.md").read_text(encoding="utf-8").splitlines()
     rows = [line for line in fresh["suite.md"].splitlines() if line.startswith("| ") and "---" not in line]
-    assert [line for line in rows if line not in readme] == [], how
+    assert [line for line in rows if line not in readme] == [], "copy suite.md's tables into the README"
