@@ -19,7 +19,7 @@ figures: $(STAMP)
 	$(VENV)/bin/tririse compare scenarios/paper.toml --out docs/figures/paper
 	$(VENV)/bin/tririse suite --out docs/figures/suite
 	$(VENV)/bin/tririse servo --out docs/figures/servo
-	$(VENV)/bin/tririse montecarlo scenarios/paper.toml -n 1000 --out docs/figures/montecarlo
+	$(VENV)/bin/tririse montecarlo scenarios/paper.toml -n 2995 --out docs/figures/montecarlo
 
 bench: $(STAMP)
 	@sh .ci/system-deps bench

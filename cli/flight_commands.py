@@ -2,6 +2,7 @@
 ``montecarlo``."""
 from __future__ import annotations
 
+import math
 import os
 import sys
 
@@ -107,10 +108,12 @@ def _print_campaign(out: dict, n: int) -> None:
     from tririse.sim import metrics
 
     a = out["attitude_error_max_deg_after_5s"]
-    say(f"{out['fraction_meeting_bound']:.1%} of {n} runs keep the attitude within "
+    kept = n - out["certificate"]["failures"]
+    say(f"{kept} of {n} runs ({math.floor(1e4 * kept / n) / 100:g} %) keep the attitude within "
         f"+-{metrics.ATTITUDE_BAND_DEG:g} deg after {metrics.ATTITUDE_FROM_S:g} s "
         f"(max error: median {a['median']:.3g} deg, 95th percentile {a['p95']:.3g}, worst {a['max']:.3g}); "
         f"{out['wall_s']:.1f} s wall")
+    say(f"requirement: {out['certificate']['requirement']}; {out['certificate']['statement']}")
     if out["failed_statuses"]:
         say(f"runs stopped by a controller status: {out['failed_statuses']}")
     say("worst runs (replay one with --seed S --run I --out DIR):")

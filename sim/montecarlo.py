@@ -217,6 +217,55 @@ def campaign(generated_dir: Path, base: Scenario, n: int, seed: int = 0, how: Pe
     return sorted(results, key=lambda r: r["index"])
 
 
+#: The confidence of a campaign's statement (its certificate).
+CONFIDENCE = 0.95
+#: What a run must do to count as a success: every step flown without a refusal, a finite state, and the plant's
+#: true attitude error within the paper's band after its settling time.
+REQUIREMENT = (f"every step flown with TRI_OK, a finite state, and the plant's true attitude error within "
+               f"+-{ATTITUDE_BAND_DEG:g} deg after {ATTITUDE_FROM_S:g} s")
+
+
+def success_lower_bound(runs: int, failures: int, confidence: float = CONFIDENCE) -> float:
+    """The one-sided Clopper-Pearson lower bound p_L on the probability p that a run succeeds, from ``failures``
+    of ``runs`` independent runs: P(at most ``failures`` failures | p_L) = 1 - confidence, so p >= p_L at that
+    confidence; with no failure p_L = (1 - confidence)^(1 / runs).  Order statistics of the runs alone: no
+    distribution of the figures is assumed."""
+    if not 0 <= failures <= runs or runs == 0 or not 0.0 < confidence < 1.0:
+        raise ValueError(f"no bound from {failures} failures of {runs} runs at confidence {confidence}")
+    if failures == runs:
+        return 0.0
+
+    def tail(p: float) -> float:  # P(at most `failures` failures | success probability p), increasing in p
+        log_p, log_q = math.log(p), math.log1p(-p)
+        return math.fsum(math.exp(math.lgamma(runs + 1) - math.lgamma(f + 1) - math.lgamma(runs - f + 1)
+                                  + (runs - f) * log_p + f * log_q) for f in range(failures + 1))
+
+    lo, hi = 0.0, 1.0
+    for _ in range(200):  # bisection to the last bit: tail(lo) < 1 - c <= tail(hi)
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        lo, hi = (mid, hi) if tail(mid) < 1.0 - confidence else (lo, mid)
+    return hi if failures else (1.0 - confidence) ** (1.0 / runs)
+
+
+def runs_needed(probability: float, confidence: float = CONFIDENCE) -> int:
+    """How many runs, all successes, show a success probability >= ``probability`` at ``confidence``: the least
+    N with probability^N <= 1 - confidence."""
+    return math.ceil(math.log1p(-confidence) / math.log(probability))
+
+
+def certificate(results: list[dict], confidence: float = CONFIDENCE) -> dict:
+    """The campaign's statement: how many runs met REQUIREMENT, and the probability it then holds with."""
+    runs, failures = len(results), sum(not r["meets_bound"] for r in results)
+    p = success_lower_bound(runs, failures, confidence)
+    return {"requirement": REQUIREMENT, "runs": runs, "failures": failures, "confidence": confidence,
+            "probability_at_least": p,
+            "statement": f"the requirement held in {runs - failures} of {runs} runs, so a run meets it with "
+                         f"probability >= {math.floor(p * 1e4) / 1e4:.4f} at {confidence:.0%} confidence "
+                         f"({runs_needed(0.999, confidence):,} runs without a failure show >= 0.999)"}
+
+
 def summary(results: list[dict], scenario: str, how: Perturbation) -> dict:
     errors = np.array([r["attitude_error_max_deg_after_5s"] for r in results])
     ok = np.array([r["meets_bound"] for r in results])
@@ -224,6 +273,7 @@ def summary(results: list[dict], scenario: str, how: Perturbation) -> dict:
     return {"scenario": scenario, "runs": len(results), "seed": results[0]["seed"] if results else None,
             "bound_deg": ATTITUDE_BAND_DEG, "from_s": ATTITUDE_FROM_S, "perturbation": asdict(how),
             "fraction_meeting_bound": float(ok.mean()) if results else None,
+            "certificate": certificate(results) if results else None,
             "failed_statuses": sorted({r["status"] for r in results if r["status"] != 0}),
             "attitude_error_max_deg_after_5s": {
                 "median": float(np.median(errors)), "p95": float(np.percentile(errors, 95)),

@@ -1,11 +1,14 @@
 """tririse montecarlo: perturbations within the stated ranges, reproducible from (seed, index),
 the campaign on a local Dask cluster, and its outputs."""
 import json
+import math
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tririse import cli
 from tririse.core.paths import REPO
@@ -125,3 +128,40 @@ def test_a_campaign_runs_on_a_dask_cluster_of_separate_processes(generated_dir, 
             p.terminate()
         for p in [*workers, scheduler]:
             p.wait(timeout=30)
+
+
+@given(st.integers(1, 5000), st.floats(0.5, 0.999))
+def test_with_no_failure_the_bound_is_the_closed_form_and_the_runs_needed_are_the_least(runs, confidence):
+    assert montecarlo.success_lower_bound(runs, 0, confidence) == pytest.approx((1 - confidence) ** (1 / runs))
+    n = montecarlo.runs_needed(0.999, confidence)
+    assert 0.999**n <= 1 - confidence < 0.999 ** (n - 1)
+
+
+@given(st.integers(2, 600), st.data())
+def test_the_bound_leaves_exactly_the_confidence_and_falls_with_each_failure(runs, data):
+    failures = data.draw(st.integers(1, runs - 1))
+    p = montecarlo.success_lower_bound(runs, failures)
+    # P(at most `failures` failures | p) is 1 - confidence: summed directly, in another way than the bound's
+    tail = math.fsum(math.comb(runs, f) * p ** (runs - f) * (1 - p) ** f for f in range(failures + 1))
+    assert tail == pytest.approx(1 - montecarlo.CONFIDENCE, rel=1e-6)
+    assert 0 < p < montecarlo.success_lower_bound(runs, failures - 1) < 1
+
+
+def test_the_campaign_states_its_requirement_and_the_probability_it_holds_with():
+    results = [{"meets_bound": i != 7} for i in range(1000)]
+    c = montecarlo.certificate(results)
+    assert (c["runs"], c["failures"]) == (1000, 1) and c["probability_at_least"] == pytest.approx(0.99526, abs=1e-5)
+    assert "999 of 1000 runs" in c["statement"] and ">= 0.9952 at 95% confidence" in c["statement"]
+    assert "2,995 runs without a failure show >= 0.999" in c["statement"]
+    assert montecarlo.certificate([{"meets_bound": True}] * 2995)["probability_at_least"] >= 0.999
+
+
+def test_the_readme_states_the_committed_campaigns_certificate():
+    """docs/figures/montecarlo/summary.json's certificate is what its counts give, and the README states it (the
+    runs themselves, montecarlo.json, are not committed)."""
+    c = json.loads((REPO / "docs" / "figures" / "montecarlo" / "summary.json").read_text())["certificate"]
+    assert c == montecarlo.certificate([{"meets_bound": i >= c["failures"]} for i in range(c["runs"])])
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    kept = c["runs"] - c["failures"]
+    assert f"held in {kept:,} of {c['runs']:,} runs, so a run meets it with probability ≥ " \
+           f"{math.floor(c['probability_at_least'] * 1e4) / 1e4:.4f} at 95 % confidence" in text
