@@ -24,6 +24,12 @@ class Field:
     size: int
     unit: str
     doc: str
+    #: (rows, columns) of a matrix field, stored row-major; () for a vector or a scalar
+    shape: tuple[int, ...] = ()
+
+    def __post_init__(self):
+        if self.shape and math.prod(self.shape) != self.size:
+            raise LayoutError(f"field '{self.name}': shape {self.shape} does not hold its {self.size} entries")
 
 
 # Plant state x = [xi, xi_dot, eta, Omega].
@@ -58,6 +64,9 @@ def by_field(fields: tuple[Field, ...], values: Mapping[str, object], what: str,
     size) in the order of ``fields``: the one way a by-name table becomes a flat vector.  A field in
     ``unused`` has no value; its entries are ``fill(field, i)``.  ``what`` starts every error."""
     names = [f.name for f in fields]
+    twice = sorted({n for n in names if names.count(n) > 1} | {n for n in unused if list(unused).count(n) > 1})
+    if twice:
+        raise LayoutError(f"{what}: '{twice[0]}' is named twice")
     for name in unused:
         if name not in names:
             raise LayoutError(f"{what}: '{name}' is declared unused but is not a field ({', '.join(names)})")
@@ -73,13 +82,27 @@ def by_field(fields: tuple[Field, ...], values: Mapping[str, object], what: str,
             continue
         if f.name not in values:
             raise LayoutError(f"{what}: field '{f.name}' has no {noun} and is not declared unused")
-        value = values[f.name]
-        # a sized value (tuple, list, sympy or numpy matrix) holds the entries, anything else is the one entry
-        entries = list(value) if hasattr(value, "__len__") and not isinstance(value, str) else [value]
-        if len(entries) != f.size:
-            raise LayoutError(f"{what}: field '{f.name}' has {f.size} entries, got {len(entries)} {noun}s")
-        out += entries
+        out += _entries(f, values[f.name], what, noun)
     return out
+
+
+def _entries(f: Field, value, what: str, noun: str) -> list:
+    """The entries of one field's value: a sequence of its size (a matrix of its shape, row-major), or the one
+    entry of a field of size 1."""
+    if isinstance(value, (str, bytes, Mapping)):
+        raise LayoutError(f"{what}: field '{f.name}' got a {type(value).__name__}, not a {noun} or a sequence")
+    shape = getattr(value, "shape", None)
+    if shape is not None and len(shape) == 2 and 1 not in shape and tuple(shape) != f.shape:
+        # a matrix is laid out row-major: one of another shape (a transpose) would bind entries to the wrong places
+        raise LayoutError(f"{what}: field '{f.name}' is {'x'.join(map(str, f.shape)) or 'a vector'}, got a "
+                          f"{shape[0]}x{shape[1]} matrix of {noun}s")
+    if shape is not None and len(shape) == 0 or not hasattr(value, "__len__"):
+        entries = [value]  # one entry (a number, a symbol, a 0-d array)
+    else:  # a tuple, list, sympy matrix (iterated row-major) or numpy array (raveled row-major)
+        entries = list(value.ravel()) if hasattr(value, "ravel") else list(value)
+    if len(entries) != f.size:
+        raise LayoutError(f"{what}: field '{f.name}' has {f.size} entries, got {len(entries)} {noun}s")
+    return entries
 
 
 STATE = layout_slices(STATE_FIELDS)

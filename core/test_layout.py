@@ -25,6 +25,9 @@ def test_by_field_orders_by_the_layout_not_by_the_mapping():
     ({"K": (1.0, 2.0), "t": (3.0, 4.0), "spare": 0.0}, (), "x: field 't' has 1 entries, got 2 values"),
     ({"K": (1.0, 2.0), "t": 3.0, "spare": 0.0}, ("spare",), "x: field 'spare' is declared unused but has a value"),
     ({"K": (1.0, 2.0), "t": 3.0}, ("spare", "tau"), "x: 'tau' is declared unused but is not a field"),
+    ({"K": (1.0, 2.0), "t": 3.0}, ("spare", "spare"), "x: 'spare' is named twice"),
+    ({"K": "12", "t": 3.0}, ("spare",), "x: field 'K' got a str, not a value or a sequence"),
+    ({"K": {"a": 1.0, "b": 2.0}, "t": 3.0}, ("spare",), "x: field 'K' got a dict, not a value or a sequence"),
 ])
 def test_by_field_names_the_field_of_each_mistake(values, unused, message):
     with pytest.raises(LayoutError, match="^" + message.replace("(", r"\(").replace(")", r"\)")):
@@ -41,3 +44,17 @@ def test_param_ranges_and_relations_evaluate_as_declared(paper_vehicle):
                                                                          if r.field == "f_max")
     assert first_violation({**values, "J": (1.0, 0.1, 0.1)}).field == "J"
     assert first_violation({**values, "m": -1.0}) == ("m", 0, -1.0)
+
+
+def test_a_matrix_binds_row_major_only_in_its_own_shape_and_a_0d_array_is_one_entry():
+    import numpy as np
+
+    fields = (Field("M", 6, "-", "", shape=(2, 3)), Field("t", 1, "s", ""))
+    m = np.arange(6.0).reshape(2, 3)
+    assert by_field(fields, {"M": m, "t": np.array(7.0)}, "x") == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 7.0]
+    with pytest.raises(LayoutError, match="^x: field 'M' is 2x3, got a 3x2 matrix of values"):
+        by_field(fields, {"M": m.T, "t": 7.0}, "x")
+    with pytest.raises(LayoutError, match="^x: 'M' is named twice"):
+        by_field((*fields, fields[0]), {"M": m, "t": 7.0}, "x")
+    with pytest.raises(LayoutError, match="shape"):
+        Field("M", 5, "-", "", shape=(2, 3))

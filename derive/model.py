@@ -45,7 +45,13 @@ class FunctionSpec:
     internal: bool = False
 
     def __post_init__(self):
-        known = set(_owners(self))
+        owner = _owners(self)
+        unused = {s: where for s, where in owner.items() if where in _unused_fields(self)}
+        read = set().union(*(e.free_symbols for port in self.outputs for e in port.entries),
+                           *(e.free_symbols for _, values in self.bindings for e in values)) & set(unused)
+        if read:
+            raise SpecError(f"tri_{self.name}: reads {sorted({unused[s] for s in read})[0]}, which is declared unused")
+        known = set(owner) - set(unused)
         for symbols, values in self.bindings:
             _bound_to_fields(self, values, known, " (nor by an earlier binding)")
             known |= set(symbols)
@@ -76,6 +82,11 @@ def _owners(spec: FunctionSpec) -> dict[sp.Symbol, str]:
                     raise SpecError(f"tri_{spec.name}: symbol {s} is bound to {owner[s]} and to {where}")
                 owner[s] = where
     return owner
+
+
+def _unused_fields(spec: FunctionSpec) -> set[str]:
+    """The input fields (port.field) ``spec`` declares unused: their placeholder symbols must not be read."""
+    return {f"{port.name}.{name}" for port in spec.inputs for name in port.unused}
 
 
 def _bound_to_fields(spec: FunctionSpec, exprs, known: set, note: str = "") -> None:

@@ -40,6 +40,20 @@ def test_a_symbol_matrix_of_the_wrong_size_names_the_field(monkeypatch):
         controller.gains()
 
 
+def test_a_transposed_gain_matrix_of_the_right_size_names_the_field(monkeypatch):
+    """K_xi^T has K_xi's 18 entries: flattened, K[1, 0] would land on gains->K_xi[1] (the reviewer's find)."""
+    monkeypatch.setattr(sym, "GAIN_SYMBOLS", {**sym.GAIN_SYMBOLS, "K_xi": sym.K_xi.T})
+    with pytest.raises(LayoutError, match="^tri_gains gains: field 'K_xi' is 3x6, got a 6x3 matrix of symbols"):
+        controller.gains()
+
+
+def test_an_expression_reading_a_field_declared_unused_is_named():
+    gains = controller.gains()
+    lag = next(e for e in gains.entries if str(e).startswith("gains.servo_lag"))
+    with pytest.raises(SpecError, match="^tri_f: reads gains.servo_lag, which is declared unused"):
+        FunctionSpec("f", "Eq. (1)", "doc", (gains,), (ports.scalar("y", "-", "doc", 2 * lag),))
+
+
 def test_a_field_declared_unused_and_bound_names_the_field(monkeypatch):
     monkeypatch.setattr(sym, "GAINS_UNUSED", (*sym.GAINS_UNUSED, "observer"))
     with pytest.raises(LayoutError, match="^tri_gains gains: field 'observer' is declared unused but has a symbol"):

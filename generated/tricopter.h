@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:8d29e8bc127d4e75bb6983d8b1b03e951f0cefa550b924fc5939dc86f289cfbf
+ * Input hash: sha256:69239b571f208e1382d13f11496be84fea8713c063a2f1f5015fd29146044381
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

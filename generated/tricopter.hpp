@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:b1fefe79521239556693fc5db300757d7c7efd3871db327e516c92f043c43f15
+ * Input hash: sha256:fb7888082810bf6ce26029c66a78ab9dac879c34a6aadc00b7536e433db12fe4
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

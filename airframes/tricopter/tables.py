@@ -39,7 +39,8 @@ REFERENCE_FIELDS: tuple[Field, ...] = (
     Field("psi_d_dot", 1, "rad/s", "reference yaw rate"),
 )
 GAIN_FIELDS: tuple[Field, ...] = (
-    Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]"),
+    Field("K_xi", 18, "1/s^2 | 1/s", "outer-loop gain K_xi of Eq. (29), 3x6 row-major, acting on [e_xi, e_xi_dot]",
+          shape=(3, 6)),
     Field("alpha_eta", 3, "1/s", "alpha_eta of Eq. (30), one per Euler angle"),
     Field("beta_eta", 3, "1/s", "beta_eta of Eq. (31)"),
     Field("k_s", 3, "1/s", "the paper's g_eta of Eq. (39), renamed because g is gravity"),

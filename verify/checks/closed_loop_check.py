@@ -19,6 +19,8 @@ from tririse.verify.oracle.controller import Controller
 
 #: How closely the C loop and the numpy loop must agree over a whole run.
 AGREEMENT = 1e-9
+#: The members of sim.effects.Effects that run_python models (a test fails while a member of Effects is not here).
+MODELLED_EFFECTS = ("motor_tau_up", "motor_tau_down", "servo_rate", "servo_tau", "rotor_drag", "delay")
 
 
 def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) -> Run:

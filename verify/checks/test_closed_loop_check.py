@@ -91,7 +91,8 @@ def test_the_loops_agree_with_servo_lag_and_rate_limit_drag_delay_and_noise(gene
     reference = {"kind": "waypoints", "psi_deg": 0.0, "waypoints_m": np.array([[0.0, 0.0, 1.5], [1.0, 0.5, 2.0]]),
                  "yaw_deg": np.array([0.0, 60.0]), "segment_s": np.array([0.6]), "hold_s": 0.0, "start_s": 0.1}
     s = replace(s, duration=1.0, reference=reference,
-                effects=Effects(0.03, 0.02, np.radians(300.0), 0.02, 0.3, 2),
+                effects=Effects(motor_tau_up=0.03, motor_tau_down=0.02, servo_rate=np.radians(300.0), servo_tau=0.02,
+                                rotor_drag=0.3, delay=2),
                 noise=Noise((0.01,) * 3 + (0.03,) * 3 + (0.002,) * 3 + (0.01,) * 3, 80.0, 7))
     harness = Harness(generated_dir)
     for law in cr.RISE, cr.PD, cr.PAPER:
@@ -99,3 +100,14 @@ def test_the_loops_agree_with_servo_lag_and_rate_limit_drag_delay_and_noise(gene
         c, py = harness.run(v), run_python(v)
         assert c.completed and np.any(c.servo != c.field("delta")[:, 0]), law  # the servo model was on
         assert c.largest_difference(py) < AGREEMENT, law
+
+
+def test_the_numpy_loop_models_every_effect_of_the_simulator():
+    """A new member of Effects (sim/effects.py) must be modelled in run_python too, or the C loop's check against
+    it would pass with the effect silently off in numpy."""
+    from dataclasses import fields
+
+    from tririse.sim.effects import Effects
+    from tririse.verify.checks.closed_loop_check import MODELLED_EFFECTS
+
+    assert sorted(MODELLED_EFFECTS) == sorted(f.name for f in fields(Effects))
