@@ -1,7 +1,7 @@
 # make       : set up .venv and run the main job (derive -> generate -> verify, with a summary)
 # make test  : set up .venv, install the Debian tools the tests need, run the test suite
 # make figures: the paper scenario with each law, into docs/figures/paper, the scenario suite into
-#               docs/figures/suite, the servo-aware comparison into docs/figures/servo, and the 1000-run Monte Carlo
+#               docs/figures/suite, the servo-aware comparison into docs/figures/servo, and the 2995-run Monte Carlo
 #               campaign into docs/figures/montecarlo (the README's figures)
 # make bench  : tririse bench (installs SymForce, the '.[bench]' extra, into .venv, and Debian's Eigen first)
 PYTHON ?= python3
