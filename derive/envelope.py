@@ -13,6 +13,13 @@ the thrust m |(a_e, b_e, c_e)| <= m c_top / cos(tilt_max) = T_max at every tilt:
 is kept at every vertical demand (the role of PX4's horizontal thrust margin).  A demand below
 c_lo flies at the lowest thrust, level if nothing horizontal is asked; attitude control never stops.
 
+The tail's side force b3 = f3 sin(delta) (along -y_B) turns the rotors' force away from z_B by gamma,
+sin(gamma) = b3 / |F| (derive.position_loop inverts it, gain tail_side_force).  The envelope bounds the force's
+tilt by tilt_max - gamma_b, gamma_b = asin(|b3| / (m c_e)) >= |gamma| (|F| >= m c_e), so that z_B, which lies at
+gamma from the force, tilts at most tilt_max: tan(tilt_max - gamma_b) = (t - g) / (1 + t g), t = tan(tilt_max),
+g = tan(gamma_b), without trigonometry.  sin(gamma) is clamped to min(1/2, sin(tilt_max)): gamma never exceeds 30
+deg nor tilt_max, so the reserve never exceeds the tilt.
+
 Every rate is sympy's chain rule of these piecewise expressions: eta_d_dot is the exact time
 derivative of the commanded attitude wherever the projection is differentiable (off the switching
 surfaces c = c_lo, c = c_top, |(a, b)| = c_e tan(tilt_max)).  With the envelope off (gain 0) each
@@ -31,6 +38,8 @@ from .rotations import time_derivative
 #: Stage symbols: the projected components and their rates.
 PROJECTED = sp.Matrix(sp.symbols("a_e b_e c_e", real=True))
 PROJECTED_DOT = sp.Matrix(sp.symbols(r"\dot{a}_e \dot{b}_e \dot{c}_e", real=True))
+#: Stage symbols: tan(tilt_max - gamma_b) of ``reserved_tan`` at c_e, and its rate.
+BUDGET, BUDGET_DOT = sp.Matrix([sp.Symbol(r"t_e", positive=True)]), sp.Matrix([sp.Symbol(r"\dot{t}_e", real=True)])
 
 
 def _on() -> sp.Basic:
@@ -50,9 +59,34 @@ def vertical(c: sp.Expr) -> sp.Expr:
     return sp.Piecewise((c_lo, sp.And(_on(), c < c_lo)), (c_top, sp.And(_on(), c > c_top)), (c, True))
 
 
-def horizontal_scale(a: sp.Expr, b: sp.Expr, c_e: sp.Expr) -> sp.Expr:
-    """Not in the paper: sigma = c_e tan(tilt_max) / |(a, b)| where that is below 1 (envelope on), else 1 [-]."""
-    allowed, n = c_e * sym.envelope_limits[2], sp.sqrt(a**2 + b**2)
+def side_sine_limit() -> sp.Expr:
+    """Not in the paper: the largest |sin(gamma)| of the side-force angle, min(1/2, sin(tilt_max)) [-], with
+    sin(tilt_max) = t / sqrt(1 + t^2) of t = tan(tilt_max)."""
+    t = sym.envelope_limits[2]
+    return sp.Min(sp.Rational(1, 2), t / sp.sqrt(1 + t**2))
+
+
+def side_force_sine(force: sp.Expr) -> sp.Expr:
+    """Not in the paper: sin(gamma) = e_side b3 / |F| [-] of the side force b3 [N] of the previous command and the
+    force magnitude |F| [N] the rotors must give, clamped to +-side_sine_limit()."""
+    q, limit = sym.side_force_on * sym.side_force / force, side_sine_limit()
+    return sp.Piecewise((limit, q > limit), (-limit, q < -limit), (q, True))
+
+
+def reserved_tan(c_e: sp.Expr) -> sp.Expr:
+    """Not in the paper: tan(tilt_max - gamma_b) [-], the force's largest tilt that leaves room for the side-force
+    angle gamma_b = asin(min(e_side |b3| / (m c_e), side_sine_limit())) at the vertical acceleration c_e [m/s^2];
+    tan(tilt_max) itself when the side force is 0 or not modelled."""
+    t, limit = sym.envelope_limits[2], side_sine_limit()
+    q = sym.side_force_on * sp.Abs(sym.side_force) / (sym.m * c_e)
+    g_b = sp.Piecewise((limit / sp.sqrt(1 - limit**2), q > limit), (q / sp.sqrt(1 - q**2), True))
+    return (t - g_b) / (1 + t * g_b)
+
+
+def horizontal_scale(a: sp.Expr, b: sp.Expr, c_e: sp.Expr, budget: sp.Expr) -> sp.Expr:
+    """Not in the paper: sigma = c_e tan(tilt_max - gamma_b) / |(a, b)| where that is below 1 (envelope on), else 1
+    [-], with ``budget`` = tan(tilt_max - gamma_b) (``reserved_tan``)."""
+    allowed, n = c_e * budget, sp.sqrt(a**2 + b**2)
     return sp.Piecewise((allowed / n, sp.And(_on(), n > allowed)), (1, True))
 
 
@@ -62,8 +96,10 @@ class Projection(NamedTuple):
     needs the values, and the rates need the acceleration estimate, which needs the thrust."""
 
     vertical: tuple[sp.Matrix, sp.Matrix]  # c_e
+    budget: tuple[sp.Matrix, sp.Matrix]  # tan(tilt_max - gamma_b)
     horizontal: tuple[sp.Matrix, sp.Matrix]  # a_e, b_e
     vertical_rate: tuple[sp.Matrix, sp.Matrix]  # c_e_dot
+    budget_rate: tuple[sp.Matrix, sp.Matrix]  # its rate
     horizontal_rate: tuple[sp.Matrix, sp.Matrix]  # a_e_dot, b_e_dot
 
 
@@ -72,11 +108,14 @@ def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
     """Not in the paper: the envelope applied to the components (a, b, c) [m/s^2] with rates
     (a_dot, b_dot, c_dot) [m/s^3]."""
     a_e, b_e, c_e = PROJECTED
-    c_proj = vertical(c)
-    sigma = horizontal_scale(a, b, c_e)
-    variables, rates = (a, b, c_e), (a_dot, b_dot, PROJECTED_DOT[2])
+    c_proj, budget = vertical(c), reserved_tan(c_e)
+    # g_b <= tan(tilt_max) but for rounding: a budget of -1e-17 would scale a zero demand by -Inf
+    sigma = horizontal_scale(a, b, c_e, BUDGET[0])
+    variables, rates = (a, b, c_e, BUDGET[0]), (a_dot, b_dot, PROJECTED_DOT[2], BUDGET_DOT[0])
     return Projection((PROJECTED[2:3, 0], sp.Matrix([c_proj])),
+                      (BUDGET, sp.Matrix([sp.Max(budget, 0)])),
                       (PROJECTED[0:2, 0], sp.Matrix([sigma * a, sigma * b])),
                       (PROJECTED_DOT[2:3, 0], sp.Matrix([time_derivative(c_proj, (c,), (c_dot,))])),
+                      (BUDGET_DOT, sp.Matrix([time_derivative(budget, (c_e,), (PROJECTED_DOT[2],))])),
                       (PROJECTED_DOT[0:2, 0], sp.Matrix([time_derivative(sigma * a, variables, rates),
                                                           time_derivative(sigma * b, variables, rates)])))

@@ -133,7 +133,7 @@ def check_eq23() -> bool:
 def check_eq24() -> bool:
     positive = sp.Symbol("X", positive=True)  # v_z + g > 0, where arctan and atan2 agree
     at = {sym.v_ctrl[2]: positive - sym.g}
-    derived = lambda: [position_loop.paper(e) for e in position_loop.thrust_and_attitude()]  # noqa: E731
+    derived = position_loop.thrust_and_attitude
     (T_p, _, theta_p), (T, _, theta) = ([e.subs(at) for e in f()] for f in (paper.eq24, derived))
     same = sp.simplify(T_p - T) == 0 and sp.simplify(theta_p - theta) == 0
     return (same and position_loop.check_phi_d_equals_printed_asin()
@@ -307,8 +307,11 @@ def rows() -> tuple[Row, ...]:
         Row("24", "Thrust and reference attitude", check_eq24, "",
             "Reproduced with F read as the thrust magnitude T > 0 and v₁,v₂,v₃ as v_x,v_y,v_z; it "
             "inverts the derived (22) on the principal branches. The toolchain uses the printed arctan "
-            "for θ_d and arctan(a/ρ) for φ_d, valid while v_z + g > 0.",
-            "test_eq24_inverts_derived_virtual_control"),
+            "for θ_d and arctan(a/ρ) for φ_d, valid while v_z + g > 0. Like (22) it leaves out the tail's "
+            "side force b₃ = f₃ sin δ: the printed attitude's force R(η_d)(0, −b₃, T) misses the demand by "
+            "b₃/m. The toolchain's default (gain tail_side_force) inverts it: φ_d = φ₍₂₄₎ − γ, sin γ = b₃/|F|, "
+            "T = |F| cos γ, since R(ψ, θ, φ − γ)R_x(γ) = R(ψ, θ, φ); TRI_LAW_PAPER keeps the printed form.",
+            "test_eq24_printed_leaves_the_side_force_to_the_position_loop"),
         Row("25", "ξ̈ = v + δ(η_d, e_η)", _always_consistent, "",
             "Definition of the coupling; it is the Δ of (21), renamed δ here although δ is the servo angle.",
             "test_eq26_printed_coupling_has_gravity_sign_and_no_side_force", definition=True),

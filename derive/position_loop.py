@@ -13,7 +13,9 @@ thrust this step commands and the tail's side force of the previous command.  Wi
 force the estimate is biased by f_3 sin(delta) / m (0.35 m/s^2 at hover for the paper's vehicle),
 which biases phi_d_dot and, since the inner loop drives s = e_dot + alpha e to zero, leaves a
 steady roll error of bias / alpha (1.5 deg in scenarios/paper.toml); test_position_loop shows it.
-The outer loop itself, (22)-(24) and (29), does not model the side force, as in the paper.
+The paper's (22)-(24) leave the side force out: its outer loop meets it as a disturbance (9.9 cm of hover error
+under the paper's torque gusts).  Here (24) inverts it when the gain tail_side_force is 1 (``staged_attitude``):
+the rotors' force, side force included, is the demand m (v + g e3); TRI_LAW_PAPER sets the gain to 0.
 """
 from __future__ import annotations
 
@@ -53,10 +55,12 @@ def _attitude_components() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
 @cache
 def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Eq. (24) written out in v [m/s^2] and psi_d [rad]: T [N], phi_d, theta_d [rad] of
-    ``staged_attitude`` (the form generation uses), for the checks and the derivation record."""
+    """Eq. (24) as printed, written out in v [m/s^2] and psi_d [rad]: T [N], phi_d, theta_d [rad] of
+    ``staged_attitude`` (the form generation uses) with the extensions off (``paper``), for the checks and the
+    derivation record.  With them on, ``staged_function`` evaluates the stages numerically: written out, the
+    envelope's pieces nest into each other (10^5 operations)."""
     a = staged_attitude()
-    return unstage(a.T), unstage(a.phi_d), unstage(a.theta_d)
+    return unstage(a.T, PAPER), unstage(a.phi_d, PAPER), unstage(a.theta_d, PAPER)
 
 
 @cache
@@ -91,6 +95,9 @@ def virtual_control_rate() -> sp.Matrix:
 #: projected components (derive.envelope), and their rates.
 STAGE = sp.Matrix(sp.symbols("a_v b_v c_v rho_v", real=True))
 STAGE_DOT = sp.Matrix(sp.symbols(r"\dot{a}_v \dot{b}_v \dot{c}_v \dot{\rho}_v", real=True))
+#: Stage symbols of the side force's inversion: gamma [rad], cos(gamma), and the rate of gamma [rad/s].
+SIDE = sp.Matrix(sp.symbols(r"\gamma_s c_\gamma", real=True))
+SIDE_DOT = sp.Matrix([sp.Symbol(r"\dot{\gamma}_s", real=True)])
 
 
 class AttitudeStages(NamedTuple):
@@ -102,6 +109,8 @@ class AttitudeStages(NamedTuple):
     envelope: envelope.Projection  # (a_e, b_e, c_e) and their rates
     rho: tuple[sp.Matrix, sp.Matrix]  # rho = sqrt(b_e^2 + c_e^2)
     rho_rate: tuple[sp.Matrix, sp.Matrix]  # its time derivative
+    side: tuple[sp.Matrix, sp.Matrix]  # gamma, cos(gamma) of the side force (derive.envelope.side_force_sine)
+    side_rate: tuple[sp.Matrix, sp.Matrix]  # the rate of gamma, the side force held
 
 
 @cache
@@ -110,14 +119,18 @@ def attitude_stages() -> AttitudeStages:
     chain rule."""
     abc = sp.Matrix(_attitude_components())
     inputs, rates = [*sym.v_ctrl, sym.psi_d], [*sym.v_ctrl_dot, sym.psi_d_dot]
-    _, b_e, c_e = envelope.PROJECTED
+    a_e, b_e, c_e = envelope.PROJECTED
     rho_expr = sp.sqrt(b_e**2 + c_e**2)
+    sine = envelope.side_force_sine(sym.m * sp.sqrt(a_e**2 + STAGE[3] ** 2))
+    gamma = sp.asin(sine)
     return AttitudeStages(
         (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], time_derivative(abc, inputs, rates)),
         envelope.projection(*STAGE[0:3], *STAGE_DOT[0:3]),
         (STAGE[3:4, 0], sp.Matrix([rho_expr])),
         (STAGE_DOT[3:4, 0], sp.Matrix([time_derivative(rho_expr, envelope.PROJECTED[1:3, 0],
-                                                        envelope.PROJECTED_DOT[1:3, 0])])))
+                                                        envelope.PROJECTED_DOT[1:3, 0])])),
+        (SIDE, sp.Matrix([gamma, sp.sqrt(1 - sine**2)])),
+        (SIDE_DOT, sp.Matrix([time_derivative(gamma, (a_e, STAGE[3]), (envelope.PROJECTED_DOT[0], STAGE_DOT[3]))])))
 
 
 class Attitude(NamedTuple):
@@ -131,37 +144,69 @@ def staged_attitude() -> Attitude:
     """Eq. (24) and its time derivative, as generated: T [N], phi_d, theta_d [rad] and eta_d_dot
     [rad/s] over the stage symbols of ``attitude_stages`` (v [m/s^2], psi_d [rad] and their rates).
 
-    T = m |v + g e3| = m sqrt(a^2 + rho^2);  phi_d = arctan(a / rho);  theta_d = arctan(b / c), with
-    (a, b, c) from ``_attitude_components`` after the envelope (derive.envelope: a_e, b_e, c_e), and
-    the rates by the chain rule through the stages.
+    |F| = m |v + g e3| = m sqrt(a^2 + rho^2);  phi_d = arctan(a / rho) - gamma;  theta_d = arctan(b / c);
+    T = |F| cos(gamma), with (a, b, c) from ``_attitude_components`` after the envelope (derive.envelope: a_e, b_e,
+    c_e), and the rates by the chain rule through the stages.  gamma = asin(b3 / |F|) (derive.envelope.side_force_sine)
+    inverts the tail's side force b3 of the previous command: the rotors' force R(eta_d) (0, -b3, T) is then m (v + g
+    e3), since R(psi, theta, phi - gamma) R_x(gamma) = R(psi, theta, phi) and R_x(gamma) (0, 0, |F|) = (0, -b3, T).
+    b3 is held through the step (the previous command's), so its rate is 0.  With tail_side_force 0, gamma = 0 and
+    T = |F|: the printed (24).
     phi_d equals the printed asin(m a / T) (same sine, cosine > 0) but cannot leave asin's domain by
     rounding; theta_d is the printed arctan.  Both are the principal branches, valid while the thrust
     demand points up, c = v_z + g > 0; arctan costs less than atan2 (59 against 149 instructions in
     glibc)."""
     a, b, c = envelope.PROJECTED
-    rho = STAGE[3]
-    phi_d, theta_d = sp.atan(a / rho), sp.atan(b / c)
+    rho, (gamma, cos_gamma) = STAGE[3], SIDE
+    phi_24, theta_d = sp.atan(a / rho), sp.atan(b / c)
     a_dot, b_dot, c_dot = envelope.PROJECTED_DOT
-    rates = [time_derivative(phi_d, (a, rho), (a_dot, STAGE_DOT[3])),
+    # gamma is a stage of its own: with the side force off (0) the printed terms are computed bit for bit
+    rates = [time_derivative(phi_24, (a, rho), (a_dot, STAGE_DOT[3])) - SIDE_DOT[0],
              time_derivative(theta_d, (b, c), (b_dot, c_dot))]
-    return Attitude(sym.m * sp.sqrt(a**2 + rho**2), phi_d, theta_d, sp.Matrix([*rates, sym.psi_d_dot]))
+    return Attitude(sym.m * sp.sqrt(a**2 + rho**2) * cos_gamma, phi_24 - gamma, theta_d,
+                    sp.Matrix([*rates, sym.psi_d_dot]))
 
 
-def unstage(expr):
-    """Eq. (24), written out: an expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot)."""
+def _flat_stages() -> list[tuple[sp.Matrix, sp.Matrix]]:
     stages = attitude_stages()
-    flat = [*stages[:2], *stages.envelope, *stages[3:]]
-    for symbols, values in reversed(flat):
-        expr = expr.subs(dict(zip(symbols, values, strict=True)))
+    return [*stages[:2], *stages.envelope, *stages[3:]]
+
+
+def unstage(expr, at: dict):
+    """Eq. (24), written out: an expression over the stage symbols rewritten in (v, psi_d, v_dot, psi_d_dot), with
+    the substitution ``at`` (e.g. ``PAPER``) made in every stage first, so that the pieces it decides collapse
+    before the stages nest."""
+    expr = expr.subs(at)
+    for symbols, values in reversed(_flat_stages()):
+        expr = expr.subs(dict(zip(symbols, values.subs(at), strict=True)))
     return expr
+
+
+def staged_function(args, outputs):
+    """Eq. (24) and its rates, evaluated numerically: a function of ``args`` (symbols, which must include every
+    free symbol of the stages that ``outputs`` reach: v, psi_d and their rates, the gains and parameters read) that
+    evaluates ``outputs``, expressions over the stage symbols of ``staged_attitude``, stage by stage as the generated
+    code does."""
+    known, steps = list(args), []
+    for symbols, values in _flat_stages():
+        steps.append(sp.lambdify(known, list(values), modules="math"))  # a branch is evaluated only if taken
+        known += list(symbols)
+    final = sp.lambdify(known, list(outputs), modules="math")
+
+    def evaluate(*x):
+        values = list(x)
+        for step in steps:
+            values += [float(v) for v in step(*values)]
+        return final(*values)
+    return evaluate
 
 
 @cache
 def reference_attitude_rates() -> sp.Matrix:
-    """Eq. (24), differentiated: eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d), d/dt (phi_d, theta_d) =
-    d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself; the
-    generated code evaluates the staged form of ``staged_attitude``."""
-    return unstage(staged_attitude().eta_d_dot)
+    """Eq. (24), differentiated, as printed (``paper``): eta_d_dot [rad/s]: the chain rule of Eq. (24) in (v, psi_d),
+    d/dt (phi_d, theta_d) = d(phi_d, theta_d)/dv v_dot + d(phi_d, theta_d)/dpsi_d psi_d_dot, and psi_d_dot itself;
+    the generated code evaluates the staged form of ``staged_attitude`` (``staged_function`` evaluates it with
+    the extensions on)."""
+    return unstage(staged_attitude().eta_d_dot, PAPER)
 
 
 def check_thrust_and_attitude_invert_virtual_control() -> bool:
@@ -181,13 +226,17 @@ def check_thrust_and_attitude_invert_virtual_control() -> bool:
 def check_phi_d_equals_printed_asin() -> bool:
     """sin of the arctan form of phi_d is the printed asin argument m a / T; both forms lie in
     (-pi/2, pi/2), where the sine is one-to-one."""
-    T, phi_d, _ = (paper(x) for x in thrust_and_attitude())
+    T, phi_d, _ = thrust_and_attitude()
     a, _, _ = _attitude_components()
     return sp.simplify(sp.sin(phi_d) - sym.m / T * a) == 0
 
 
+#: The extensions off (envelope, observer and side force 0): the paper's Eqs. (24), (29).
+PAPER = {sym.envelope_on: 0, sym.observer_bandwidth: 0, sym.side_force_on: 0, sym.d_obs[0]: 0, sym.d_obs[1]: 0,
+         sym.d_obs[2]: 0}
+
+
 def paper(expr):
-    """Eqs. (24), (29) as printed: an expression of the position loop with the extensions off (envelope 0,
-    observer 0: the paper's Eqs. (24), (29)); the envelope's pieces then select their arguments."""
-    return expr.subs({sym.envelope_on: 0, sym.observer_bandwidth: 0, sym.d_obs[0]: 0, sym.d_obs[1]: 0,
-                      sym.d_obs[2]: 0})
+    """Eqs. (24), (29) as printed: an expression of the position loop with the extensions off (``PAPER``); the
+    envelope's pieces then select their arguments."""
+    return expr.subs(PAPER)

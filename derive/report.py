@@ -54,7 +54,7 @@ def _model_sections() -> list[dict]:
 
 def _controller_sections() -> list[dict]:
     """The position loop with its envelope and observer, the attitude loop and the torque map, (22)–(39), (15)."""
-    T, phi_d, theta_d = (position_loop.paper(e) for e in position_loop.thrust_and_attitude())
+    T, phi_d, theta_d = position_loop.thrust_and_attitude()
     return [
         {"eq": "(22)", "title": "Virtual control",
          "latex": r"v = " + _tex(position_loop.virtual_control()), "note": ""},
@@ -66,9 +66,18 @@ def _controller_sections() -> list[dict]:
          "note": "K_ξ is a run-time 3×6 gain (row-major in tri_gains); d̂ is the disturbance observer's (0 when off)."},
         {"eq": "(24), envelope", "title": "Thrust and tilt envelope (not in the paper)",
          "latex": r"c_e = " + _tex(envelope.vertical(sym.v_ctrl[2] + sym.g)) + r",\quad (a_e, b_e) = "
-                  + _tex(envelope.horizontal_scale(*position_loop.STAGE[0:2], envelope.PROJECTED[2])) + r"\,(a, b)",
+                  + _tex(envelope.horizontal_scale(*position_loop.STAGE[0:2], envelope.PROJECTED[2],
+                                                   envelope.BUDGET[0]))
+                  + r"\,(a, b),\quad t_e = " + _tex(envelope.reserved_tan(envelope.PROJECTED[2])),
          "note": "Applied to (a, b, c) of (24) before the arctangents when tri_gains.envelope = 1; "
                  "its rates are sympy's chain rule of these pieces (derive/envelope.py)."},
+        {"eq": "(24), side force", "title": "The tail's side force inverted (not in the paper)",
+         "latex": r"\phi_d = \arctan\frac{a_e}{\rho} - \gamma,\quad T = |F| \cos\gamma,\quad \sin\gamma = "
+                  + _tex(envelope.side_force_sine(sp.Symbol("|F|", positive=True))),
+         "note": "With tri_gains.tail_side_force = 1 the rotors' force R(η_d)(0, −b₃, T), b₃ = f₃ sin δ of the "
+                 "previous command, is the demand m(v + g e₃): R(ψ, θ, φ − γ)R_x(γ) = R(ψ, θ, φ). The envelope bounds "
+                 "the force's tilt by tilt_max − γ_b, γ_b = asin(|b₃|/(m c_e)) ≥ |γ|, so the thrust axis tilts at most "
+                 "tilt_max. b₃ is held through the step: its rate is 0."},
         {"eq": "(1), observer", "title": "Disturbance observer (not in the paper)",
          "latex": r"z_k = " + _tex(observer.velocity_estimate())
                   + r",\quad \hat d_{k+1} = " + _tex(observer.observer_update()[1]),

@@ -12,38 +12,56 @@ from tririse.derive import symbols as sym
 M, G, F_MAX, TILT, RANGE = 0.5, 9.81, 4.0, math.radians(40.0), (0.1, 0.9)
 LIMITS = [float(x) for x in envelope.limits().subs({sym.m: M, sym.f_max: F_MAX, sym.tilt_max: TILT,
                                                     sym.thrust_range[0]: RANGE[0], sym.thrust_range[1]: RANGE[1]})]
-ARGS = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.envelope_on, *sym.envelope_limits)
+ARGS = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.envelope_on, *sym.envelope_limits, sym.side_force_on,
+        sym.side_force, *sym.v_ctrl_dot, sym.psi_d_dot)
+#: tan(tilt_max - gamma_b) of the side force's reserve, at c_e
+_BUDGET = sp.lambdify((envelope.PROJECTED[2], sym.envelope_limits[2], sym.side_force_on, sym.side_force, sym.m),
+                      envelope.reserved_tan(envelope.PROJECTED[2]))
+_STAGED = pl.staged_attitude()
+_ATTITUDE = pl.staged_function(ARGS, [_STAGED.T, _STAGED.phi_d, _STAGED.theta_d, *_STAGED.eta_d_dot])
 
 
-def _attitude(on):
-    T, phi_d, theta_d = pl.thrust_and_attitude()
-    return sp.lambdify(ARGS, [T, phi_d, theta_d]), lambda v, psi: (*v, psi, G, M, on, *LIMITS)
+def _attitude(on, b3=0.0, side=1):
+    """(T, phi_d, theta_d) and, with the rates (v_dot, psi_d_dot) given, eta_d_dot, of the demand v, psi_d with the
+    envelope ``on`` and the previous command's side force b3 [N] (inverted when ``side``)."""
+    def f(v, psi, v_dot=(0.0, 0.0, 0.0), psi_dot=0.0):
+        out = _ATTITUDE(*v, psi, G, M, on, *LIMITS, side, b3, *v_dot, psi_dot)
+        return out[:3], out[3:]
+    return f
 
 
 def test_every_demand_is_flown_within_tilt_and_thrust():
-    """Random demands up to 10 g, any direction, including v_z + g <= 0: the commanded attitude is
-    finite, tilts at most tilt_max, and thrust lies in [T_min, T_max]."""
-    f, args = _attitude(1)
+    """Random demands up to 10 g, any direction, including v_z + g <= 0, and side forces up to 10 times the
+    weight: the commanded attitude is finite, its thrust axis tilts at most tilt_max, and thrust lies in
+    [T_min, T_max]."""
     rng = np.random.default_rng(1)
     for _ in range(2000):
         v, psi = rng.normal(0, 30, 3) * rng.choice([0.01, 0.3, 1, 3]), rng.uniform(-math.pi, math.pi)
-        T, phi_d, theta_d = f(*args(v, psi))
-        tilt = math.acos(math.cos(phi_d) * math.cos(theta_d))
-        assert tilt <= TILT * (1 + 1e-12)
-        assert 3 * F_MAX * RANGE[0] * (1 - 1e-12) <= T <= 3 * F_MAX * RANGE[1] * (1 + 1e-12)
+        b3 = rng.normal(0, 1) * rng.choice([0.0, 0.3, 3.0, 50.0])
+        (T, phi_d, theta_d), _ = _attitude(1, b3)(v, psi)
+        tilt = math.acos(min(1.0, math.cos(phi_d) * math.cos(theta_d)))
+        assert tilt <= TILT + 1e-12, (v, psi, b3)
+        assert 3 * F_MAX * RANGE[0] * math.sqrt(0.75) * (1 - 1e-12) <= T <= 3 * F_MAX * RANGE[1] * (1 + 1e-12)
 
 
 def test_a_descent_faster_than_free_fall_flies_level_at_the_lowest_thrust():
-    f, args = _attitude(1)
-    T, phi_d, theta_d = f(*args((0.0, 0.0, -30.0), 0.3))
+    (T, phi_d, theta_d), _ = _attitude(1)((0.0, 0.0, -30.0), 0.3)
     assert (phi_d, theta_d) == (0.0, 0.0) and math.isclose(T, 3 * F_MAX * RANGE[0])
+
+
+def test_a_small_tilt_max_bounds_the_side_force_angle_too():
+    """tilt_max 10 deg below the side force's 30 deg clamp: a side force of 3 times the weight, hovering, rolls the
+    thrust axis by tilt_max exactly, not more."""
+    limits = [float(x) for x in envelope.limits().subs({sym.m: M, sym.f_max: F_MAX, sym.tilt_max: math.radians(10),
+                                                        sym.thrust_range[0]: RANGE[0], sym.thrust_range[1]: RANGE[1]})]
+    T, phi_d, theta_d = _ATTITUDE(0, 0, 0, 0.0, G, M, 1, *limits, 1, 3 * M * G, 0, 0, 0, 0)[:3]
+    assert math.isclose(abs(phi_d), math.radians(10), rel_tol=1e-12) and theta_d == 0
 
 
 def test_rates_are_the_time_derivative_of_the_commanded_attitude():
     """Along random v(t), psi_d(t) in every region of the projection (inside, vertical clamp low or high,
-    tilt-limited), the derived eta_d_dot equals central differences of the projected (24)."""
-    f, args = _attitude(1)
-    rates = sp.lambdify((*ARGS, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.reference_attitude_rates()))
+    tilt-limited), with the side force inverted and held, the derived eta_d_dot equals central differences of the
+    projected (24)."""
     rng = np.random.default_rng(4)
     regions = {"inside": 0, "low": 0, "high": 0, "tilted": 0}
     for _ in range(400):
@@ -54,13 +72,16 @@ def test_rates_are_the_time_derivative_of_the_commanded_attitude():
         vz = v(t0)[2] + G
         n = math.hypot(*v(t0)[:2])
         vert = min(max(vz, LIMITS[0]), LIMITS[1])
-        margins = [abs(vz - LIMITS[0]), abs(vz - LIMITS[1]), abs(n - vert * LIMITS[2])]
+        b3 = float(rng.choice([0.0, 0.4, -0.4]))
+        allowed = vert * _BUDGET(vert, LIMITS[2], 1, b3, M)
+        margins = [abs(vz - LIMITS[0]), abs(vz - LIMITS[1]), abs(n - allowed)]
         if min(margins) < 1e-3:
             continue  # on a switching surface, where the projection has no derivative
         regions["low" if vz < LIMITS[0] else "high" if vz > LIMITS[1] else
-                "tilted" if n > vert * LIMITS[2] else "inside"] += 1
-        fd = (np.array(f(*args(v(t0 + h), psi(t0 + h)))[1:]) - np.array(f(*args(v(t0 - h), psi(t0 - h)))[1:])) / (2 * h)
-        exact = rates(*args(v(t0), psi(t0)), *(c[1] + 2 * c[2] * t0), c[3][1] + 2 * c[3][2] * t0)
+                "tilted" if n > allowed else "inside"] += 1
+        f = _attitude(1, b3)
+        fd = (np.array(f(v(t0 + h), psi(t0 + h))[0][1:]) - np.array(f(v(t0 - h), psi(t0 - h))[0][1:])) / (2 * h)
+        _, exact = f(v(t0), psi(t0), c[1] + 2 * c[2] * t0, c[3][1] + 2 * c[3][2] * t0)
         assert np.allclose(exact[:2], fd, rtol=1e-5, atol=1e-6), (regions, exact, fd)
     assert min(regions.values()) >= 20, regions
 

@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:69239b571f208e1382d13f11496be84fea8713c063a2f1f5015fd29146044381
+ * Input hash: sha256:0e319c03806a7929ece641563d309ae5b05e7c53dc499487590496726b6f9790
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -96,7 +96,7 @@ enum tri_state_layout {
 /* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
 enum tri_layout_size {
   TRI_N_PARAMS = 13,
-  TRI_N_GAINS = 42,
+  TRI_N_GAINS = 43,
   TRI_N_REFERENCE = 14,
   TRI_N_COMMAND = 26
 };
@@ -115,6 +115,7 @@ typedef struct tri_gains {
   tri_real filter_hz[4]; /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
   tri_real motor_lead[2]; /* [s] (tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off */
   tri_real servo_lag; /* [s] time constant of the tail servo, modelled as a first-order lag behind its command no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous */
+  tri_real tail_side_force; /* [-] 1: the outer loop inverts the tail's side force b3 = f3 sin(delta) of the previous command (the reference roll turns by asin(b3 / |F|), an angle the envelope reserves within tilt_max); 0: Eq. (24) as printed, the side force left to the position loop */
 } tri_gains;
 
 /* What the controller measures: the plant state, laid out as x[TRI_NX]. */
@@ -314,6 +315,7 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  * TRI_ERR_GAINS if a gain is not
  * finite, alpha_eta, beta_eta or k_s is not positive, h_eta is negative, or one of the extensions' fails its rule:
  *   envelope must be 0 (off) or 1 (on);
+ *   tail_side_force must be 0 (off) or 1 (on);
  *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
  *   thrust_range must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
  *   observer must lie in [0, 1000] rad/s;
@@ -321,7 +323,7 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  *   motor_lead must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s;
  *   servo_lag must lie in [0, 1] s;
  * TRI_ERR_NUMERIC if this build does not honour NaN (compiled to assume finite maths: the checks of every
- * step would be folded away); else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0], servo_lag to 0 (every extension
+ * step would be folded away); else TRI_OK.  TRI_LAW_PAPER sets envelope, observer, filter_hz, motor_lead[0], servo_lag, tail_side_force to 0 (every extension
  * off: the paper's controller).  After a failure the controller is disarmed: every step
  * returns that status with f = 0 and delta = 0. */
 int tri_controller_init(tri_controller *c, const tri_params *p, const tri_gains *g, int law);

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:fb7888082810bf6ce26029c66a78ab9dac879c34a6aadc00b7536e433db12fe4
+ * Input hash: sha256:d1ad0758eb0861810aecb124cc392e6c00527b65a08acc4c326a012007aef420
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -154,6 +154,9 @@ class Gains {
   /* [s] time constant of the tail servo, modelled as a first-order lag behind its command no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous */
   real& servo_lag() noexcept { return raw.servo_lag; }
   real servo_lag() const noexcept { return raw.servo_lag; }
+  /* [-] 1: the outer loop inverts the tail's side force b3 = f3 sin(delta) of the previous command (the reference roll turns by asin(b3 / |F|), an angle the envelope reserves within tilt_max); 0: Eq. (24) as printed, the side force left to the position loop */
+  real& tail_side_force() noexcept { return raw.tail_side_force; }
+  real tail_side_force() const noexcept { return raw.tail_side_force; }
 };
 
 /* struct tri_measurement, all 0 until set: what the controller measures. */

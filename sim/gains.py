@@ -12,6 +12,7 @@ from tririse.airframes.tricopter.tables import (
     GAIN_SIZES,
     LAW_NAMES,
     PAPER_GAINS,
+    SWITCH_GAINS,
     gain_violation,
 )
 from tririse.airframes.tricopter.vehicle import file_key, file_value
@@ -45,7 +46,7 @@ def _extension_gains(where: str, gains: dict) -> dict:
     out = {}
     for name in EXTENSION_GAINS:
         n, key = GAIN_SIZES[name], file_key(name)
-        if name == "envelope":
+        if name in SWITCH_GAINS:
             value = gains.get(key, bool(GAIN_DEFAULTS[name][0]))
             if not isinstance(value, bool):
                 raise ScenarioError(f"{where}: field '{key}' must be true or false, got {short(value)}")

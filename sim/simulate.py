@@ -97,7 +97,7 @@ def compare(s: Scenario, harness: Harness, say: Callable[[str], None]) -> tuple[
     table = comparison_table(by_law)
     files["comparison.md"] = (f"# {s.name}: RISE, PD and the paper's law\n\nAttitude error after "
                               f"{metrics.ATTITUDE_FROM_S:g} s, same disturbance and gains; RISE and PD with the "
-                              f"extensions of the gains (envelope, observer, measurement filter, motor lead), "
-                              f"PAPER without.\n\n{table}")
+                              f"extensions of the gains (envelope, observer, measurement filter, motor lead, side "
+                              f"force), PAPER without.\n\n{table}")
     files["attitude_by_law.png"] = plots.comparison(runs, f"Attitude errors, {s.name}: RISE, PD and the paper's law")
     return by_law, files

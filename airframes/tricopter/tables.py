@@ -60,7 +60,12 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("servo_lag", 1, "s", "time constant of the tail servo, modelled as a first-order lag behind its command "
           "no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as "
           "instantaneous"),
+    Field("tail_side_force", 1, "-", "1: the outer loop inverts the tail's side force b3 = f3 sin(delta) of the "
+          "previous command (the reference roll turns by asin(b3 / |F|), an angle the envelope reserves within "
+          "tilt_max); 0: Eq. (24) as printed, the side force left to the position loop"),
 )
+#: The gains that switch an extension on (1) or off (0): scenario files give them as true or false.
+SWITCH_GAINS = ("envelope", "tail_side_force")
 #: The gains of the paper's controller (Eqs. 29-39); every other field is an extension beyond it.
 PAPER_GAINS = ("K_xi", "alpha_eta", "beta_eta", "k_s", "h_eta")
 #: What tri_gains_default() fills in: the paper's gains (scenarios/paper.toml: position poles at
@@ -87,6 +92,8 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     "motor_lead": (0.03, 0.005),
     # off: the controller cannot know the servo's time constant (docs/scenarios.md, tririse servo)
     "servo_lag": (0.0,),
+    # on: at hover the paper's vehicle rolls 2 deg against its tail's side force (0.35 m/s^2)
+    "tail_side_force": (1.0,),
 }
 #: The number of entries of each gain field, by name.
 GAIN_SIZES = {f.name: f.size for f in GAIN_FIELDS}
@@ -94,7 +101,7 @@ GAIN_SIZES = {f.name: f.size for f in GAIN_FIELDS}
 #: off and leaves the paper's controller exactly.
 PAPER_OFF: tuple[tuple[str, int], ...] = (("envelope", 0), ("observer", 0),
                                           *(("filter_hz", i) for i in range(len(STATE_FIELDS))),
-                                          ("motor_lead", 0), ("servo_lag", 0))
+                                          ("motor_lead", 0), ("servo_lag", 0), ("tail_side_force", 0))
 #: What tri_controller_step returns besides its status (struct tri_command).  f and delta lead:
 #: sim/sim_harness.c reads the command (f, delta) from the first four entries.
 COMMAND_FIELDS: tuple[Field, ...] = (
@@ -244,7 +251,8 @@ def _within(name: str) -> Relation:
 
 #: Conditions on the gains beyond the paper's (GAIN_RULES), checked in order after those.
 GAIN_RELATIONS: tuple[Relation, ...] = (
-    Relation("envelope", any_of(eq(_g.envelope, 0.0), eq(_g.envelope, 1.0)), "must be 0 (off) or 1 (on)"),
+    *(Relation(name, any_of(eq(getattr(_g, name), 0.0), eq(getattr(_g, name), 1.0)), "must be 0 (off) or 1 (on)")
+      for name in SWITCH_GAINS),
     Relation("tilt_max", all_of(_g.tilt_max > 0.0, _g.tilt_max < math.pi / 2),
              "must lie strictly between 0 and pi/2 (90 deg)"),
     # T_min >= 0.001 keeps the lowest vertical acceleration T_min / m a normal number for every

@@ -139,7 +139,7 @@ class Sampler:
         h_eta in [0, 30]; the envelope on or off, tilt_max in [10, 80] deg, T_min in [0.02, 0.3], T_max in
         [0.5, 1] (drawn again until T_min < T_max cos(tilt_max)), the observer off or in [0.5, 10] rad/s, each
         measurement filter off or in [0.5, 100] Hz, the motor lead off or tau_m in [5, 80] ms with tau_f in
-        [2, 20] ms, the servo-aware allocation off or servo_lag in [5, 80] ms."""
+        [2, 20] ms, the servo-aware allocation off or servo_lag in [5, 80] ms, the side force inverted or not."""
         K = np.hstack([np.diag(self.rng.uniform(0.5, 10, 3)), np.diag(self.rng.uniform(0.5, 10, 3))])
         K += self.rng.uniform(-0.3, 0.3, K.shape)
         while True:
@@ -154,7 +154,8 @@ class Sampler:
         drawn = {"K_xi": K.ravel(), "alpha_eta": alpha_beta[:3], "beta_eta": alpha_beta[3:],
                  "k_s": self.rng.uniform(1, 40, 3), "h_eta": self.rng.uniform(0, 30, 3),
                  "envelope": float(self.rng.integers(0, 2)), "tilt_max": tilt, "thrust_range": thrust,
-                 "observer": observer, "filter_hz": filters, "motor_lead": lead, "servo_lag": servo_lag}
+                 "observer": observer, "filter_hz": filters, "motor_lead": lead, "servo_lag": servo_lag,
+                 "tail_side_force": float(self.rng.integers(0, 2))}
         # a gain with no rule here but bounds in the tables is drawn uniformly within them (a new gain needs no
         # edit here); one with neither stops the sampler, naming it
         bounded = [name for name in GAIN_BOUNDS if name not in drawn]

@@ -62,21 +62,44 @@ def envelope_limits(p, gains):
     return T_min / m, T_max * math.cos(tilt) / m, math.tan(tilt)
 
 
-def project(on, limits, abc, abc_dot):
-    """The envelope: (a, b, c) [m/s^2] with rates onto c in [c_lo, c_top], then |(a, b)| <= c tan(tilt_max);
-    the rates of the result by hand, through the direction (a, b) / |(a, b)| where it is scaled."""
+def side_sine_limit(tan_tilt):
+    """The largest |sin| of the side-force angle gamma: 1/2, or sin(tilt_max) if smaller."""
+    return min(0.5, tan_tilt / math.sqrt(1.0 + tan_tilt * tan_tilt))
+
+
+def tilt_budget(tan_tilt, reserve, c):
+    """tan(tilt_max - gamma_b) and its derivative in c [m/s^2]: gamma_b = asin(min(reserve / c, limit)), with
+    reserve = |b3| / m [m/s^2] of the side force (0 when it is not modelled), so that the thrust axis, gamma_b
+    from the force, tilts at most tilt_max."""
+    limit = side_sine_limit(tan_tilt)
+    q, q_c = reserve / c, -reserve / (c * c)
+    if q > limit:
+        q, q_c = limit, 0.0
+    cos_b = math.sqrt(1.0 - q * q)
+    g, g_c = q / cos_b, q_c / cos_b**3
+    if g >= tan_tilt:
+        return 0.0, 0.0
+    den = 1.0 + tan_tilt * g
+    return (tan_tilt - g) / den, -(1.0 + tan_tilt * tan_tilt) / (den * den) * g_c
+
+
+def project(on, limits, abc, abc_dot, reserve=0.0):
+    """The envelope: (a, b, c) [m/s^2] with rates onto c in [c_lo, c_top], then |(a, b)| <= c tan(tilt_max -
+    gamma_b) (``tilt_budget`` of the side force's ``reserve``); the rates of the result by hand, through the
+    direction (a, b) / |(a, b)| where it is scaled."""
     (a, b, c), (a_dot, b_dot, c_dot) = abc, abc_dot
     if not on:
         return abc, abc_dot
     c_lo, c_top, tan_tilt = limits
     if c < c_lo or c > c_top:
         c, c_dot = (c_lo if c < c_lo else c_top), 0.0
-    n, allowed = math.hypot(a, b), c * tan_tilt
+    budget, budget_c = tilt_budget(tan_tilt, reserve, c)
+    n, allowed = math.hypot(a, b), c * budget
     if n > allowed:
         n_dot = (a * a_dot + b * b_dot) / n
         ua, ub = a / n, b / n
         ua_dot, ub_dot = (a_dot - ua * n_dot) / n, (b_dot - ub * n_dot) / n
-        allowed_dot = c_dot * tan_tilt
+        allowed_dot = c_dot * (budget + c * budget_c)
         a, b, a_dot, b_dot = allowed * ua, allowed * ub, allowed_dot * ua + allowed * ua_dot, \
             allowed_dot * ub + allowed * ub_dot
     return (a, b, c), (a_dot, b_dot, c_dot)
@@ -140,18 +163,27 @@ def position_loop(p, gains, limits, y, r, side_force, d, eps):
     v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot - d
     sp_, cp_ = math.sin(psi_d), math.cos(psi_d)
     on = G["envelope"][0] == 1.0
+    b3 = side_force if G["tail_side_force"][0] == 1.0 else 0.0  # the tail's side force, inverted or left out
     raw = (v[0] * sp_ - v[1] * cp_, v[0] * cp_ + v[1] * sp_, v[2] + g)
-    (a, b, c), _ = project(on, limits, raw, (0.0, 0.0, 0.0))
-    T = m * math.sqrt(a * a + b * b + c * c)
+    (a, b, c), _ = project(on, limits, raw, (0.0, 0.0, 0.0), abs(b3) / m)
+    force = m * math.sqrt(a * a + b * b + c * c)
+    # the body force (0, -b3, T) is R_x(gamma) (0, 0, |F|): the roll turns by gamma and T is |F| cos(gamma)
+    sine, limit = b3 / force, side_sine_limit(limits[2])
+    clamped = abs(sine) > limit
+    sine = math.copysign(limit, sine) if clamped else sine
+    T = force * math.sqrt(1.0 - sine * sine)
     rho = math.hypot(b, c)
-    phi_d, theta_d = math.atan(a / rho), math.atan(b / c)  # principal branches, for c > 0
+    gamma = math.asin(sine)
+    phi_d, theta_d = math.atan(a / rho) - gamma, math.atan(b / c)  # principal branches, for c > 0
     accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + 2 * w * eps
     v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot - w * w * eps
     raw_dot = (v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * raw[1],
                v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * raw[0], v_dot[2])
-    _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot)
+    _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot, abs(b3) / m)
     rho_dot = (b * b_dot + c * c_dot) / rho
-    phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho)
+    force_dot = m * m * (a * a_dot + b * b_dot + c * c_dot) / force
+    gamma_dot = 0.0 if clamped else -sine * force_dot / force / math.sqrt(1.0 - sine * sine)  # b3 held: rate 0
+    phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho) - gamma_dot
     theta_d_dot = (c * b_dot - b * c_dot) / (b * b + c * c)
     return T, np.array([phi_d, theta_d, psi_d]), np.array([phi_d_dot, theta_d_dot, psi_d_dot]), c
 
