@@ -138,8 +138,8 @@ def _update_bindings(a3: sp.Expr, b3: sp.Expr) -> tuple[tuple[sp.Matrix, sp.Matr
     attitude, stages = position_loop.staged_attitude(), position_loop.attitude_stages()
     u, _ = attitude_loop.rise_law()
     return ((sym.v_ctrl, position_loop.outer_loop()),
-            stages.components, stages.envelope.vertical, stages.envelope.budget, stages.envelope.horizontal,
-            stages.rho, stages.side,
+            stages.components, stages.envelope.side_limit, stages.envelope.vertical, stages.envelope.budget,
+            stages.envelope.horizontal, stages.rho, stages.side,
             (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]), sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),
             (sym.v_ctrl_dot, position_loop.virtual_control_rate()),
             stages.components_rate, stages.envelope.vertical_rate, stages.envelope.budget_rate,

@@ -38,8 +38,10 @@ from .rotations import time_derivative
 #: Stage symbols: the projected components and their rates.
 PROJECTED = sp.Matrix(sp.symbols("a_e b_e c_e", real=True))
 PROJECTED_DOT = sp.Matrix(sp.symbols(r"\dot{a}_e \dot{b}_e \dot{c}_e", real=True))
+#: Stage symbol: the largest |sin(gamma)| of ``side_sine_limit``.
+SIDE_LIMIT = sp.Matrix([sp.Symbol(r"s_\gamma", positive=True)])
 #: Stage symbols: tan(tilt_max - gamma_b) of ``reserved_tan`` at c_e, and its rate.
-BUDGET, BUDGET_DOT = sp.Matrix([sp.Symbol(r"t_e", positive=True)]), sp.Matrix([sp.Symbol(r"\dot{t}_e", real=True)])
+BUDGET, BUDGET_DOT = sp.Matrix([sp.Symbol(r"t_e", real=True)]), sp.Matrix([sp.Symbol(r"\dot{t}_e", real=True)])
 
 
 def _on() -> sp.Basic:
@@ -63,13 +65,14 @@ def side_sine_limit() -> sp.Expr:
     """Not in the paper: the largest |sin(gamma)| of the side-force angle, min(1/2, sin(tilt_max)) [-], with
     sin(tilt_max) = t / sqrt(1 + t^2) of t = tan(tilt_max)."""
     t = sym.envelope_limits[2]
-    return sp.Min(sp.Rational(1, 2), t / sp.sqrt(1 + t**2))
+    sine = t / sp.sqrt(1 + t**2)
+    return sp.Piecewise((sp.Rational(1, 2), sine > sp.Rational(1, 2)), (sine, True))  # a select, not a call of fmin
 
 
 def side_force_sine(force: sp.Expr) -> sp.Expr:
     """Not in the paper: sin(gamma) = e_side b3 / |F| [-] of the side force b3 [N] of the previous command and the
-    force magnitude |F| [N] the rotors must give, clamped to +-side_sine_limit()."""
-    q, limit = sym.side_force_on * sym.side_force / force, side_sine_limit()
+    force magnitude |F| [N] the rotors must give, clamped to +-side_sine_limit() (the stage SIDE_LIMIT)."""
+    q, limit = sym.side_force_on * sym.side_force / force, SIDE_LIMIT[0]
     return sp.Piecewise((limit, q > limit), (-limit, q < -limit), (q, True))
 
 
@@ -77,7 +80,7 @@ def reserved_tan(c_e: sp.Expr) -> sp.Expr:
     """Not in the paper: tan(tilt_max - gamma_b) [-], the force's largest tilt that leaves room for the side-force
     angle gamma_b = asin(min(e_side |b3| / (m c_e), side_sine_limit())) at the vertical acceleration c_e [m/s^2];
     tan(tilt_max) itself when the side force is 0 or not modelled."""
-    t, limit = sym.envelope_limits[2], side_sine_limit()
+    t, limit = sym.envelope_limits[2], SIDE_LIMIT[0]
     q = sym.side_force_on * sp.Abs(sym.side_force) / (sym.m * c_e)
     g_b = sp.Piecewise((limit / sp.sqrt(1 - limit**2), q > limit), (q / sp.sqrt(1 - q**2), True))
     return (t - g_b) / (1 + t * g_b)
@@ -87,7 +90,8 @@ def horizontal_scale(a: sp.Expr, b: sp.Expr, c_e: sp.Expr, budget: sp.Expr) -> s
     """Not in the paper: sigma = c_e tan(tilt_max - gamma_b) / |(a, b)| where that is below 1 (envelope on), else 1
     [-], with ``budget`` = tan(tilt_max - gamma_b) (``reserved_tan``)."""
     allowed, n = c_e * budget, sp.sqrt(a**2 + b**2)
-    return sp.Piecewise((allowed / n, sp.And(_on(), n > allowed)), (1, True))
+    # n > 0: the budget is >= 0 but for rounding, and -1e-17 / 0 would scale a zero demand by -Inf
+    return sp.Piecewise((allowed / n, sp.And(_on(), n > allowed, n > 0)), (1, True))
 
 
 class Projection(NamedTuple):
@@ -95,6 +99,7 @@ class Projection(NamedTuple):
     variables of the later ones, so CSE keeps them.  The values come before the rates: the thrust
     needs the values, and the rates need the acceleration estimate, which needs the thrust."""
 
+    side_limit: tuple[sp.Matrix, sp.Matrix]  # the largest |sin(gamma)|
     vertical: tuple[sp.Matrix, sp.Matrix]  # c_e
     budget: tuple[sp.Matrix, sp.Matrix]  # tan(tilt_max - gamma_b)
     horizontal: tuple[sp.Matrix, sp.Matrix]  # a_e, b_e
@@ -109,11 +114,10 @@ def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
     (a_dot, b_dot, c_dot) [m/s^3]."""
     a_e, b_e, c_e = PROJECTED
     c_proj, budget = vertical(c), reserved_tan(c_e)
-    # g_b <= tan(tilt_max) but for rounding: a budget of -1e-17 would scale a zero demand by -Inf
     sigma = horizontal_scale(a, b, c_e, BUDGET[0])
     variables, rates = (a, b, c_e, BUDGET[0]), (a_dot, b_dot, PROJECTED_DOT[2], BUDGET_DOT[0])
-    return Projection((PROJECTED[2:3, 0], sp.Matrix([c_proj])),
-                      (BUDGET, sp.Matrix([sp.Max(budget, 0)])),
+    return Projection((SIDE_LIMIT, sp.Matrix([side_sine_limit()])), (PROJECTED[2:3, 0], sp.Matrix([c_proj])),
+                      (BUDGET, sp.Matrix([budget])),
                       (PROJECTED[0:2, 0], sp.Matrix([sigma * a, sigma * b])),
                       (PROJECTED_DOT[2:3, 0], sp.Matrix([time_derivative(c_proj, (c,), (c_dot,))])),
                       (BUDGET_DOT, sp.Matrix([time_derivative(budget, (c_e,), (PROJECTED_DOT[2],))])),

@@ -122,15 +122,18 @@ def attitude_stages() -> AttitudeStages:
     a_e, b_e, c_e = envelope.PROJECTED
     rho_expr = sp.sqrt(b_e**2 + c_e**2)
     sine = envelope.side_force_sine(sym.m * sp.sqrt(a_e**2 + STAGE[3] ** 2))
-    gamma = sp.asin(sine)
+    cos_gamma = sp.sqrt(1 - sine**2)
+    gamma = sp.atan(sine / cos_gamma)  # asin(sine), with the arctangent the step already links (|sine| <= 1/2)
     return AttitudeStages(
         (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], time_derivative(abc, inputs, rates)),
         envelope.projection(*STAGE[0:3], *STAGE_DOT[0:3]),
         (STAGE[3:4, 0], sp.Matrix([rho_expr])),
         (STAGE_DOT[3:4, 0], sp.Matrix([time_derivative(rho_expr, envelope.PROJECTED[1:3, 0],
                                                         envelope.PROJECTED_DOT[1:3, 0])])),
-        (SIDE, sp.Matrix([gamma, sp.sqrt(1 - sine**2)])),
-        (SIDE_DOT, sp.Matrix([time_derivative(gamma, (a_e, STAGE[3]), (envelope.PROJECTED_DOT[0], STAGE_DOT[3]))])))
+        (SIDE, sp.Matrix([gamma, cos_gamma])),
+        # the rate of asin(sine), the same function as gamma, whose derivative is the shorter q_dot / cos(gamma)
+        (SIDE_DOT, sp.Matrix([time_derivative(sp.asin(sine), (a_e, STAGE[3]),
+                                              (envelope.PROJECTED_DOT[0], STAGE_DOT[3]))])))
 
 
 class Attitude(NamedTuple):

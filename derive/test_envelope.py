@@ -16,7 +16,8 @@ ARGS = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.envelope_on, *sym.envelope_lim
         sym.side_force, *sym.v_ctrl_dot, sym.psi_d_dot)
 #: tan(tilt_max - gamma_b) of the side force's reserve, at c_e
 _BUDGET = sp.lambdify((envelope.PROJECTED[2], sym.envelope_limits[2], sym.side_force_on, sym.side_force, sym.m),
-                      envelope.reserved_tan(envelope.PROJECTED[2]))
+                      envelope.reserved_tan(envelope.PROJECTED[2]).subs(envelope.SIDE_LIMIT[0],
+                                                                        envelope.side_sine_limit()))
 _STAGED = pl.staged_attitude()
 _ATTITUDE = pl.staged_function(ARGS, [_STAGED.T, _STAGED.phi_d, _STAGED.theta_d, *_STAGED.eta_d_dot])
 

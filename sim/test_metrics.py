@@ -45,15 +45,20 @@ def test_the_default_controller_flies_the_step_down_within_its_envelope(harness,
                                    "step_m": np.array([0.0, 0.0, -3.0]), "at_s": 1.0}, duration=8.0)
     run = harness.run(s)
     assert run.completed and not np.any(run.statuses)
+    # the motor lead off, so that the command's f3 sin(delta) is the side force the next step inverts
+    s = replace(s, extensions={**s.extensions, "motor_lead": np.array([0.0, 0.005])})
+    run = harness.run(s)
     T_min = 3 * s.controller.f_max * s.extensions["thrust_range"][0]
     eta_d = run.field("eta_d")
-    vertical = run.field("T")[:, 0] * np.cos(eta_d[:, 0]) * np.cos(eta_d[:, 1])  # m c_e: at its floor while falling
+    # the rotors' vertical force, (0, -b3, T) at eta_d, b3 the previous command's: m c_e, at its floor while falling
+    b3 = np.concatenate([[0.0], (run.field("f")[:, 2] * np.sin(run.field("delta")[:, 0]))[:-1]])
+    vertical = np.cos(eta_d[:, 1]) * (run.field("T")[:, 0] * np.cos(eta_d[:, 0]) - b3 * np.sin(eta_d[:, 0]))
     assert abs(vertical.min() - T_min) < 1e-9 * T_min
     tilt = np.arccos(np.cos(run.x[:, 6]) * np.cos(run.x[:, 7]))
     assert tilt.max() < s.extensions["tilt_max"][0]
     error = run.x[-1, 0:3] - (hover.reference["position_m"] + [0, 0, -3])
-    # y keeps the paper's offset from the tail's side force, b3 / (m k_p) = 0.09 m, which (29) does not model
-    assert abs(error[2]) < 0.01 and np.max(np.abs(error[:2])) < 0.1, error
+    # the side force inverted (tail_side_force): no offset of b3 / (m k_p) = 0.09 m in y
+    assert np.max(np.abs(error)) < 0.01, error
 
 
 def test_a_run_that_leaves_the_reals_stops_and_its_figures_cover_only_what_was_flown(harness, hover):

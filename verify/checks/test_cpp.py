@@ -372,8 +372,9 @@ def test_on_the_cortex_m4f_a_wrapper_step_is_the_c_apis_bit_for_bit(std, generat
         statuses = [w.split()[0] for w, _ in pairs]
         refused = [str(STATUS["ERR_MEASUREMENT"])] if name == "hover" else []
         assert statuses == [str(STATUS["OK"])] * 3 + refused, (law, name)
-        if name == "saturated":  # the case is what it says: the motors give way, the collective thrust too
-            assert all({"SAT_MOTOR", "SAT_THRUST"} <= _saturated(w) for w, _ in pairs), (law, pairs)
+        if name == "saturated":  # the case is what it says: every step saturates, the motors and the thrust too
+            flags = [_saturated(w) for w, _ in pairs]  # (later steps' side force narrows the tilt, not the motors)
+            assert all(flags) and {"SAT_MOTOR", "SAT_THRUST"} <= set().union(*flags), (law, flags)
 
 
 #: Bugs planted in a copy of tricopter.hpp, each (right text, wrong text): an input accessor that writes
