@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:d6b6e42ad4da9d35de8b18873432540b49b5ab2a2acaff9ed1ef402a4bb3dfb2
+ * Input hash: sha256:3c991bef9032328b60866890f32ebc7a66f00cd6374e5681f5c246903e6ba1af
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -182,7 +182,8 @@ typedef struct tri_controller {
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real z[3];    /* [m/s] observer velocity estimate, without the last command's acceleration */
   tri_real d[3];    /* [m/s^2] observer estimate of the unmodelled acceleration */
-  tri_real side_force;  /* [N] f3 sin(delta) of the previous command, for the acceleration estimates */
+  tri_real side_force;  /* [N] b3 = f3 sin(delta) of the previous allocation, before the motor lead (the force
+                          the led motor delivers): the acceleration estimates and the side force's inversion */
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
   tri_real A_inv[16];   /* tri_allocation_inverse of params, computed once */
   tri_real A[16];       /* tri_allocation_matrix of params, computed once */

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:c2a84e44ee0afa118bd920847b2b01947d45b956fdf7d97d900e9f485d90e883
+ * Input hash: sha256:53c1b0d725c1399527697356123f02a5c3437e696302bafd5558824d03ad4369
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

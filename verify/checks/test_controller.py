@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 
-from tririse.airframes.tricopter.tables import GAIN_FIELDS, LAW, PARAM_FIELDS, params_valid
+from tririse.airframes.tricopter.tables import GAIN_FIELDS, LAW, PARAM_FIELDS, SWITCH_GAINS, params_valid
 from tririse.core.layout import layout_slices
 from tririse.toolchain.library import Library, TriCommand, TriGains, from_struct, params_struct, to_struct
 from tririse.verify.checks import equivalence
@@ -120,6 +120,25 @@ def test_init_rejects_bad_gains_and_disarms_the_controller(lib, paper, field, in
     y, r = _hover(paper)
     cmd = lib.controller_step(c, y, r, 1e-3)
     assert cmd.status == status and list(cmd.f) == [0.0] * 3 and cmd.delta == 0.0
+
+
+@pytest.mark.parametrize("field", SWITCH_GAINS)
+def test_a_switch_is_exactly_0_or_1_and_minus_0_flies_as_0(lib, paper, field):
+    """A switch gain other than 0 or 1 (half, one ulp off, NaN) is refused; -0 equals 0 in IEEE 754, so it is
+    accepted and flies bit for bit as 0 (an outside attack found it accepted)."""
+    def command(value):
+        gains = to_struct(TriGains, paper.gains_vector())
+        setattr(gains, field, value)
+        c = _init(lib, paper)
+        status = lib.lib.tri_controller_init(ctypes.byref(c), ctypes.byref(params_struct(paper.controller.vector())),
+                                             ctypes.byref(gains), 0)
+        y, r = _hover(paper)
+        return status, [from_struct(lib.controller_step(c, y, r, 1e-3)) for _ in range(3)]
+    for value in (0.5, np.nextafter(1.0, 2.0), np.nextafter(0.0, 1.0), float("nan"), -1.0):
+        assert command(value)[0] == lib.status["ERR_GAINS"], value
+    (status, minus), (_, zero) = command(-0.0), command(0.0)
+    assert status == lib.status["OK"]
+    assert all(np.array_equal(np.asarray(a[k]), np.asarray(b[k])) for a, b in zip(minus, zero, strict=True) for k in a)
 
 
 @pytest.mark.parametrize("field, value", [("alpha", np.pi / 2), ("J", 0.0), ("f_max", 0.0), ("f_min", -0.1),
