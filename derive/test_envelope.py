@@ -90,8 +90,8 @@ def test_rates_are_the_time_derivative_of_the_commanded_attitude():
 def test_switched_off_it_is_the_paper_eq24():
     """With the envelope gain 0 every piece selects its argument: (24) and its rates as printed."""
     a, b, c = pl._attitude_components()
-    T, phi_d, theta_d = (pl.paper(x) for x in pl.thrust_and_attitude())
+    T, phi_d, theta_d = pl.thrust_and_attitude()
     assert sp.simplify(T - sym.m * sp.sqrt(a**2 + b**2 + c**2)) == 0
     assert sp.simplify(phi_d - sp.atan(a / sp.sqrt(b**2 + c**2))) == 0
     assert sp.simplify(theta_d - sp.atan(b / c)) == 0
-    assert not any(x.has(sp.Piecewise) for x in (T, phi_d, theta_d, *pl.paper(pl.reference_attitude_rates())))
+    assert not any(x.has(sp.Piecewise) for x in (T, phi_d, theta_d, *pl.reference_attitude_rates()))

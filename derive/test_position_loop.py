@@ -14,10 +14,10 @@ def test_thrust_and_attitude_invert_the_virtual_control():
 def test_reference_rates_are_the_time_derivative_of_eq24():
     """Along v(t), psi_d(t) polynomials, the derived eta_d_dot equals central differences of (24), the
     extensions off (derive/test_envelope.py has them on)."""
-    T, phi_d, theta_d = (pl.paper(x) for x in pl.thrust_and_attitude())
+    T, phi_d, theta_d = pl.thrust_and_attitude()
     args = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m)
     angles = sp.lambdify(args, [phi_d, theta_d])
-    rates = sp.lambdify((*args, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.paper(pl.reference_attitude_rates())))
+    rates = sp.lambdify((*args, *sym.v_ctrl_dot, sym.psi_d_dot), list(pl.reference_attitude_rates()))
     rng = np.random.default_rng(3)
     for _ in range(50):
         c = rng.uniform(-3, 3, (4, 3))  # v(t) = c0 + c1 t + c2 t^2, psi_d(t) = c3 . (1, t, t^2)
