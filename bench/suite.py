@@ -43,8 +43,10 @@ SUITE: tuple[Case, ...] = (
     Case("suite/hover.toml", late_deg=1.0),
     Case("suite/figure_eight_1ms.toml", late_deg=1.0),
     Case("suite/figure_eight_3ms.toml", late_deg=1.0),
+    Case("suite/figure_eight_tilt.toml", late_deg=1.0, position_m=0.25),
     Case("suite/step_5m.toml"),
     Case("suite/yaw_90deg.toml"),
+    Case("suite/yaw_180deg.toml"),
     Case("suite/climb_5m.toml", peak_deg=5.0),
     Case("suite/descent_5m.toml", peak_deg=5.0),
     Case("suite/descent_free_fall.toml", position_m=0.25),
@@ -57,6 +59,7 @@ SUITE: tuple[Case, ...] = (
     Case("suite/motor_lag_50ms.toml", late_deg=2.0),
     Case("suite/rate_250hz.toml", late_deg=1.0),
     Case("suite/noise_1khz.toml", late_deg=1.0),
+    Case("suite/sensors_250hz.toml", late_deg=0.7),
     Case("suite/combined.toml", late_deg=1.0, motor_rate_N_s=10.0, servo_rate_deg_s=100.0),
 )
 

@@ -25,7 +25,7 @@ def test_a_bound_exceeded_is_a_miss_and_a_bound_kept_is_not():
 
 def test_the_suite_runs_and_renders(generated_dir, monkeypatch):
     monkeypatch.setattr(suite, "SUITE", (suite.Case("suite/hover.toml", late_deg=1.0),
-                                         suite.Case("suite/gust_2N.toml", peak_deg=0.5)))
+                                         suite.Case("suite/gust_2N.toml", peak_deg=0.25)))
     said = []
     result = suite.run(Harness(generated_dir), said.append)
     assert [row["case"] for row in result["cases"]] == ["hover", "gust_2N"]

@@ -101,6 +101,9 @@ def _update_inputs() -> tuple[ports.Port, ...]:
                     sym.z_obs),
         ports.array("d", "m/s^2", "observer disturbance estimate (d_next of the previous step; 0 at the first)",
                     sym.d_obs),
+        ports.layout_input("est", tables.ESTIMATE_FIELDS,
+                           "the observer's other states by airframes.tricopter.tables.ESTIMATE_FIELDS (est_next of "
+                           "the previous step; 0 at the first)", sym.ESTIMATE_SYMBOLS),
         ports.scalar("rise_start", "-",
                      "1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0",
                      sym.rise_start),
@@ -129,7 +132,8 @@ def _update_outputs(f1: sp.Expr, f2: sp.Expr) -> tuple[ports.Port, ports.Port]:
                 "tail_a": allocation.tail_a, "side_force": allocation.tail_b,
                 "w_now": attitude_loop.rise_state_now(), "w_next": attitude_loop.rise_state_update(),
                 "lift": envelope.PROJECTED[2:3, 0],
-                "z_next": observer.observer_update()[0], "d_next": observer.observer_update()[1]}))
+                "z_next": observer.observer_update()[0], "d_next": observer.observer_update()[1],
+                "est_next": observer.observer_update()[2]}))
 
 
 def _update_bindings(a3: sp.Expr, b3: sp.Expr) -> tuple[tuple[sp.Matrix, sp.Matrix], ...]:
@@ -137,7 +141,7 @@ def _update_bindings(a3: sp.Expr, b3: sp.Expr) -> tuple[tuple[sp.Matrix, sp.Matr
     order, ending with the tail's (a3, b3) [N] of the exact inverse allocation, so that CSE shares each stage."""
     attitude, stages = position_loop.staged_attitude(), position_loop.attitude_stages()
     u, _ = attitude_loop.rise_law()
-    return ((sym.v_ctrl, position_loop.outer_loop()),
+    return ((sym.v_ctrl, position_loop.outer_loop()), stages.side_force,
             stages.components, stages.envelope.side_limit, stages.envelope.vertical, stages.envelope.budget,
             stages.envelope.horizontal, stages.rho, stages.side,
             (sp.Matrix([sym.T, sym.phi_d, sym.theta_d]), sp.Matrix([attitude.T, attitude.phi_d, attitude.theta_d])),

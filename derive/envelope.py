@@ -38,6 +38,8 @@ from .rotations import time_derivative
 #: Stage symbols: the projected components and their rates.
 PROJECTED = sp.Matrix(sp.symbols("a_e b_e c_e", real=True))
 PROJECTED_DOT = sp.Matrix(sp.symbols(r"\dot{a}_e \dot{b}_e \dot{c}_e", real=True))
+#: Stage symbols: the side force b3 [N] the outer loop inverts (derive.observer.side_force_estimate) and its rate.
+SIDE_FORCE = sp.Matrix([sp.Symbol(r"b_{3,\gamma}", real=True), sp.Symbol(r"\dot{b}_{3,\gamma}", real=True)])
 #: Stage symbol: the largest |sin(gamma)| of ``side_sine_limit``.
 SIDE_LIMIT = sp.Matrix([sp.Symbol(r"s_\gamma", positive=True)])
 #: Stage symbols: tan(tilt_max - gamma_b) of ``reserved_tan`` at c_e, and its rate.
@@ -70,9 +72,10 @@ def side_sine_limit() -> sp.Expr:
 
 
 def side_force_sine(force: sp.Expr) -> sp.Expr:
-    """Not in the paper: sin(gamma) = e_side b3 / |F| [-] of the side force b3 [N] of the previous command and the
-    force magnitude |F| [N] the rotors must give, clamped to +-side_sine_limit() (the stage SIDE_LIMIT)."""
-    q, limit = sym.side_force_on * sym.side_force / force, SIDE_LIMIT[0]
+    """Not in the paper: sin(gamma) = e_side b3 / |F| [-] of the side force b3 [N] the outer loop inverts (the stage
+    SIDE_FORCE) and the force magnitude |F| [N] the rotors must give, clamped to +-side_sine_limit() (the stage
+    SIDE_LIMIT)."""
+    q, limit = sym.side_force_on * SIDE_FORCE[0] / force, SIDE_LIMIT[0]
     return sp.Piecewise((limit, q > limit), (-limit, q < -limit), (q, True))
 
 
@@ -81,7 +84,7 @@ def reserved_tan(c_e: sp.Expr) -> sp.Expr:
     angle gamma_b = asin(min(e_side |b3| / (m c_e), side_sine_limit())) at the vertical acceleration c_e [m/s^2];
     tan(tilt_max) itself when the side force is 0 or not modelled."""
     t, limit = sym.envelope_limits[2], SIDE_LIMIT[0]
-    q = sym.side_force_on * sp.Abs(sym.side_force) / (sym.m * c_e)
+    q = sym.side_force_on * sp.Abs(SIDE_FORCE[0]) / (sym.m * c_e)
     g_b = sp.Piecewise((limit / sp.sqrt(1 - limit**2), q > limit), (q / sp.sqrt(1 - q**2), True))
     return (t - g_b) / (1 + t * g_b)
 
@@ -120,6 +123,7 @@ def projection(a, b, c, a_dot, b_dot, c_dot) -> Projection:
                       (BUDGET, sp.Matrix([budget])),
                       (PROJECTED[0:2, 0], sp.Matrix([sigma * a, sigma * b])),
                       (PROJECTED_DOT[2:3, 0], sp.Matrix([time_derivative(c_proj, (c,), (c_dot,))])),
-                      (BUDGET_DOT, sp.Matrix([time_derivative(budget, (c_e,), (PROJECTED_DOT[2],))])),
+                      (BUDGET_DOT, sp.Matrix([time_derivative(budget, (c_e, SIDE_FORCE[0]),
+                                                              (PROJECTED_DOT[2], SIDE_FORCE[1]))])),
                       (PROJECTED_DOT[0:2, 0], sp.Matrix([time_derivative(sigma * a, variables, rates),
                                                           time_derivative(sigma * b, variables, rates)])))

@@ -1,4 +1,5 @@
-"""Disturbance observer: the unmodelled translational acceleration, beyond Hao et al.
+"""The model-based estimate the outer loop flies on: position, velocity, the unmodelled acceleration and the
+tail's side force, beyond Hao et al.
 
 Eq. (1) with a force disturbance or a wrong mass reads xi_ddot = a(T, eta) + d, where a is the model
 acceleration (1/m) R(eta) (0, -b_3, T) - g e3 of the command and d what the model misses (wind
@@ -6,22 +7,31 @@ force / m, thrust scaled by a mass error, ...).  Without d the outer loop (29) s
 position offset K_p^-1 d, and the acceleration estimate of d(24)/dt is biased by d, which RISE
 turns into a steady attitude error (e = bias / alpha).  The observer
 
-    z_dot = a + d_hat + l1 (xi_dot - z),    d_hat_dot = l2 (xi_dot - z),    l1 = 2 omega_o, l2 = omega_o^2,
+    z_dot = a + d_hat + l_z eps_v,   d_hat_dot = l_d eps_v,   eps_v_dot = w_f (xi_dot - z - eps_v),
+    p_dot = z + l_p eps_p,                                     eps_p_dot = w_f (xi - p - eps_p),
+    b_dot = omega_o (b3 - b),
 
-has error dynamics s^2 + l1 s + l2 = (s + omega_o)^2 for constant d.  It integrates the model
-mismatch of the command actually flown, not the tracking error, so it does not wind up when the
-envelope or the motors saturate: unlike integral action on e_xi it needs no anti-windup logic.
-(29) subtracts d_hat, the acceleration estimate adds it, and d(29)/dt gets d_hat_dot = l2 eps,
-which is measured: eta_d_dot stays the exact derivative of the commanded attitude under the
-observer's dynamics.
+with l_z = omega_o, l_d = omega_o^2 / 3, w_f = 3 omega_o and l_p = omega_o, has for constant d the error dynamics
+(s + omega_o)^3 in velocity and disturbance and s^2 + 3 omega_o s + 3 omega_o^2 in position
+(``check_error_dynamics``).  It integrates the model mismatch of the command actually flown, not the tracking
+error, so it does not wind up when the envelope or the motors saturate.
 
-Discretised by forward Euler.  The command flown over [t_k, t_k+1] is known only after the
-allocation, so the velocity estimate is stored without it (z_next) and the next step adds
-dt a(T_prev, b3_prev) at its measured attitude; the first step starts at z = xi_dot.
+The outer loop (29) uses (p, z, d_hat) in place of the measured (xi, xi_dot): each is a state whose rate is known
+here, and the measurement enters only the innovations' rates, which no rate of the commanded attitude needs.  So
+eta_d_dot (derive.position_loop) is the exact time derivative of the eta_d that is commanded, with the estimate's
+rates in the chain rule, and measurement noise reaches eta_d_dot only through the innovations' low-pass: a filter
+on xi, xi_dot before the step would lag the estimate, and one after it would be missing from the chain rule.  The
+side force the outer loop inverts is b, followed at omega_o: b3 of the allocation moves with every torque, its
+rate is not known within the step, and the outer loop has no use for it faster than omega_o.
+
+Discretised by forward Euler (the innovations' low-pass by backward Euler, stable at any dt).  The command flown
+over [t_k, t_k+1] is known only after the allocation, so the velocity estimate is stored without it (z_next) and
+the next step adds dt a(T_prev, b3_prev) at its measured attitude; the first step starts at z = xi_dot, p = xi.
 """
 from __future__ import annotations
 
 from functools import cache
+from typing import NamedTuple
 
 import sympy as sp
 
@@ -30,53 +40,100 @@ from .dynamics import E3
 from .rotations import R_inertial_body
 
 
-def observer_gains() -> tuple[sp.Expr, sp.Expr]:
-    """Not in the paper: (l1 [1/s], l2 [1/s^2]) = (2 omega_o, omega_o^2): both poles of the error at
-    -omega_o [rad/s]."""
-    return 2 * sym.observer_bandwidth, sym.observer_bandwidth**2
+class ObserverGains(NamedTuple):
+    """Not in the paper: the observer's gains in omega_o [rad/s]."""
+
+    l_z: sp.Expr  # [1/s] velocity innovation into z
+    l_d: sp.Expr  # [1/s^2] velocity innovation into d_hat
+    w_f: sp.Expr  # [rad/s] the innovations' low-pass
+    l_p: sp.Expr  # [1/s] position innovation into p
 
 
-@cache
-def applied_acceleration() -> sp.Matrix:
-    """Eq. (1) of the previous command: (1/m) R(eta) (0, -b3_prev, T_prev) - g e3 [m/s^2] at the measured
-    attitude eta, T_prev [N] its collective thrust and b3_prev [N] its tail side force."""
-    return R_inertial_body() * sp.Matrix([0, -sym.side_force, sym.thrust_prev]) / sym.m - sym.g * E3
+def observer_gains() -> ObserverGains:
+    """Not in the paper: (l_z, l_d, w_f, l_p) = (omega_o, omega_o^2 / 3, 3 omega_o, omega_o): the velocity and
+    disturbance errors' poles all at -omega_o [rad/s]."""
+    w = sym.observer_bandwidth
+    return ObserverGains(w, w**2 / 3, 3 * w, w)
+
+
+def estimate_on() -> sp.Basic:
+    """Not in the paper: the outer loop flies on the estimate when the observer is on (omega_o > 0)."""
+    return sym.observer_bandwidth > 0
+
+
+def applied_acceleration(thrust: sp.Expr = sym.thrust_prev) -> sp.Matrix:
+    """Eq. (1): (1/m) R(eta) (0, -b3_prev, thrust) - g e3 [m/s^2] at the measured attitude eta, for a collective
+    ``thrust`` [N] (the previous command's by default) with b3_prev [N] the previous command's tail side force."""
+    return R_inertial_body() * sp.Matrix([0, -sym.side_force, thrust]) / sym.m - sym.g * E3
+
+
+def _started(stored: sp.Matrix, first: sp.Matrix) -> sp.Matrix:
+    """``stored`` from the second step on, ``first`` on the first (observer_start = 1): (1 - observer_start) x +
+    observer_start y is x or y exactly for observer_start in {0, 1}."""
+    return (1 - sym.observer_start) * stored + sym.observer_start * first
 
 
 @cache
 def velocity_estimate() -> sp.Matrix:
-    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step
-    (observer_start = 1).  (1 - observer_start) x + observer_start y is x or y exactly for observer_start in {0, 1}."""
-    predicted = sym.z_obs + sym.dt * applied_acceleration()
-    return (1 - sym.observer_start) * predicted + sym.observer_start * sym.xi_dot
+    """Not in the paper: z_k [m/s]: the stored estimate plus dt a_prev, or xi_dot on the first step."""
+    return _started(sym.z_obs + sym.dt * applied_acceleration(), sym.xi_dot)
 
 
 @cache
-def innovation() -> sp.Matrix:
-    """Not in the paper: eps = xi_dot - z_k [m/s]: what the measured velocity adds to the model's."""
-    return sym.xi_dot - velocity_estimate()
+def position_estimate() -> sp.Matrix:
+    """Not in the paper: p_k [m]: the stored estimate, or xi on the first step."""
+    return _started(sym.p_est, sym.xi)
+
+
+@cache
+def velocity_rate(thrust: sp.Expr = sym.T) -> sp.Matrix:
+    """Not in the paper: z_dot = a(thrust) + d_hat + l_z eps_v [m/s^2] at the measured attitude, for this step's
+    ``thrust`` [N] and the previous command's side force."""
+    return applied_acceleration(thrust) + sym.d_obs + observer_gains().l_z * sym.eps_v
+
+
+@cache
+def position_rate() -> sp.Matrix:
+    """Not in the paper: p_dot = z_k + l_p eps_p [m/s]."""
+    return velocity_estimate() + observer_gains().l_p * sym.eps_p
 
 
 @cache
 def disturbance_rate() -> sp.Matrix:
-    """Not in the paper: d_hat_dot = l2 eps [m/s^3]."""
-    _, l2 = observer_gains()
-    return l2 * innovation()
+    """Not in the paper: d_hat_dot = l_d eps_v [m/s^3]."""
+    return observer_gains().l_d * sym.eps_v
 
 
 @cache
-def observer_update() -> tuple[sp.Matrix, sp.Matrix]:
-    """Not in the paper: Forward Euler over dt [s]: (z_next [m/s], the stored estimate of the next step without its
-    command's acceleration, and d_next = d_hat + dt l2 eps [m/s^2])."""
-    l1, _ = observer_gains()
-    eps = innovation()
-    return velocity_estimate() + sym.dt * (sym.d_obs + l1 * eps), sym.d_obs + sym.dt * disturbance_rate()
+def side_force_estimate() -> tuple[sp.Expr, sp.Expr]:
+    """Not in the paper: the side force the outer loop inverts [N] and its rate [N/s]: b and omega_o (b3_prev - b)
+    with the observer on, else the previous command's b3_prev, held (rate 0)."""
+    b = sp.Piecewise((sym.side_est, estimate_on()), (sym.side_force, True))
+    return b, sym.observer_bandwidth * (sym.side_force - sym.side_est)
 
 
-def check_error_dynamics_are_a_double_pole() -> bool:
-    """For xi_ddot = a + d with d constant, (eps, d_tilde = d - d_hat) obey eps_dot = d_tilde - l1 eps,
-    d_tilde_dot = -l2 eps: characteristic polynomial (s + omega_o)^2."""
-    l1, l2 = observer_gains()
-    A = sp.Matrix([[-l1, 1], [-l2, 0]])
-    s = sp.Symbol("s")
-    return sp.expand((s * sp.eye(2) - A).det() - (s + sym.observer_bandwidth) ** 2) == 0
+@cache
+def observer_update() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+    """Not in the paper: the states of the next step, forward Euler over dt [s]: z_next [m/s] (without its
+    command's acceleration), d_next [m/s^2], and est_next laid out as ESTIMATE_FIELDS (p, eps_v, eps_p by forward
+    and backward Euler, b)."""
+    gains = observer_gains()
+    z_k, p_k = velocity_estimate(), position_estimate()
+    blend = gains.w_f * sym.dt / (1 + gains.w_f * sym.dt)
+    eps_v = sym.eps_v + blend * (sym.xi_dot - z_k - sym.eps_v)
+    eps_p = sym.eps_p + blend * (sym.xi - p_k - sym.eps_p)
+    side = sym.side_est + sym.dt * side_force_estimate()[1]
+    est = sp.Matrix.vstack(p_k + sym.dt * position_rate(), eps_v, eps_p, sp.Matrix([side]))
+    return (z_k + sym.dt * (sym.d_obs + gains.l_z * sym.eps_v), sym.d_obs + sym.dt * disturbance_rate(), est)
+
+
+def check_error_dynamics() -> bool:
+    """For xi_ddot = a + d with d constant, the errors (e_v = xi_dot - z, eps_v, d_tilde = d - d_hat) obey
+    e_v_dot = d_tilde - l_z eps_v, eps_v_dot = w_f (e_v - eps_v), d_tilde_dot = -l_d eps_v: (s + omega_o)^3; and with
+    z exact, (e_p = xi - p, eps_p) obey e_p_dot = -l_p eps_p, eps_p_dot = w_f (e_p - eps_p): s^2 + 3 omega_o s +
+    3 omega_o^2, both poles at -1.5 omega_o +- 0.87 omega_o j."""
+    g, s, w = observer_gains(), sp.Symbol("s"), sym.observer_bandwidth
+    velocity = sp.Matrix([[0, -g.l_z, 1], [g.w_f, -g.w_f, 0], [0, -g.l_d, 0]])
+    position = sp.Matrix([[0, -g.l_p], [g.w_f, -g.w_f]])
+    return (sp.expand((s * sp.eye(3) - velocity).det() - (s + w) ** 3) == 0
+            and sp.expand((s * sp.eye(2) - position).det() - (s**2 + 3 * w * s + 3 * w**2)) == 0)

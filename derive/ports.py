@@ -61,6 +61,11 @@ def layout_array(name: str, fields: tuple[Field, ...], doc: str, exprs: Mapping[
     return Port(name, "SI", doc, fields, _entries(name, "tri_real", fields, exprs, "expression"))
 
 
+def layout_input(name: str, fields: tuple[Field, ...], doc: str, symbols: Mapping[str, object]) -> Port:
+    """``const tri_real name[n]`` laid out by a layout table: ``symbols`` by field name."""
+    return Port(name, "SI", doc, fields, _entries(name, "tri_real", fields, symbols, "symbol"))
+
+
 def array(name: str, unit: str, doc: str, values) -> Port:
     """``tri_real name[n]``: ``values`` a matrix (flattened row-major) of symbols or expressions."""
     entries = sp.Matrix(list(values))

@@ -7,11 +7,12 @@ outer loop (29) chooses v = -K_xi E_xi + xi_ddot_d.
 
 The paper leaves eta_d_dot unspecified.  Here it is the exact chain rule of (24):
 eta_d_dot = d(24)/dv v_dot + d(24)/dpsi_d psi_d_dot, with v_dot = -K_xi E_xi_dot + xi_dddot_d
-from differentiating (29).  E_xi_dot contains the acceleration, which is not measured; it is
-replaced by the model's acceleration (T/m) R(eta) e3 - g e3 at the measured attitude and the
-thrust this step commands and the tail's side force of the previous command.  Without that side
-force the estimate is biased by f_3 sin(delta) / m (0.35 m/s^2 at hover for the paper's vehicle),
-which biases phi_d_dot and, since the inner loop drives s = e_dot + alpha e to zero, leaves a
+from differentiating (29).  With the observer on, (29) flies on its estimate (derive.observer), whose rates are
+known, so eta_d_dot is the time derivative of the commanded eta_d.  With it off, E_xi_dot contains the
+acceleration, which is not measured; it is replaced by the model's acceleration (T/m) R(eta) e3 - g e3 at the
+measured attitude and the thrust this step commands and the tail's side force of the previous command.
+Without that side force the estimate is biased by f_3 sin(delta) / m (0.35 m/s^2 at hover for the paper's
+vehicle), which biases phi_d_dot and, since the inner loop drives s = e_dot + alpha e to zero, leaves a
 steady roll error of bias / alpha (1.5 deg in scenarios/paper.toml); test_position_loop shows it.
 The paper's (22)-(24) leave the side force out: its outer loop meets it as a disturbance (9.9 cm of hover error
 under the paper's torque gusts).  Here (24) inverts it when the gain tail_side_force is 1 (``staged_attitude``):
@@ -63,31 +64,43 @@ def thrust_and_attitude() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     return unstage(a.T, PAPER), unstage(a.phi_d, PAPER), unstage(a.theta_d, PAPER)
 
 
+def flown_state() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
+    """Not in the paper: the position [m] and velocity [m/s] the outer loop flies on, and their rates [m/s],
+    [m/s^2]: the observer's (p_k, z_k) with their rates (derive.observer) when it is on, else the measured
+    (xi, xi_dot), whose velocity's rate is the model's acceleration (1) at this step's thrust."""
+    on = observer.estimate_on()
+
+    def pick(estimate, measured):
+        return sp.Matrix([sp.Piecewise((e, on), (x, True)) for e, x in zip(estimate, measured, strict=True)])
+    return (pick(observer.position_estimate(), sym.xi), pick(observer.velocity_estimate(), sym.xi_dot),
+            pick(observer.position_rate(), sym.xi_dot), observer.velocity_rate())
+
+
 @cache
 def outer_loop() -> sp.Matrix:
-    """Eq. (29), with the observer: v = -K_xi E_xi + xi_ddot_d - d_hat [m/s^2], E_xi = [xi - xi_d,
-    xi_dot - xi_d_dot] (19), d_hat [m/s^2] of derive.observer (0 when it is off: the printed (29))."""
-    E_xi = sp.Matrix.vstack(sym.xi - sym.xi_d, sym.xi_dot - sym.xi_d_dot)
+    """Eq. (29), with the observer: v = -K_xi E_xi + xi_ddot_d - d_hat [m/s^2], E_xi = [p - xi_d, z - xi_d_dot]
+    (19) of the flown state (``flown_state``: the observer's estimate, or the measurement when it is off) and
+    d_hat [m/s^2] of derive.observer (0 when it is off: the printed (29))."""
+    position, velocity, _, _ = flown_state()
+    E_xi = sp.Matrix.vstack(position - sym.xi_d, velocity - sym.xi_d_dot)
     return -sym.K_xi * E_xi + sym.xi_d_ddot - sym.d_obs
 
 
-@cache
 def acceleration_estimate() -> sp.Matrix:
-    """Eq. (1), with the previous command: (1/m) R(eta) (0, -b_3, T) - g e3 + d_hat + l1 eps [m/s^2] at the measured
-    attitude eta, for the thrust T [N] of this step, the side force b_3 [N] of the previous one, and
-    the observer's z_dot - a = d_hat + l1 eps (derive.observer): its estimate of the unmodelled
-    acceleration with the innovation term, which follows a changing disturbance without the lag of
-    d_hat alone (0 when the observer is off)."""
-    l1, _ = observer.observer_gains()
-    return (R_inertial_body() * sp.Matrix([0, -sym.side_force, sym.T]) / sym.m - sym.g * E3 + sym.d_obs
-            + l1 * observer.innovation())
+    """Eq. (1), with the previous command's side force: z_dot = (1/m) R(eta) (0, -b_3, T) - g e3 + d_hat + l_z eps_v
+    [m/s^2] at the measured attitude eta, for the thrust T [N] of this step, the side force b_3 [N] of the previous
+    one, and the observer's d_hat and low-passed innovation (0 when it is off): the rate of the velocity the
+    outer loop flies on (derive.observer.velocity_rate)."""
+    return flown_state()[3]
 
 
 @cache
 def virtual_control_rate() -> sp.Matrix:
-    """Eq. (29), differentiated: v_dot = -K_xi [e_xi_dot, xi_ddot - xi_d_ddot] + xi_d_dddot - d_hat_dot [m/s^3],
-    with the unmeasured xi_ddot replaced by ``acceleration_estimate`` and d_hat_dot = l2 eps of the observer."""
-    E_xi_dot = sp.Matrix.vstack(sym.xi_dot - sym.xi_d_dot, acceleration_estimate() - sym.xi_d_ddot)
+    """Eq. (29), differentiated: v_dot = -K_xi [p_dot - xi_d_dot, z_dot - xi_d_ddot] + xi_d_dddot - d_hat_dot
+    [m/s^3], the rates of the flown state (``flown_state``; with the observer off the unmeasured xi_ddot replaced by
+    the model's acceleration) and d_hat_dot = l_d eps_v of the observer."""
+    _, _, position_rate, velocity_rate = flown_state()
+    E_xi_dot = sp.Matrix.vstack(position_rate - sym.xi_d_dot, velocity_rate - sym.xi_d_ddot)
     return -sym.K_xi * E_xi_dot + sym.xi_d_dddot - observer.disturbance_rate()
 
 
@@ -104,13 +117,14 @@ class AttitudeStages(NamedTuple):
     """Each stage of (24) as (symbols, expressions); the symbols of one stage are the variables of the
     next, so that CSE keeps them."""
 
+    side_force: tuple[sp.Matrix, sp.Matrix]  # b3 the outer loop inverts, and its rate (derive.observer)
     components: tuple[sp.Matrix, sp.Matrix]  # (a, b, c) in (v, psi_d)
     components_rate: tuple[sp.Matrix, sp.Matrix]  # their time derivatives in (v_dot, psi_d_dot)
     envelope: envelope.Projection  # (a_e, b_e, c_e) and their rates
     rho: tuple[sp.Matrix, sp.Matrix]  # rho = sqrt(b_e^2 + c_e^2)
     rho_rate: tuple[sp.Matrix, sp.Matrix]  # its time derivative
     side: tuple[sp.Matrix, sp.Matrix]  # gamma, cos(gamma) of the side force (derive.envelope.side_force_sine)
-    side_rate: tuple[sp.Matrix, sp.Matrix]  # the rate of gamma, the side force held
+    side_rate: tuple[sp.Matrix, sp.Matrix]  # the rate of gamma
 
 
 @cache
@@ -125,6 +139,7 @@ def attitude_stages() -> AttitudeStages:
     cos_gamma = sp.sqrt(1 - sine**2)
     gamma = sp.atan(sine / cos_gamma)  # asin(sine), with the arctangent the step already links (|sine| <= 1/2)
     return AttitudeStages(
+        (envelope.SIDE_FORCE, sp.Matrix(observer.side_force_estimate())),
         (STAGE[0:3, 0], abc), (STAGE_DOT[0:3, 0], time_derivative(abc, inputs, rates)),
         envelope.projection(*STAGE[0:3], *STAGE_DOT[0:3]),
         (STAGE[3:4, 0], sp.Matrix([rho_expr])),
@@ -132,8 +147,8 @@ def attitude_stages() -> AttitudeStages:
                                                         envelope.PROJECTED_DOT[1:3, 0])])),
         (SIDE, sp.Matrix([gamma, cos_gamma])),
         # the rate of asin(sine), the same function as gamma, whose derivative is the shorter q_dot / cos(gamma)
-        (SIDE_DOT, sp.Matrix([time_derivative(sp.asin(sine), (a_e, STAGE[3]),
-                                              (envelope.PROJECTED_DOT[0], STAGE_DOT[3]))])))
+        (SIDE_DOT, sp.Matrix([time_derivative(sp.asin(sine), (a_e, STAGE[3], envelope.SIDE_FORCE[0]),
+                                              (envelope.PROJECTED_DOT[0], STAGE_DOT[3], envelope.SIDE_FORCE[1]))])))
 
 
 class Attitude(NamedTuple):
@@ -152,7 +167,8 @@ def staged_attitude() -> Attitude:
     c_e), and the rates by the chain rule through the stages.  gamma = asin(b3 / |F|) (derive.envelope.side_force_sine)
     inverts the tail's side force b3 of the previous command: the rotors' force R(eta_d) (0, -b3, T) is then m (v + g
     e3), since R(psi, theta, phi - gamma) R_x(gamma) = R(psi, theta, phi) and R_x(gamma) (0, 0, |F|) = (0, -b3, T).
-    b3 is held through the step (the previous command's), so its rate is 0.  With tail_side_force 0, gamma = 0 and
+    b3 is the observer's estimate of the side force with its rate (derive.observer.side_force_estimate; with the
+    observer off the previous command's, held, rate 0).  With tail_side_force 0, gamma = 0 and
     T = |F|: the printed (24).
     phi_d equals the printed asin(m a / T) (same sine, cosine > 0) but cannot leave asin's domain by
     rounding; theta_d is the printed arctan.  Both are the principal branches, valid while the thrust
@@ -171,7 +187,7 @@ def staged_attitude() -> Attitude:
 
 def _flat_stages() -> list[tuple[sp.Matrix, sp.Matrix]]:
     stages = attitude_stages()
-    return [*stages[:2], *stages.envelope, *stages[3:]]
+    return [*stages[:3], *stages.envelope, *stages[4:]]
 
 
 def unstage(expr, at: dict):

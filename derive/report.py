@@ -77,11 +77,16 @@ def _controller_sections() -> list[dict]:
          "note": "With tri_gains.tail_side_force = 1 the rotors' force R(η_d)(0, −b₃, T), b₃ = f₃ sin δ of the "
                  "previous command, is the demand m(v + g e₃): R(ψ, θ, φ − γ)R_x(γ) = R(ψ, θ, φ). The envelope bounds "
                  "the force's tilt by tilt_max − γ_b, γ_b = asin(|b₃|/(m c_e)) ≥ |γ|, so the thrust axis tilts at most "
-                 "tilt_max. b₃ is held through the step: its rate is 0."},
-        {"eq": "(1), observer", "title": "Disturbance observer (not in the paper)",
+                 "tilt_max. The b₃ inverted is the observer's, which follows the allocation's at ω_o, its rate in η̇_d "
+                 "(with the observer off the previous command's, held: rate 0)."},
+        {"eq": "(1), observer", "title": "Observer: the state the outer loop flies on (not in the paper)",
          "latex": r"z_k = " + _tex(observer.velocity_estimate())
+                  + r",\quad \dot z = " + _tex(observer.velocity_rate())
+                  + r",\quad \dot{\hat p} = " + _tex(observer.position_rate())
                   + r",\quad \hat d_{k+1} = " + _tex(observer.observer_update()[1]),
-         "note": "l₁ = 2ω_o, l₂ = ω_o²: the error has a double pole at −ω_o (derive/observer.py)."},
+         "note": "l_z = ω_o, l_d = ω_o²/3, innovations low-passed at 3ω_o, l_p = ω_o: velocity and disturbance errors "
+                 "have a triple pole at −ω_o; (29) flies on (p̂, z, d̂), so η̇_d is the derivative of the commanded η_d "
+                 "(derive/observer.py)."},
         {"eq": "d(24)/dt", "title": "Reference attitude rates",
          "latex": r"\dot v = " + _tex(position_loop.virtual_control_rate()) + r",\quad \hat{\ddot\xi} = "
                   + _tex(position_loop.acceleration_estimate()),

@@ -128,6 +128,13 @@ z_obs = sp.Matrix(sp.symbols("z_x z_y z_z", real=True))
 d_obs = sp.Matrix(sp.symbols(r"\hat{d}_x \hat{d}_y \hat{d}_z", real=True))
 thrust_prev = sp.Symbol(r"T_\mathrm{prev}", real=True)
 observer_start = sp.Symbol("observer_start", real=True)
+#: The observer's other states (airframes.tricopter.tables.ESTIMATE_FIELDS, tri_controller.est): position estimate
+#: [m], low-passed velocity [m/s] and position [m] innovations, and the side force it follows [N].
+p_est = sp.Matrix(sp.symbols(r"\hat{p}_x \hat{p}_y \hat{p}_z", real=True))
+eps_v = sp.Matrix(sp.symbols(r"\epsilon_{vx} \epsilon_{vy} \epsilon_{vz}", real=True))
+eps_p = sp.Matrix(sp.symbols(r"\epsilon_{px} \epsilon_{py} \epsilon_{pz}", real=True))
+side_est = sp.Symbol(r"\bar{b}_3", real=True)
+ESTIMATE_SYMBOLS = {"p": p_est, "eps_v": eps_v, "eps_p": eps_p, "side": side_est}
 
 #: The gain symbols by field of GAIN_FIELDS (struct tri_gains); K_xi row-major.
 GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta,

@@ -104,14 +104,14 @@ def test_eq24_printed_leaves_the_side_force_to_the_position_loop():
     which the derived inversion (tail_side_force 1) does not: R(eta_d) (0, -b3, T) / m - g e3 = v."""
     assert errata.check_eq24()
     a = position_loop.staged_attitude()
-    args = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.side_force, sym.side_force_on, sym.envelope_on,
-            *sym.envelope_limits, *sym.v_ctrl_dot, sym.psi_d_dot)
+    args = (*sym.v_ctrl, sym.psi_d, sym.g, sym.m, sym.side_force, sym.observer_bandwidth, sym.side_est,
+            sym.side_force_on, sym.envelope_on, *sym.envelope_limits, *sym.v_ctrl_dot, sym.psi_d_dot)
     attitude = position_loop.staged_function(args, [a.T, a.phi_d, a.theta_d])
     rotation = sp.lambdify(sym.eta, rotations.R_inertial_body())
     v, psi_d, m, b3 = np.array([0.3, -0.2, 0.5]), 0.4, 0.5, 0.35
     missed = {}
     for on in (0, 1):
-        T, phi_d, theta_d = attitude(*v, psi_d, 9.81, m, b3, on, 0, 1.0, 15.0, 0.84, 0, 0, 0, 0)
+        T, phi_d, theta_d = attitude(*v, psi_d, 9.81, m, b3, 0.0, 0.0, on, 0, 1.0, 15.0, 0.84, 0, 0, 0, 0)
         force = rotation(phi_d, theta_d, psi_d) @ [0, -b3, T] / m
         missed[on] = np.linalg.norm(force - [0, 0, 9.81] - v)
     assert abs(missed[0] - b3 / m) < 1e-12 and missed[1] < 1e-14

@@ -45,6 +45,10 @@ def test_acceleration_estimate_vanishes_at_a_tilted_hover_only_with_the_side_for
 
 
 def test_outer_loop_is_pd_on_position_with_acceleration_feedforward():
-    v = pl.outer_loop()
-    assert v.jacobian(sym.xi) == -sym.K_xi[:, 0:3] and v.jacobian(sym.xi_dot) == -sym.K_xi[:, 3:6]
-    assert v.jacobian(sym.xi_d_ddot) == sp.eye(3)
+    """As printed (observer off) on the measurement; with the observer on, on its estimates (p, z) from the
+    second step and on the measurement at the first (where the estimates start at it)."""
+    for observer_on, start, position, velocity in ((0, 0, sym.xi, sym.xi_dot), (1, 0, sym.p_est, sym.z_obs),
+                                                   (1, 1, sym.xi, sym.xi_dot)):
+        v = pl.outer_loop().subs({sym.observer_bandwidth: observer_on, sym.observer_start: start})
+        assert v.jacobian(position) == -sym.K_xi[:, 0:3] and v.jacobian(velocity) == -sym.K_xi[:, 3:6]
+        assert v.jacobian(sym.xi_d_ddot) == sp.eye(3)

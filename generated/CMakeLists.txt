@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:3c991bef9032328b60866890f32ebc7a66f00cd6374e5681f5c246903e6ba1af
+# Input hash: sha256:e4da3f26e535cd6a7b5dd5219419486c8d5a91ed07fb8fa64c1194e118112ad9
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

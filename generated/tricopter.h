@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:3c991bef9032328b60866890f32ebc7a66f00cd6374e5681f5c246903e6ba1af
+ * Input hash: sha256:e4da3f26e535cd6a7b5dd5219419486c8d5a91ed07fb8fa64c1194e118112ad9
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -111,7 +111,7 @@ typedef struct tri_gains {
   tri_real envelope; /* [-] 1: the demand of Eq. (29) is projected onto the thrust and tilt envelope before Eq. (24); 0: Eq. (24) on the raw demand, as in the paper */
   tri_real tilt_max; /* [rad] largest tilt of the commanded thrust axis from the vertical, in (0, pi/2) */
   tri_real thrust_range[2]; /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
-  tri_real observer; /* [rad/s] bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off */
+  tri_real observer; /* [rad/s] bandwidth omega_o of the model-based estimate of position, velocity, disturbance and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed) */
   tri_real filter_hz[4]; /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
   tri_real motor_lead[2]; /* [s] (tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off */
   tri_real servo_lag; /* [s] time constant of the tail servo, modelled as a first-order lag behind its command no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous */
@@ -162,6 +162,7 @@ typedef struct tri_update {
   tri_real lift; /* [m/s^2] v_z + g after the envelope, the vertical acceleration the thrust must supply; (24) holds for lift > 0 */
   tri_real z_next[3]; /* [m/s] observer velocity estimate for the next step, before its thrust is known */
   tri_real d_next[3]; /* [m/s^2] observer disturbance estimate for the next step */
+  tri_real est_next[10]; /* [m | m/s | N] the observer's other states for the next step, laid out as ESTIMATE_FIELDS */
 } tri_update;
 
 /* Inner-loop law. */
@@ -182,6 +183,8 @@ typedef struct tri_controller {
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real z[3];    /* [m/s] observer velocity estimate, without the last command's acceleration */
   tri_real d[3];    /* [m/s^2] observer estimate of the unmodelled acceleration */
+  tri_real est[10];  /* the observer's other states (position estimate, low-passed innovations, side force),
+                      laid out as airframes.tricopter.tables.ESTIMATE_FIELDS */
   tri_real side_force;  /* [N] b3 = f3 sin(delta) of the previous allocation, before the motor lead (the force
                           the led motor delivers): the acceleration estimates and the side force's inversion */
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */
@@ -201,7 +204,7 @@ typedef struct tri_controller {
 
 /* Fill *g with the default gains: the paper's (scenarios/paper.toml) and the extensions on (envelope
  * with tilt_max 40 deg and thrust 0.15..0.9 of 3 f_max, observer at 4 rad/s,
- * measurement filter at 2, 2, 30, 15 Hz, motor lead 0.03, 0.005 s; the servo-aware allocation off, servo_lag 0 s).
+ * measurement filter at 0, 0, 30, 15 Hz, motor lead 0.03, 0.005 s; the servo-aware allocation off, servo_lag 0 s).
  * A user who sets only the paper's gains keeps these. */
 void tri_gains_default(tri_gains *g);
 
@@ -294,6 +297,7 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
  *   in  w[3] [rad/s^2] RISE integrator state (0 for the PD law)
  *   in  z[3] [m/s] observer velocity estimate (z_next of the previous step; 0 at the first)
  *   in  d[3] [m/s^2] observer disturbance estimate (d_next of the previous step; 0 at the first)
+ *   in  est[10] [SI] the observer's other states by airframes.tricopter.tables.ESTIMATE_FIELDS (est_next of the previous step; 0 at the first)
  *   in  rise_start [-] 1 on the first step of the RISE law, with w = 0, which sets w to (k_s + 1) s; else 0
  *   in  observer_start [-] 1 on the first step of any law, which starts the observer at z = xi_dot; else 0
  *   in  dt [s] step period
@@ -301,7 +305,7 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
  *   out *next (tri_update) what the step needs to saturate, check and advance
  * Returns TRI_OK, or TRI_ERR_NULL if a pointer is NULL, or TRI_ERR_NUMERIC if an input it reads is NaN or
  * infinite or a result is not finite (an input so large that it overflows). */
-int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next);
+int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], const tri_real est[10], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next);
 
 /* Set up *c for law (enum tri_law) with copies of *p and *g, and reset its state.
  * Returns TRI_ERR_NULL if a pointer is NULL (nothing written), else the status it also stores in

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:53c1b0d725c1399527697356123f02a5c3437e696302bafd5558824d03ad4369
+ * Input hash: sha256:7dd346ea19fd52b90df040cffc57a0999fef6d2278cb3daa3e55dc015c53f44d
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -142,7 +142,7 @@ class Gains {
   /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
   field<2>& thrust_range() noexcept { return raw.thrust_range; }
   const field<2>& thrust_range() const noexcept { return raw.thrust_range; }
-  /* [rad/s] bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off */
+  /* [rad/s] bandwidth omega_o of the model-based estimate of position, velocity, disturbance and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed) */
   real& observer() noexcept { return raw.observer; }
   real observer() const noexcept { return raw.observer; }
   /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */

@@ -114,13 +114,14 @@ class Run:
         return self.command[:, COMMAND[name]]
 
     def largest_difference(self, other: Run) -> float:
-        """max |self - other| over every state, command and servo sample (compared with AGREEMENT);
-        inf when the runs did not fly the same steps or their statuses or saturation bits differ."""
+        """max |self - other| / (1 + |other|) over every state, command and servo sample (compared with AGREEMENT;
+        the equivalence checks' measure: absolute for small values, relative for large ones such as a u of 140
+        rad/s^2); inf when the runs did not fly the same steps or their statuses or saturation bits differ."""
         if (self.x.shape != other.x.shape or not np.array_equal(self.statuses, other.statuses)
                 or not np.array_equal(self.saturation, other.saturation)):
             return float("inf")
-        return max(float(np.max(np.abs(a - b))) for a, b in ((self.x, other.x), (self.command, other.command),
-                                                             (self.servo, other.servo)))
+        return max(float(np.max(np.abs(a - b) / (1.0 + np.abs(b)))) for a, b in
+                   ((self.x, other.x), (self.command, other.command), (self.servo, other.servo)))
 
 
 class Harness:

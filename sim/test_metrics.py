@@ -50,8 +50,12 @@ def test_the_default_controller_flies_the_step_down_within_its_envelope(harness,
     run = harness.run(s)
     T_min = 3 * s.controller.f_max * s.extensions["thrust_range"][0]
     eta_d = run.field("eta_d")
-    # the rotors' vertical force, (0, -b3, T) at eta_d, b3 the previous command's: m c_e, at its floor while falling
-    b3 = np.concatenate([[0.0], (run.field("f")[:, 2] * np.sin(run.field("delta")[:, 0]))[:-1]])
+    # the rotors' vertical force, (0, -b3, T) at eta_d, b3 the side force inverted: m c_e, at its floor while falling;
+    # b3 is the observer's, which follows the previous command's at omega_o by forward Euler from 0
+    previous = np.concatenate([[0.0], (run.field("f")[:, 2] * np.sin(run.field("delta")[:, 0]))[:-1]])
+    b3, w = np.zeros_like(previous), s.extensions["observer"][0]
+    for k in range(1, len(b3)):
+        b3[k] = b3[k - 1] + s.dt * w * (previous[k - 1] - b3[k - 1])
     vertical = np.cos(eta_d[:, 1]) * (run.field("T")[:, 0] * np.cos(eta_d[:, 0]) - b3 * np.sin(eta_d[:, 0]))
     assert abs(vertical.min() - T_min) < 1e-9 * T_min
     tilt = np.arccos(np.cos(run.x[:, 6]) * np.cos(run.x[:, 7]))

@@ -262,7 +262,7 @@ class Library:
         status = self.lib.tri_controller_update(
             ctypes.byref(c.params), ctypes.byref(c.gains), ctypes.byref(to_struct(TriMeasurement, y)),
             ctypes.byref(to_struct(TriReference, r)), c.A_inv, c.limits, ctypes.c_double(c.side_force),
-            ctypes.c_double(c.thrust_last), c.w, c.z, c.d, ctypes.c_double(rise_start),
+            ctypes.c_double(c.thrust_last), c.w, c.z, c.d, c.est, ctypes.c_double(rise_start),
             ctypes.c_double(rise_start if observer_start is None else observer_start), ctypes.c_double(dt),
             ctypes.byref(cmd), ctypes.byref(upd))
         return status, cmd, upd

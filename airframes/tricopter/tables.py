@@ -12,7 +12,17 @@ from __future__ import annotations
 import math
 
 from tririse.core.expr import Expr, Fields, Var, all_of, any_of, cos, eq, evaluate, isfinite, sin
-from tririse.core.layout import POSITIVE, STATE_FIELDS, Code, Field, Range, Relation, layout_slices, relation_holds
+from tririse.core.layout import (
+    POSITIVE,
+    STATE_FIELDS,
+    Code,
+    Field,
+    Range,
+    Relation,
+    layout_size,
+    layout_slices,
+    relation_holds,
+)
 
 # Vehicle parameters: the order of the run-time parameter vector and of struct tri_params.
 PARAM_FIELDS: tuple[Field, ...] = (
@@ -52,7 +62,9 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("tilt_max", 1, "rad", "largest tilt of the commanded thrust axis from the vertical, in (0, pi/2)"),
     Field("thrust_range", 2, "-", "collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration "
           "stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max"),
-    Field("observer", 1, "rad/s", "bandwidth omega_o of the disturbance observer (a double pole); 0 switches it off"),
+    Field("observer", 1, "rad/s", "bandwidth omega_o of the model-based estimate of position, velocity, disturbance "
+          "and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place "
+          "of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed)"),
     Field("filter_hz", len(STATE_FIELDS), "Hz", "cutoff of the first-order low-pass on each measurement field "
           "(xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through"),
     Field("motor_lead", 2, "s", "(tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a "
@@ -84,10 +96,10 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     # at 10 % the motor lead drives a motor to 0 N while a 5 m climb decelerates (5.1 deg against 3.1 deg)
     "thrust_range": (0.15, 0.9),
     "observer": (4.0,),  # twice the outer loop's poles: a 2 N gust peaks at 2.7 deg (6 deg at 2 rad/s)
-    # measured on the scenario suite (docs/scenarios.md): position and velocity at 2 Hz, attitude at 30 Hz
-    # and rates at 15 Hz (PX4 filters its gyro at 30-40 Hz) keep the command rates of typical noise
-    # within 10 N/s and 100 deg/s
-    "filter_hz": (2.0, 2.0, 30.0, 15.0),
+    # position and velocity unfiltered: the observer low-passes its innovations at 3 omega_o, and a filter before it
+    # would lag the estimate (docs/scenarios.md); attitude at 30 Hz and rates at 15 Hz (PX4 filters its gyro at
+    # 30-40 Hz) keep the command rates of typical noise within 10 N/s and 100 deg/s
+    "filter_hz": (0.0, 0.0, 30.0, 15.0),
     # a 30 ms motor (a 10-inch propeller's) made to answer in 5 ms; harmless on faster motors
     "motor_lead": (0.03, 0.005),
     # off: the controller cannot know the servo's time constant (docs/scenarios.md, tririse servo)
@@ -116,6 +128,13 @@ COMMAND_FIELDS: tuple[Field, ...] = (
     Field("u", 3, "rad/s^2", "eta_ddot demand of the inner loop, Eq. (39)"),
     Field("d_hat", 3, "m/s^2", "the observer's estimate of the unmodelled acceleration in {I} (0 when it is off)"),
 )
+#: The observer's states beyond (z, d) (tri_controller.est, derive.observer), by offset.
+ESTIMATE_FIELDS: tuple[Field, ...] = (
+    Field("p", 3, "m", "position estimate"),
+    Field("eps_v", 3, "m/s", "velocity innovation xi_dot - z, low-passed at 3 omega_o"),
+    Field("eps_p", 3, "m", "position innovation xi - p, low-passed at 3 omega_o"),
+    Field("side", 1, "N", "the tail's side force b3 followed at omega_o"),
+)
 #: What tri_controller_update returns besides the command (struct tri_update): what
 #: tri_controller_step needs to saturate, check and advance the step.
 UPDATE_FIELDS: tuple[Field, ...] = (
@@ -127,6 +146,8 @@ UPDATE_FIELDS: tuple[Field, ...] = (
           "(24) holds for lift > 0"),
     Field("z_next", 3, "m/s", "observer velocity estimate for the next step, before its thrust is known"),
     Field("d_next", 3, "m/s^2", "observer disturbance estimate for the next step"),
+    Field("est_next", layout_size(ESTIMATE_FIELDS), "m | m/s | N",
+          "the observer's other states for the next step, laid out as ESTIMATE_FIELDS"),
 )
 
 #: enum tri_status: every function returns one of these.

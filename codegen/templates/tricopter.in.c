@@ -103,6 +103,7 @@ static int tri_disarm(tri_controller *c, int status) {
   c->servo_cs[0] = TRI_C(1.0), c->servo_cs[1] = TRI_C(0.0);
   c->servo_est = c->servo_end[0] = c->servo_end[1] = TRI_C(0.0);
   for (i = 0; i < 3; ++i) c->w[i] = c->z[i] = c->d[i] = c->q[i] = c->f_last[i] = c->slew_cs[i] = TRI_C(0.0);
+  for (i = 0; i < {{ n_estimate }}; ++i) c->est[i] = TRI_C(0.0);
   /* no slew kept yet: a slew delta_rate_max dt is never negative, so the first saturated step computes its cos
      and sin, also when a subnormal dt makes it 0 (which the cached 0 had matched, with cos and sin 0) */
   c->slew_cs[0] = TRI_C(-1.0);
@@ -259,11 +260,21 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        clamped vertical demand drops xi_d_dddot[2]), for NaN and Inf (a sum of them beyond the
        range, of results near 1e306, counts as an overflow); only when one is not finite are the
        inputs searched for the cause. */
-    const int finite =
+    const tri_real rise_start = (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
+    int finite =
         tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
-                                   c->w, c->z, c->d, (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0),
-                                   c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd, &upd) == TRI_OK;
-    const int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
+                                   c->w, c->z, c->d, c->est, rise_start, c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd,
+                                   &upd) == TRI_OK;
+    int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
+    if (cause == TRI_ERR_NUMERIC && c->started) {
+      /* An estimate that overflowed (a huge but finite measurement went into it) would refuse every later step,
+         since a refused step keeps its state: the observer restarts from this measurement, as on the first step. */
+      static const tri_real zero[{{ n_estimate }}] = {TRI_C(0.0)};
+      finite = tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force,
+                                          c->thrust_last, c->w, zero, zero, zero, rise_start, TRI_C(1.0), dt, cmd,
+                                          &upd) == TRI_OK;
+      cause = finite ? TRI_OK : TRI_ERR_NUMERIC;
+    }
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
     if (!(y->eta[1] < TRI_PITCH_LIMIT && y->eta[1] > -TRI_PITCH_LIMIT)) return tri_hold(c, cmd, TRI_ERR_ATTITUDE);
     /* a NaN lift is an overflow (TRI_ERR_NUMERIC below), not a demand for downward thrust */
@@ -327,6 +338,7 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
     c->z[i] = upd.z_next[i];
     c->d[i] = upd.d_next[i];
   }
+  for (i = 0; i < {{ n_estimate }}; ++i) c->est[i] = upd.est_next[i];
   c->y_f = y_f;
   c->delta_last = cmd->delta;
   c->side_force = upd.side_force;

@@ -118,6 +118,8 @@ typedef struct tri_controller {
   tri_real w[3];    /* [rad/s^2] RISE integrator state, (k_s+1) s(0) - int of the sign terms; 0 (PD) */
   tri_real z[3];    /* [m/s] observer velocity estimate, without the last command's acceleration */
   tri_real d[3];    /* [m/s^2] observer estimate of the unmodelled acceleration */
+  tri_real est[{{ n_estimate }}];  /* the observer's other states (position estimate, low-passed innovations, side force),
+                      laid out as airframes.tricopter.tables.ESTIMATE_FIELDS */
   tri_real side_force;  /* [N] b3 = f3 sin(delta) of the previous allocation, before the motor lead (the force
                           the led motor delivers): the acceleration estimates and the side force's inversion */
   tri_real thrust_last; /* [N] f1 + f2 + f3 cos(delta) of the previous command, for the observer */

@@ -17,7 +17,8 @@ from tririse.sim.scenario import Scenario
 from tririse.verify.oracle import model as oracle
 from tririse.verify.oracle.controller import Controller
 
-#: How closely the C loop and the numpy loop must agree over a whole run.
+#: How closely the C loop and the numpy loop must agree over a whole run (Run.largest_difference: relative to
+#: 1 + |value|).
 AGREEMENT = 1e-9
 #: The members of sim.effects.Effects that run_python models (a test fails while a member of Effects is not here).
 MODELLED_EFFECTS = ("motor_tau_up", "motor_tau_down", "servo_rate", "servo_tau", "rotor_drag", "delay")

@@ -37,8 +37,9 @@ FLAGS = ("-O1", "-g", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-reco
          "-Werror")
 #: The extensions the controller harness switches, one bit each: the fields of PAPER_OFF, in order.
 EXTENSIONS = tuple(dict.fromkeys(name for name, _ in PAPER_OFF))
-#: The on-value of a switched entry whose default is off (0): servo_lag, a hobby servo's 20 ms.
-SWITCH_ON = {("servo_lag", 0): 0.02}
+#: The on-value of a switched entry whose default is off (0): servo_lag, a hobby servo's 20 ms; a 2 Hz filter on
+#: position and velocity before the observer.
+SWITCH_ON = {("servo_lag", 0): 0.02, ("filter_hz", 0): 2.0, ("filter_hz", 1): 2.0}
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,9 @@ from tririse.verify.checks import embedded, embedded_build, embedded_cases, embe
 
 #: Budgets for the library on the Cortex-M4F (-O2): flash, static RAM, and stack of one call (flash: the
 #: exact saturating allocation of issue 15 took the library from 13.2 to 16.7 KB).
-TEXT_BUDGET, STACK_BUDGET = 20 * 1024, 1024
+# .text: 20 KiB until the outer loop flew on the observer's estimate (18,848 B, then 20,352 B with the side force's
+# inversion, now 21,980 B); issue 26 is to bring the step nearer its floor
+TEXT_BUDGET, STACK_BUDGET = 24 * 1024, 1024
 
 
 @pytest.fixture(scope="module")
@@ -54,9 +56,12 @@ def test_the_double_helper_check_can_fail(generated_dir, tmp_path):
 
 
 def test_library_fits_its_budget(cross_object):
+    """... and the README states this commit's size and the budget."""
     sizes = embedded_measure.section_sizes(cross_object)
     assert sizes["data"] == 0 and sizes["bss"] == 0
     assert 0 < sizes["text"] < TEXT_BUDGET
+    said = f"**.text {sizes['text']:,} B, .data 0 B, .bss 0 B** (the budget is {TEXT_BUDGET // 1024} KiB)"
+    assert said in " ".join((REPO / "README.md").read_text(encoding="utf-8").split()), said
 
 
 def test_static_stack_of_every_public_function(cross_object):

@@ -99,7 +99,7 @@ def test_the_inverse_is_judged_by_its_conditioning(lib, paper_vehicle, mutated_g
 
 
 def test_the_controller_is_judged_by_its_conditioning(lib):
-    # a sample that demands a roll of 89.8 deg, where (24) and eta_d_dot are singular: the raw error of u
+    # a sample that demands a roll of 89.88 deg, where (24) and eta_d_dot are singular: the raw error of u
     # exceeds 1e-12 in both implementations alike; divided by the condition number it is rounding
     import json
     from pathlib import Path

@@ -23,6 +23,7 @@ import numpy as np
 
 from tririse.airframes.tricopter.tables import (
     DT_MAX,
+    ESTIMATE_FIELDS,
     GAIN_FIELDS,
     LAW,
     PAPER_OFF,
@@ -31,7 +32,7 @@ from tririse.airframes.tricopter.tables import (
     STATUS,
 )
 from tririse.core.angles import wrap_angle
-from tririse.core.layout import STATE, STATE_FIELDS, layout_slices
+from tririse.core.layout import STATE, STATE_FIELDS, layout_size, layout_slices
 
 from . import model
 from .saturation import SAT_MOTOR, SAT_ROLL_PITCH, SAT_THRUST, SAT_YAW, allocate_in_window, saturate, servo_estimate
@@ -44,6 +45,7 @@ OK, ERR_DT, ERR_MEASUREMENT, ERR_REFERENCE, ERR_ATTITUDE, ERR_THRUST, ERR_NUMERI
 PITCH_LIMIT = math.radians(PITCH_LIMIT_DEG)
 _GAIN = layout_slices(GAIN_FIELDS)
 _REF = layout_slices(REFERENCE_FIELDS)
+_EST = layout_slices(ESTIMATE_FIELDS)
 
 
 def split_gains(gains) -> dict[str, np.ndarray]:
@@ -67,55 +69,84 @@ def side_sine_limit(tan_tilt):
     return min(0.5, tan_tilt / math.sqrt(1.0 + tan_tilt * tan_tilt))
 
 
-def tilt_budget(tan_tilt, reserve, c):
-    """tan(tilt_max - gamma_b) and its derivative in c [m/s^2]: gamma_b = asin(min(reserve / c, limit)), with
-    reserve = |b3| / m [m/s^2] of the side force (0 when it is not modelled), so that the thrust axis, gamma_b
-    from the force, tilts at most tilt_max."""
+def tilt_budget(tan_tilt, reserve, c, c_dot=0.0, reserve_dot=0.0):
+    """tan(tilt_max - gamma_b) and its rate: gamma_b = asin(min(reserve / c, limit)), with reserve = |b3| / m
+    [m/s^2] of the side force (0 when it is not modelled) and c [m/s^2], so that the thrust axis, gamma_b from the
+    force, tilts at most tilt_max, and c_dot [m/s^3], reserve_dot [m/s^3] their rates."""
     limit = side_sine_limit(tan_tilt)
-    q, q_c = reserve / c, -reserve / (c * c)
+    q, q_dot = reserve / c, reserve_dot / c - reserve * c_dot / (c * c)
     if q > limit:
-        q, q_c = limit, 0.0
+        q, q_dot = limit, 0.0
     cos_b = math.sqrt(1.0 - q * q)
-    g, g_c = q / cos_b, q_c / cos_b**3
+    g, g_dot = q / cos_b, q_dot / cos_b**3
     if g >= tan_tilt:
         return 0.0, 0.0
     den = 1.0 + tan_tilt * g
-    return (tan_tilt - g) / den, -(1.0 + tan_tilt * tan_tilt) / (den * den) * g_c
+    return (tan_tilt - g) / den, -(1.0 + tan_tilt * tan_tilt) / (den * den) * g_dot
 
 
-def project(on, limits, abc, abc_dot, reserve=0.0):
+def project(on, limits, abc, abc_dot, reserve=0.0, reserve_dot=0.0):
     """The envelope: (a, b, c) [m/s^2] with rates onto c in [c_lo, c_top], then |(a, b)| <= c tan(tilt_max -
-    gamma_b) (``tilt_budget`` of the side force's ``reserve``); the rates of the result by hand, through the
-    direction (a, b) / |(a, b)| where it is scaled."""
+    gamma_b) (``tilt_budget`` of the side force's ``reserve`` and its rate); the rates of the result by hand,
+    through the direction (a, b) / |(a, b)| where it is scaled."""
     (a, b, c), (a_dot, b_dot, c_dot) = abc, abc_dot
     if not on:
         return abc, abc_dot
     c_lo, c_top, tan_tilt = limits
     if c < c_lo or c > c_top:
         c, c_dot = (c_lo if c < c_lo else c_top), 0.0
-    budget, budget_c = tilt_budget(tan_tilt, reserve, c)
+    budget, budget_dot = tilt_budget(tan_tilt, reserve, c, c_dot, reserve_dot)
     n, allowed = math.hypot(a, b), c * budget
-    if n > allowed:
+    if n > allowed and n > 0:
         n_dot = (a * a_dot + b * b_dot) / n
         ua, ub = a / n, b / n
         ua_dot, ub_dot = (a_dot - ua * n_dot) / n, (b_dot - ub * n_dot) / n
-        allowed_dot = c_dot * (budget + c * budget_c)
+        allowed_dot = c_dot * budget + c * budget_dot
         a, b, a_dot, b_dot = allowed * ua, allowed * ub, allowed_dot * ua + allowed * ua_dot, \
             allowed_dot * ub + allowed * ub_dot
     return (a, b, c), (a_dot, b_dot, c_dot)
 
 
-def observer_step(gains, p, y, z, d, thrust_prev, side_force, fresh, dt):
-    """The disturbance observer: the velocity estimate z_k [m/s] (xi_dot on the first step), the
-    innovation eps, and the next (z, d) by forward Euler; l1 = 2 w, l2 = w^2."""
+@dataclass(frozen=True)
+class Estimate:
+    """The observer at one step: what the outer loop flies on (position, velocity [m/s] and their rates), the
+    side force it inverts [N] and its rate, and the states of the next step."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    position_rate: np.ndarray
+    innovation: np.ndarray  # the low-passed velocity innovation eps_v [m/s] of this step
+    side_force: float
+    side_force_rate: float
+    z_next: np.ndarray
+    d_next: np.ndarray
+    est_next: np.ndarray  # airframes.tricopter.tables.ESTIMATE_FIELDS: p, eps_v, eps_p, side
+
+
+def observer_step(gains, p, y, z, d, est, thrust_prev, side_force, fresh, dt) -> Estimate:
+    """The observer (derive.observer): z_k [m/s] (xi_dot on the first step) and p_k [m] (xi on the first step), the
+    low-passed innovations by backward Euler at 3 w, the rest by forward Euler; l_z = w, l_d = w^2 / 3, l_p = w.
+    With w = 0 the outer loop flies on the measurement and the previous command's side force."""
     w = float(split_gains(gains)["observer"][0])
     m, g = model.param(p, "m"), model.param(p, "g")
     y = np.asarray(y, float)
-    xi_dot, eta = y[STATE["xi_dot"]], y[STATE["eta"]]
+    xi, xi_dot, eta = y[STATE["xi"]], y[STATE["xi_dot"]], y[STATE["eta"]]
+    p_s, eps_v, eps_p, b = (est[_EST[n]] for n in ("p", "eps_v", "eps_p", "side"))
+    b = float(b[0])
     applied = model.rotation(eta) @ np.array([0.0, -side_force, thrust_prev]) / m - g * model.E3
     z_k = xi_dot.copy() if fresh else z + dt * applied
-    eps = xi_dot - z_k
-    return eps, z_k + dt * (d + 2 * w * eps), d + dt * w * w * eps
+    p_k = xi.copy() if fresh else np.array(p_s, float)
+    p_rate = z_k + w * eps_p
+    blend = 3 * w * dt / (1 + 3 * w * dt)
+    b_rate = w * (side_force - b)
+    est_next = np.zeros(layout_size(ESTIMATE_FIELDS))
+    for name, value in (("p", p_k + dt * p_rate), ("eps_v", eps_v + blend * (xi_dot - z_k - eps_v)),
+                        ("eps_p", eps_p + blend * (xi - p_k - eps_p)), ("side", b + dt * b_rate)):
+        est_next[_EST[name]] = value
+    on = w > 0
+    return Estimate(p_k if on else xi, z_k if on else xi_dot, p_rate if on else xi_dot, np.array(eps_v, float),
+                    b if on else side_force, b_rate, z_k + dt * (d + w * eps_v), d + dt * (w * w / 3) * eps_v,
+                    est_next)
 
 
 def measurement_filter(gains, y_f, y, started, dt):
@@ -147,23 +178,23 @@ def motor_lead(p, lead, q, f, started, dt):
     return np.clip(q + gain * (f - q), f_min, f_max), q
 
 
-def position_loop(p, gains, limits, y, r, side_force, d, eps):
-    """Eqs. (29) with the observer's d [m/s^2] and innovation eps [m/s], the envelope of ``limits``
-    (``envelope_limits``), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot
-    [rad/s], and c_e [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the
-    previous command."""
+def position_loop(p, gains, limits, y, r, side_force, d, est: Estimate):
+    """Eqs. (29) on the observer's estimate ``est`` (``observer_step``) and d [m/s^2], the envelope of ``limits``
+    (``envelope_limits``), (24) and the hand-differentiated (24): T [N], eta_d [rad], eta_d_dot [rad/s], and c_e
+    [m/s^2], which (24) needs positive; side_force [N] is f3 sin(delta) of the previous command."""
     m, g = model.param(p, "m"), model.param(p, "g")
     G = split_gains(gains)
     K, w = G["K_xi"], float(G["observer"][0])
     y, r = np.asarray(y, float), np.asarray(r, float)
-    xi, xi_dot, eta = y[STATE["xi"]], y[STATE["xi_dot"]], y[STATE["eta"]]
+    eta = y[STATE["eta"]]
     xi_d, xi_d_dot = r[_REF["xi_d"]], r[_REF["xi_d_dot"]]
     xi_d_ddot, xi_d_dddot = r[_REF["xi_d_ddot"]], r[_REF["xi_d_dddot"]]
     psi_d, psi_d_dot = r[_REF["psi_d"]][0], r[_REF["psi_d_dot"]][0]
-    v = -K @ np.concatenate([xi - xi_d, xi_dot - xi_d_dot]) + xi_d_ddot - d
+    v = -K @ np.concatenate([est.position - xi_d, est.velocity - xi_d_dot]) + xi_d_ddot - d
     sp_, cp_ = math.sin(psi_d), math.cos(psi_d)
     on = G["envelope"][0] == 1.0
-    b3 = side_force if G["tail_side_force"][0] == 1.0 else 0.0  # the tail's side force, inverted or left out
+    side_on = G["tail_side_force"][0] == 1.0  # the tail's side force inverted, or left out
+    b3, b3_dot = (est.side_force, est.side_force_rate) if side_on else (0.0, 0.0)
     raw = (v[0] * sp_ - v[1] * cp_, v[0] * cp_ + v[1] * sp_, v[2] + g)
     (a, b, c), _ = project(on, limits, raw, (0.0, 0.0, 0.0), abs(b3) / m)
     force = m * math.sqrt(a * a + b * b + c * c)
@@ -175,14 +206,15 @@ def position_loop(p, gains, limits, y, r, side_force, d, eps):
     rho = math.hypot(b, c)
     gamma = math.asin(sine)
     phi_d, theta_d = math.atan(a / rho) - gamma, math.atan(b / c)  # principal branches, for c > 0
-    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + 2 * w * eps
-    v_dot = -K @ np.concatenate([xi_dot - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot - w * w * eps
+    accel = model.rotation(eta) @ np.array([0.0, -side_force, T]) / m - g * model.E3 + d + w * est.innovation
+    v_dot = -K @ np.concatenate([est.position_rate - xi_d_dot, accel - xi_d_ddot]) + xi_d_dddot \
+        - (w * w / 3) * est.innovation
     raw_dot = (v_dot[0] * sp_ - v_dot[1] * cp_ + psi_d_dot * raw[1],
                v_dot[0] * cp_ + v_dot[1] * sp_ - psi_d_dot * raw[0], v_dot[2])
-    _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot, abs(b3) / m)
+    _, (a_dot, b_dot, c_dot) = project(on, limits, raw, raw_dot, abs(b3) / m, float(np.sign(b3)) * b3_dot / m)
     rho_dot = (b * b_dot + c * c_dot) / rho
     force_dot = m * m * (a * a_dot + b * b_dot + c * c_dot) / force
-    gamma_dot = 0.0 if clamped else -sine * force_dot / force / math.sqrt(1.0 - sine * sine)  # b3 held: rate 0
+    gamma_dot = 0.0 if clamped else (b3_dot - sine * force_dot) / force / math.sqrt(1.0 - sine * sine)
     phi_d_dot = (rho * a_dot - a * rho_dot) / (a * a + rho * rho) - gamma_dot
     theta_d_dot = (c * b_dot - b * c_dot) / (b * b + c * c)
     return T, np.array([phi_d, theta_d, psi_d]), np.array([phi_d_dot, theta_d_dot, psi_d_dot]), c
@@ -230,6 +262,7 @@ class Controller:
     started: bool = False
     z: np.ndarray = field(default_factory=lambda: np.zeros(3))
     d: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    est: np.ndarray = field(default_factory=lambda: np.zeros(layout_size(ESTIMATE_FIELDS)))  # Estimate.est_next
     thrust_last: float = 0.0
     y_f: np.ndarray = field(default_factory=lambda: np.zeros(12))  # the low-passed measurement
     q: np.ndarray = field(default_factory=lambda: np.zeros(3))  # the motor lead's low-passed thrusts
@@ -265,6 +298,19 @@ class Controller:
         out = {f: np.zeros(3) for f in ("tau", "eta_d", "eta_d_dot", "e", "s", "u", "d_hat")}
         return out | {"f": self.f_last.copy(), "delta": self.delta_last, "T": 0.0, "status": status, "saturation": 0}
 
+    def _law_step(self, y, r, dt: float, z, d, est_state, fresh: bool):
+        """The update before saturation (tri_controller_update) from the observer state (z, d, est_state), fresh
+        on its first step: (its results, whether they are all finite, lift)."""
+        with np.errstate(all="ignore"):
+            est = observer_step(self.gains, self.p, y, z, d, est_state, self.thrust_last, self.side_force, fresh, dt)
+            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force, d, est)
+            e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
+            s0 = s.copy() if self.law != PD and not self.started else self.s0
+            u, tau, alloc, nu_dot = attitude_loop(self.p, self.gains, y, s, s0, self.nu, T)
+        checked = (T, eta_d_dot, s, u, tau, alloc, nu_dot, est.z_next, est.d_next, est.est_next)
+        finite = all(np.all(np.isfinite(v)) for v in checked)
+        return (T, eta_d, eta_d_dot, e, s, s0, u, tau, alloc, nu_dot, est, np.asarray(d, float)), finite, lift
+
     def step(self, y, r, dt: float) -> dict[str, np.ndarray | float]:
         """tri_controller_step: the command fields (derive.symbols.COMMAND_FIELDS) by name, and
         its status and saturation bits."""
@@ -274,18 +320,16 @@ class Controller:
             return self._hold(status)
         started = self.started
         y = measurement_filter(self.gains, self.y_f, y, started, dt)
-        with np.errstate(all="ignore"):
-            eps, z_next, d_next = observer_step(self.gains, self.p, y, self.z, self.d, self.thrust_last,
-                                                self.side_force, not self.started, dt)
-            T, eta_d, eta_d_dot, lift = position_loop(self.p, self.gains, self.limits, y, r, self.side_force,
-                                                      self.d, eps)
-            if lift <= 0:  # a NaN lift is an overflow: ERR_NUMERIC below, as in C
-                return self._hold(ERR_THRUST)
-            e, s = attitude_error(self.gains, y, eta_d, eta_d_dot)
-            s0 = s.copy() if self.law != PD and not self.started else self.s0
-            u, tau, alloc, nu_dot = attitude_loop(self.p, self.gains, y, s, s0, self.nu, T)
-        if not all(np.all(np.isfinite(v)) for v in (T, eta_d_dot, s, u, tau, alloc, nu_dot, z_next, d_next)):
+        law, finite, lift = self._law_step(y, r, dt, self.z, self.d, self.est, not started)
+        if not finite and started:  # an estimate that overflowed restarts from this measurement, as in C
+            zero = np.zeros_like(self.est)
+            law, finite, lift = self._law_step(y, r, dt, zero[:3], zero[:3], zero, True)
+        if lift <= 0:  # a NaN lift is an overflow: ERR_NUMERIC below, as in C
+            return self._hold(ERR_THRUST)
+        if not finite:
             return self._hold(ERR_NUMERIC)
+        T, eta_d, eta_d_dot, e, s, s0, u, tau, alloc, nu_dot, est, d_used = law
+        z_next, d_next = est.z_next, est.d_next
         _, _, delta_max, rate = model.limits(self.p)
         lo, hi = -delta_max, delta_max
         if self.started:
@@ -309,7 +353,7 @@ class Controller:
             held = np.array([flags & SAT_ROLL_PITCH, flags & SAT_ROLL_PITCH, flags & SAT_YAW]) != 0
             self.nu = np.where(held, self.nu, self.nu + dt * nu_dot)
         self.started = True
-        d_hat, self.z, self.d = self.d, z_next, d_next
+        d_hat, self.z, self.d, self.est = d_used, z_next, d_next, est.est_next
         self.thrust_last = float(thrust)
         lead = split_gains(self.gains)["motor_lead"]
         if lead[0] > 0:

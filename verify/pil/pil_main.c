@@ -231,7 +231,7 @@ static void measure_cost(void) {
     c = saved[STEP_LAW[i]];
     COST("tri_controller_update", i,
          tri_controller_update(&c.params, &c.gains, &STEP_Y[i], &STEP_R[i], c.A_inv, c.limits, c.side_force,
-                               c.thrust_last, c.w, c.z, c.d, TRI_C(0.0), TRI_C(0.0), STEP_DT[i], &cmd, &upd), 0);
+                               c.thrust_last, c.w, c.z, c.d, c.est, TRI_C(0.0), TRI_C(0.0), STEP_DT[i], &cmd, &upd), 0);
   }
   c = saved[COST_SCENARIO];
   COST("tri_controller_step", COST_N_STEPS, tri_controller_step(&c, NULL, &STEP_R[0], STEP_DT[0], &cmd), 0);
