@@ -196,7 +196,7 @@ ROWS = [
     ("scenario envelope = 1", _scenario('law = "rise"', 'law = "rise"\nenvelope = 1'), SIMULATE,
      r"field 'envelope' must be true or false, got 1"),
     ("scenario observer too fast", _scenario('law = "rise"', 'law = "rise"\nobserver_rad_s = 5000.0'), SIMULATE,
-     r"field 'observer_rad_s' must lie in \[0, 1000\] rad/s"),
+     r"field 'observer_rad_s' must lie in \[0, 100\] rad/s"),
     ("scenario force of an unknown kind", _scenario("[[disturbance.sine]]", '[[disturbance.force]]\naxis = "x"\n'
                                                     'kind = "gale"\namplitude_N = 1.0\n[[disturbance.sine]]'),
      SIMULATE, r"\[\[disturbance.force\]\] #1: field 'kind' must be one of step, gust, sine, got 'gale'"),

@@ -7,14 +7,16 @@ force / m, thrust scaled by a mass error, ...).  Without d the outer loop (29) s
 position offset K_p^-1 d, and the acceleration estimate of d(24)/dt is biased by d, which RISE
 turns into a steady attitude error (e = bias / alpha).  The observer
 
-    z_dot = a + d_hat + l_z eps_v,   d_hat_dot = l_d eps_v,   eps_v_dot = w_f (xi_dot - z - eps_v),
-    p_dot = z + l_p eps_p,                                     eps_p_dot = w_f (xi - p - eps_p),
+    z_dot = a + d_hat + l_z eps_v,   d_hat_dot = l_d eps_v,   eps_v_dot = w_f (clamp(xi_dot - z) - eps_v),
+    p_dot = z + l_p eps_p,                                     eps_p_dot = w_f (clamp(xi - p) - eps_p),
     b_dot = omega_o (b3 - b),
 
 with l_z = omega_o, l_d = omega_o^2 / 3, w_f = 3 omega_o and l_p = omega_o, has for constant d the error dynamics
 (s + omega_o)^3 in velocity and disturbance and s^2 + 3 omega_o s + 3 omega_o^2 in position
 (``check_error_dynamics``).  It integrates the model mismatch of the command actually flown, not the tracking
-error, so it does not wind up when the envelope or the motors saturate.
+error, so it does not wind up when the envelope or the motors saturate.  Each innovation is clamped to
++-innovation_limit before the low-pass, far above what flight gives it and far below a glitch: one wild sample of
+1e15 m/s moves the estimate as one of 2 m/s would, where unclamped it threw the vehicle 577 m away.
 
 The outer loop (29) uses (p, z, d_hat) in place of the measured (xi, xi_dot): each is a state whose rate is known
 here, and the measurement enters only the innovations' rates, which no rate of the commanded attitude needs.  So
@@ -112,6 +114,11 @@ def side_force_estimate() -> tuple[sp.Expr, sp.Expr]:
     return b, sym.observer_bandwidth * (sym.side_force - sym.side_est)
 
 
+def clamped(x: sp.Matrix, limit: sp.Expr) -> sp.Matrix:
+    """Not in the paper: each entry of the innovation x within +-limit (a select, no call of fmin)."""
+    return sp.Matrix([sp.Piecewise((limit, e > limit), (-limit, e < -limit), (e, True)) for e in x])
+
+
 @cache
 def observer_update() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     """Not in the paper: the states of the next step, forward Euler over dt [s]: z_next [m/s] (without its
@@ -120,8 +127,9 @@ def observer_update() -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
     gains = observer_gains()
     z_k, p_k = velocity_estimate(), position_estimate()
     blend = gains.w_f * sym.dt / (1 + gains.w_f * sym.dt)
-    eps_v = sym.eps_v + blend * (sym.xi_dot - z_k - sym.eps_v)
-    eps_p = sym.eps_p + blend * (sym.xi - p_k - sym.eps_p)
+    g_p, g_v = sym.innovation_limit
+    eps_v = sym.eps_v + blend * (clamped(sym.xi_dot - z_k, g_v) - sym.eps_v)
+    eps_p = sym.eps_p + blend * (clamped(sym.xi - p_k, g_p) - sym.eps_p)
     side = sym.side_est + sym.dt * side_force_estimate()[1]
     est = sp.Matrix.vstack(p_k + sym.dt * position_rate(), eps_v, eps_p, sp.Matrix([side]))
     return (z_k + sym.dt * (sym.d_obs + gains.l_z * sym.eps_v), sym.d_obs + sym.dt * disturbance_rate(), est)

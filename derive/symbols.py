@@ -116,6 +116,8 @@ side_force = sp.Symbol(r"b_{3,\mathrm{prev}}", real=True)
 #: Extensions beyond the paper (derive.envelope, derive.observer): the gains envelope, tilt_max, observer.
 envelope_on, tilt_max, observer_bandwidth = sp.symbols(r"e_\mathrm{env} \theta_\max \omega_o", nonnegative=True)
 thrust_range = sp.Matrix(sp.symbols(r"\bar{T}_\min \bar{T}_\max", positive=True))
+#: The observer's innovation limits [m], [m/s] (derive.observer).
+innovation_limit = sp.Matrix(sp.symbols(r"g_p g_v", positive=True))
 #: 1: the outer loop inverts the tail's side force (derive.position_loop, derive.envelope); 0: Eq. (24) as printed.
 side_force_on = sp.Symbol(r"e_\mathrm{side}", nonnegative=True)
 #: What tri_controller_init derives from them: the vertical acceleration range [c_lo, c_top] of the
@@ -139,7 +141,8 @@ ESTIMATE_SYMBOLS = {"p": p_est, "eps_v": eps_v, "eps_p": eps_p, "side": side_est
 #: The gain symbols by field of GAIN_FIELDS (struct tri_gains); K_xi row-major.
 GAIN_SYMBOLS = {"K_xi": K_xi, "alpha_eta": alpha_eta, "beta_eta": beta_eta, "k_s": k_s, "h_eta": h_eta,
                 "envelope": envelope_on, "tilt_max": tilt_max, "thrust_range": thrust_range,
-                "observer": observer_bandwidth, "tail_side_force": side_force_on}
+                "observer": observer_bandwidth, "innovation_limit": innovation_limit,
+                "tail_side_force": side_force_on}
 #: The gains no derived expression reads: the measurement filter, the motor lead and the servo lag live in
 #: the hand-written tri_controller_step (codegen/templates/tricopter.in.c; the motor lead and the servo lag in
 #: the fragment it includes, airframes/tricopter/templates/actuators.in.c).

@@ -19,7 +19,7 @@ def test_discrete_observer_finds_a_constant_disturbance():
     z_next, d_next, est_next = observer.observer_update()
     est = [*sym.p_est, *sym.eps_v, *sym.eps_p, sym.side_est]
     args = (*sym.xi, *sym.xi_dot, *sym.eta, *sym.z_obs, *sym.d_obs, *est, sym.thrust_prev, sym.side_force,
-            sym.observer_start, sym.dt, sym.m, sym.g, sym.observer_bandwidth)
+            sym.observer_start, sym.dt, sym.m, sym.g, sym.observer_bandwidth, *sym.innovation_limit)
     step = sp.lambdify(args, [*z_next, *d_next, *est_next])
     m, g, dt, w = 0.5, 9.81, 1e-3, 2.0
     d_true = np.array([0.8, -0.4, -1.5])
@@ -28,7 +28,7 @@ def test_discrete_observer_finds_a_constant_disturbance():
     a = R @ [0.0, -b3, T] / m - [0.0, 0.0, g]
     x, v, z, d, e = np.array([1.0, -2.0, 0.5]), np.array([0.3, 0.0, -0.2]), np.zeros(3), np.zeros(3), np.zeros(10)
     for k in range(20000):
-        out = np.array(step(*x, *v, *eta, *z, *d, *e, T, b3, 1.0 if k == 0 else 0.0, dt, m, g, w), float)
+        out = np.array(step(*x, *v, *eta, *z, *d, *e, T, b3, 1.0 if k == 0 else 0.0, dt, m, g, w, 1.0, 2.0), float)
         z, d, e = out[:3], out[3:6], out[6:]
         x, v = x + dt * v + dt * dt / 2 * (a + d_true), v + dt * (a + d_true)
     assert np.max(np.abs(d - d_true)) < 1e-9

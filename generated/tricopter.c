@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:e4da3f26e535cd6a7b5dd5219419486c8d5a91ed07fb8fa64c1194e118112ad9
+ * Input hash: sha256:c9e8bc943b58efb145a2332ab7e5bb50c186121ac03f66a6eb4c5ed14836d6fe
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -138,6 +138,8 @@ void tri_gains_default(tri_gains *g) {
   g->thrust_range[0] = TRI_C(0.15);
   g->thrust_range[1] = TRI_C(0.9);
   g->observer = TRI_C(4.0);
+  g->innovation_limit[0] = TRI_C(1.0);
+  g->innovation_limit[1] = TRI_C(2.0);
   g->filter_hz[0] = TRI_C(0.0);
   g->filter_hz[1] = TRI_C(0.0);
   g->filter_hz[2] = TRI_C(30.0);
@@ -1038,7 +1040,7 @@ int tri_envelope_limits(const tri_params *p, const tri_gains *gains, tri_real li
   return tri_envelope_limits_body(p, gains, limits);
 }
 
-/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: disturbance observer, outer loop, envelope, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE and observer states.  CasADi: 895 instructions, 733 operations.
+/* Eqs. (29), (24), d(24)/dt, (18), (30), (39), (15), (3) inverted: one controller step before saturation: disturbance observer, outer loop, envelope, reference attitude and rates, filtered error, RISE law, feedback-linearising torque, exact inverse allocation, and the next RISE and observer states.  CasADi: 965 instructions, 801 operations.
  * The body without the NULL checks, for callers in this file whose pointers cannot be NULL. */
 static int tri_controller_update_body(const tri_params *p, const tri_gains *gains, const tri_measurement *y, const tri_reference *r, const tri_real A_inv[16], const tri_real limits[3], tri_real side_force, tri_real thrust_prev, const tri_real w[3], const tri_real z[3], const tri_real d[3], const tri_real est[10], tri_real rise_start, tri_real observer_start, tri_real dt, tri_command *cmd, tri_update *next) {
   tri_real probe; /* the sum of the results the others reach and of the inputs no result reaches
@@ -1935,39 +1937,111 @@ static int tri_controller_update_body(const tri_params *p, const tri_gains *gain
     a57 = a57*a22;
     a1 = a1+a57;
     a57 = a57/a1;
-    a38 = a38-a21;
-    a38 = a38-a133;
-    a38 = a57*a38;
-    a133 = a133+a38;
+    a1 = gains->innovation_limit[1];
+    probe += a1;
+    a21 = a21-a38;
+    a38 = -a21;
+    a4 = (tri_real)(a1<a38);
+    a53 = (a4!=TRI_C(0.0)?a1:TRI_C(0.0));
+    a4 = (tri_real)(!(a4!=TRI_C(0.0)));
+    a21 = (tri_real)(a1<a21);
+    a42 = -a1;
+    a117 = (a21!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a21 = (tri_real)(!(a21!=TRI_C(0.0)));
+    a21 = (a21!=TRI_C(0.0)?a38:TRI_C(0.0));
+    a117 = a117+a21;
+    a4 = (a4!=TRI_C(0.0)?a117:TRI_C(0.0));
+    a53 = a53+a4;
+    a53 = a53-a133;
+    a53 = a57*a53;
+    a133 = a133+a53;
     next->est_next[3] = a133;
     probe += a133;
-    a33 = a33-a20;
-    a33 = a33-a47;
-    a33 = a57*a33;
-    a47 = a47+a33;
+    a20 = a20-a33;
+    a33 = -a20;
+    a133 = (tri_real)(a1<a33);
+    a53 = (a133!=TRI_C(0.0)?a1:TRI_C(0.0));
+    a133 = (tri_real)(!(a133!=TRI_C(0.0)));
+    a20 = (tri_real)(a1<a20);
+    a4 = (a20!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a20 = (tri_real)(!(a20!=TRI_C(0.0)));
+    a20 = (a20!=TRI_C(0.0)?a33:TRI_C(0.0));
+    a4 = a4+a20;
+    a133 = (a133!=TRI_C(0.0)?a4:TRI_C(0.0));
+    a53 = a53+a133;
+    a53 = a53-a47;
+    a53 = a57*a53;
+    a47 = a47+a53;
     next->est_next[4] = a47;
     probe += a47;
-    a58 = a58-a55;
-    a58 = a58-a36;
-    a58 = a57*a58;
-    a36 = a36+a58;
+    a55 = a55-a58;
+    a58 = -a55;
+    a47 = (tri_real)(a1<a58);
+    a53 = (a47!=TRI_C(0.0)?a1:TRI_C(0.0));
+    a47 = (tri_real)(!(a47!=TRI_C(0.0)));
+    a1 = (tri_real)(a1<a55);
+    a42 = (a1!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a1 = (tri_real)(!(a1!=TRI_C(0.0)));
+    a1 = (a1!=TRI_C(0.0)?a58:TRI_C(0.0));
+    a42 = a42+a1;
+    a47 = (a47!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a53 = a53+a47;
+    a53 = a53-a36;
+    a53 = a57*a53;
+    a36 = a36+a53;
     next->est_next[5] = a36;
     probe += a36;
-    a65 = a65-a64;
-    a65 = a65-a39;
-    a65 = a57*a65;
-    a39 = a39+a65;
+    a36 = gains->innovation_limit[0];
+    probe += a36;
+    a64 = a64-a65;
+    a65 = -a64;
+    a53 = (tri_real)(a36<a65);
+    a47 = (a53!=TRI_C(0.0)?a36:TRI_C(0.0));
+    a53 = (tri_real)(!(a53!=TRI_C(0.0)));
+    a64 = (tri_real)(a36<a64);
+    a42 = -a36;
+    a1 = (a64!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a64 = (tri_real)(!(a64!=TRI_C(0.0)));
+    a64 = (a64!=TRI_C(0.0)?a65:TRI_C(0.0));
+    a1 = a1+a64;
+    a53 = (a53!=TRI_C(0.0)?a1:TRI_C(0.0));
+    a47 = a47+a53;
+    a47 = a47-a39;
+    a47 = a57*a47;
+    a39 = a39+a47;
     next->est_next[6] = a39;
     probe += a39;
-    a69 = a69-a68;
-    a69 = a69-a60;
-    a69 = a57*a69;
-    a60 = a60+a69;
+    a68 = a68-a69;
+    a69 = -a68;
+    a39 = (tri_real)(a36<a69);
+    a47 = (a39!=TRI_C(0.0)?a36:TRI_C(0.0));
+    a39 = (tri_real)(!(a39!=TRI_C(0.0)));
+    a68 = (tri_real)(a36<a68);
+    a53 = (a68!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a68 = (tri_real)(!(a68!=TRI_C(0.0)));
+    a68 = (a68!=TRI_C(0.0)?a69:TRI_C(0.0));
+    a53 = a53+a68;
+    a39 = (a39!=TRI_C(0.0)?a53:TRI_C(0.0));
+    a47 = a47+a39;
+    a47 = a47-a60;
+    a47 = a57*a47;
+    a60 = a60+a47;
     next->est_next[7] = a60;
     probe += a60;
-    a73 = a73-a72;
-    a73 = a73-a59;
-    a57 = a57*a73;
+    a72 = a72-a73;
+    a73 = -a72;
+    a60 = (tri_real)(a36<a73);
+    a47 = (a60!=TRI_C(0.0)?a36:TRI_C(0.0));
+    a60 = (tri_real)(!(a60!=TRI_C(0.0)));
+    a36 = (tri_real)(a36<a72);
+    a42 = (a36!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a36 = (tri_real)(!(a36!=TRI_C(0.0)));
+    a36 = (a36!=TRI_C(0.0)?a73:TRI_C(0.0));
+    a42 = a42+a36;
+    a60 = (a60!=TRI_C(0.0)?a42:TRI_C(0.0));
+    a47 = a47+a60;
+    a47 = a47-a59;
+    a57 = a57*a47;
     a59 = a59+a57;
     next->est_next[8] = a59;
     probe += a59;
@@ -2432,6 +2506,7 @@ static int tri_check_gains(const tri_gains *g) {
   if (!(isfinite(g->tilt_max))) return TRI_ERR_GAINS;
   for (i = 0; i < 2; ++i) if (!(isfinite(g->thrust_range[i]))) return TRI_ERR_GAINS;
   if (!(isfinite(g->observer))) return TRI_ERR_GAINS;
+  for (i = 0; i < 2; ++i) if (!(isfinite(g->innovation_limit[i]))) return TRI_ERR_GAINS;
   for (i = 0; i < 4; ++i) if (!(isfinite(g->filter_hz[i]))) return TRI_ERR_GAINS;
   for (i = 0; i < 2; ++i) if (!(isfinite(g->motor_lead[i]))) return TRI_ERR_GAINS;
   if (!(isfinite(g->servo_lag))) return TRI_ERR_GAINS;
@@ -2440,7 +2515,8 @@ static int tri_check_gains(const tri_gains *g) {
   if (!(g->tail_side_force == TRI_C(0.0) || g->tail_side_force == TRI_C(1.0))) return TRI_ERR_GAINS;
   if (!(g->tilt_max > TRI_C(0.0) && g->tilt_max < TRI_C(1.5707963267948966))) return TRI_ERR_GAINS;
   if (!(g->thrust_range[0] >= TRI_C(0.001) && g->thrust_range[1] <= TRI_C(1.0) && g->thrust_range[0] < g->thrust_range[1] * TRI_COS(g->tilt_max))) return TRI_ERR_GAINS;
-  if (!(g->observer >= TRI_C(0.0) && g->observer <= TRI_C(1000.0))) return TRI_ERR_GAINS;
+  if (!(g->observer >= TRI_C(0.0) && g->observer <= TRI_C(100.0))) return TRI_ERR_GAINS;
+  if (!(g->innovation_limit[0] >= TRI_C(0.01) && g->innovation_limit[0] <= TRI_C(100.0) && g->innovation_limit[1] >= TRI_C(0.01) && g->innovation_limit[1] <= TRI_C(100.0))) return TRI_ERR_GAINS;
   if (!(g->filter_hz[0] >= TRI_C(0.0) && g->filter_hz[0] <= TRI_C(10000.0) && g->filter_hz[1] >= TRI_C(0.0) && g->filter_hz[1] <= TRI_C(10000.0) && g->filter_hz[2] >= TRI_C(0.0) && g->filter_hz[2] <= TRI_C(10000.0) && g->filter_hz[3] >= TRI_C(0.0) && g->filter_hz[3] <= TRI_C(10000.0))) return TRI_ERR_GAINS;
   if (!(g->motor_lead[0] >= TRI_C(0.0) && g->motor_lead[0] <= TRI_C(1.0) && g->motor_lead[1] >= TRI_C(0.0001) && g->motor_lead[1] <= TRI_C(1.0))) return TRI_ERR_GAINS;
   if (!(g->servo_lag >= TRI_C(0.0) && g->servo_lag <= TRI_C(1.0))) return TRI_ERR_GAINS;

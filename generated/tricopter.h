@@ -1,7 +1,7 @@
 /*
  * tricopter.h: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:e4da3f26e535cd6a7b5dd5219419486c8d5a91ed07fb8fa64c1194e118112ad9
+ * Input hash: sha256:c9e8bc943b58efb145a2332ab7e5bb50c186121ac03f66a6eb4c5ed14836d6fe
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -96,7 +96,7 @@ enum tri_state_layout {
 /* Number of tri_real members of each struct, in declaration order (for flat serialisation). */
 enum tri_layout_size {
   TRI_N_PARAMS = 13,
-  TRI_N_GAINS = 43,
+  TRI_N_GAINS = 45,
   TRI_N_REFERENCE = 14,
   TRI_N_COMMAND = 26
 };
@@ -112,6 +112,7 @@ typedef struct tri_gains {
   tri_real tilt_max; /* [rad] largest tilt of the commanded thrust axis from the vertical, in (0, pi/2) */
   tri_real thrust_range[2]; /* [-] collective thrust (T_min, T_max) as fractions of 3 f_max: vertical acceleration stays within [T_min / m, T_max cos(tilt_max) / m], so full tilt is always within T_max */
   tri_real observer; /* [rad/s] bandwidth omega_o of the model-based estimate of position, velocity, disturbance and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed) */
+  tri_real innovation_limit[2]; /* [m | m/s] the observer's position and velocity innovations xi - p, xi_dot - z are clamped to +- these before its low-pass, so that one wild sample (a motion-capture glitch) moves the estimate by at most the low-pass's step times the limit */
   tri_real filter_hz[4]; /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
   tri_real motor_lead[2]; /* [s] (tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a first-order motor of time constant tau_m responds as one of tau_f; tau_m = 0 switches it off */
   tri_real servo_lag; /* [s] time constant of the tail servo, modelled as a first-order lag behind its command no faster than delta_rate_max: the thrusts are allocated for its estimated angle; 0 takes the servo as instantaneous */
@@ -323,7 +324,8 @@ int tri_controller_update(const tri_params *p, const tri_gains *gains, const tri
  *   tail_side_force must be 0 (off) or 1 (on);
  *   tilt_max must lie strictly between 0 and pi/2 (90 deg);
  *   thrust_range must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max);
- *   observer must lie in [0, 1000] rad/s;
+ *   observer must lie in [0, 100] rad/s;
+ *   innovation_limit must each lie in [0.01, 100] m | m/s;
  *   filter_hz must each lie in [0, 10000] Hz;
  *   motor_lead must be tau_m in [0, 1] s and tau_f in [0.0001, 1] s;
  *   servo_lag must lie in [0, 1] s;

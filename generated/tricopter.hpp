@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:7dd346ea19fd52b90df040cffc57a0999fef6d2278cb3daa3e55dc015c53f44d
+ * Input hash: sha256:3bf6d5894c12f41c61fa95a9351d7e612f256fb2fcdd83dc3c3e9432356aee02
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -145,6 +145,9 @@ class Gains {
   /* [rad/s] bandwidth omega_o of the model-based estimate of position, velocity, disturbance and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed) */
   real& observer() noexcept { return raw.observer; }
   real observer() const noexcept { return raw.observer; }
+  /* [m | m/s] the observer's position and velocity innovations xi - p, xi_dot - z are clamped to +- these before its low-pass, so that one wild sample (a motion-capture glitch) moves the estimate by at most the low-pass's step times the limit */
+  field<2>& innovation_limit() noexcept { return raw.innovation_limit; }
+  const field<2>& innovation_limit() const noexcept { return raw.innovation_limit; }
   /* [Hz] cutoff of the first-order low-pass on each measurement field (xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through */
   field<4>& filter_hz() noexcept { return raw.filter_hz; }
   const field<4>& filter_hz() const noexcept { return raw.filter_hz; }

@@ -8,6 +8,7 @@ import pytest
 
 from tririse.core.paths import REPO
 from tririse.sim.closed_loop import COMMAND, Harness
+from tririse.sim.effects import Noise
 from tririse.sim.scenario import LAWS, load_scenario
 
 #: The issue's bound: |central difference of eta_d - eta_d_dot| within 1 % of the peak of eta_d_dot.
@@ -48,3 +49,40 @@ def test_a_filter_before_the_observer_keeps_the_rates_exact_but_one_with_it_off_
     off = replace(s, extensions={**filtered, "observer": np.array([0.0])})
     assert np.all(rate_mismatch(harness.run(on), s.dt) <= BOUND)
     assert np.any(rate_mismatch(harness.run(off), s.dt) > 10 * BOUND)
+
+
+class _Glitch(Noise):
+    """No noise but one wild sample: ``value`` added to state channel ``channel`` at step ``at``."""
+
+    def __init__(self, channel: int, value: float, at: int):
+        super().__init__()
+        object.__setattr__(self, "glitch", (channel, value, at))
+
+    def samples(self, n: int, dt: float) -> np.ndarray:
+        out = np.zeros((n, len(self.sigma)))
+        channel, value, at = self.glitch
+        out[at, channel] = value
+        return out
+
+
+@pytest.mark.parametrize("channel, value", [(0, 1e5), (0, 1e30), (4, 1e15), (3, -1e30)])
+def test_one_wild_sample_of_position_or_velocity_moves_the_vehicle_little(harness, channel, value):
+    """One motion-capture glitch (xi or xi_dot off by up to 1e30) at t = 1 s while hovering: every step flies, and the
+    vehicle stays within 2 cm of the setpoint, because the observer clamps its innovations (innovation_limit);
+    unclamped, one sample of 1e15 m/s threw it hundreds of metres away."""
+    s = replace(load_scenario(REPO / "scenarios" / "suite" / "hover.toml"), duration=6.0)
+    s = replace(s, noise=_Glitch(channel, value, 1000))
+    run = harness.run(s)
+    assert run.completed and not run.statuses.any()
+    error = np.linalg.norm(run.x[:-1, 0:3] - run.reference[:, 0:3], axis=1)
+    assert error[1000:].max() < 0.02, error[1000:].max()
+
+
+def test_the_mismatch_that_remains_is_the_forward_euler_step_and_halves_with_dt(harness):
+    """At a fast observer (50 rad/s) the central difference of eta_d and eta_d_dot differ by O(dt) (the estimate
+    advances by forward Euler, its rate is that of the step's start): 2 kHz halves the 1 kHz mismatch."""
+    s = replace(load_scenario(REPO / "scenarios" / "paper.toml"), duration=3.0)
+    fast = {**s.extensions, "observer": np.array([50.0])}
+    at = {rate: replace(s, extensions=fast, controller_rate=rate) for rate in (1000.0, 2000.0)}
+    mismatch = {rate: rate_mismatch(harness.run(v), v.dt).max() for rate, v in at.items()}
+    assert 0.4 < mismatch[2000.0] / mismatch[1000.0] < 0.6, mismatch

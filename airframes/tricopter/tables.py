@@ -65,6 +65,9 @@ GAIN_FIELDS: tuple[Field, ...] = (
     Field("observer", 1, "rad/s", "bandwidth omega_o of the model-based estimate of position, velocity, disturbance "
           "and the tail's side force (derive.observer: a triple pole at -omega_o), which the outer loop uses in place "
           "of the measured xi, xi_dot; 0 switches it off (Eq. 29 on the measurement, as printed)"),
+    Field("innovation_limit", 2, "m | m/s", "the observer's position and velocity innovations xi - p, xi_dot - z are "
+          "clamped to +- these before its low-pass, so that one wild sample (a motion-capture glitch) moves the "
+          "estimate by at most the low-pass's step times the limit"),
     Field("filter_hz", len(STATE_FIELDS), "Hz", "cutoff of the first-order low-pass on each measurement field "
           "(xi, xi_dot, eta, omega_body) before the step uses it; 0 passes that field through"),
     Field("motor_lead", 2, "s", "(tau_m, tau_f): each motor command is led by (tau_m s + 1) / (tau_f s + 1), so a "
@@ -96,6 +99,8 @@ GAIN_DEFAULTS: dict[str, tuple[float, ...]] = {
     # at 10 % the motor lead drives a motor to 0 N while a 5 m climb decelerates (5.1 deg against 3.1 deg)
     "thrust_range": (0.15, 0.9),
     "observer": (4.0,),  # twice the outer loop's poles: a 2 N gust peaks at 2.7 deg (6 deg at 2 rad/s)
+    # far above what flight gives them (a 2 N gust: 0.5 m/s; noise: cm, cm/s), far below a glitch
+    "innovation_limit": (1.0, 2.0),
     # position and velocity unfiltered: the observer low-passes its innovations at 3 omega_o, and a filter before it
     # would lag the estimate (docs/scenarios.md); attitude at 30 Hz and rates at 15 Hz (PX4 filters its gyro at
     # 30-40 Hz) keep the command rates of typical noise within 10 N/s and 100 deg/s
@@ -252,8 +257,10 @@ _g = Fields(GAIN_FIELDS)
 #: The gains bounded entry by entry, [lo, hi] in the field's unit: each is a relation of GAIN_RELATIONS, and the
 #: range from which verify's equivalence sampler draws a gain it has no rule of its own for.
 GAIN_BOUNDS: dict[str, tuple[float, float]] = {
-    # forward Euler of the observer is stable for omega_o dt < 2; 1000 rad/s leaves every dt <= 2 ms
-    "observer": (0.0, 1000.0),
+    # the estimate couples into the attitude loop above about 208 rad/s (hover at 1 kHz: a limit cycle, and from
+    # 450 rad/s refused steps; an outside attack measured it): 100 rad/s leaves a factor of 2
+    "observer": (0.0, 100.0),
+    "innovation_limit": (0.01, 100.0),
     # backward Euler is stable at any cutoff; 10 kHz bounds them to what a sample rate can mean
     "filter_hz": (0.0, 10000.0),
     "servo_lag": (0.0, 1.0),
@@ -282,6 +289,7 @@ GAIN_RELATIONS: tuple[Relation, ...] = (
                                     _g.thrust_range[0] < _g.thrust_range[1] * cos(_g.tilt_max)),
              "must satisfy 0.001 <= T_min < T_max cos(tilt_max) and T_max <= 1 (fractions of 3 f_max)"),
     _within("observer"),
+    _within("innovation_limit"),
     _within("filter_hz"),
     # tau_f >= 0.1 ms bounds the lead's gain tau_m / tau_f to 10^4 (a subnormal tau_f made it Inf: the fuzzer)
     Relation("motor_lead", all_of(_g.motor_lead[0] >= 0.0, _g.motor_lead[0] <= 1.0, _g.motor_lead[1] >= 0.0001,

@@ -139,9 +139,10 @@ def observer_step(gains, p, y, z, d, est, thrust_prev, side_force, fresh, dt) ->
     p_rate = z_k + w * eps_p
     blend = 3 * w * dt / (1 + 3 * w * dt)
     b_rate = w * (side_force - b)
+    g_p, g_v = split_gains(gains)["innovation_limit"]  # each innovation clamped before the low-pass
     est_next = np.zeros(layout_size(ESTIMATE_FIELDS))
-    for name, value in (("p", p_k + dt * p_rate), ("eps_v", eps_v + blend * (xi_dot - z_k - eps_v)),
-                        ("eps_p", eps_p + blend * (xi - p_k - eps_p)), ("side", b + dt * b_rate)):
+    for name, value in (("p", p_k + dt * p_rate), ("eps_v", eps_v + blend * (np.clip(xi_dot - z_k, -g_v, g_v) - eps_v)),
+                        ("eps_p", eps_p + blend * (np.clip(xi - p_k, -g_p, g_p) - eps_p)), ("side", b + dt * b_rate)):
         est_next[_EST[name]] = value
     on = w > 0
     return Estimate(p_k if on else xi, z_k if on else xi_dot, p_rate if on else xi_dot, np.array(eps_v, float),
