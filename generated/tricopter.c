@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:c9e8bc943b58efb145a2332ab7e5bb50c186121ac03f66a6eb4c5ed14836d6fe
+ * Input hash: sha256:103d0d29249612b89f1a86e174cbdbfc3761867b8584709bda852ec7bed24e04
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:3bf6d5894c12f41c61fa95a9351d7e612f256fb2fcdd83dc3c3e9432356aee02
+ * Input hash: sha256:f01c2adbcab5b8a113ff066e057fc807a1a4d5189da9292c01768c8366cad0fd
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -212,7 +212,10 @@ int tri_allocate(const tri_params *p, const tri_real wrench[4], tri_real delta_l
  * included, and returns the status: c->status if init failed; TRI_ERR_DT, TRI_ERR_MEASUREMENT,
  * TRI_ERR_REFERENCE, TRI_ERR_ATTITUDE, TRI_ERR_THRUST (envelope off), TRI_ERR_NUMERIC, checked in that order; else
  * TRI_OK.  On any failure *c is unchanged and the command holds the last good (f, delta) (f_min and
- * 0 before the first), so f and delta are always finite and within the limits. */
+ * 0 before the first), so f and delta are always finite and within the limits.  A step whose results
+ * overflow from finite inputs is computed again with the observer restarted from this measurement (an
+ * estimate that a huge measurement drove out of range would otherwise refuse every later step), and
+ * returns TRI_ERR_NUMERIC only if that overflows too. */
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd);
 
