@@ -24,12 +24,13 @@ DEFAULT_LAW = "rise"
 class Case:
     """One scenario of the suite and the bounds the default controller must keep in it (None: not
     judged): true attitude error [deg] after 5 s and over the whole run, position error [m] after
-    10 s, RMS command rates [N/s], [deg/s].  Every case must also keep metrics.flight_limits."""
+    10 s and RMS over the run, RMS command rates [N/s], [deg/s].  Every case must also keep metrics.flight_limits."""
 
     file: str  # relative to the scenarios package
     late_deg: float | None = None
     peak_deg: float | None = None
     position_m: float | None = None
+    position_rms_m: float | None = None
     motor_rate_N_s: float | None = None
     servo_rate_deg_s: float | None = None
 
@@ -52,6 +53,7 @@ SUITE: tuple[Case, ...] = (
     Case("suite/descent_free_fall.toml", position_m=0.25),
     Case("suite/wind_1N.toml", late_deg=1.0, position_m=0.25),
     Case("suite/gust_2N.toml", peak_deg=3.0),
+    Case("suite/turbulence.toml", late_deg=1.5, position_rms_m=0.10),
     Case("suite/mass_plus_20.toml", late_deg=1.0, position_m=0.25),
     Case("suite/mass_minus_20.toml", late_deg=1.0, position_m=0.25),
     Case("suite/motor_lag_20ms.toml", late_deg=1.0),
@@ -67,6 +69,7 @@ SUITE: tuple[Case, ...] = (
 _BOUNDS = (("late_deg", "true_attitude_error_max_deg_after_5s", "attitude after 5 s"),
            ("peak_deg", "true_attitude_error_max_deg", "attitude peak"),
            ("position_m", "position_error_max_after_10s_m", "position after 10 s"),
+           ("position_rms_m", "position_error_rms_m", "position RMS"),
            ("motor_rate_N_s", "motor_command_rate_rms_N_s", "motor rate"),
            ("servo_rate_deg_s", "servo_command_rate_rms_deg_s", "servo rate"))
 
@@ -113,15 +116,16 @@ def _bound(value, limit, spec=".3f") -> str:
 
 def table(result: dict) -> str:
     """Markdown: the default controller case by case against its bounds, then the three laws side by side."""
-    lines = ["| case | attitude after 5 s [°] | attitude peak [°] | position after 10 s [m] | tilt max [°] | "
-             "motor rate RMS [N/s] | servo rate RMS [°/s] | saturated [%] | phase margin roll [°] | bounds |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| case | attitude after 5 s [°] | attitude peak [°] | position after 10 s [m] | position RMS [m] | "
+             "tilt max [°] | motor rate RMS [N/s] | servo rate RMS [°/s] | saturated [%] | phase margin roll [°] | "
+             "bounds |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for row in result["cases"]:
         m, b = row["by_law"][DEFAULT_LAW], row["bounds"]
         lines.append(
             f"| {row['case']} | {_bound(m['true_attitude_error_max_deg_after_5s'], b.get('late_deg'))} | "
             f"{_bound(m['true_attitude_error_max_deg'], b.get('peak_deg'), '.2f')} | "
-            f"{_bound(m['position_error_max_after_10s_m'], b.get('position_m'))} | {_cell(m['tilt_max_deg'], '.1f')} | "
+            f"{_bound(m['position_error_max_after_10s_m'], b.get('position_m'))} | "
+            f"{_bound(m['position_error_rms_m'], b.get('position_rms_m'))} | {_cell(m['tilt_max_deg'], '.1f')} | "
             f"{_bound(m['motor_command_rate_rms_N_s'], b.get('motor_rate_N_s'), '.2f')} | "
             f"{_bound(m['servo_command_rate_rms_deg_s'], b.get('servo_rate_deg_s'), '.1f')} | "
             f"{_cell(m['saturated_fraction'] and 100 * m['saturated_fraction'], '.2f')} | "

@@ -63,6 +63,8 @@ SimRun = structure("sim_run", "What tri_sim_run flies.", (
     Member("forces", ctypes.POINTER(SimForce), "force disturbances in {I} [N, s, Hz, rad]", const=True),
     Member("effects", SimEffects, "the plant's departures from the paper's ideal vehicle, each 0 for none"),
     Member("noise", _D, "n_steps rows of TRI_NX added to the measured state, or NULL for none", const=True),
+    Member("turbulence", _D, "2 n_steps n_sub + 1 rows of 3: a force in {I} [N] at every RK4 stage time, or NULL "
+           "for none", const=True),
     Member("n_steps", ctypes.c_long, "controller steps"),
     Member("n_sub", ctypes.c_int, "RK4 steps per controller step"),
     Member("dt", ctypes.c_double, "[s] the controller's period"),
@@ -186,7 +188,7 @@ class Harness:
             return a.ctypes.data_as(ctypes.POINTER(ctypes.c_int))
 
         flat = {"plant": s.plant.vector(), "ctrl_params": s.controller.vector(), "gains": s.gains_vector(),
-                "x0": s.x0, "ref": refs, "noise": noise}
+                "x0": s.x0, "ref": refs, "noise": noise, "turbulence": s.turbulence_samples()}
         inputs = {k: None if v is None else np.ascontiguousarray(v, dtype=float) for k, v in flat.items()}
         sines, dsteps, forces = array(SimSine, s.sines), array(SimStep, s.steps), array(SimForce, s.forces)
         run = SimRun(**{k: ptr(v) for k, v in inputs.items()}, law=s.law, n_sines=len(sines), sines=sines,

@@ -1,5 +1,6 @@
-"""A scenario's disturbances ([[disturbance.sine]], [[disturbance.step]], [[disturbance.force]]):
-the torques tau_d in {B} and forces F_I in {I}, as sim_harness.c evaluates them, and their loaders."""
+"""A scenario's disturbances ([[disturbance.sine]], [[disturbance.step]], [[disturbance.force]],
+[disturbance.turbulence]): the torques tau_d in {B} and forces F_I in {I}, as sim_harness.c evaluates them, and
+their loaders."""
 from __future__ import annotations
 
 import math
@@ -11,7 +12,7 @@ import numpy as np
 
 from tririse.core.inputs import short
 
-from .fields import ScenarioError, choice, number
+from .fields import ScenarioError, choice, count, number, vector
 
 AXES = {"roll": 0, "pitch": 1, "yaw": 2}  # components of the body torque tau_d (x_B, y_B, z_B)
 FORCE_AXES = {"x": 0, "y": 1, "z": 2}  # components of the force disturbance in {I}
@@ -77,6 +78,51 @@ def force(forces, t: np.ndarray) -> np.ndarray:
     return out
 
 
+@dataclass(frozen=True)
+class Turbulence:
+    """A band-limited random force in {I}: white noise through two first-order lags at ``cutoff_hz``, scaled to
+    the stationary RMS ``rms`` [N] per axis, drawn from numpy's PCG64 with ``seed`` and started stationary."""
+
+    rms: tuple[float, float, float]  # [N] in x, y, z of {I}
+    cutoff_hz: float
+    seed: int = 0
+
+    def samples(self, n: int, h: float) -> np.ndarray:
+        """(n, 3): the force [N] at times 0, h, ..., (n - 1) h (sim_harness.c's RK4 stage times, h = half a plant
+        step).  Each lag is exact over h, a = exp(-2 pi cutoff h); the first's output is a unit-variance AR(1)
+        process and the second's has the variance (1 - a)^2 (1 + a^2) / (1 - a^2)^2, which the scale removes.
+        Ten time constants before t = 0 are flown and dropped, so the process is stationary from the start."""
+        a = math.exp(-2.0 * math.pi * self.cutoff_hz * h)
+        warm = int(math.ceil(10.0 / (2.0 * math.pi * self.cutoff_hz * h)))
+        white = np.random.default_rng(self.seed).standard_normal((warm + n, 3))
+        first, second = np.zeros(3), np.zeros(3)
+        out = np.empty((warm + n, 3))
+        gain = math.sqrt(1.0 - a * a)
+        for k in range(warm + n):
+            first = a * first + gain * white[k]
+            second = a * second + (1.0 - a) * first
+            out[k] = second
+        scale = (1.0 - a * a) / ((1.0 - a) * math.sqrt(1.0 + a * a))
+        return out[warm:] * scale * np.asarray(self.rms, float)
+
+
+def load_turbulence(path: Path, data: dict) -> Turbulence | None:
+    """[disturbance.turbulence]: rms_N (three numbers >= 0), cutoff_hz (> 0), seed (default 0); None when
+    absent."""
+    table = data.get("disturbance", {}).get("turbulence")
+    if table is None:
+        return None
+    where = f"{path} [disturbance.turbulence]"
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{where}: must be a table, got {short(table)}")
+    unknown = sorted(set(table) - {"rms_N", "cutoff_hz", "seed"})
+    if unknown:
+        raise ScenarioError(f"{where}: unknown field '{unknown[0]}' (expected rms_N, cutoff_hz, seed)")
+    rms = vector(where, table, "rms_N", 3, nonneg=True)
+    cutoff = number(where, "cutoff_hz", table.get("cutoff_hz"), positive=True)
+    return Turbulence(tuple(rms.tolist()), cutoff, count(where, "seed", table.get("seed", 0)))
+
+
 def disturbance(sines, steps, t: np.ndarray) -> np.ndarray:
     """tau_d(t) [N m] in {B}: the sum of the sines and steps of each axis."""
     out = np.zeros((t.size, 3))
@@ -101,9 +147,9 @@ def _entries(path: Path, data: dict, kind: str) -> list[dict]:
 
 def load_disturbances(path: Path, data: dict) -> tuple[tuple[Sine, ...], tuple[Step, ...]]:
     table = data.get("disturbance", {})
-    if not isinstance(table, dict) or set(table) - {"sine", "step", "force"}:
-        raise ScenarioError(f"{path} [disturbance]: only [[disturbance.sine]], [[disturbance.step]] and "
-                            "[[disturbance.force]] are allowed")
+    if not isinstance(table, dict) or set(table) - {"sine", "step", "force", "turbulence"}:
+        raise ScenarioError(f"{path} [disturbance]: only [[disturbance.sine]], [[disturbance.step]], "
+                            "[[disturbance.force]] and [disturbance.turbulence] are allowed")
     sines, steps = [], []
     for kind, allowed in (("sine", ("axis", "amplitude_Nm", "frequency_hz", "phase_deg")),
                           ("step", ("axis", "amplitude_Nm", "at_s"))):

@@ -21,7 +21,17 @@ from tririse.airframes.tricopter.vehicle import Vehicle, vehicle_from_table, veh
 from tririse.core.files import MAX_FROM_CHAIN
 from tririse.core.inputs import read_toml, short
 
-from .disturbances import AXES, Force, Sine, Step, disturbance, load_disturbances, load_forces
+from .disturbances import (
+    AXES,
+    Force,
+    Sine,
+    Step,
+    Turbulence,
+    disturbance,
+    load_disturbances,
+    load_forces,
+    load_turbulence,
+)
 from .effects import Effects, Noise, load_effects, load_noise
 from .fields import ScenarioError, get_table, number, resolved, vector
 from .gains import load_gains
@@ -60,6 +70,7 @@ class Scenario:
     forces: tuple[Force, ...] = ()
     effects: Effects = Effects()
     noise: Noise = Noise()
+    turbulence: Turbulence | None = None
 
     @property
     def dt(self) -> float:
@@ -94,6 +105,12 @@ class Scenario:
     def reference_samples(self) -> np.ndarray:
         """(n_steps, N_REF): the reference at every controller step (REFERENCE_FIELDS order)."""
         return reference_signal(self.reference, self.times())
+
+    def turbulence_samples(self) -> np.ndarray | None:
+        """(2 n_steps n_sub + 1, 3): the turbulence force [N] in {I} at every RK4 stage time, or None."""
+        if self.turbulence is None:
+            return None
+        return self.turbulence.samples(2 * self.n_steps * self.plant_substeps + 1, self.dt / self.plant_substeps / 2)
 
     def disturbance_samples(self) -> np.ndarray:
         """(2 n_steps n_sub + 1, 3): tau_d [N m] at every RK4 stage time (sim_harness.c)."""
@@ -210,7 +227,8 @@ def load_scenario(path: Path | str) -> Scenario:
     return Scenario(name=path.stem, **simulation, plant=plant, controller=controller, **gains, x0=x0,
                     reference=reference, sines=sines, steps=steps, forces=load_forces(path, data),
                     effects=load_effects(path, data, n_steps),
-                    noise=load_noise(path, data, simulation["controller_rate"]))
+                    noise=load_noise(path, data, simulation["controller_rate"]),
+                    turbulence=load_turbulence(path, data))
 
 
 def _simulation(path: Path, data: dict) -> dict:

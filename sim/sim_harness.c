@@ -163,15 +163,18 @@ static void plant_rate(const tri_params *p, const double *x, const double F_B[3]
 }
 
 /* One RK4 step of h from time t under the rotor force F_B and torque tau_B (held) plus the
- * disturbances; tau_d[0..2] holds the torque at its start and is left at its end. */
+ * disturbances; tau_d[0..2] holds the torque at its start and is left at its end; turbulence, NULL for none,
+ * the turbulence force at the step's three stage times (3 rows of 3). */
 static void rk4(const tri_params *p, double *x, const double F_B[3], const double tau_B[3], disturbance *d,
-                const forces *fd, double drag, double t, double tau_d[9], double h) {
+                const forces *fd, const double *turbulence, double drag, double t, double tau_d[9], double h) {
   double k1[TRI_NX], k2[TRI_NX], k3[TRI_NX], k4[TRI_NX], tmp[TRI_NX], torque[9], F_I[9];
   int i;
   next_torque(d, tau_d + 3);
   next_torque(d, tau_d + 6);
   for (i = 0; i < 9; ++i) torque[i] = tau_B[i % 3] + tau_d[i];
   for (i = 0; i < 3; ++i) force_at(fd, t + i * h / 2, F_I + 3 * i);
+  if (turbulence)
+    for (i = 0; i < 9; ++i) F_I[i] += turbulence[i];
   plant_rate(p, x, F_B, torque, F_I, drag, k1);
   axpy(tmp, x, h / 2, k1);
   plant_rate(p, tmp, F_B, torque + 3, F_I + 3, drag, k2);
@@ -246,7 +249,8 @@ int tri_sim_run(const sim_run *run, sim_logs *logs) {
         servo = next;
       }
       (void)tri_rotor_forces(&p, f, delta, F_B, tau_B);
-      rk4(&p, x, F_B, tau_B, &d, &fd, fx->rotor_drag, (double)(k * n_sub + j) * h, tau_d, h);
+      rk4(&p, x, F_B, tau_B, &d, &fd, run->turbulence ? run->turbulence + 6 * (k * n_sub + j) : NULL, fx->rotor_drag,
+          (double)(k * n_sub + j) * h, tau_d, h);
     }
     logs->servo[k] = servo_model ? servo : cmd[3];
     for (i = 0; i < TRI_NX; ++i) sum += 0.0 * x[i];

@@ -28,6 +28,7 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
     """The same closed loop in numpy: slow (about 1 ms per step), for comparison runs."""
     n, h, fx = s.n_steps, s.dt / s.plant_substeps, s.effects
     refs, tau_d, noise = s.reference_samples(), s.disturbance_samples(), s.noise.samples(s.n_steps, s.dt)
+    turbulence = s.turbulence_samples()
     p_plant = np.array(s.plant.vector())
     ctl = Controller(np.array(s.controller.vector()), s.gains_vector(), s.law)
     x, motor, servo = s.x0.copy(), None, None
@@ -55,6 +56,8 @@ def run_python(s: Scenario, progress: Callable[[int, int], None] | None = None) 
             d = tau_d[2 * (k * s.plant_substeps + j):]
             t = (k * s.plant_substeps + j) * h
             F_I = force(s.forces, np.array([t, t + h / 2, t + 2 * (h / 2)]))
+            if turbulence is not None:
+                F_I = F_I + turbulence[2 * (k * s.plant_substeps + j):][:3]
             f_rotor, motor = motor_lag(motor, u, lags)
             delta = u_delta
             if servo_model:
