@@ -1,6 +1,6 @@
 # CMakeLists.txt: generated — do not edit.
 # Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
-# Input hash: sha256:103d0d29249612b89f1a86e174cbdbfc3761867b8584709bda852ec7bed24e04
+# Input hash: sha256:8a7bd4e6a180a090d3d48921980112a410f24112293af6372f45379635ddc9cb
 # Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
 # SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
 # Static library of the generated model.  Use: add_subdirectory(generated) and link `tricopter`.

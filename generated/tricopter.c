@@ -1,7 +1,7 @@
 /*
  * tricopter.c: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:103d0d29249612b89f1a86e174cbdbfc3761867b8584709bda852ec7bed24e04
+ * Input hash: sha256:8a7bd4e6a180a090d3d48921980112a410f24112293af6372f45379635ddc9cb
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */
@@ -2764,6 +2764,17 @@ static tri_real tri_servo_aware(tri_controller *c, tri_real dt, tri_command *cmd
   return d0 + step;
 }
 
+/* tri_controller_update on *c's state, the observer's from its start (z, d and est 0, observer_start 1) when
+ * fresh; whether every result is finite.  RISE starts on the controller's first step whatever the observer does. */
+static int tri_run_update(const tri_controller *c, const tri_measurement *y_f, const tri_reference *r, tri_real dt,
+                      int fresh, tri_command *cmd, tri_update *upd) {
+  static const tri_real zero[10] = {TRI_C(0.0)};
+  const tri_real rise_start = (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
+  return tri_controller_update_body(&c->params, &c->gains, y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
+                                    c->w, fresh ? zero : c->z, fresh ? zero : c->d, fresh ? zero : c->est, rise_start,
+                                    fresh ? TRI_C(1.0) : TRI_C(0.0), dt, cmd, upd) == TRI_OK;
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_update upd;
@@ -2780,19 +2791,12 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        clamped vertical demand drops xi_d_dddot[2]), for NaN and Inf (a sum of them beyond the
        range, of results near 1e306, counts as an overflow); only when one is not finite are the
        inputs searched for the cause. */
-    const tri_real rise_start = (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
-    int finite =
-        tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
-                                   c->w, c->z, c->d, c->est, rise_start, c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd,
-                                   &upd) == TRI_OK;
+    int finite = tri_run_update(c, &y_f, r, dt, !c->started, cmd, &upd);
     int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_NUMERIC && c->started) {
       /* An estimate that overflowed (a huge but finite measurement went into it) would refuse every later step,
          since a refused step keeps its state: the observer restarts from this measurement, as on the first step. */
-      static const tri_real zero[10] = {TRI_C(0.0)};
-      finite = tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force,
-                                          c->thrust_last, c->w, zero, zero, zero, rise_start, TRI_C(1.0), dt, cmd,
-                                          &upd) == TRI_OK;
+      finite = tri_run_update(c, &y_f, r, dt, 1, cmd, &upd);
       cause = finite ? TRI_OK : TRI_ERR_NUMERIC;
     }
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);

@@ -1,7 +1,7 @@
 /*
  * tricopter.hpp: generated — do not edit.
  * Generator: tririse 0.1.0 (codegen/generate.py); casadi 3.8.2, sympy 1.14.0.
- * Input hash: sha256:f01c2adbcab5b8a113ff066e057fc807a1a4d5189da9292c01768c8366cad0fd
+ * Input hash: sha256:332d8dd71b6e59b48316ce55f7abb343d6bbe0ab4ee1bce17cedd509c7cf292c
  * Regenerate with `tririse generate`; `tririse check` fails when this file is stale.
  * SPDX-License-Identifier: MIT (the generated code may be embedded in any firmware)
  */

@@ -244,6 +244,17 @@ static void tri_filter(const tri_controller *c, const tri_measurement *y, tri_re
 
 {% include "tricopter/templates/actuators.in.c" %}
 
+/* tri_controller_update on *c's state, the observer's from its start (z, d and est 0, observer_start 1) when
+ * fresh; whether every result is finite.  RISE starts on the controller's first step whatever the observer does. */
+static int tri_run_update(const tri_controller *c, const tri_measurement *y_f, const tri_reference *r, tri_real dt,
+                      int fresh, tri_command *cmd, tri_update *upd) {
+  static const tri_real zero[{{ n_estimate }}] = {TRI_C(0.0)};
+  const tri_real rise_start = (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
+  return tri_controller_update_body(&c->params, &c->gains, y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
+                                    c->w, fresh ? zero : c->z, fresh ? zero : c->d, fresh ? zero : c->est, rise_start,
+                                    fresh ? TRI_C(1.0) : TRI_C(0.0), dt, cmd, upd) == TRI_OK;
+}
+
 int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_reference *r,
                         tri_real dt, tri_command *cmd) {
   tri_update upd;
@@ -260,19 +271,12 @@ int tri_controller_step(tri_controller *c, const tri_measurement *y, const tri_r
        clamped vertical demand drops xi_d_dddot[2]), for NaN and Inf (a sum of them beyond the
        range, of results near 1e306, counts as an overflow); only when one is not finite are the
        inputs searched for the cause. */
-    const tri_real rise_start = (c->law != TRI_LAW_PD && !c->started) ? TRI_C(1.0) : TRI_C(0.0);
-    int finite =
-        tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force, c->thrust_last,
-                                   c->w, c->z, c->d, c->est, rise_start, c->started ? TRI_C(0.0) : TRI_C(1.0), dt, cmd,
-                                   &upd) == TRI_OK;
+    int finite = tri_run_update(c, &y_f, r, dt, !c->started, cmd, &upd);
     int cause = finite ? TRI_OK : tri_nonfinite_cause(y, r);
     if (cause == TRI_ERR_NUMERIC && c->started) {
       /* An estimate that overflowed (a huge but finite measurement went into it) would refuse every later step,
          since a refused step keeps its state: the observer restarts from this measurement, as on the first step. */
-      static const tri_real zero[{{ n_estimate }}] = {TRI_C(0.0)};
-      finite = tri_controller_update_body(&c->params, &c->gains, &y_f, r, c->A_inv, c->limits, c->side_force,
-                                          c->thrust_last, c->w, zero, zero, zero, rise_start, TRI_C(1.0), dt, cmd,
-                                          &upd) == TRI_OK;
+      finite = tri_run_update(c, &y_f, r, dt, 1, cmd, &upd);
       cause = finite ? TRI_OK : TRI_ERR_NUMERIC;
     }
     if (cause == TRI_ERR_MEASUREMENT || cause == TRI_ERR_REFERENCE) return tri_hold(c, cmd, cause);
